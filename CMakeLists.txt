@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.22)
+project(hydra_fourier LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+# -O3 with native-independent but vector-friendly flags; CI and users build on x86-64 with AVX2 not guaranteed
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+option(HF_NATIVE "Build with -march=native" OFF)
+if(HF_NATIVE)
+  add_compile_options(-march=native)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+option(HF_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+add_subdirectory(external)      # find_package glue for the Debian packages
+add_subdirectory(hydra_fourier) # coefficient-space library (no dependency on hydra_core)
+add_subdirectory(hydra_core)    # renderer core
+add_subdirectory(materials)     # material plugins (OBJECT library: static registration survives linking)
+add_subdirectory(integrators)   # integrator plugins
+add_subdirectory(tools)         # the hydra-fourier executable and its sub-commands
+
+if(HF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(HF_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+# Google Benchmark programs: one executable per bench_*.cpp.
+file(GLOB HF_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${HF_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  if(name MATCHES "^bench_fourier")
+    target_link_libraries(${name} PRIVATE hydra_fourier benchmark::benchmark)
+  else()
+    target_link_libraries(${name} PRIVATE hf_everything benchmark::benchmark)
+  endif()
+  target_compile_definitions(${name} PRIVATE HF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,20 @@
+# System packages only (Debian 12). scripts/setup.sh installs them.
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(Threads REQUIRED)
+find_package(TinyGLTF QUIET)
+
+add_library(hf_external INTERFACE)
+target_link_libraries(hf_external INTERFACE embree TBB::tbb OpenImageIO::OpenImageIO pugixml::pugixml Threads::Threads)
+if(TinyGLTF_FOUND)
+  target_compile_definitions(hf_external INTERFACE HF_HAVE_TINYGLTF=1)
+endif()
+
+if(HF_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(HF_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

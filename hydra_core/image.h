@@ -1,0 +1,27 @@
+// Float images and output. Writing is atomic: the image goes to "<path>.tmp-<pid>" and is renamed
+// over <path> only after a complete, successful write (a failed render never damages a good file).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "math.h"
+
+namespace hf {
+
+struct Image {
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> data;  // row-major, interleaved channels, row 0 at the top
+  std::vector<std::string> channelNames;  // optional (EXR), e.g. {"R","G","B"} or {"c0",...}
+  std::vector<std::pair<std::string, std::string>> attributes;  // optional EXR header strings
+  Image() = default;
+  Image(int w, int h, int c) : width(w), height(h), channels(c), data(size_t(w) * h * c, 0.0f) {}
+  float* at(int x, int y) { return &data[(size_t(y) * width + x) * channels]; }
+  const float* at(int x, int y) const { return &data[(size_t(y) * width + x) * channels]; }
+};
+
+// By extension: .exr (linear float, all channels, names/attributes kept), .png/.jpg/.bmp
+// (first 3 channels, sRGB-encoded or gamma 'gamma' if > 0, clamped to [0,1], 8 bit).
+void writeImage(const std::string& path, const Image& img, float gamma = 0);
+Image readImage(const std::string& path);  // float, linear as stored (EXR), decoded (PNG: sRGB -> linear)
+
+}  // namespace hf

@@ -1,0 +1,94 @@
+// Material plugin interface (wavelength-style domains). The BSDF's directional part (sampling, pdf)
+// is shared by every spectral representation; the spectral value is evaluated per domain:
+//   eval()      here: RGB or n sampled wavelengths (SpectralQuery);
+//   coefficient forms: materials/coefficient_material.h (a mixin the Fourier integrators look up
+//   once per material; the core knows nothing of it).
+// Conventions: all directions are world space, pointing away from the surface. eval() returns
+// f(wo, wi) * |cos θi| (the cosine-weighted BSDF); for a delta lobe chosen by sample(), it returns
+// the lobe's weight such that value / s.pdf is the path throughput factor. Throughput always
+// updates as  beta *= eval(..) / pdf.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "math.h"
+#include "registry.h"
+#include "spectral_param.h"
+
+namespace hf {
+
+struct ShadingContext {
+  Vec3 p;        // world position
+  Vec3 ng;       // geometric normal (unit, facing the incoming ray's side is NOT enforced)
+  Vec3 ns;       // shading normal (unit)
+  Frame frame;   // shading frame, frame.n = ns
+  Vec2 uv;       // texture coordinates
+  int triangle = -1;
+};
+
+enum BSDFFlags : uint32_t {
+  kReflection = 1u,
+  kTransmission = 2u,
+  kDiffuse = 4u,
+  kGlossy = 8u,
+  kSpecular = 16u,  // delta distribution: eval() only meaningful with the BSDFSample that chose it
+};
+
+struct BSDFSample {
+  Vec3 wi;
+  float pdf = 0;           // solid-angle pdf, or the discrete lobe probability for delta lobes
+  uint32_t flags = 0;      // flags of the sampled lobe
+  int lobe = 0;            // material-defined index of the sampled lobe
+  float eta = 1;           // relative IOR crossed (transmission), for Russian roulette scaling
+  bool wavelengthDependentDirection = false;  // dispersion: only the hero wavelength stays valid
+};
+
+class Material {
+ public:
+  virtual ~Material() = default;
+  virtual std::string typeName() const = 0;
+  virtual uint32_t flags() const = 0;  // union of lobe flags
+  // Samples wi given wo. u.x/u.y drive the direction, uc picks a lobe; heroLambda (nm) is the
+  // wavelength that drives dispersion (0 in the RGB domain). Returns false if no direction.
+  virtual bool sample(const ShadingContext& sc, const Vec3& wo, float uc, Vec2 u, float heroLambda,
+                      BSDFSample& s) const = 0;
+  // Solid-angle pdf of sampling wi with sample() (non-delta lobes only).
+  virtual float pdf(const ShadingContext& sc, const Vec3& wo, const Vec3& wi) const = 0;
+  // Cosine-weighted BSDF value in a wavelength-style domain (see top of file). s is the sample that
+  // produced wi when wi came from sample() (required for delta lobes), else nullptr.
+  virtual void eval(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
+                    const SpectralQuery& q, float* out) const = 0;
+};
+
+class Scene;
+
+// What a material plugin reads its parameters from: one <material> element of a Hydra XML file.
+// Parameter names are element paths below the material ("alpha", "diffuse/color",
+// "reflectivity/glossiness"). Everything read is marked used; finish() fails with file:line on any
+// child element or attribute that no plugin read (typos never pass silently).
+class MaterialInput {
+ public:
+  virtual ~MaterialInput() = default;
+  virtual int id() const = 0;
+  virtual const std::string& name() const = 0;
+  virtual SourceLoc loc() const = 0;                       // the <material> element
+  virtual SourceLoc loc(const std::string& path) const = 0; // a child (or the material if absent)
+  virtual bool has(const std::string& path) const = 0;
+  // <path val="..."/> (or the element text) as 1 float; Vec3 accepts 1 or 3 numbers.
+  virtual float getFloat(const std::string& path, float def) = 0;
+  virtual Vec3 getVec3(const std::string& path, const Vec3& def) = 0;
+  // An attribute of a child element, e.g. getAttr("bsdf", "type", "lambert").
+  virtual std::string getAttr(const std::string& path, const std::string& attr, const std::string& def) = 0;
+  // A spectral parameter: val (1 or 3 numbers; 3 -> RGB upsampled per usage), optional
+  // <spectrum id type="ref"/> (replaces the value in spectral modes; the value is kept as its
+  // RGB stand-in) and optional <texture id type="texref" .../> (multiplies).
+  virtual SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) = 0;
+  // A reference to another material by id attribute of the child (blend: "bsdf_1").
+  virtual const Material* getMaterial(const std::string& path) = 0;
+};
+
+using MaterialRegistry = Registry<Material, MaterialInput&>;
+#define HF_REGISTER_MATERIAL(CLASS, NAME, DESC) HF_REGISTER(::hf::MaterialRegistry, CLASS, NAME, DESC)
+
+}  // namespace hf

@@ -1,0 +1,68 @@
+// A material or light parameter that is a spectrum in the renderer's sense: a constant, an RGB
+// colour (upsampled to a smooth spectrum), or a tabulated spectrum; optionally multiplied by a
+// texture (RGB texels, upsampled per lookup). It evaluates in any wavelength-style domain
+// (SpectralQuery) and exposes its definition so that other representations (hydra_fourier
+// coefficients) can project it once at load time.
+#pragma once
+#include <memory>
+
+#include "color.h"
+#include "spectrum.h"
+#include "texture.h"
+
+namespace hf {
+
+// The channels a wavelength-style representation asks for:
+//   RGB:         n = 3, out = linear sRGB values;
+//   Wavelengths: n sampled wavelengths lambda[0..n-1] (nm).
+struct SpectralQuery {
+  enum Domain { RGB, Wavelengths } domain = Wavelengths;
+  const float* lambda = nullptr;
+  int n = 0;
+};
+
+class SpectralParam {
+ public:
+  enum class Kind { Constant, RGB, Spectrum };
+
+  SpectralParam() = default;  // constant 0
+  static SpectralParam constant(float v);
+  static SpectralParam rgb(const Vec3& linearRGB, RGBUsage usage);
+  static SpectralParam spectrum(std::shared_ptr<const TabulatedSpectrum> s, float scale = 1.0f);
+  void setTexture(const TextureRef& t) { texture_ = t; hasTexture_ = true; }
+  void setScale(float s) { scale_ = s; }
+
+  Kind kind() const { return kind_; }
+  float constantValue() const { return constant_; }
+  const Vec3& rgbValue() const { return rgb_; }
+  const RGBSpectrum& rgbSpectrum() const { return rgbSpec_; }
+  RGBUsage usage() const { return usage_; }
+  const TabulatedSpectrum* tabulated() const { return spec_.get(); }
+  float scale() const { return scale_; }
+  bool hasTexture() const { return hasTexture_; }
+  const TextureRef& texture() const { return texture_; }
+  bool isBlack() const;
+
+  // The untextured base value as a function of wavelength (scale included).
+  float evalBase(float lambda) const;
+  // Untextured base value in linear sRGB (spectra converted with spectrumToXYZ).
+  Vec3 baseRGB() const { return baseRGB_; }
+  // Full evaluation at a surface point: n channels into out.
+  void eval(Vec2 uv, const SpectralQuery& q, float* out) const;
+  // Scalar average (for light power estimates and Russian roulette heuristics).
+  float average() const;
+
+ private:
+  Kind kind_ = Kind::Constant;
+  float constant_ = 0;
+  Vec3 rgb_;
+  RGBSpectrum rgbSpec_;
+  RGBUsage usage_ = RGBUsage::Albedo;
+  std::shared_ptr<const TabulatedSpectrum> spec_;
+  float scale_ = 1;
+  Vec3 baseRGB_;
+  bool hasTexture_ = false;
+  TextureRef texture_;
+};
+
+}  // namespace hf

@@ -1,0 +1,45 @@
+// Tabulated spectra and the visible range. Wavelengths in nm.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "error.h"
+
+namespace hf {
+
+constexpr float kLambdaMin = 360.0f;
+constexpr float kLambdaMax = 830.0f;
+constexpr float kLambdaRange = kLambdaMax - kLambdaMin;  // 470 nm
+
+// Piecewise-linear spectrum over strictly ascending wavelengths.
+// Outside the tabulated range the outermost value is held (documented choice, shared by every
+// spectral representation so that wavelength and Fourier renders see the same function; HydraCore3
+// takes 0 outside, which makes e.g. 400-nm-start reflectances black below 400 nm).
+class TabulatedSpectrum {
+ public:
+  TabulatedSpectrum() = default;
+  // Validates: same sizes, >= 1 sample, finite values, strictly ascending wavelengths.
+  TabulatedSpectrum(std::vector<float> lambda, std::vector<float> value, const SourceLoc& loc = {});
+  static TabulatedSpectrum constant(float v) { return TabulatedSpectrum({kLambdaMin}, {v}); }
+
+  float eval(float lambda) const;
+  const std::vector<float>& lambdas() const { return lambda_; }
+  const std::vector<float>& values() const { return value_; }
+  float maxValue() const;
+  std::string name;  // for messages
+
+ private:
+  std::vector<float> lambda_, value_;
+};
+
+// Readers. Both fail with "file:line: ..." on malformed input (non-numbers, NaN/Inf, unsorted or
+// duplicate wavelengths, empty file).
+// .spd: "lambda value" per line, '#' comments.
+TabulatedSpectrum loadSpd(const std::string& path);
+// CSV with a header row; column by name ("" = first value column).
+TabulatedSpectrum loadCsvSpectrum(const std::string& path, const std::string& column = "");
+// Either, by extension; "file.csv:column" selects a column.
+TabulatedSpectrum loadSpectrumFile(const std::string& pathAndColumn);
+
+}  // namespace hf

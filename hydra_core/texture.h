@@ -1,0 +1,50 @@
+// Textures: RGBA float texels (linear), bilinear lookup with wrap/clamp addressing.
+// .image4ub (8-byte header: int32 width, height; then RGBA8) and, through OpenImageIO, PNG/JPEG/EXR.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "error.h"
+#include "math.h"
+
+namespace hf {
+
+enum class AddressMode { Wrap, Clamp, Mirror };
+
+class Texture {
+ public:
+  Texture(int w, int h, std::vector<Vec4> texels, std::string name = {});
+  int width() const { return w_; }
+  int height() const { return h_; }
+  const std::vector<Vec4>& texels() const { return texels_; }
+  const std::string& name() const { return name_; }
+  Vec4 texel(int x, int y) const { return texels_[size_t(y) * w_ + x]; }
+  // Bilinear; uv in texture space (v down as in Hydra: row 0 at v = 0).
+  Vec4 sample(Vec2 uv, AddressMode mu = AddressMode::Wrap, AddressMode mv = AddressMode::Wrap) const;
+  size_t memoryBytes() const { return texels_.size() * sizeof(Vec4); }
+
+ private:
+  int w_, h_;
+  std::vector<Vec4> texels_;
+  std::string name_;
+};
+
+// How a material parameter references a texture (HydraAPI texref attributes).
+struct TextureRef {
+  std::shared_ptr<const Texture> texture;
+  float matrix[6] = {1, 0, 0, 0, 1, 0};  // uv' = (m0 u + m1 v + m2, m3 u + m4 v + m5)
+  AddressMode modeU = AddressMode::Wrap, modeV = AddressMode::Wrap;
+  float inputGamma = 2.2f;  // texels decoded with this gamma at load (1 = already linear)
+  bool alphaFromRGB = false;
+  Vec4 sample(Vec2 uv) const {
+    Vec2 t{matrix[0] * uv.x + matrix[1] * uv.y + matrix[2], matrix[3] * uv.x + matrix[4] * uv.y + matrix[5]};
+    return texture->sample(t, modeU, modeV);
+  }
+};
+
+// Loaders (fail with "path: what is wrong").
+std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, const SourceLoc& loc);
+std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, const SourceLoc& loc);
+
+}  // namespace hf
