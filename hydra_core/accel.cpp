@@ -1,0 +1,178 @@
+#include "accel.h"
+
+#include <cstring>
+
+namespace hf {
+
+static void embreeError(void*, RTCError code, const char* str) {
+  fail(std::string("Embree error ") + std::to_string(int(code)) + ": " + (str ? str : ""));
+}
+
+Accel::Accel(const Scene& scene) {
+  device_ = rtcNewDevice("threads=0");
+  if (!device_) fail("could not create the Embree device");
+  rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+  scene_ = rtcNewScene(device_);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+
+  Vec3 lo(1e30f), hi(-1e30f);
+  auto grow = [&](const Vec3& p) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  };
+
+  std::vector<bool> lightHasMesh(scene.lights.size(), false);
+  for (const Instance& inst : scene.instances) {
+    if (inst.mesh < 0 || inst.mesh >= int(scene.meshes.size())) continue;
+    const Mesh& m = scene.meshes[inst.mesh];
+    if (m.indices.empty()) continue;
+    Geom g;
+    g.P.reserve(m.positions.size());
+    for (const Vec3& p : m.positions) {
+      g.P.push_back(inst.matrix.point(p));
+      grow(g.P.back());
+    }
+    if (!m.normals.empty())
+      for (const Vec3& n : m.normals) g.N.push_back(inst.matrix.normal(n));
+    if (!m.tangents.empty())
+      for (const Vec3& t : m.tangents) g.T.push_back(normalize(inst.matrix.vector(t)));
+    g.UV = m.texcoords;
+    g.idx = m.indices;
+    g.material.resize(m.triangleCount());
+    for (size_t t = 0; t < m.triangleCount(); ++t)
+      g.material[t] = scene.resolveMaterial(inst, t < m.materialIds.size() ? m.materialIds[t] : 0u);
+    g.light = inst.light;
+    if (inst.light >= 0) lightHasMesh[inst.light] = true;
+    geoms_.push_back(std::move(g));
+  }
+  // Area lights without a visible mesh instance: their own triangles become geometry.
+  for (size_t li = 0; li < scene.lights.size(); ++li) {
+    const auto* tris = scene.lights[li]->triangles();
+    if (!tris || tris->empty() || lightHasMesh[li]) continue;
+    Geom g;
+    for (const Triangle& t : *tris) {
+      uint32_t b = uint32_t(g.P.size());
+      g.P.insert(g.P.end(), {t.p0, t.p1, t.p2});
+      g.N.insert(g.N.end(), {t.n0, t.n1, t.n2});
+      g.UV.insert(g.UV.end(), {t.uv0, t.uv1, t.uv2});
+      g.idx.insert(g.idx.end(), {b, b + 1, b + 2});
+      g.material.push_back(-1);
+      grow(t.p0), grow(t.p1), grow(t.p2);
+    }
+    g.light = int(li);
+    geoms_.push_back(std::move(g));
+  }
+
+  for (size_t gi = 0; gi < geoms_.size(); ++gi) {
+    Geom& g = geoms_[gi];
+    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                            3 * sizeof(float), g.P.size()));
+    for (size_t i = 0; i < g.P.size(); ++i) {
+      vb[3 * i] = g.P[i].x;
+      vb[3 * i + 1] = g.P[i].y;
+      vb[3 * i + 2] = g.P[i].z;
+    }
+    size_t nt = g.idx.size() / 3;
+    uint32_t* ib = static_cast<uint32_t*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), nt));
+    for (size_t i = 0; i < g.idx.size(); ++i) {
+      if (g.idx[i] >= g.P.size()) fail("mesh index out of range while building geometry");
+      ib[i] = g.idx[i];
+    }
+    rtcCommitGeometry(geom);
+    unsigned id = rtcAttachGeometry(scene_, geom);
+    rtcReleaseGeometry(geom);
+    if (id != gi) fail("unexpected Embree geometry id");
+    triangles_ += nt;
+  }
+  rtcCommitScene(scene_);
+  if (triangles_ == 0) {
+    center_ = Vec3(0);
+    radius_ = 1;
+  } else {
+    center_ = (lo + hi) * 0.5f;
+    radius_ = std::max(1e-3f, length(hi - lo) * 0.5f);
+  }
+}
+
+Accel::~Accel() {
+  if (scene_) rtcReleaseScene(scene_);
+  if (device_) rtcReleaseDevice(device_);
+}
+
+bool Accel::intersect(const Ray& ray, SurfaceHit& hit) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  rh.ray.org_x = ray.o.x;
+  rh.ray.org_y = ray.o.y;
+  rh.ray.org_z = ray.o.z;
+  rh.ray.dir_x = ray.d.x;
+  rh.ray.dir_y = ray.d.y;
+  rh.ray.dir_z = ray.d.z;
+  rh.ray.tnear = ray.tmin;
+  rh.ray.tfar = ray.tmax;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.flags = 0;
+  rh.ray.time = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene_, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+
+  const Geom& g = geoms_[rh.hit.geomID];
+  unsigned prim = rh.hit.primID;
+  uint32_t i0 = g.idx[3 * prim], i1 = g.idx[3 * prim + 1], i2 = g.idx[3 * prim + 2];
+  float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
+  hit.t = rh.ray.tfar;
+  hit.p = g.P[i0] * w + g.P[i1] * u + g.P[i2] * v;
+  Vec3 ng = cross(g.P[i1] - g.P[i0], g.P[i2] - g.P[i0]);
+  float ngl = length(ng);
+  ng = ngl > 0 ? ng / ngl : Vec3(0, 0, 1);
+  if (!g.N.empty()) {
+    Vec3 ns = g.N[i0] * w + g.N[i1] * u + g.N[i2] * v;
+    float l = length(ns);
+    ns = (l > 1e-12f && std::isfinite(l)) ? ns / l : ng;
+    if (dot(ng, ns) < 0) ng = -ng;  // file normals define the outside
+    hit.ns = ns;
+  } else {
+    hit.ns = ng;
+  }
+  hit.ng = ng;
+  if (!g.UV.empty())
+    hit.uv = g.UV[i0] * w + g.UV[i1] * u + g.UV[i2] * v;
+  else
+    hit.uv = {u, v};
+  if (!g.T.empty())
+    hit.tangent = g.T[i0] * w + g.T[i1] * u + g.T[i2] * v;
+  else
+    hit.tangent = Vec3(0);
+  hit.material = g.material[prim];
+  hit.light = g.light;
+  hit.lightTriangle = g.light >= 0 ? int(prim) : -1;
+  hit.geometry = int(rh.hit.geomID);
+  hit.primitive = int(prim);
+  return true;
+}
+
+bool Accel::occluded(const Ray& ray) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay r;
+  r.org_x = ray.o.x;
+  r.org_y = ray.o.y;
+  r.org_z = ray.o.z;
+  r.dir_x = ray.d.x;
+  r.dir_y = ray.d.y;
+  r.dir_z = ray.d.z;
+  r.tnear = ray.tmin;
+  r.tfar = ray.tmax;
+  r.mask = 0xFFFFFFFFu;
+  r.flags = 0;
+  r.time = 0;
+  rtcOccluded1(scene_, &ctx, &r);
+  return r.tfar < 0;  // Embree sets tfar = -inf on a hit
+}
+
+}  // namespace hf

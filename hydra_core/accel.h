@@ -1,0 +1,58 @@
+// World geometry for rendering: every instance flattened into world space (one Embree triangle
+// geometry per instance; flattening measured faster than two-level instancing for our scene sizes
+// and keeps shading data in world space), plus the emitting triangles of area lights that have no
+// visible mesh instance. Shading data (normals, uvs, material and light index) lives beside it.
+#pragma once
+#include <embree3/rtcore.h>
+
+#include <atomic>
+#include <vector>
+
+#include "camera.h"
+#include "material.h"
+#include "scene.h"
+
+namespace hf {
+
+struct SurfaceHit {
+  float t = 0;
+  Vec3 p, ng, ns;
+  Vec2 uv;
+  Vec3 tangent;
+  int material = -1;  // index into Scene::materials (-1: none = black)
+  int light = -1;     // index into Scene::lights if this surface emits
+  int lightTriangle = -1;  // triangle index within that light's triangle list
+  int geometry = -1, primitive = -1;
+};
+
+class Accel {
+ public:
+  explicit Accel(const Scene& scene);
+  ~Accel();
+  Accel(const Accel&) = delete;
+  Accel& operator=(const Accel&) = delete;
+
+  bool intersect(const Ray& ray, SurfaceHit& hit) const;
+  bool occluded(const Ray& ray) const;
+  Vec3 boundsCenter() const { return center_; }
+  float boundsRadius() const { return radius_; }
+  size_t triangleCount() const { return triangles_; }
+  RTCScene embreeScene() const { return scene_; }
+
+ private:
+  struct Geom {
+    std::vector<Vec3> P, N, T;
+    std::vector<Vec2> UV;
+    std::vector<uint32_t> idx;
+    std::vector<int> material;  // per triangle
+    int light = -1;
+  };
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+  std::vector<Geom> geoms_;
+  Vec3 center_;
+  float radius_ = 1;
+  size_t triangles_ = 0;
+};
+
+}  // namespace hf

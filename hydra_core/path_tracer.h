@@ -1,0 +1,254 @@
+// The path tracer shared by every spectral representation. It is a template over a
+// representation policy ("Rep") that owns the spectral arithmetic and the framebuffer:
+//
+//   using Spec;                    value type of throughput/radiance (no heap allocation)
+//   struct Path;                   per camera sample state (e.g. the sampled wavelengths)
+//   void startPath(Sampler&, Path&) const;
+//   void setOne(Spec&, const Path&) const;  void setZero(Spec&, const Path&) const;
+//   void emission(const Light&, const SpectralParam&, Vec2 uv, float w, const Path&, Spec& out) const;
+//   bool bsdf(int matIndex, const Material&, const ShadingContext&, Vec3 wo, Vec3 wi,
+//             const BSDFSample*, const Path&, Spec& out) const;   // false = black
+//   void mulScale(Spec& a, const Spec& b, float s) const;          // a = a*b*s (spectral product)
+//   void scale(Spec& a, float s) const;                            // a *= s
+//   void addProduct(Spec& acc, const Spec& a, const Spec& b, float s) const;  // acc += a*b*s
+//   void addProduct3(Spec& acc, const Spec& a, const Spec& b, const Spec& c, float s) const;
+//   float rrValue(const Spec& beta, const Path&) const;            // for Russian roulette
+//   float heroLambda(const Path&) const;                           // nm (0 in RGB)
+//   void terminateSecondary(Path&, Spec& beta) const;              // dispersion
+//   void splat(size_t pixel, const Spec& L, const Path&, RenderCounters&) const; // thread owns pixel
+//
+// Modes (HydraCore3 names): mispt = light sampling + BSDF sampling with the power heuristic;
+// naivept = BSDF sampling only (delta lights are then invisible); shadowpt = light sampling only
+// (emitters seen directly by the camera or through specular chains still count).
+#pragma once
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+#include "accel.h"
+#include "integrator.h"
+#include "sampler.h"
+#include "scene.h"
+
+namespace hf {
+
+enum class PathMode { MIS, Naive, Shadow };
+PathMode parsePathMode(const ParamSet& params);  // "mode" = mispt | naivept | shadowpt
+const char* pathModeName(PathMode m);
+
+struct RenderCounters {
+  uint64_t rays = 0;
+  uint64_t rejected = 0;  // non-finite samples dropped before the framebuffer
+};
+
+// Picks a light proportionally to its power estimate.
+class LightSampler {
+ public:
+  explicit LightSampler(const Scene& scene);
+  int sample(float u, float* pmf) const;
+  float pmf(int light) const { return light >= 0 && light < int(pmf_.size()) ? pmf_[light] : 0.0f; }
+  bool empty() const { return cdf_.empty(); }
+  int environment() const { return env_; }
+
+ private:
+  std::vector<float> cdf_, pmf_;
+  int env_ = -1;
+};
+
+struct PathTracerConfig {
+  PathMode mode = PathMode::MIS;
+  int maxDepth = 6;
+  int maxDiffuse = 6;
+  int rrStart = 3;
+};
+
+inline Vec3 offsetRayOrigin(const Vec3& p, const Vec3& ng, const Vec3& dir) {
+  float scale = std::max(1.0f, std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))));
+  float eps = 2e-4f * scale;
+  return dot(ng, dir) >= 0 ? p + ng * eps : p - ng * eps;
+}
+
+template <class Rep>
+class PathTracer {
+ public:
+  using Spec = typename Rep::Spec;
+  using Path = typename Rep::Path;
+
+  PathTracer(const Scene& scene, const Accel& accel, const LightSampler& lights, const Rep& rep,
+             const PathTracerConfig& cfg)
+      : scene_(scene), accel_(accel), lights_(lights), rep_(rep), cfg_(cfg) {}
+
+  // Traces one camera sample for pixel (x, y) and splats it.
+  void tracePixelSample(const PerspectiveCamera& cam, int x, int y, int width, uint64_t seed, uint32_t s,
+                        RenderCounters& ctr) const;
+
+  // Renders all pixels with TBB over 16x16 tiles.
+  RenderStats render(const PerspectiveCamera& cam, const RenderOptions& opt) const {
+    auto t0 = std::chrono::steady_clock::now();
+    std::atomic<uint64_t> rays{0}, rejected{0};
+    int W = opt.width, H = opt.height;
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, H, 16, 0, W, 16), [&](const tbb::blocked_range2d<int>& r) {
+      RenderCounters ctr;
+      for (int y = r.rows().begin(); y < r.rows().end(); ++y)
+        for (int x = r.cols().begin(); x < r.cols().end(); ++x)
+          for (int s = 0; s < opt.spp; ++s) tracePixelSample(cam, x, y, W, opt.seed, uint32_t(s), ctr);
+      rays += ctr.rays;
+      rejected += ctr.rejected;
+      if (opt.progress) opt.progress(uint64_t(r.rows().size()) * r.cols().size() * opt.spp);
+    });
+    RenderStats st;
+    st.samples = uint64_t(W) * H * opt.spp;
+    st.rays = rays.load();
+    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rejectedSamples_ = rejected.load();
+    return st;
+  }
+  uint64_t rejectedSamples() const { return rejectedSamples_; }
+
+ private:
+  void makeContext(const SurfaceHit& h, ShadingContext& sc) const {
+    sc.p = h.p;
+    sc.ng = h.ng;
+    sc.ns = h.ns;
+    sc.uv = h.uv;
+    sc.triangle = h.primitive;
+    sc.frame = (h.tangent.x != 0 || h.tangent.y != 0 || h.tangent.z != 0) ? Frame::fromNormalTangent(h.ns, h.tangent)
+                                                                         : Frame::fromNormal(h.ns);
+  }
+
+  const Scene& scene_;
+  const Accel& accel_;
+  const LightSampler& lights_;
+  const Rep& rep_;
+  PathTracerConfig cfg_;
+  mutable uint64_t rejectedSamples_ = 0;
+};
+
+template <class Rep>
+void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int y, int width, uint64_t seed,
+                                       uint32_t s, RenderCounters& ctr) const {
+  const size_t pixel = size_t(y) * width + x;
+  Sampler sampler(seed, pixel, s);
+  Path path;
+  rep_.startPath(sampler, path);
+  Vec2 jitter = sampler.next2D();
+  Vec2 lens = sampler.next2D();
+  Ray ray = cam.generate(float(x) + jitter.x, float(y) + jitter.y, lens);
+
+  Spec L, beta, tmp, f;
+  rep_.setZero(L, path);
+  rep_.setOne(beta, path);
+  bool specularBounce = false;
+  float prevPdf = 0;  // solid-angle pdf of the BSDF sample that produced `ray`
+  Vec3 prevP = ray.o;
+  int diffuseBounces = 0;
+  const bool useNEE = cfg_.mode != PathMode::Naive && !lights_.empty();
+  const bool useHits = cfg_.mode != PathMode::Shadow;
+
+  for (int bounce = 0;; ++bounce) {
+    SurfaceHit hit;
+    ++ctr.rays;
+    if (!accel_.intersect(ray, hit)) {
+      int env = lights_.environment();
+      if (env >= 0) {
+        const Light& light = *scene_.lights[env];
+        Vec2 uv;
+        float pdfL = 0;
+        float w = light.evalEscape(ray.d, &uv, &pdfL);
+        if (w > 0 && (bounce == 0 || specularBounce || useHits)) {
+          float mis = 1;
+          if (bounce > 0 && !specularBounce && useNEE)
+            mis = cfg_.mode == PathMode::MIS ? powerHeuristic(prevPdf, lights_.pmf(env) * pdfL) : 0.0f;
+          if (mis > 0) {
+            rep_.emission(light, light.emission(), uv, w, path, tmp);
+            rep_.addProduct(L, beta, tmp, mis);
+          }
+        }
+      }
+      break;
+    }
+
+    Vec3 wo = -ray.d;
+    // Emission from an area light's surface.
+    if (hit.light >= 0 && (bounce == 0 || specularBounce || useHits)) {
+      const Light& light = *scene_.lights[hit.light];
+      Vec2 uv;
+      float pdfL = 0;
+      float w = light.evalHit(prevP, ray.d, hit.p, hit.ng, hit.lightTriangle, &uv, &pdfL);
+      if (w > 0) {
+        float mis = 1;
+        if (bounce > 0 && !specularBounce && useNEE)
+          mis = cfg_.mode == PathMode::MIS ? powerHeuristic(prevPdf, lights_.pmf(hit.light) * pdfL) : 0.0f;
+        if (mis > 0) {
+          rep_.emission(light, light.emission(), uv, w, path, tmp);
+          rep_.addProduct(L, beta, tmp, mis);
+        }
+      }
+    }
+    if (bounce >= cfg_.maxDepth || hit.material < 0) break;
+    const Material& mat = *scene_.materials[hit.material];
+    ShadingContext sc;
+    makeContext(hit, sc);
+    const uint32_t mflags = mat.flags();
+
+    // Next-event estimation.
+    if (useNEE && (mflags & (kDiffuse | kGlossy))) {
+      float pmf = 0;
+      int li = lights_.sample(sampler.next1D(), &pmf);
+      Vec2 ul = sampler.next2D();
+      LightSample ls;
+      if (li >= 0 && pmf > 0 && scene_.lights[li]->sample(hit.p, ul, ls) && ls.pdf > 0 && ls.weight > 0) {
+        if (rep_.bsdf(hit.material, mat, sc, wo, ls.wi, nullptr, path, f)) {
+          Ray sh;
+          sh.o = offsetRayOrigin(hit.p, hit.ng, ls.wi);
+          sh.d = ls.wi;
+          sh.tmin = 0;
+          sh.tmax = std::isfinite(ls.dist) ? ls.dist * (1 - 1e-3f) : 1e30f;
+          ++ctr.rays;
+          if (!accel_.occluded(sh)) {
+            float lightPdf = pmf * ls.pdf;
+            float mis = 1;
+            if (!ls.delta && cfg_.mode == PathMode::MIS) mis = powerHeuristic(lightPdf, mat.pdf(sc, wo, ls.wi));
+            const Light& light = *scene_.lights[li];
+            rep_.emission(light, light.emission(), ls.uv, ls.weight, path, tmp);
+            rep_.addProduct3(L, beta, f, tmp, mis / lightPdf);
+          }
+        }
+      }
+    } else if (useNEE) {
+      // keep the sampler dimensions aligned across materials
+      sampler.next1D();
+      sampler.next2D();
+    }
+
+    // BSDF sampling.
+    BSDFSample bs;
+    float uc = sampler.next1D();
+    Vec2 u = sampler.next2D();
+    if (!mat.sample(sc, wo, uc, u, rep_.heroLambda(path), bs) || !(bs.pdf > 0)) break;
+    if (!rep_.bsdf(hit.material, mat, sc, wo, bs.wi, &bs, path, f)) break;
+    rep_.mulScale(beta, f, 1.0f / bs.pdf);
+    if (bs.wavelengthDependentDirection) rep_.terminateSecondary(path, beta);
+    specularBounce = (bs.flags & kSpecular) != 0;
+    prevPdf = bs.pdf;
+    prevP = hit.p;
+    if (bs.flags & kDiffuse)
+      if (++diffuseBounces > cfg_.maxDiffuse) break;
+
+    if (bounce + 1 >= cfg_.rrStart) {
+      float q = std::min(0.95f, rep_.rrValue(beta, path));
+      if (!(q > 0) || sampler.next1D() >= q) break;
+      rep_.scale(beta, 1.0f / q);
+    }
+    ray.o = offsetRayOrigin(hit.p, hit.ng, bs.wi);
+    ray.d = bs.wi;
+    ray.tmin = 0;
+    ray.tmax = 1e30f;
+  }
+  rep_.splat(pixel, L, path, ctr);
+}
+
+}  // namespace hf

@@ -1,0 +1,52 @@
+// An Integrator built from the shared path tracer and a wavelength-style representation with an
+// RGB film (the rgb, spectral and spec32 plugins). Parameters read here:
+//   mode = mispt | naivept | shadowpt      (HydraCore3's -integrator names; default mispt)
+//   max_depth, max_diffuse_depth           (override the scene's trace_depth / diff_trace_depth)
+#pragma once
+#include <memory>
+
+#include "accel.h"
+#include "camera.h"
+#include "film.h"
+#include "integrator.h"
+#include "path_tracer.h"
+
+namespace hf {
+
+// Common setup for path-tracing integrators: camera, acceleration structure, light sampler,
+// depth settings. Representation-specific integrators (also the Fourier ones) derive from it.
+class PathIntegratorBase : public Integrator {
+ public:
+  explicit PathIntegratorBase(const ParamSet& params);
+  void prepare(const Scene& scene, const RenderOptions& opt) override;
+
+ protected:
+  PathTracerConfig config_;
+  int depthOverride_ = -1, diffuseOverride_ = -1;
+  std::unique_ptr<Accel> accel_;
+  std::unique_ptr<LightSampler> lights_;
+  std::unique_ptr<PerspectiveCamera> camera_;
+  float exposure_ = 1;
+  double prepareSeconds_ = 0;
+};
+
+template <class Rep>
+class WavelengthIntegrator : public PathIntegratorBase {
+ public:
+  using PathIntegratorBase::PathIntegratorBase;
+  RenderStats render(const Scene& scene, const RenderOptions& opt) override {
+    film_.resize(opt.width, opt.height);
+    rep_.film = &film_;
+    PathTracer<Rep> pt(scene, *accel_, *lights_, rep_, config_);
+    RenderStats st = pt.render(*camera_, opt);
+    st.prepareSeconds = prepareSeconds_;
+    return st;
+  }
+  Image image() const override { return film_.image(exposure_); }
+
+ protected:
+  Rep rep_;
+  RGBFilm film_;
+};
+
+}  // namespace hf
