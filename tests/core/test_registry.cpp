@@ -1,0 +1,70 @@
+// The plugin registries: every plugin that ships registers itself by name (one line in its own
+// file), and the core creates plugins by name with a clear error for an unknown one.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "hydra_core/integrator.h"
+#include "hydra_core/light.h"
+#include "hydra_core/material.h"
+
+using namespace hf;
+
+namespace {
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+}  // namespace
+
+TEST(Registry, ListsRegisteredIntegrators) {
+  auto names = IntegratorRegistry::instance().names();
+  for (const char* n : {"rgb", "spectral", "spec32"}) EXPECT_TRUE(contains(names, n)) << n;
+  std::cout << "integrators: " << joinNames(names) << "\n";
+}
+
+TEST(Registry, ListsRegisteredMaterialsLightsCommands) {
+  auto mats = MaterialRegistry::instance().names();
+  for (const char* n : {"diffuse", "rough_conductor", "hydra_material"}) EXPECT_TRUE(contains(mats, n)) << n;
+  auto lights = LightRegistry::instance().names();
+  for (const char* n : {"area", "point", "directional", "sky"}) EXPECT_TRUE(contains(lights, n)) << n;
+  auto cmds = CommandRegistry::instance().names();
+  (void)cmds;  // commands live in the executable, not in the test binaries
+  std::cout << "materials: " << joinNames(mats) << "\nlights: " << joinNames(lights) << "\n";
+}
+
+TEST(Registry, UnknownNameNamesTheValidChoices) {
+  ParamSet p;
+  try {
+    IntegratorRegistry::instance().create("integrator", "no_such_integrator", SourceLoc{"scene.xml", 12}, p);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    std::string msg = e.what();
+    EXPECT_NE(msg.find("scene.xml:12"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("no_such_integrator"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("spectral"), std::string::npos) << msg;
+  }
+}
+
+TEST(Params, TypedGettersAndStrictness) {
+  ParamSet p;
+  p.set("mode", "naivept", {"a.xml", 3});
+  p.set("spp", "12", {"a.xml", 4});
+  p.set("typo", "1", {"a.xml", 5});
+  EXPECT_EQ(p.getEnum("mode", {"mispt", "naivept", "shadowpt"}, "mispt"), "naivept");
+  EXPECT_EQ(p.getInt("spp", 1), 12);
+  EXPECT_FLOAT_EQ(p.getFloat("absent", 2.5f), 2.5f);
+  try {
+    p.checkUnused("integrator 'x'");
+    FAIL() << "expected an error for 'typo'";
+  } catch (const Error& e) {
+    std::string msg = e.what();
+    EXPECT_NE(msg.find("a.xml:5"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("typo"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("mode"), std::string::npos) << msg;  // lists the valid names
+  }
+  ParamSet bad;
+  bad.set("spp", "twelve", {"b.xml", 9});
+  EXPECT_THROW(bad.getInt("spp", 1), Error);
+  bad.set("mode", "fastpt", {"b.xml", 10});
+  EXPECT_THROW(bad.getEnum("mode", {"mispt"}, "mispt"), Error);
+}
