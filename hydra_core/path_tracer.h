@@ -5,7 +5,7 @@
 //   struct Path;                   per camera sample state (e.g. the sampled wavelengths)
 //   void startPath(Sampler&, Path&) const;
 //   void setOne(Spec&, const Path&) const;  void setZero(Spec&, const Path&) const;
-//   void emission(const Light&, const SpectralParam&, Vec2 uv, float w, const Path&, Spec& out) const;
+//   void emission(int lightIndex, const Light&, Vec2 uv, float w, const Path&, Spec& out) const;
 //   bool bsdf(int matIndex, const Material&, const ShadingContext&, Vec3 wo, Vec3 wi,
 //             const BSDFSample*, const Path&, Spec& out) const;   // false = black
 //   void mulScale(Spec& a, const Spec& b, float s) const;          // a = a*b*s (spectral product)
@@ -163,7 +163,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
           if (bounce > 0 && !specularBounce && useNEE)
             mis = cfg_.mode == PathMode::MIS ? powerHeuristic(prevPdf, lights_.pmf(env) * pdfL) : 0.0f;
           if (mis > 0) {
-            rep_.emission(light, light.emission(), uv, w, path, tmp);
+            rep_.emission(env, light, uv, w, path, tmp);
             rep_.addProduct(L, beta, tmp, mis);
           }
         }
@@ -183,7 +183,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
         if (bounce > 0 && !specularBounce && useNEE)
           mis = cfg_.mode == PathMode::MIS ? powerHeuristic(prevPdf, lights_.pmf(hit.light) * pdfL) : 0.0f;
         if (mis > 0) {
-          rep_.emission(light, light.emission(), uv, w, path, tmp);
+          rep_.emission(hit.light, light, uv, w, path, tmp);
           rep_.addProduct(L, beta, tmp, mis);
         }
       }
@@ -213,7 +213,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
             float mis = 1;
             if (!ls.delta && cfg_.mode == PathMode::MIS) mis = powerHeuristic(lightPdf, mat.pdf(sc, wo, ls.wi));
             const Light& light = *scene_.lights[li];
-            rep_.emission(light, light.emission(), ls.uv, ls.weight, path, tmp);
+            rep_.emission(li, light, ls.uv, ls.weight, path, tmp);
             rep_.addProduct3(L, beta, f, tmp, mis / lightPdf);
           }
         }

@@ -68,8 +68,8 @@ struct SampledRep {
     for (int j = 0; j < C; ++j) a.v[j] = 0;
   }
   SpectralQuery query(const Path& p) const { return SpectralQuery{SpectralQuery::Wavelengths, p.lambda, C}; }
-  void emission(const Light&, const SpectralParam& e, Vec2 uv, float w, const Path& p, Spec& out) const {
-    e.eval(uv, query(p), out.v);
+  void emission(int, const Light& light, Vec2 uv, float w, const Path& p, Spec& out) const {
+    light.emission().eval(uv, query(p), out.v);
     for (int j = 0; j < C; ++j) out.v[j] *= w;
   }
   bool bsdf(int, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
@@ -141,8 +141,8 @@ struct RGBRep {
   void startPath(Sampler& s, Path&) const { s.next1D(); }  // same dimension layout as SampledRep
   void setOne(Spec& a, const Path&) const { a.v[0] = a.v[1] = a.v[2] = 1; }
   void setZero(Spec& a, const Path&) const { a.v[0] = a.v[1] = a.v[2] = 0; }
-  void emission(const Light&, const SpectralParam& e, Vec2 uv, float w, const Path&, Spec& out) const {
-    e.eval(uv, kQuery, out.v);
+  void emission(int, const Light& light, Vec2 uv, float w, const Path&, Spec& out) const {
+    light.emission().eval(uv, kQuery, out.v);
     for (float& x : out.v) x *= w;
   }
   bool bsdf(int, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
