@@ -30,6 +30,42 @@ class Texture {
   std::string name_;
 };
 
+// Bilinear footprint shared by every texture lookup (RGB texels and coefficient textures): texel
+// centres at (i + ½)/w; returns the two columns/rows and the weights of the second ones.
+struct BilinearTaps {
+  int x0, x1, y0, y1;
+  float fx, fy;
+};
+inline int applyAddress(int i, int n, AddressMode m) {
+  switch (m) {
+    case AddressMode::Clamp: return i < 0 ? 0 : (i >= n ? n - 1 : i);
+    case AddressMode::Mirror: {
+      int p = 2 * n;
+      int r = ((i % p) + p) % p;
+      return r < n ? r : p - 1 - r;
+    }
+    default: return ((i % n) + n) % n;
+  }
+}
+inline BilinearTaps bilinearTaps(Vec2 uv, int w, int h, AddressMode mu, AddressMode mv) {
+  float x = uv.x * float(w) - 0.5f, y = uv.y * float(h) - 0.5f;
+  if (!std::isfinite(x)) x = 0;
+  if (!std::isfinite(y)) y = 0;
+  float fx0 = std::floor(x), fy0 = std::floor(y);
+  // keep the integer conversion in range for huge uv
+  fx0 = clampv(fx0, -1e8f, 1e8f);
+  fy0 = clampv(fy0, -1e8f, 1e8f);
+  int ix = int(fx0), iy = int(fy0);
+  BilinearTaps t;
+  t.fx = clampv(x - fx0, 0.0f, 1.0f);
+  t.fy = clampv(y - fy0, 0.0f, 1.0f);
+  t.x0 = applyAddress(ix, w, mu);
+  t.x1 = applyAddress(ix + 1, w, mu);
+  t.y0 = applyAddress(iy, h, mv);
+  t.y1 = applyAddress(iy + 1, h, mv);
+  return t;
+}
+
 // How a material parameter references a texture (HydraAPI texref attributes).
 struct TextureRef {
   std::shared_ptr<const Texture> texture;

@@ -1,0 +1,35 @@
+// The coefficient-space (Fourier) face of a material. A material plugin that can be rendered by
+// the Fourier integrators also derives from CoefficientMaterial; the integrator looks it up once
+// per material (dynamic_cast) and fails with a clear error for a material that has no coefficient
+// form. hydra_core knows nothing of this interface.
+//
+// Conventions are those of Material::eval (hydra_core/material.h): the value is f(wo,wi)·|cos θi|
+// (for a delta lobe chosen by sample(), the lobe weight), here as M+1 convention-P coefficients
+// (hydra_fourier/coeffs.h) of its spectrum. Directional sampling and pdfs are shared with the
+// wavelength domain (Material::sample / Material::pdf).
+#pragma once
+#include <cstddef>
+#include <string>
+
+#include "hydra_core/material.h"
+#include "hydra_fourier/coeffs.h"
+
+namespace hf {
+
+class CoefficientMaterial {
+ public:
+  virtual ~CoefficientMaterial() = default;
+  // Builds what the coefficient form needs for n = M+1 coefficients (projected parameters,
+  // coefficient textures, Fresnel tables). Called once by a Fourier integrator before rendering,
+  // and only then: a scene rendered with a wavelength integrator builds none of it.
+  virtual void prepareCoefficients(int n) = 0;
+  // Cosine-weighted BSDF value as coefficients; false = black (out unspecified).
+  virtual bool evalCoefficients(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
+                                fourier::Coeffs& out) const = 0;
+  // Memory of the coefficient-space data (tables, textures), for the log.
+  virtual size_t coefficientMemoryBytes() const { return 0; }
+  // One line describing the coefficient form (e.g. "exact Fresnel LUT 90x16").
+  virtual std::string coefficientDescription() const { return {}; }
+};
+
+}  // namespace hf

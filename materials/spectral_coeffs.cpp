@@ -1,0 +1,74 @@
+#include "materials/spectral_coeffs.h"
+
+#include <cstring>
+#include <unordered_map>
+
+#include "hydra_fourier/projection.h"
+
+namespace hf {
+
+fourier::CoeffsD projectSpectralBase(const SpectralParam& p, int n) {
+  switch (p.kind()) {
+    case SpectralParam::Kind::Constant:
+      return fourier::CoeffsD::constant(n, double(p.constantValue()) * p.scale());
+    case SpectralParam::Kind::Spectrum: {
+      const TabulatedSpectrum* s = p.tabulated();
+      fourier::CoeffsD c = fourier::projectTabulated(s->lambdas().data(), s->values().data(),
+                                                     int(s->lambdas().size()), n);
+      return c * double(p.scale());
+    }
+    case SpectralParam::Kind::RGB:
+    default:
+      return fourier::projectFunction([&](double l) { return p.evalBase(float(l)); }, n);
+  }
+}
+
+CoeffParam::CoeffParam(const SpectralParam& p, int n) : n_(n) {
+  base_ = projectSpectralBase(p, n).cast<float>();
+  if (!p.hasTexture()) return;
+  textured_ = true;
+  tex_ = p.texture();
+  const Texture& t = *tex_.texture;
+  w_ = t.width();
+  h_ = t.height();
+  planes_.assign(size_t(w_) * h_ * n, 0.0f);
+  // Texel spectrum = base(λ) × upsampled texel RGB (as the wavelength domain evaluates it).
+  double baseGrid[fourier::kGridCount];
+  for (int i = 0; i < fourier::kGridCount; ++i) baseGrid[i] = p.evalBase(float(fourier::kLambdaMin + i));
+  std::unordered_map<uint64_t, std::vector<float>> cache;
+  for (int y = 0; y < h_; ++y)
+    for (int x = 0; x < w_; ++x) {
+      Vec4 c = t.texel(x, y);
+      uint32_t r, g, b;
+      std::memcpy(&r, &c.x, 4);
+      std::memcpy(&g, &c.y, 4);
+      std::memcpy(&b, &c.z, 4);
+      uint64_t key = (uint64_t(r) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(g) * 0xC2B2AE3D27D4EB4Full) ^ (uint64_t(b) << 1);
+      auto it = cache.find(key);
+      if (it == cache.end()) {
+        RGBSpectrum up = rgbToSpectrum(Vec3(c.x, c.y, c.z), RGBUsage::Albedo);
+        double v[fourier::kGridCount];
+        for (int i = 0; i < fourier::kGridCount; ++i) v[i] = baseGrid[i] * up.eval(float(fourier::kLambdaMin + i));
+        fourier::CoeffsD cd = fourier::projectGrid(v, n);
+        std::vector<float> cf(n);
+        for (int k = 0; k < n; ++k) cf[k] = float(cd[k]);
+        it = cache.emplace(key, std::move(cf)).first;
+      }
+      std::memcpy(&planes_[(size_t(y) * w_ + x) * n], it->second.data(), sizeof(float) * n);
+    }
+}
+
+void CoeffParam::evalTexture(Vec2 uv, fourier::Coeffs& out) const {
+  Vec2 t{tex_.matrix[0] * uv.x + tex_.matrix[1] * uv.y + tex_.matrix[2],
+         tex_.matrix[3] * uv.x + tex_.matrix[4] * uv.y + tex_.matrix[5]};
+  BilinearTaps b = bilinearTaps(t, w_, h_, tex_.modeU, tex_.modeV);
+  const float* c00 = &planes_[(size_t(b.y0) * w_ + b.x0) * n_];
+  const float* c10 = &planes_[(size_t(b.y0) * w_ + b.x1) * n_];
+  const float* c01 = &planes_[(size_t(b.y1) * w_ + b.x0) * n_];
+  const float* c11 = &planes_[(size_t(b.y1) * w_ + b.x1) * n_];
+  float w00 = (1 - b.fx) * (1 - b.fy), w10 = b.fx * (1 - b.fy), w01 = (1 - b.fx) * b.fy, w11 = b.fx * b.fy;
+  out.resize(n_);
+  for (int k = 0; k < n_; ++k) out.c[k] = w00 * c00[k] + w10 * c10[k] + w01 * c01[k] + w11 * c11[k];
+}
+
+}  // namespace hf

@@ -1,0 +1,48 @@
+// SpectralParam -> Fourier coefficients (convention P), computed once at load/prepare time.
+//   constant v           -> (v, 0, ..., 0)
+//   tabulated spectrum   -> exact piecewise-linear moments (hydra_fourier projectTabulated), × scale
+//   RGB                  -> trapezoid projection of the upsampled (sigmoid) spectrum
+//   textured             -> a coefficient texture: every texel's spectrum (base × upsampled texel)
+//                           projected once; lookups interpolate coefficient vectors bilinearly
+//                           (lerping coefficients = coefficients of the lerped spectrum, exactly).
+//                           Unique texel colours are projected once.
+// Wavelength-domain lookups of a textured parameter interpolate RGB before upsampling, the
+// coefficient domain interpolates spectra: the two differ only inside texels of differing colour.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "hydra_core/spectral_param.h"
+#include "hydra_fourier/coeffs.h"
+
+namespace hf {
+
+fourier::CoeffsD projectSpectralBase(const SpectralParam& p, int n);  // untextured base
+
+class CoeffParam {
+ public:
+  CoeffParam() = default;
+  CoeffParam(const SpectralParam& p, int n);
+  bool textured() const { return textured_; }
+  int size() const { return n_; }
+  const fourier::Coeffs& base() const { return base_; }
+  void eval(Vec2 uv, fourier::Coeffs& out) const {
+    if (!textured_) {
+      out = base_;
+      return;
+    }
+    evalTexture(uv, out);
+  }
+  size_t memoryBytes() const { return planes_.size() * sizeof(float); }
+
+ private:
+  void evalTexture(Vec2 uv, fourier::Coeffs& out) const;
+  int n_ = 0;
+  fourier::Coeffs base_;
+  bool textured_ = false;
+  int w_ = 0, h_ = 0;
+  TextureRef tex_;
+  std::vector<float> planes_;  // texel-major: (y*w + x)*n + k (n floats per texel, contiguous)
+};
+
+}  // namespace hf
