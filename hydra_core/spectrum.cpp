@@ -205,9 +205,8 @@ TabulatedSpectrum loadCsvSpectrum(const std::string& path, const std::string& co
     if (skippable(lines[li])) continue;
     SourceLoc loc{path, int(li) + 1};
     std::vector<std::string> cells = splitCsv(lines[li], loc);
-    if (cells.size() <= col)
-      fail(loc, "row has " + std::to_string(cells.size()) + " columns, column '" + header[col] + "' is number " +
-                    std::to_string(col + 1));
+    if (cells.size() != header.size())
+      fail(loc, "row has " + std::to_string(cells.size()) + " columns, the header has " + std::to_string(header.size()));
     lam.push_back(parseNumber(cells[0], loc, "wavelength"));
     val.push_back(parseNumber(cells[col], loc, ("value in column '" + header[col] + "'").c_str()));
     lineOf.push_back(int(li) + 1);
