@@ -1,0 +1,104 @@
+// Coefficients -> CIE XYZ, three consistent ways (MATH §4), plus CIELAB / ΔE76 (MATH §10).
+//
+// The library embeds no data: the caller passes the CIE 1931 2° CMFs sampled at 1 nm on
+// 360..830 (471 values each). All three methods use the same 1 nm trapezoid rule, so they agree
+// to rounding:
+//   (a) Series : reconstruct f_M(λ_i) by Clenshaw at λ_i = 360..830, Σ w_i f_M(λ_i) cmf_i · 1 nm
+//   (b) Lut    : the same with a precomputed cosine table (CosineLut, 471 × n)
+//   (c) Zeroth : Δλ · p₀[f·cmf] = W · c, W_{c,k} = Δλ ω_k X_k^{(c)} (ω₀ = 1, ω_k = 2),
+//                X^{(c)} = trapezoid projection of the CMF (3(M+1) multiply-adds)
+// Results are divided by Y_n (default ∫ȳ dλ with the same trapezoid rule = 106.8568...), so a white
+// reflector under an equal-energy illuminant of radiance 1 (c = (1,0,...)) gives Y = 1.
+#pragma once
+#include <array>
+#include <vector>
+
+#include "coeffs.h"
+#include "projection.h"
+
+namespace hf::fourier {
+
+struct XYZ {
+  double x = 0, y = 0, z = 0;
+};
+struct XYZf {
+  float x = 0, y = 0, z = 0;
+};
+
+enum class ColorMethod { Series, Lut, Zeroth, Mese };
+const char* methodName(ColorMethod m);
+
+class ColorMatcher {
+ public:
+  // xbar/ybar/zbar: kGridCount values at 360, 361, ..., 830 nm. yNormalisation <= 0 means
+  // "∫ȳ dλ by the library's trapezoid rule". Non-finite values throw FourierError.
+  ColorMatcher(const double* xbar, const double* ybar, const double* zbar, double yNormalisation = 0);
+  ColorMatcher(const float* xbar, const float* ybar, const float* zbar, double yNormalisation = 0);
+
+  double yNormalisation() const { return yn_; }
+  const double* cmf(int channel) const { return cmf_[channel].data(); }  // 471 values
+  // Convention-P coefficients of the CMF (trapezoid), 64 of them.
+  const CoeffsD& cmfCoeffs(int channel) const { return cmfCoeffs_[channel]; }
+  // Row `channel` of W (kMaxCoeffs entries; the first n are used for n coefficients), already
+  // divided by Y_n. Rows do not depend on M.
+  const double* weightRow(int channel) const { return w_[channel]; }
+  const float* weightRowF(int channel) const { return wf_[channel]; }
+
+  // (c) zeroth coefficient: XYZ = W·c.
+  XYZ xyzZeroth(const CoeffsD& c) const;
+  // Float hot path (per sample / per pixel): 3 dot products, 4-lane vectorisable.
+  XYZf xyzZeroth(const Coeffs& c) const {
+    const int np = paddedSize(c.n);
+    float ax[4] = {}, ay[4] = {}, az[4] = {};
+    for (int k = 0; k < np; k += 4)
+      for (int l = 0; l < 4; ++l) {
+        ax[l] += wf_[0][k + l] * c.c[k + l];
+        ay[l] += wf_[1][k + l] * c.c[k + l];
+        az[l] += wf_[2][k + l] * c.c[k + l];
+      }
+    return {(ax[0] + ax[1]) + (ax[2] + ax[3]), (ay[0] + ay[1]) + (ay[2] + ay[3]),
+            (az[0] + az[1]) + (az[2] + az[3])};
+  }
+  // (a) Clenshaw reconstruction on the 1 nm grid + trapezoid.
+  XYZ xyzSeries(const CoeffsD& c) const;
+  XYZf xyzSeries(const Coeffs& c) const;
+  // XYZ of any sampled spectrum on the 1 nm grid (trapezoid): the reference for all methods.
+  XYZ xyzOfGrid(const double* values471) const;
+  // Unbounded MESE reconstruction (positive; emission) on the 1 nm grid + trapezoid.
+  XYZ xyzMese(const CoeffsD& c) const;
+
+ private:
+  void init(double yn);
+  std::array<std::vector<double>, 3> cmf_;
+  std::array<CoeffsD, 3> cmfCoeffs_;
+  alignas(32) double w_[3][kMaxCoeffs];
+  alignas(32) float wf_[3][kMaxCoeffs];
+  double yn_ = 1;
+  std::vector<double> xgrid_;  // cos φ(λ_i)
+};
+
+// (b) the cosine look-up table for n coefficients: LUT[i][k] = ω_k cos(kφ_i), i = 0..470
+// (ω folded in, so f_M(λ_i) = Σ_k LUT[i][k] c_k). Stores double and float copies.
+class CosineLut {
+ public:
+  CosineLut(const ColorMatcher& cm, int n);
+  int size() const { return n_; }
+  // Reconstruct on the 1 nm grid (471 values).
+  void reconstruct(const CoeffsD& c, double* out471) const;
+  void reconstruct(const Coeffs& c, float* out471) const;
+  XYZ xyz(const CoeffsD& c) const;
+  XYZf xyz(const Coeffs& c) const;
+
+ private:
+  const ColorMatcher* cm_;
+  int n_, stride_;
+  std::vector<double> lut_;
+  std::vector<float> lutf_;
+  std::vector<float> cmfWf_[3];  // w_i · cmf_i / Y_n (float)
+};
+
+// CIELAB (MATH §10) with white (Xn, Yn, Zn) on the same scale as xyz. Default: D65 with Y = 1.
+std::array<double, 3> xyzToLab(const XYZ& xyz, const XYZ& white = {0.95047, 1.0, 1.08883});
+double deltaE76(const std::array<double, 3>& lab1, const std::array<double, 3>& lab2);
+
+}  // namespace hf::fourier

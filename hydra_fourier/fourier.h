@@ -1,0 +1,8 @@
+// hydra_fourier: coefficient-space spectral library (convention P). Umbrella header.
+// See docs/FOURIER_LIBRARY.md. Standalone: includes nothing from hydra_core.
+#pragma once
+#include "coeffs.h"      // BasicCoeffs<T> (Coeffs, CoeffsD), conversions, +,*, product, Clenshaw, windows
+#include "projection.h"  // projectTabulated (exact PL), projectGrid / projectFunction (1 nm trapezoid)
+#include "color.h"       // ColorMatcher (W matrix, series), CosineLut, Lab / ΔE76
+#include "mese.h"        // Mese, BoundedMese, Levinson with biasing
+#include "framebuffer.h" // CoeffFramebuffer (planar)

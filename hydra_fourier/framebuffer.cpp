@@ -1,0 +1,58 @@
+#include "framebuffer.h"
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "mese.h"
+
+namespace hf::fourier {
+
+CoeffFramebuffer::CoeffFramebuffer(int width, int height, int n) : w_(width), h_(height), n_(n) {
+  if (width < 0 || height < 0 || n < 1 || n > kMaxCoeffs)
+    throw FourierError("CoeffFramebuffer: bad dimensions");
+  data_.assign(size_t(n + 1) * pixelCount(), 0.0f);
+}
+
+void CoeffFramebuffer::merge(const CoeffFramebuffer& o) {
+  if (o.w_ != w_ || o.h_ != h_ || o.n_ != n_)
+    throw FourierError("CoeffFramebuffer::merge: buffers differ in size");
+  for (size_t i = 0; i < data_.size(); ++i) data_[i] += o.data_[i];
+}
+
+void CoeffFramebuffer::clear() { std::fill(data_.begin(), data_.end(), 0.0f); }
+
+CoeffsD CoeffFramebuffer::pixelD(int x, int y) const {
+  const size_t p = size_t(y) * w_ + x, stride = pixelCount();
+  CoeffsD c(n_);
+  const double wsum = data_[n_ * stride + p];
+  if (!(wsum > 0)) return c;
+  for (int k = 0; k < n_; ++k) c.c[k] = data_[k * stride + p] / wsum;
+  return c;
+}
+
+Coeffs CoeffFramebuffer::pixel(int x, int y) const { return pixelD(x, y).cast<float>(); }
+
+std::vector<float> CoeffFramebuffer::toXYZ(const ColorMatcher& cm, ColorMethod method) const {
+  std::vector<float> out(3 * pixelCount(), 0.0f);
+  std::unique_ptr<CosineLut> lut;
+  if (method == ColorMethod::Lut) lut = std::make_unique<CosineLut>(cm, n_);
+  for (int y = 0; y < h_; ++y)
+    for (int x = 0; x < w_; ++x) {
+      const CoeffsD c = pixelD(x, y);
+      XYZ v;
+      switch (method) {
+        case ColorMethod::Series: v = cm.xyzSeries(c); break;
+        case ColorMethod::Lut: v = lut->xyz(c); break;
+        case ColorMethod::Zeroth: v = cm.xyzZeroth(c); break;
+        case ColorMethod::Mese: v = cm.xyzMese(c); break;
+      }
+      float* o = out.data() + 3 * (size_t(y) * w_ + x);
+      o[0] = std::isfinite(v.x) ? float(v.x) : 0.0f;
+      o[1] = std::isfinite(v.y) ? float(v.y) : 0.0f;
+      o[2] = std::isfinite(v.z) ? float(v.z) : 0.0f;
+    }
+  return out;
+}
+
+}  // namespace hf::fourier

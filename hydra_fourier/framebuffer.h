@@ -1,0 +1,62 @@
+// Coefficient framebuffer: per pixel n = M+1 floats (convention P) plus a sample weight, PLANAR
+// (plane k holds coefficient k of every pixel; the last plane holds the weights). Colour is computed
+// once at the end (toXYZ), by any of the methods of color.h.
+//
+// Threading: accumulate() touches only the pixel's own entries, so threads that own different
+// pixels (tiles, rows) may accumulate concurrently without locks. merge() is single-threaded.
+// NaN/Inf never enter the buffer: accumulate() rejects non-finite samples (returns false; the
+// caller counts them).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "coeffs.h"
+#include "color.h"
+
+namespace hf::fourier {
+
+class CoeffFramebuffer {
+ public:
+  CoeffFramebuffer() = default;
+  CoeffFramebuffer(int width, int height, int n);
+
+  int width() const { return w_; }
+  int height() const { return h_; }
+  int size() const { return n_; }  // coefficients per pixel
+  size_t pixelCount() const { return size_t(w_) * h_; }
+
+  // Adds weight·c to pixel (x, y) and weight to its weight. c.n must equal size().
+  bool accumulate(int x, int y, const Coeffs& c, float weight = 1.0f) {
+    if (!c.allFinite() || !std::isfinite(weight)) return false;
+    const size_t p = size_t(y) * w_ + x, stride = pixelCount();
+    float* d = data_.data() + p;
+    for (int k = 0; k < n_; ++k) d[k * stride] += weight * c.c[k];
+    d[n_ * stride] += weight;
+    return true;
+  }
+  // Adds all of `other` (same dimensions) into this buffer.
+  void merge(const CoeffFramebuffer& other);
+  void clear();
+
+  // Plane k (k = size() is the weight plane), pixelCount() floats.
+  float* plane(int k) { return data_.data() + size_t(k) * pixelCount(); }
+  const float* plane(int k) const { return data_.data() + size_t(k) * pixelCount(); }
+  // The weight-normalised coefficients of one pixel (zero where the weight is 0).
+  Coeffs pixel(int x, int y) const;
+  CoeffsD pixelD(int x, int y) const;
+
+  // XYZ per pixel (3 floats per pixel, interleaved, row-major), coefficients divided by the
+  // weight; pixels with weight 0 are black. Mese = unbounded MESE reconstruct + integrate.
+  // Results are finite (non-finite conversions are written as 0).
+  std::vector<float> toXYZ(const ColorMatcher& cm, ColorMethod method) const;
+
+ private:
+  int w_ = 0, h_ = 0, n_ = 0;
+  std::vector<float> data_;
+};
+
+// Per-sample colour (when colour is computed per sample instead of at the end): XYZ of one
+// coefficient vector, zeroth-coefficient method (3(M+1) multiply-adds).
+inline XYZf sampleToXYZ(const ColorMatcher& cm, const Coeffs& c) { return cm.xyzZeroth(c); }
+
+}  // namespace hf::fourier
