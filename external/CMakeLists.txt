@@ -1,4 +1,6 @@
 # System packages only (Debian 12). scripts/setup.sh installs them.
+# Imported targets visible to every directory (TBB::tbb, GTest::gtest_main, ... are used outside external/).
+set(CMAKE_FIND_PACKAGE_TARGETS_GLOBAL ON)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenImageIO REQUIRED)

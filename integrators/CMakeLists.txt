@@ -1,7 +1,9 @@
 # Integrator plugins: one file per integrator, registered by name (HF_REGISTER_INTEGRATOR).
 file(GLOB HF_INTEGRATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(hf_integrators STATIC ${HF_INTEGRATOR_SOURCES})
-target_link_libraries(hf_integrators PUBLIC hydra_core hydra_fourier hf_materials)
+# Every link of the registering libraries carries the WHOLE_ARCHIVE feature: CMake refuses an item
+# linked both with and without it (static registrations need the whole archive).
+target_link_libraries(hf_integrators PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,hydra_core,hf_materials>" hydra_fourier)
 
 # Everything with its static registrations kept (whole-archive link).
 add_library(hf_everything INTERFACE)
