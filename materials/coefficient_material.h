@@ -10,6 +10,7 @@
 #pragma once
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "hydra_core/material.h"
 #include "hydra_fourier/coeffs.h"
@@ -30,6 +31,12 @@ class CoefficientMaterial {
   virtual size_t coefficientMemoryBytes() const { return 0; }
   // One line describing the coefficient form (e.g. "exact Fresnel LUT 90x16").
   virtual std::string coefficientDescription() const { return {}; }
+  // The reflectance-like spectra of this material, used to choose M for a scene (the Fourier
+  // integrator checks the colour error of each light × each of these at a candidate M).
+  virtual std::vector<SpectralParam> spectralParams() const { return {}; }
+  // True if the sampled direction depends on the wavelength (dispersion): the path cannot carry
+  // a coefficient vector past such an event.
+  virtual bool dispersive() const { return false; }
 };
 
 }  // namespace hf

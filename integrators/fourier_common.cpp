@@ -1,0 +1,220 @@
+#include "integrators/fourier_common.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "hydra_core/color.h"
+
+namespace hf {
+
+const fourier::ColorMatcher& cieMatcher() {
+  static const fourier::ColorMatcher cm(cieX(), cieY(), cieZ());
+  return cm;
+}
+
+fourier::ColorMethod parseColorMethod(const std::string& s) {
+  if (s == "series") return fourier::ColorMethod::Series;
+  if (s == "lut") return fourier::ColorMethod::Lut;
+  if (s == "mese") return fourier::ColorMethod::Mese;
+  return fourier::ColorMethod::Zeroth;
+}
+
+FourierSetup::FourierSetup(const ParamSet& p) {
+  requested = p.getInt("coefficients", 0);
+  if (p.has("coefficients") && (requested < 1 || requested > fourier::kMaxCoeffs))
+    fail(p.where("coefficients"), "coefficients (M+1) must be in 1.." + std::to_string(fourier::kMaxCoeffs) +
+                                      ", got " + std::to_string(requested));
+  targetDE = p.getFloat("target_de", 1.0f);
+  if (!(targetDE > 0)) fail(p.where("target_de"), "target_de must be > 0");
+  maxCoefficients = p.getInt("max_coefficients", 32);
+  if (maxCoefficients < 2 || maxCoefficients > fourier::kMaxCoeffs)
+    fail(p.where("max_coefficients"), "max_coefficients must be in 2..64");
+  method = parseColorMethod(p.getEnum("color", {"series", "lut", "zeroth", "mese"}, "zeroth"));
+  coefficientBuffer = p.getEnum("framebuffer", {"coefficients", "rgb"}, "coefficients") == "coefficients";
+  writeCoefficients = p.getBool("write_coefficients", false);
+  loc = p.where("write_coefficients");
+}
+
+namespace {
+void gridOf(const SpectralParam& sp, double* v) {
+  for (int i = 0; i < fourier::kGridCount; ++i) v[i] = sp.evalBase(float(fourier::kLambdaMin + i));
+}
+double deltaERelative(const fourier::XYZ& a, const fourier::XYZ& b, const fourier::XYZ& white) {
+  return fourier::deltaE76(fourier::xyzToLab(a, white), fourier::xyzToLab(b, white));
+}
+}  // namespace
+
+int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* reason) const {
+  const auto& cm = cieMatcher();
+  struct Light {
+    std::string name;
+    std::vector<double> grid;
+    fourier::XYZ white;
+  };
+  std::vector<Light> lights;
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    Light l;
+    l.name = scene.lights[i]->typeName() + " #" + std::to_string(i);
+    l.grid.resize(fourier::kGridCount);
+    gridOf(scene.lights[i]->emission(), l.grid.data());
+    fourier::XYZ x = cm.xyzOfGrid(l.grid.data());
+    if (!(x.y > 0)) continue;  // black light: no colour to preserve
+    l.white = {x.x / x.y, 1.0, x.z / x.y};
+    for (double& v : l.grid) v /= x.y;
+    lights.push_back(std::move(l));
+  }
+  struct Refl {
+    std::string name;
+    std::vector<double> grid;
+  };
+  std::vector<Refl> refl;
+  for (size_t m = 0; m < scene.materials.size(); ++m) {
+    auto* cmat = dynamic_cast<const CoefficientMaterial*>(scene.materials[m].get());
+    if (!cmat) continue;
+    for (const SpectralParam& sp : cmat->spectralParams()) {
+      Refl r;
+      r.name = m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m);
+      r.grid.resize(fourier::kGridCount);
+      gridOf(sp, r.grid.data());
+      refl.push_back(std::move(r));
+    }
+  }
+  int chosen = maxCoefficients;
+  double chosenWorst = 0;
+  std::string chosenWhy;
+  for (int n = 2; n <= maxCoefficients; ++n) {
+    double worst = 0;
+    std::string why;
+    for (const Light& l : lights) {
+      fourier::CoeffsD cl = fourier::projectGrid(l.grid.data(), n);
+      double e = deltaERelative(cm.xyzZeroth(cl), l.white, l.white);
+      if (e > worst) worst = e, why = l.name;
+      for (const Refl& r : refl) {
+        double prod[fourier::kGridCount];
+        for (int i = 0; i < fourier::kGridCount; ++i) prod[i] = l.grid[i] * r.grid[i];
+        fourier::XYZ exact = cm.xyzOfGrid(prod);
+        fourier::CoeffsD cr = fourier::projectGrid(r.grid.data(), n);
+        fourier::XYZ approx = cm.xyzZeroth(fourier::product(cl, cr));
+        double er = deltaERelative(approx, exact, l.white);
+        if (er > worst) worst = er, why = l.name + " x '" + r.name + "'";
+      }
+    }
+    if (worst < targetDE) {
+      chosen = n;
+      chosenWorst = worst;
+      chosenWhy = why;
+      break;
+    }
+    chosenWorst = worst;
+    chosenWhy = why;
+  }
+  *worstDE = chosenWorst;
+  *reason = chosenWhy;
+  return chosen;
+}
+
+void FourierSetup::prepareScene(const Scene& scene, FourierRep& rep) {
+  // Coefficient forms of the materials (a clear error for a material without one).
+  rep.materials.assign(scene.materials.size(), nullptr);
+  std::vector<CoefficientMaterial*> mats(scene.materials.size(), nullptr);
+  for (size_t m = 0; m < scene.materials.size(); ++m) {
+    auto* cmat = dynamic_cast<CoefficientMaterial*>(scene.materials[m].get());
+    const std::string name = m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m);
+    if (!cmat)
+      fail(SourceLoc{scene.path, 0}, "material '" + name + "' of type '" + scene.materials[m]->typeName() +
+                           "' has no coefficient (Fourier) form yet; render it with a wavelength integrator "
+                           "(spectral, spec32)");
+    if (cmat->dispersive())
+      fail(SourceLoc{scene.path, 0}, "material '" + name + "' disperses light (spectral IOR); the fourier integrator cannot "
+                           "carry coefficients through it yet");
+    mats[m] = cmat;
+  }
+  if (requested > 0) {
+    rep.n = requested;
+    autoChosen = false;
+  } else {
+    rep.n = chooseSize(scene, &chosenWorstDE, &chosenReason);
+    autoChosen = true;
+  }
+  for (size_t m = 0; m < mats.size(); ++m) {
+    mats[m]->prepareCoefficients(rep.n);
+    rep.materials[m] = mats[m];
+  }
+  rep.emitters.clear();
+  for (const auto& l : scene.lights) rep.emitters.emplace_back(l->emission(), rep.n);
+  rep.color.method = method;
+  rep.color.cm = &cieMatcher();
+  if (method == fourier::ColorMethod::Lut) {
+    lut = std::make_unique<fourier::CosineLut>(cieMatcher(), rep.n);
+    rep.color.lut = lut.get();
+  }
+}
+
+Image FourierSetup::framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourier::ColorMethod m,
+                                     float exposure) const {
+  std::vector<float> xyz = fb.toXYZ(cieMatcher(), m);
+  Image img(fb.width(), fb.height(), 3);
+  img.channelNames = {"R", "G", "B"};
+  for (size_t p = 0; p < fb.pixelCount(); ++p) {
+    Vec3 rgb = xyzToLinearSRGB(Vec3(xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2])) * exposure;
+    for (int c = 0; c < 3; ++c) img.data[3 * p + c] = std::isfinite(rgb[c]) ? rgb[c] : 0.0f;
+  }
+  return img;
+}
+
+static std::string stemOf(const std::string& outPath) {
+  std::filesystem::path p(outPath);
+  return (p.parent_path() / p.stem()).string();
+}
+
+std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& fb, const std::string& outPath,
+                                                 float exposure) {
+  const int n = fb.size();
+  Image ci(fb.width(), fb.height(), n);
+  for (int k = 0; k < n; ++k) ci.channelNames.push_back("c" + std::to_string(k));
+  ci.attributes = {
+      {"hydraFourier:convention",
+       "P: f(lambda) = c0 + 2 sum_{k=1..M} c_k cos(k phi), phi = pi (lambda - 360)/470 - pi, lambda in nm"},
+      {"hydraFourier:lambdaRange", "360 830"},
+      {"hydraFourier:coefficients", std::to_string(n)},
+      {"hydraFourier:units", "radiance relative to the scene's emitters (Y = 1 for white under E = 1)"}};
+  const int bands = 95;  // 360, 365, ..., 830
+  Image si(fb.width(), fb.height(), bands);
+  for (int b = 0; b < bands; ++b) si.channelNames.push_back("S0." + std::to_string(360 + 5 * b) + "nm");
+  si.attributes = {{"spectralLayoutVersion", "1.0"}, {"emissiveUnits", "W.m^-2.sr^-1"},
+                   {"hydraFourier:reconstruction", "truncated cosine series (may ring slightly below 0)"}};
+  for (int y = 0; y < fb.height(); ++y)
+    for (int x = 0; x < fb.width(); ++x) {
+      fourier::Coeffs c = fb.pixel(x, y);
+      float* cp = ci.at(x, y);
+      for (int k = 0; k < n; ++k) cp[k] = c.c[k] * exposure;
+      float* sp = si.at(x, y);
+      for (int b = 0; b < bands; ++b) sp[b] = float(fourier::evalSeries(c, 360.0 + 5.0 * b)) * exposure;
+    }
+  std::string stem = stemOf(outPath);
+  std::string cpath = stem + ".coeffs.exr", spath = stem + ".spectral.exr";
+  writeImage(cpath, ci);
+  writeImage(spath, si);
+  return {cpath, spath};
+}
+
+fourier::CoeffFramebuffer readCoefficientImage(const std::string& path) {
+  Image img = readImage(path);
+  int n = 0;
+  for (const auto& name : img.channelNames)
+    if (name.size() > 1 && name[0] == 'c' && std::all_of(name.begin() + 1, name.end(), ::isdigit)) ++n;
+  if (n == 0 || n != img.channels)
+    fail(SourceLoc{path, 0}, "not a hydra-fourier coefficient image (expected channels c0..cM, got " +
+                   std::to_string(img.channels) + " channels)");
+  fourier::CoeffFramebuffer fb(img.width, img.height, n);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      fourier::Coeffs c(n);
+      for (int k = 0; k < n; ++k) c.c[k] = img.at(x, y)[k];
+      fb.accumulate(x, y, c);
+    }
+  return fb;
+}
+
+}  // namespace hf
