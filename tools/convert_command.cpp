@@ -1,0 +1,60 @@
+// hydra-fourier convert IN.coeffs.exr OUT.{exr,png} [--color series|lut|zeroth|mese] [-gamma 2.2]
+// Turns a coefficient image (written by the fourier integrator with write_coefficients=true) into
+// colour by any of the conversion methods, so one render serves every method.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "hydra_core/image.h"
+#include "hydra_core/integrator.h"
+#include "integrators/fourier_common.h"
+
+namespace hf {
+namespace {
+
+struct ConvertCommand : Command {
+  int run(int argc, char** argv) override {
+    std::string in, out, color = "zeroth";
+    float gamma = 0;
+    for (int i = 1; i < argc; ++i) {
+      std::string a = argv[i];
+      if (a == "--color" && i + 1 < argc) {
+        color = argv[++i];
+      } else if (a == "-gamma" && i + 1 < argc) {
+        std::string g = argv[++i];
+        gamma = g == "srgb" ? 0.0f : std::stof(g);
+      } else if (a == "--help" || a == "-h") {
+        std::puts("usage: hydra-fourier convert IN.coeffs.exr OUT.{exr,png} [--color series|lut|zeroth|mese] [-gamma 2.2|srgb]");
+        return 0;
+      } else if (in.empty()) {
+        in = a;
+      } else if (out.empty()) {
+        out = a;
+      } else {
+        std::fprintf(stderr, "hydra-fourier convert: unexpected argument '%s'\n", a.c_str());
+        return 2;
+      }
+    }
+    if (in.empty() || out.empty()) {
+      std::fprintf(stderr, "usage: hydra-fourier convert IN.coeffs.exr OUT.{exr,png} [--color METHOD]\n");
+      return 2;
+    }
+    if (color != "series" && color != "lut" && color != "zeroth" && color != "mese") {
+      std::fprintf(stderr, "hydra-fourier convert: unknown --color '%s'; valid choices are: series, lut, zeroth, mese\n",
+                   color.c_str());
+      return 2;
+    }
+    fourier::CoeffFramebuffer fb = readCoefficientImage(in);
+    ParamSet none;
+    FourierSetup setup(none);
+    Image img = setup.framebufferToRGB(fb, parseColorMethod(color), 1.0f);
+    writeImage(out, img, gamma);
+    std::printf("%s: %dx%d, M+1 = %d, colour by %s -> %s\n", in.c_str(), fb.width(), fb.height(), fb.size(),
+                color.c_str(), out.c_str());
+    return 0;
+  }
+};
+
+}  // namespace
+HF_REGISTER_COMMAND(ConvertCommand, "convert", "coefficient EXR -> RGB image by any colour method");
+}  // namespace hf
