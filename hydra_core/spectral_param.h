@@ -28,9 +28,12 @@ class SpectralParam {
   SpectralParam() = default;  // constant 0
   static SpectralParam constant(float v);
   static SpectralParam rgb(const Vec3& linearRGB, RGBUsage usage);
-  static SpectralParam spectrum(std::shared_ptr<const TabulatedSpectrum> s, float scale = 1.0f);
-  void setTexture(const TextureRef& t) { texture_ = t; hasTexture_ = true; }
-  void setScale(float s) { scale_ = s; }
+  // usage only decides how baseRGB() is computed: Albedo/Unbounded as a reflectance under D65
+  // (constant 1 -> (1,1,1)), Illuminant as an emitted radiance (spectrumToXYZ).
+  static SpectralParam spectrum(std::shared_ptr<const TabulatedSpectrum> s, float scale = 1.0f,
+                                RGBUsage usage = RGBUsage::Albedo);
+  void setTexture(const TextureRef& t);  // also caches the texture's mean texel (for average())
+  void setScale(float s);                // recomputes baseRGB()
 
   Kind kind() const { return kind_; }
   float constantValue() const { return constant_; }
@@ -61,7 +64,9 @@ class SpectralParam {
   std::shared_ptr<const TabulatedSpectrum> spec_;
   float scale_ = 1;
   Vec3 baseRGB_;
+  Vec3 texAverage_{1.0f, 1.0f, 1.0f};  // mean texel rgb
   bool hasTexture_ = false;
+  void updateBase();
   TextureRef texture_;
 };
 

@@ -1,0 +1,169 @@
+// SpectralParam: constants, RGB colours (sigmoid-upsampled) and tabulated spectra, optionally
+// times an RGB texture. See spectral_param.h.
+//
+// Conventions (documented in docs/COLOR.md):
+//  * scale multiplies every kind (constant, rgb, spectrum) in both domains.
+//  * RGB kind: the RGB domain returns the colour itself (Albedo clamped to [0,1]; Unbounded and
+//    Illuminant clamped to >= 0); the Wavelengths domain returns rgbToSpectrum(colour).eval(λ).
+//  * Spectrum kind: the Wavelengths domain returns spectrum(λ); the RGB domain returns baseRGB,
+//    computed once: Albedo/Unbounded as the sRGB of the reflectance under D65 (normalised by
+//    ∫ D65 ȳ, so a constant-1 reflectance is (1,1,1)), Illuminant as spectrumToXYZ(f) -> sRGB.
+//    Negative sRGB components (out-of-gamut spectra) are clamped to 0.
+//  * Texture: the RGB domain multiplies by the texel rgb, the Wavelengths domain by
+//    rgbToSpectrum(texel rgb, Albedo).eval(λ).
+#include "spectral_param.h"
+
+namespace hf {
+
+namespace {
+
+double d65YIntegral() {
+  static const double v = [] {
+    double s = 0;
+    for (int i = 0; i < kCieCount; ++i) s += ((i == 0 || i == kCieCount - 1) ? 0.5 : 1.0) * double(cieD65()[i]) * cieY()[i];
+    return s;
+  }();
+  return v;
+}
+
+Vec3 clampRGB(const Vec3& c, RGBUsage usage) {
+  Vec3 r;
+  for (int i = 0; i < 3; ++i) {
+    float v = std::isfinite(c[i]) ? c[i] : 0.0f;
+    r[i] = usage == RGBUsage::Albedo ? clampv(v, 0.0f, 1.0f) : std::max(0.0f, v);
+  }
+  return r;
+}
+
+Vec3 nonNegative(const Vec3& c) {
+  return {std::isfinite(c.x) ? std::max(0.0f, c.x) : 0.0f, std::isfinite(c.y) ? std::max(0.0f, c.y) : 0.0f,
+          std::isfinite(c.z) ? std::max(0.0f, c.z) : 0.0f};
+}
+
+}  // namespace
+
+SpectralParam SpectralParam::constant(float v) {
+  SpectralParam p;
+  p.kind_ = Kind::Constant;
+  p.constant_ = v;
+  p.updateBase();
+  return p;
+}
+
+SpectralParam SpectralParam::rgb(const Vec3& linearRGB, RGBUsage usage) {
+  SpectralParam p;
+  p.kind_ = Kind::RGB;
+  p.usage_ = usage;
+  p.rgb_ = clampRGB(linearRGB, usage);
+  p.rgbSpec_ = rgbToSpectrum(p.rgb_, usage);
+  p.updateBase();
+  return p;
+}
+
+SpectralParam SpectralParam::spectrum(std::shared_ptr<const TabulatedSpectrum> s, float scale, RGBUsage usage) {
+  if (!s) fail("SpectralParam::spectrum: null spectrum");
+  SpectralParam p;
+  p.kind_ = Kind::Spectrum;
+  p.spec_ = std::move(s);
+  p.scale_ = scale;
+  p.usage_ = usage;
+  p.updateBase();
+  return p;
+}
+
+void SpectralParam::setScale(float s) {
+  scale_ = s;
+  updateBase();
+}
+
+void SpectralParam::setTexture(const TextureRef& t) {
+  texture_ = t;
+  hasTexture_ = t.texture != nullptr;
+  texAverage_ = Vec3(1.0f);
+  if (hasTexture_ && !t.texture->texels().empty()) {
+    double s[3] = {0, 0, 0};
+    for (const Vec4& v : t.texture->texels()) {
+      s[0] += v.x;
+      s[1] += v.y;
+      s[2] += v.z;
+    }
+    double n = double(t.texture->texels().size());
+    texAverage_ = Vec3(float(s[0] / n), float(s[1] / n), float(s[2] / n));
+  }
+}
+
+void SpectralParam::updateBase() {
+  switch (kind_) {
+    case Kind::Constant:
+      baseRGB_ = Vec3(constant_ * scale_);
+      break;
+    case Kind::RGB:
+      baseRGB_ = rgb_ * scale_;
+      break;
+    case Kind::Spectrum: {
+      const TabulatedSpectrum& f = *spec_;
+      Vec3 xyz;
+      if (usage_ == RGBUsage::Illuminant) {
+        xyz = spectrumToXYZ([&](float l) { return f.eval(l); });
+      } else {
+        xyz = spectrumToXYZ([&](float l) { return f.eval(l) * d65(l); }) * float(double(kCieYIntegral) / d65YIntegral());
+      }
+      baseRGB_ = nonNegative(xyzToLinearSRGB(xyz)) * scale_;
+      break;
+    }
+  }
+}
+
+bool SpectralParam::isBlack() const {
+  if (scale_ == 0.0f) return true;
+  switch (kind_) {
+    case Kind::Constant:
+      return constant_ == 0.0f;
+    case Kind::RGB:
+      return rgb_.x == 0.0f && rgb_.y == 0.0f && rgb_.z == 0.0f;
+    case Kind::Spectrum:
+      for (float v : spec_->values())
+        if (v != 0.0f) return false;
+      return true;
+  }
+  return false;
+}
+
+float SpectralParam::evalBase(float lambda) const {
+  switch (kind_) {
+    case Kind::Constant:
+      return constant_ * scale_;
+    case Kind::RGB:
+      return rgbSpec_.eval(lambda) * scale_;
+    case Kind::Spectrum:
+      return spec_->eval(lambda) * scale_;
+  }
+  return 0.0f;
+}
+
+void SpectralParam::eval(Vec2 uv, const SpectralQuery& q, float* out) const {
+  if (q.domain == SpectralQuery::RGB) {
+    Vec3 c = baseRGB_;
+    if (hasTexture_) {
+      Vec4 t = texture_.sample(uv);
+      c = c * Vec3(t.x, t.y, t.z);
+    }
+    for (int i = 0; i < q.n && i < 3; ++i) out[i] = c[i];
+    for (int i = 3; i < q.n; ++i) out[i] = 0.0f;
+    return;
+  }
+  for (int i = 0; i < q.n; ++i) out[i] = evalBase(q.lambda[i]);
+  if (hasTexture_) {
+    Vec4 t = texture_.sample(uv);
+    RGBSpectrum ts = rgbToSpectrum(Vec3(t.x, t.y, t.z), RGBUsage::Albedo);
+    for (int i = 0; i < q.n; ++i) out[i] *= ts.eval(q.lambda[i]);
+  }
+}
+
+// Mean of the base sRGB channels (times the mean texel when textured).
+float SpectralParam::average() const {
+  Vec3 c = hasTexture_ ? baseRGB_ * texAverage_ : baseRGB_;
+  return (c.x + c.y + c.z) / 3.0f;
+}
+
+}  // namespace hf

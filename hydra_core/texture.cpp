@@ -1,0 +1,111 @@
+// Textures: bilinear lookup (the shared bilinearTaps footprint, texel centres at (i + ½)/w) and the
+// .image4ub / OpenImageIO loaders. See texture.h.
+#include "texture.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+namespace hf {
+
+Texture::Texture(int w, int h, std::vector<Vec4> texels, std::string name)
+    : w_(w), h_(h), texels_(std::move(texels)), name_(std::move(name)) {
+  if (w <= 0 || h <= 0) fail(name_ + ": texture size " + std::to_string(w) + "x" + std::to_string(h) + " is invalid");
+  if (texels_.size() != size_t(w) * size_t(h))
+    fail(name_ + ": texture has " + std::to_string(texels_.size()) + " texels, expected " + std::to_string(size_t(w) * h));
+}
+
+Vec4 Texture::sample(Vec2 uv, AddressMode mu, AddressMode mv) const {
+  BilinearTaps t = bilinearTaps(uv, w_, h_, mu, mv);
+  const Vec4 a = texel(t.x0, t.y0), b = texel(t.x1, t.y0), c = texel(t.x0, t.y1), d = texel(t.x1, t.y1);
+  auto mix = [&](float pa, float pb, float pc, float pd) {
+    float top = pa + t.fx * (pb - pa), bot = pc + t.fx * (pd - pc);
+    return top + t.fy * (bot - top);
+  };
+  return {mix(a.x, b.x, c.x, d.x), mix(a.y, b.y, c.y, d.y), mix(a.z, b.z, c.z, d.z), mix(a.w, b.w, c.w, d.w)};
+}
+
+namespace {
+
+// 8-bit code -> linear value with the given gamma (1 = linear as stored).
+struct GammaLut {
+  float v[256];
+  explicit GammaLut(float gamma) {
+    for (int i = 0; i < 256; ++i) v[i] = gamma == 1.0f ? float(i) / 255.0f : std::pow(float(i) / 255.0f, gamma);
+  }
+};
+
+void checkGamma(float gamma, const std::string& path, const SourceLoc& loc) {
+  if (!(gamma > 0.0f) || !std::isfinite(gamma)) fail(loc, path + ": texture gamma must be > 0, got " + std::to_string(gamma));
+}
+
+}  // namespace
+
+// .image4ub: int32 width, int32 height (little endian), then width*height RGBA8 texels, row 0 first.
+std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, const SourceLoc& loc) {
+  checkGamma(gamma, path, loc);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(loc, path + ": cannot open texture");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0);
+  if (size < 8) fail(loc, path + ": .image4ub file is too short for its 8-byte header (" + std::to_string(size) + " bytes)");
+  int32_t wh[2];
+  in.read(reinterpret_cast<char*>(wh), 8);
+  const int64_t w = wh[0], h = wh[1];
+  if (w <= 0 || h <= 0 || w > 65536 || h > 65536)
+    fail(loc, path + ": .image4ub has an invalid size " + std::to_string(w) + "x" + std::to_string(h));
+  const int64_t expect = 8 + w * h * 4;
+  if (size != expect)
+    fail(loc, path + ": .image4ub of " + std::to_string(w) + "x" + std::to_string(h) + " needs " + std::to_string(expect) +
+                  " bytes, the file has " + std::to_string(size));
+  std::vector<unsigned char> px(size_t(w * h * 4));
+  if (!in.read(reinterpret_cast<char*>(px.data()), std::streamsize(px.size()))) fail(loc, path + ": read error");
+  GammaLut lut(gamma);
+  std::vector<Vec4> texels(size_t(w * h));
+  for (size_t i = 0; i < texels.size(); ++i)
+    texels[i] = {lut.v[px[4 * i]], lut.v[px[4 * i + 1]], lut.v[px[4 * i + 2]], float(px[4 * i + 3]) / 255.0f};
+  return std::make_shared<Texture>(int(w), int(h), std::move(texels), path);
+}
+
+// PNG/JPEG/EXR/... through OpenImageIO. Integer formats (8/16 bit) are decoded with 'gamma';
+// float/half data is linear and kept as is. 1 channel = grey, 2 = grey + alpha, 3 = RGB, 4+ = RGBA.
+std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, const SourceLoc& loc) {
+  checkGamma(gamma, path, loc);
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) fail(loc, path + ": cannot open image (" + OIIO::geterror() + ")");
+  const OIIO::ImageSpec& spec = in->spec();
+  const int w = spec.width, h = spec.height, nc = spec.nchannels;
+  if (w <= 0 || h <= 0 || nc <= 0) fail(loc, path + ": image has no pixels");
+  const bool isFloat = spec.format.is_floating_point();
+  std::vector<float> px(size_t(w) * h * nc);
+  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, px.data()))
+    fail(loc, path + ": cannot read image (" + in->geterror() + ")");
+  in->close();
+  auto dec = [&](float v) {
+    if (!std::isfinite(v)) return 0.0f;
+    if (isFloat || gamma == 1.0f) return v;
+    return std::pow(std::max(0.0f, v), gamma);
+  };
+  std::vector<Vec4> texels(size_t(w) * h);
+  for (size_t i = 0; i < texels.size(); ++i) {
+    const float* p = &px[i * nc];
+    Vec4 t;
+    if (nc <= 2) {
+      t.x = t.y = t.z = dec(p[0]);
+      t.w = nc == 2 ? p[1] : 1.0f;
+    } else {
+      t.x = dec(p[0]);
+      t.y = dec(p[1]);
+      t.z = dec(p[2]);
+      t.w = nc >= 4 ? p[3] : 1.0f;
+    }
+    if (!std::isfinite(t.w)) t.w = 1.0f;
+    texels[i] = t;
+  }
+  return std::make_shared<Texture>(w, h, std::move(texels), path);
+}
+
+}  // namespace hf
