@@ -1,0 +1,470 @@
+// hydra-fourier: the command-line renderer. docs/CLI.md documents every flag.
+//
+//   hydra-fourier                                  render the embedded Cornell box -> ./hydra_fourier_default.png
+//   hydra-fourier -in scene.xml -out img.exr [-spp N] [-width W -height H] [-integrator NAME] [-D k=v]...
+//   hydra-fourier COMMAND args...                  a registered sub-command (validate, compare, ...)
+//   hydra-fourier --list-plugins | --help
+//
+// HydraCore3 command lines work unchanged (-in -out -spp -width -height -scn_dir -integrator mispt
+// --spectral -gamma -channels -cam_id). Exit status: 0 success, 1 error (scene, parameter, I/O; the
+// message is "hydra-fourier: file:line: what is wrong" and no output file is written), 2 bad command line.
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <tbb/global_control.h>
+
+#include "embedded_scene.h"
+#include "hydra_core/error.h"
+#include "hydra_core/hydra_loader.h"
+#include "hydra_core/image.h"
+#include "hydra_core/integrator.h"
+#include "hydra_core/light.h"
+#include "hydra_core/material.h"
+#include "hydra_core/scene.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kProgram = "hydra-fourier";
+constexpr const char* kDefaultOutput = "hydra_fourier_default.png";
+// HydraCore3's -integrator values; for us they are the `mode` parameter of the path integrators.
+const std::vector<std::string> kHydraModes = {"naivept", "shadowpt", "mispt"};
+
+// A bad command line: reported with a pointer to --help, exit status 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Args {
+  std::string in, out, scnDir, integrator;
+  std::optional<int> spp, width, height, threads, channels, camId;
+  std::optional<uint64_t> seed;
+  std::vector<std::pair<std::string, std::string>> defines;  // -D k=v, in order
+  bool spectral = false, quiet = false, help = false, listPlugins = false;
+  float gamma = 0;  // 0 = sRGB curve for 8-bit outputs
+};
+
+long long parseInteger(const std::string& flag, const std::string& v, long long lo, long long hi) {
+  char* end = nullptr;
+  errno = 0;
+  long long x = std::strtoll(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || errno == ERANGE)
+    throw UsageError("option " + flag + " expects an integer, got '" + v + "'");
+  if (x < lo || x > hi)
+    throw UsageError("option " + flag + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                     "], got " + v);
+  return x;
+}
+
+Args parseArgs(int argc, char** argv) {
+  Args a;
+  std::vector<std::string> positional;
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    auto value = [&](const std::string& flag) -> std::string {
+      if (i + 1 >= argc) throw UsageError("option " + flag + " needs a value");
+      return argv[++i];
+    };
+    if (arg.size() < 2 || arg[0] != '-') {
+      positional.push_back(arg);
+      continue;
+    }
+    // -D k=v, -Dk=v
+    if (arg == "-D" || (arg.rfind("-D", 0) == 0 && arg.rfind("--", 0) != 0)) {
+      std::string kv = arg == "-D" ? value("-D") : arg.substr(2);
+      size_t eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw UsageError("-D expects name=value, got '" + kv + "'");
+      a.defines.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      continue;
+    }
+    // Every other option may be written with one dash or two (HydraCore3 mixes both).
+    std::string name = arg.substr(arg[1] == '-' ? 2 : 1);
+    std::string inlineValue;
+    bool hasInline = false;
+    if (size_t eq = name.find('='); eq != std::string::npos) {  // --spp=64
+      inlineValue = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      hasInline = true;
+    }
+    auto val = [&]() { return hasInline ? inlineValue : value(arg); };
+    const std::string flag = "-" + name;
+    if (name == "in") a.in = val();
+    else if (name == "out") a.out = val();
+    else if (name == "scn_dir") a.scnDir = val();
+    else if (name == "integrator") a.integrator = val();
+    else if (name == "spp") a.spp = int(parseInteger(flag, val(), 1, 1 << 24));
+    else if (name == "width") a.width = int(parseInteger(flag, val(), 1, 1 << 15));
+    else if (name == "height") a.height = int(parseInteger(flag, val(), 1, 1 << 15));
+    else if (name == "threads") a.threads = int(parseInteger(flag, val(), 1, 4096));
+    else if (name == "seed") a.seed = uint64_t(parseInteger(flag, val(), 0, (1LL << 62)));
+    else if (name == "channels") a.channels = int(parseInteger(flag, val(), 1, 1024));
+    else if (name == "cam_id") a.camId = int(parseInteger(flag, val(), 0, 1 << 20));
+    else if (name == "gamma") {
+      std::string g = val();
+      if (g == "srgb" || g == "sRGB") {
+        a.gamma = 0;
+      } else {
+        char* end = nullptr;
+        float x = std::strtof(g.c_str(), &end);
+        if (g.empty() || *end != '\0' || !(x > 0.0f) || !std::isfinite(x))
+          throw UsageError("option -gamma expects 'srgb' or a positive number (e.g. 2.2), got '" + g + "'");
+        a.gamma = x;
+      }
+    } else if (hasInline) {
+      throw UsageError("option " + arg.substr(0, arg.find('=')) + " takes no value");
+    } else if (name == "spectral") a.spectral = true;
+    else if (name == "quiet" || name == "q") a.quiet = true;
+    else if (name == "help" || name == "h") a.help = true;
+    else if (name == "list-plugins" || name == "list_plugins") a.listPlugins = true;
+    else throw UsageError("unknown option '" + arg + "'");
+  }
+  if (!positional.empty()) {
+    // `hydra-fourier scene.xml` is accepted as `-in scene.xml`.
+    if (positional.size() > 1 || !a.in.empty())
+      throw UsageError("unexpected argument '" + positional.back() + "' (sub-commands are: " +
+                       hf::joinNames(hf::CommandRegistry::instance().names()) + ")");
+    a.in = positional[0];
+  }
+  return a;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Help and plugin listing
+
+template <class R>
+void printRegistry(std::ostream& os, const char* title, const R& reg) {
+  os << title << ":\n";
+  size_t w = 0;
+  for (const auto& [name, e] : reg.entries()) w = std::max(w, name.size());
+  if (reg.entries().empty()) os << "  (none)\n";
+  for (const auto& [name, e] : reg.entries())
+    os << "  " << name << std::string(w - name.size() + 2, ' ') << e.description << "\n";
+}
+
+void listPlugins(std::ostream& os) {
+  printRegistry(os, "integrators", hf::IntegratorRegistry::instance());
+  printRegistry(os, "materials", hf::MaterialRegistry::instance());
+  printRegistry(os, "lights", hf::LightRegistry::instance());
+  printRegistry(os, "commands", hf::CommandRegistry::instance());
+}
+
+void printUsage(std::ostream& os) {
+  os << "usage: " << kProgram << " [options]                 render a scene (no options: the built-in Cornell box)\n"
+     << "       " << kProgram << " COMMAND [args]           run a sub-command (" << kProgram
+     << " COMMAND --help for its usage)\n"
+     << "       " << kProgram << " --list-plugins | --help\n\n"
+     << "Render options (one or two leading dashes; HydraCore3 command lines work unchanged):\n"
+     << "  -in FILE             Hydra XML scene (default: the embedded spectral Cornell box,\n"
+     << "                       " << hf::embedded::kDefaultScene << ")\n"
+     << "  -out FILE            output image by extension: .exr (linear float), .png/.jpg/.bmp (8 bit,\n"
+     << "                       sRGB, clamped); default: <scene name>.png, or " << kDefaultOutput << "\n"
+     << "                       for the built-in scene\n"
+     << "  -spp N               samples per pixel (overrides <maxRaysPerPixel>)\n"
+     << "  -width W -height H   image size (override <width>/<height> of <render_settings>)\n"
+     << "  -integrator NAME     a registered integrator (see below), or HydraCore3's naivept|shadowpt|mispt,\n"
+     << "                       which sets the integrator's `mode` parameter\n"
+     << "  -D name=value        integrator parameter (repeatable; unknown names are an error)\n"
+     << "  --spectral           HydraCore3 compatibility: render spectrally (an 'rgb' scene integrator\n"
+     << "                       becomes 'spectral'); the default is already spectral\n"
+     << "  -scn_dir DIR         base folder of the scene's relative paths (default: the scene's folder)\n"
+     << "  -gamma 2.2|srgb      8-bit output curve: pure power 2.2, or the sRGB curve (default)\n"
+     << "  -channels N          1: luminance, 3: RGB (default), 4: RGBA (alpha 1)\n"
+     << "  -cam_id K            camera (only 0: the loader reads the first camera)\n"
+     << "  --threads N          worker threads (default: all cores)\n"
+     << "  --seed S             random seed (default 0; renders are deterministic per seed)\n"
+     << "  --quiet              no progress bar, no summary\n"
+     << "  --list-plugins       list integrators, materials, lights and commands\n"
+     << "  --help               this text\n\n"
+     << "Scene integrator: <render_settings><integrator type=\"NAME\"> chooses it (default 'spectral');\n"
+     << "its child elements are its parameters, -D overrides them.\n\n"
+     << "Exit status: 0 done, 1 error (no output written), 2 bad command line.\n\n";
+  printRegistry(os, "integrators", hf::IntegratorRegistry::instance());
+  os << "\n";
+  printRegistry(os, "commands", hf::CommandRegistry::instance());
+}
+
+// ------------------------------------------------------------------------------------------------
+// Progress bar (stderr, only when it is a terminal)
+
+class ProgressBar {
+ public:
+  ProgressBar(uint64_t total, bool enabled) : total_(std::max<uint64_t>(total, 1)), enabled_(enabled) {
+    if (enabled_) thread_ = std::thread([this] { loop(); });
+  }
+  ~ProgressBar() { finish(); }
+  void add(uint64_t n) { done_.fetch_add(n, std::memory_order_relaxed); }
+  void finish() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> l(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+    std::fprintf(stderr, "\r%*s\r", 78, "");
+    std::fflush(stderr);
+  }
+
+ private:
+  void loop() {
+    auto t0 = std::chrono::steady_clock::now();
+    std::unique_lock<std::mutex> l(m_);
+    while (!cv_.wait_for(l, std::chrono::milliseconds(200), [this] { return stop_; })) {
+      double f = std::min(1.0, double(done_.load(std::memory_order_relaxed)) / double(total_));
+      double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const int W = 40;
+      int fill = int(f * W);
+      std::string bar = std::string(fill, '#') + std::string(W - fill, '.');
+      char eta[32] = "--";
+      if (f > 0.005) std::snprintf(eta, sizeof eta, "%.0f s", el * (1.0 - f) / f);
+      std::fprintf(stderr, "\r[%s] %5.1f%%  %.0f s, ETA %s   ", bar.c_str(), 100.0 * f, el, eta);
+      std::fflush(stderr);
+    }
+  }
+  uint64_t total_;
+  bool enabled_;
+  std::atomic<uint64_t> done_{0};
+  std::thread thread_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+};
+
+// ------------------------------------------------------------------------------------------------
+// Rendering
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Checks the output path before any work: a known extension and an existing folder.
+void checkOutputPath(const std::string& out) {
+  std::string ext = lower(fs::path(out).extension().string());
+  static const std::vector<std::string> ok = {".exr", ".png", ".jpg", ".jpeg", ".bmp"};
+  if (std::find(ok.begin(), ok.end(), ext) == ok.end())
+    throw UsageError("output '" + out + "': unknown image format '" + ext + "'; use .exr, .png, .jpg or .bmp");
+  fs::path dir = fs::path(out).parent_path();
+  std::error_code ec;
+  if (!dir.empty() && !fs::is_directory(dir, ec))
+    hf::fail("cannot write '" + out + "': folder '" + dir.string() + "' does not exist");
+}
+
+std::string humanCount(double x) {
+  char b[32];
+  if (x >= 1e9) std::snprintf(b, sizeof b, "%.2f G", x / 1e9);
+  else if (x >= 1e6) std::snprintf(b, sizeof b, "%.2f M", x / 1e6);
+  else if (x >= 1e3) std::snprintf(b, sizeof b, "%.2f k", x / 1e3);
+  else std::snprintf(b, sizeof b, "%.0f ", x);
+  return b;
+}
+
+double peakMemoryMiB() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return double(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+// -channels: 1 = luminance (Y of linear sRGB), 3 = RGB, 4 = RGB + alpha 1.
+hf::Image shapeChannels(const hf::Image& rgb, int channels, bool ldr) {
+  if (channels == 3) return rgb;
+  hf::Image out(rgb.width, rgb.height, channels == 1 && ldr ? 3 : channels);
+  out.attributes = rgb.attributes;
+  out.channelNames = channels == 1 ? (ldr ? std::vector<std::string>{"R", "G", "B"} : std::vector<std::string>{"Y"})
+                                   : std::vector<std::string>{"R", "G", "B", "A"};
+  for (size_t p = 0; p < size_t(rgb.width) * rgb.height; ++p) {
+    const float* s = &rgb.data[p * rgb.channels];
+    float* d = &out.data[p * out.channels];
+    if (channels == 1) {
+      float y = 0.2126729f * s[0] + 0.7151522f * s[1] + 0.0721750f * s[2];
+      for (int c = 0; c < out.channels; ++c) d[c] = y;
+    } else {
+      d[0] = s[0], d[1] = s[1], d[2] = s[2], d[3] = 1.0f;
+    }
+  }
+  return out;
+}
+
+// The loader's virtual file system: "<embedded>/..." from the executable, everything else from disk
+// (nullopt = let the loader read the disk itself).
+std::optional<std::string> readVirtual(const std::string& path) {
+  if (hf::embedded::isEmbeddedPath(path)) return hf::embedded::read(path);
+  return std::nullopt;
+}
+
+int render(const Args& a) {
+  using clock = std::chrono::steady_clock;
+  const bool builtin = a.in.empty();
+  const std::string scenePath = builtin ? hf::embedded::kDefaultScene : a.in;
+  std::string out = a.out;
+  if (out.empty()) out = builtin ? kDefaultOutput : fs::path(scenePath).stem().string() + ".png";
+  const std::string ext = lower(fs::path(out).extension().string());
+  checkOutputPath(out);
+  const int channels = a.channels.value_or(3);
+  if (channels != 1 && channels != 3 && channels != 4)
+    throw UsageError("-channels " + std::to_string(channels) +
+                     ": only 1 (luminance), 3 (RGB) and 4 (RGBA) are supported (HydraCore3's multi-spectral "
+                     "channel output is not)");
+  if (a.camId && *a.camId != 0)
+    throw UsageError("-cam_id " + std::to_string(*a.camId) + ": only camera 0 is supported (the scene's first camera)");
+
+  // Integrator selection from the command line, checked before loading the scene.
+  const hf::SourceLoc cmdline{"command line", 0};
+  const auto& integrators = hf::IntegratorRegistry::instance();
+  bool integratorIsType = false, integratorIsMode = false;
+  if (!a.integrator.empty()) {
+    integratorIsType = integrators.has(a.integrator);
+    integratorIsMode = std::find(kHydraModes.begin(), kHydraModes.end(), a.integrator) != kHydraModes.end();
+    if (!integratorIsType && !integratorIsMode)
+      throw UsageError("unknown integrator '" + a.integrator + "'; valid choices are: " +
+                       hf::joinNames(integrators.names()) + " (integrators), " + hf::joinNames(kHydraModes) +
+                       " (HydraCore3 modes, set the `mode` parameter)");
+  }
+
+  std::optional<tbb::global_control> threadLimit;
+  if (a.threads) threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(*a.threads));
+
+  auto t0 = clock::now();
+  hf::LoadOptions lo;
+  lo.sceneDir = a.scnDir;
+  if (builtin && lo.sceneDir.empty()) lo.sceneDir = "<embedded>/cornell";
+  lo.readFile = readVirtual;
+  std::unique_ptr<hf::Scene> scene = hf::loadHydraScene(scenePath, lo);
+  double loadSeconds = std::chrono::duration<double>(clock::now() - t0).count();
+
+  // Resolve the integrator: the scene's <integrator type> and parameters, then the command line.
+  std::string type = scene->integrator.type.empty() ? "spectral" : scene->integrator.type;
+  hf::SourceLoc typeLoc = scene->integrator.loc;
+  hf::ParamSet params = scene->integrator.params;
+  std::vector<std::string> notes;
+  auto replaceType = [&](const std::string& newType, const std::string& why) {
+    if (newType == type) return;
+    if (!params.names().empty())
+      notes.push_back("integrator '" + newType + "' (" + why + ") replaces the scene's '" + type +
+                      "'; the scene's integrator parameters are ignored: " + hf::joinNames(params.names()));
+    params = hf::ParamSet();
+    type = newType;
+    typeLoc = cmdline;
+  };
+  if (integratorIsType) replaceType(a.integrator, "-integrator");
+  else if (a.spectral && type == "rgb") replaceType("spectral", "--spectral");
+  if (integratorIsMode) params.set("mode", a.integrator, cmdline);
+  for (const auto& [k, v] : a.defines) params.set(k, v, cmdline);
+
+  std::unique_ptr<hf::Integrator> integrator = integrators.create("integrator", type, typeLoc, params);
+  params.checkUnused("integrator '" + type + "'");
+
+  // Resolution and samples: the scene's settings unless overridden.
+  if (a.width) scene->settings.width = *a.width;
+  if (a.height) scene->settings.height = *a.height;
+  if (a.spp) scene->settings.spp = *a.spp;
+  hf::RenderOptions opt;
+  opt.width = scene->settings.width;
+  opt.height = scene->settings.height;
+  opt.spp = scene->settings.spp;
+  opt.seed = a.seed.value_or(0);
+  opt.threads = a.threads.value_or(0);
+  if (opt.width <= 0 || opt.height <= 0 || opt.spp <= 0)
+    hf::fail(scenePath + ": image size " + std::to_string(opt.width) + "x" + std::to_string(opt.height) + " and " +
+             std::to_string(opt.spp) + " spp must be positive");
+
+  for (const auto& n : notes)
+    if (!a.quiet) std::cerr << kProgram << ": note: " << n << "\n";
+
+  const bool showProgress = !a.quiet && isatty(STDERR_FILENO);
+  ProgressBar bar(uint64_t(opt.width) * opt.height * opt.spp, showProgress);
+  if (showProgress) opt.progress = [&bar](uint64_t n) { bar.add(n); };
+
+  integrator->prepare(*scene, opt);
+  hf::RenderStats st = integrator->render(*scene, opt);
+  bar.finish();
+
+  hf::Image img = integrator->image();
+  if (img.width != opt.width || img.height != opt.height || img.channels < 3)
+    hf::fail("integrator '" + type + "' returned a " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+             "x" + std::to_string(img.channels) + " image for a " + std::to_string(opt.width) + "x" +
+             std::to_string(opt.height) + " render");
+  // Never a NaN/Inf into a file: integrators must not produce them; if one does, report and zero it.
+  size_t bad = 0;
+  for (float& v : img.data)
+    if (!std::isfinite(v)) v = 0, ++bad;
+  if (bad) std::cerr << kProgram << ": warning: integrator '" << type << "' produced " << bad
+                     << " non-finite pixel values (written as 0)\n";
+  const bool ldr = ext != ".exr";
+  img = shapeChannels(img, channels, ldr);
+  img.attributes.emplace_back("hydra_fourier:integrator", integrator->describe());
+  img.attributes.emplace_back("hydra_fourier:scene", scenePath);
+  img.attributes.emplace_back("hydra_fourier:spp", std::to_string(opt.spp));
+  hf::writeImage(out, img, a.gamma);
+  std::vector<std::string> extra = integrator->writeExtraOutputs(out);
+
+  if (!a.quiet) {
+    std::error_code ec;
+    fs::path absOut = fs::absolute(out, ec);
+    std::printf("scene        %s (%d x %d, %d spp)\n", scenePath.c_str(), opt.width, opt.height, opt.spp);
+    std::printf("integrator   %s\n", integrator->describe().c_str());
+    std::printf("time         %.2f s render, %.2f s prepare, %.2f s load\n", st.seconds, st.prepareSeconds,
+                loadSeconds);
+    double secs = std::max(st.seconds, 1e-9);
+    std::printf("samples/s    %ssamples/s (%llu samples)\n", humanCount(double(st.samples) / secs).c_str(),
+                (unsigned long long)st.samples);
+    std::printf("rays/s       %srays/s (%llu rays)\n", humanCount(double(st.rays) / secs).c_str(),
+                (unsigned long long)st.rays);
+    std::printf("peak memory  %.1f MiB\n", peakMemoryMiB());
+    std::printf("output       %s\n", (ec ? fs::path(out) : absOut).string().c_str());
+    for (const auto& e : extra) std::printf("extra output %s\n", e.c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    // Sub-command: argv[1] names a registered command.
+    if (argc >= 2 && hf::CommandRegistry::instance().has(argv[1])) {
+      auto cmd = hf::CommandRegistry::instance().create("command", argv[1], hf::SourceLoc{});
+      return cmd->run(argc - 1, argv + 1);
+    }
+    Args a = parseArgs(argc, argv);
+    if (a.help) {
+      printUsage(std::cout);
+      return 0;
+    }
+    if (a.listPlugins) {
+      listPlugins(std::cout);
+      return 0;
+    }
+    return render(a);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\nRun '%s --help' for the options.\n", kProgram, e.what(), kProgram);
+    return 2;
+  } catch (const hf::Error& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", kProgram, e.what());
+    return 1;
+  }
+}
