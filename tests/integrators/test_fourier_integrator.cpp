@@ -48,7 +48,7 @@ TEST(FourierConvergence, Scene2ColourErrorShrinksWithM) {
   EXPECT_LT(err[3], 2.0);
 }
 
-TEST(FourierErrors, MaterialWithoutCoefficientFormIsAClearError) {
+TEST(FourierErrors, BadParametersAreClearErrors) {
   // Every shipped material has a coefficient form or is rejected by name; an unknown colour
   // method or framebuffer is a parameter error naming the choices.
   try {
