@@ -8,10 +8,12 @@
 //   void emission(int lightIndex, const Light&, Vec2 uv, float w, const Path&, Spec& out) const;
 //   bool bsdf(int matIndex, const Material&, const ShadingContext&, Vec3 wo, Vec3 wi,
 //             const BSDFSample*, const Path&, Spec& out) const;   // false = black
-//   void mulScale(Spec& a, const Spec& b, float s) const;          // a = a*b*s (spectral product)
-//   void scale(Spec& a, float s) const;                            // a *= s
-//   void addProduct(Spec& acc, const Spec& a, const Spec& b, float s) const;  // acc += a*b*s
-//   void addProduct3(Spec& acc, const Spec& a, const Spec& b, const Spec& c, float s) const;
+//   void mulScale(Spec& a, const Spec& b, float s, Path&) const;    // a = a*b*s (spectral product)
+//   void scale(Spec& a, float s, Path&) const;                      // a *= s
+//   void addProduct(Spec& L, const Spec& a, const Spec& b, float s, Path&) const;  // L += a*b*s
+//   void addProduct3(Spec& L, const Spec& a, const Spec& b, const Spec& c, float s, Path&) const;
+//   (the Path is passed so that a representation can change state along the path, e.g. the
+//   Fourier one collapsing to a single wavelength after a dispersive event)
 //   float rrValue(const Spec& beta, const Path&) const;            // for Russian roulette
 //   float heroLambda(const Path&) const;                           // nm (0 in RGB)
 //   void terminateSecondary(Path&, Spec& beta) const;              // dispersion
@@ -164,7 +166,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
             mis = cfg_.mode == PathMode::MIS ? powerHeuristic(prevPdf, lights_.pmf(env) * pdfL) : 0.0f;
           if (mis > 0) {
             rep_.emission(env, light, uv, w, path, tmp);
-            rep_.addProduct(L, beta, tmp, mis);
+            rep_.addProduct(L, beta, tmp, mis, path);
           }
         }
       }
@@ -184,7 +186,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
           mis = cfg_.mode == PathMode::MIS ? powerHeuristic(prevPdf, lights_.pmf(hit.light) * pdfL) : 0.0f;
         if (mis > 0) {
           rep_.emission(hit.light, light, uv, w, path, tmp);
-          rep_.addProduct(L, beta, tmp, mis);
+          rep_.addProduct(L, beta, tmp, mis, path);
         }
       }
     }
@@ -214,7 +216,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
             if (!ls.delta && cfg_.mode == PathMode::MIS) mis = powerHeuristic(lightPdf, mat.pdf(sc, wo, ls.wi));
             const Light& light = *scene_.lights[li];
             rep_.emission(li, light, ls.uv, ls.weight, path, tmp);
-            rep_.addProduct3(L, beta, f, tmp, mis / lightPdf);
+            rep_.addProduct3(L, beta, f, tmp, mis / lightPdf, path);
           }
         }
       }
@@ -230,7 +232,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
     Vec2 u = sampler.next2D();
     if (!mat.sample(sc, wo, uc, u, rep_.heroLambda(path), bs) || !(bs.pdf > 0)) break;
     if (!rep_.bsdf(hit.material, mat, sc, wo, bs.wi, &bs, path, f)) break;
-    rep_.mulScale(beta, f, 1.0f / bs.pdf);
+    rep_.mulScale(beta, f, 1.0f / bs.pdf, path);
     if (bs.wavelengthDependentDirection) rep_.terminateSecondary(path, beta);
     specularBounce = (bs.flags & kSpecular) != 0;
     prevPdf = bs.pdf;
@@ -241,7 +243,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
     if (bounce + 1 >= cfg_.rrStart) {
       float q = std::min(0.95f, rep_.rrValue(beta, path));
       if (!(q > 0) || sampler.next1D() >= q) break;
-      rep_.scale(beta, 1.0f / q);
+      rep_.scale(beta, 1.0f / q, path);
     }
     ray.o = offsetRayOrigin(hit.p, hit.ng, bs.wi);
     ray.d = bs.wi;

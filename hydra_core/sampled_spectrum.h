@@ -79,16 +79,16 @@ struct SampledRep {
     for (int j = 0; j < C; ++j) mx = std::max(mx, out.v[j]);
     return mx > 0;
   }
-  void mulScale(Spec& a, const Spec& b, float s) const {
+  void mulScale(Spec& a, const Spec& b, float s, Path&) const {
     for (int j = 0; j < C; ++j) a.v[j] *= b.v[j] * s;
   }
-  void scale(Spec& a, float s) const {
+  void scale(Spec& a, float s, Path&) const {
     for (int j = 0; j < C; ++j) a.v[j] *= s;
   }
-  void addProduct(Spec& acc, const Spec& a, const Spec& b, float s) const {
+  void addProduct(Spec& acc, const Spec& a, const Spec& b, float s, Path&) const {
     for (int j = 0; j < C; ++j) acc.v[j] += a.v[j] * b.v[j] * s;
   }
-  void addProduct3(Spec& acc, const Spec& a, const Spec& b, const Spec& c, float s) const {
+  void addProduct3(Spec& acc, const Spec& a, const Spec& b, const Spec& c, float s, Path&) const {
     for (int j = 0; j < C; ++j) acc.v[j] += a.v[j] * b.v[j] * c.v[j] * s;
   }
   float rrValue(const Spec& beta, const Path&) const {
@@ -150,16 +150,16 @@ struct RGBRep {
     m.eval(sc, wo, wi, bs, kQuery, out.v);
     return out.v[0] > 0 || out.v[1] > 0 || out.v[2] > 0;
   }
-  void mulScale(Spec& a, const Spec& b, float s) const {
+  void mulScale(Spec& a, const Spec& b, float s, Path&) const {
     for (int j = 0; j < 3; ++j) a.v[j] *= b.v[j] * s;
   }
-  void scale(Spec& a, float s) const {
+  void scale(Spec& a, float s, Path&) const {
     for (float& x : a.v) x *= s;
   }
-  void addProduct(Spec& acc, const Spec& a, const Spec& b, float s) const {
+  void addProduct(Spec& acc, const Spec& a, const Spec& b, float s, Path&) const {
     for (int j = 0; j < 3; ++j) acc.v[j] += a.v[j] * b.v[j] * s;
   }
-  void addProduct3(Spec& acc, const Spec& a, const Spec& b, const Spec& c, float s) const {
+  void addProduct3(Spec& acc, const Spec& a, const Spec& b, const Spec& c, float s, Path&) const {
     for (int j = 0; j < 3; ++j) acc.v[j] += a.v[j] * b.v[j] * c.v[j] * s;
   }
   float rrValue(const Spec& b, const Path&) const { return std::max(b.v[0], std::max(b.v[1], b.v[2])); }

@@ -125,9 +125,6 @@ void FourierSetup::prepareScene(const Scene& scene, FourierRep& rep) {
       fail(SourceLoc{scene.path, 0}, "material '" + name + "' of type '" + scene.materials[m]->typeName() +
                            "' has no coefficient (Fourier) form yet; render it with a wavelength integrator "
                            "(spectral, spec32)");
-    if (cmat->dispersive())
-      fail(SourceLoc{scene.path, 0}, "material '" + name + "' disperses light (spectral IOR); the fourier integrator cannot "
-                           "carry coefficients through it yet");
     mats[m] = cmat;
   }
   if (requested > 0) {

@@ -34,10 +34,20 @@ struct FourierColor {
 
 struct FourierRep {
   using Spec = fourier::Coeffs;
-  struct Path {};
+  // After a dispersive event (sample().wavelengthDependentDirection) a path cannot carry a
+  // coefficient vector any more: it collapses to its hero wavelength λ (sampled uniformly per
+  // camera sample, MATH.md §6) and continues as a scalar (stored in c[0]); its radiance from then
+  // on is accumulated in Lhero and splatted as the projection of a spectral line at λ,
+  // c_k = Lhero · (1/p(λ)) · cos(kφ(λ)) / Δλ, an unbiased estimate of the coefficients.
+  struct Path {
+    float lambda = 550;
+    float invPdf = kLambdaRange;
+    bool collapsed = false;
+    float Lhero = 0;
+  };
 
   int n = 12;
-  std::vector<const CoefficientMaterial*> materials;  // by material index (null: no form)
+  std::vector<const CoefficientMaterial*> materials;  // by material index
   std::vector<CoeffParam> emitters;                   // by light index
   // Output: either a coefficient framebuffer (colour once at the end) or an RGB film fed with
   // per-sample colour.
@@ -46,50 +56,90 @@ struct FourierRep {
   int width = 0;
   FourierColor color;
 
-  void startPath(Sampler& s, Path&) const { s.next1D(); }  // same sampler layout as SampledRep
+  void startPath(Sampler& s, Path& p) const {
+    p = Path{};
+    p.lambda = kLambdaMin + s.next1D() * kLambdaRange;  // same sampler layout as SampledRep
+  }
   void setOne(Spec& a, const Path&) const { a = Spec::constant(n, 1.0f); }
   void setZero(Spec& a, const Path&) const { a.resize(n); }
-  void emission(int li, const Light&, Vec2 uv, float w, const Path&, Spec& out) const {
+  void emission(int li, const Light& light, Vec2 uv, float w, const Path& p, Spec& out) const {
+    if (p.collapsed) {
+      float v = 0;
+      light.emission().eval(uv, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
+      out = Spec::constant(n, v * w);
+      return;
+    }
     emitters[li].eval(uv, out);
     for (int k = 0; k < fourier::paddedSize(n); ++k) out.c[k] *= w;
   }
-  bool bsdf(int mi, const Material&, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
-            const Path&, Spec& out) const {
+  bool bsdf(int mi, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
+            const Path& p, Spec& out) const {
+    if (p.collapsed) {
+      float v = 0;
+      m.eval(sc, wo, wi, bs, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
+      out = Spec::constant(n, v);
+      return v > 0;
+    }
     return materials[mi]->evalCoefficients(sc, wo, wi, bs, out);
   }
-  void mulScale(Spec& a, const Spec& b, float s) const {
-    Spec p;
-    fourier::productInto(a, b, p);
-    for (int k = 0; k < fourier::paddedSize(n); ++k) a.c[k] = p.c[k] * s;
+  void mulScale(Spec& a, const Spec& b, float s, Path& p) const {
+    if (p.collapsed) {
+      a.c[0] *= b.c[0] * s;
+      return;
+    }
+    Spec r;
+    fourier::productInto(a, b, r);
+    for (int k = 0; k < fourier::paddedSize(n); ++k) a.c[k] = r.c[k] * s;
   }
-  void scale(Spec& a, float s) const {
+  void scale(Spec& a, float s, Path&) const {
     for (int k = 0; k < fourier::paddedSize(n); ++k) a.c[k] *= s;
   }
-  void addProduct(Spec& acc, const Spec& a, const Spec& b, float s) const {
-    Spec p;
-    fourier::productInto(a, b, p);
-    fourier::addScaled(acc, p, s);
+  void addProduct(Spec& acc, const Spec& a, const Spec& b, float s, Path& p) const {
+    if (p.collapsed) {
+      p.Lhero += a.c[0] * b.c[0] * s;
+      return;
+    }
+    Spec r;
+    fourier::productInto(a, b, r);
+    fourier::addScaled(acc, r, s);
   }
-  void addProduct3(Spec& acc, const Spec& a, const Spec& b, const Spec& c, float s) const {
-    Spec p, q;
-    fourier::productInto(a, b, p);
-    fourier::productInto(p, c, q);
+  void addProduct3(Spec& acc, const Spec& a, const Spec& b, const Spec& c, float s, Path& p) const {
+    if (p.collapsed) {
+      p.Lhero += a.c[0] * b.c[0] * c.c[0] * s;
+      return;
+    }
+    Spec r, q;
+    fourier::productInto(a, b, r);
+    fourier::productInto(r, c, q);
     fourier::addScaled(acc, q, s);
   }
   // The mean of the throughput spectrum drives Russian roulette.
   float rrValue(const Spec& beta, const Path&) const { return std::max(0.0f, beta.c[0]); }
-  float heroLambda(const Path&) const { return 0.5f * (kLambdaMin + kLambdaMax); }
-  void terminateSecondary(Path&, Spec&) const {}  // dispersive materials are rejected in prepare()
-  void splat(size_t pixel, const Spec& L, const Path&, RenderCounters& ctr) const {
+  float heroLambda(const Path& p) const { return p.lambda; }
+  void terminateSecondary(Path& p, Spec& beta) const {
+    if (p.collapsed) return;
+    float v = std::max(0.0f, float(fourier::evalSeries(beta, p.lambda)));
+    beta = Spec::constant(n, v);
+    p.collapsed = true;
+  }
+  void splat(size_t pixel, const Spec& Lin, const Path& p, RenderCounters& ctr) const {
+    const Spec* L = &Lin;
+    Spec withLine;
+    if (p.Lhero != 0) {
+      withLine = Lin;
+      const double a = double(p.Lhero) * p.invPdf / kLambdaRange, phi = fourier::phaseOf(p.lambda);
+      for (int k = 0; k < n; ++k) withLine.c[k] += float(a * std::cos(k * phi));
+      L = &withLine;
+    }
     int x = int(pixel % size_t(width)), y = int(pixel / size_t(width));
     if (coeffFilm) {
-      if (!coeffFilm->accumulate(x, y, L)) {
+      if (!coeffFilm->accumulate(x, y, *L)) {
         ++ctr.rejected;
         coeffFilm->accumulate(x, y, Spec::constant(n, 0.0f));
       }
       return;
     }
-    fourier::XYZf xyz = color.toXYZ(L);
+    fourier::XYZf xyz = color.toXYZ(*L);
     Vec3 rgb = xyzToLinearSRGB(Vec3(xyz.x, xyz.y, xyz.z));
     if (!std::isfinite(rgb.x) || !std::isfinite(rgb.y) || !std::isfinite(rgb.z)) {
       ++ctr.rejected;

@@ -34,9 +34,6 @@ class CoefficientMaterial {
   // The reflectance-like spectra of this material, used to choose M for a scene (the Fourier
   // integrator checks the colour error of each light × each of these at a candidate M).
   virtual std::vector<SpectralParam> spectralParams() const { return {}; }
-  // True if the sampled direction depends on the wavelength (dispersion): the path cannot carry
-  // a coefficient vector past such an event.
-  virtual bool dispersive() const { return false; }
 };
 
 }  // namespace hf
