@@ -1,0 +1,175 @@
+// Speed/accuracy measurements of the Fourier integrators against the wavelength baselines
+// (the paper's Table 1 and Figures 6/10). Not a test: run on an idle machine.
+//
+//   bench_scenes --scene scenes/fourier/scene2_peaks.xml --out out/scene2 [--width 128 --height 128]
+//                [--spp 64] [--ref-spp 4096] [--experiments table,spp,m]
+//
+// Writes CSV files into --out (table.csv, spp.csv, m.csv) and the reference EXR (cached: reused
+// if it exists with the same size and spp). Every configuration renders the same scene, same
+// resolution, same seed, in this one process. Metrics are those of `hydra-fourier compare`
+// (hydra_core/image_metrics.h) plus the relative deviation of the image's mean colour per channel.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "hydra_core/hydra_loader.h"
+#include "hydra_core/image_metrics.h"
+#include "hydra_core/integrator.h"
+
+using namespace hf;
+
+struct Config {
+  std::string label, integrator;
+  std::map<std::string, std::string> params;
+};
+
+struct Result {
+  double seconds = 0, meanDE = 0, maxDE = 0, psnr = 0, rmse = 0;
+  Vec3 meanDev;  // relative deviation of the mean colour per channel
+  std::string description;
+};
+
+static std::string gScene, gSceneDir;
+
+static Image render(const Config& c, int W, int H, int spp, uint64_t seed, double* seconds, std::string* desc) {
+  LoadOptions lo;
+  lo.sceneDir = gSceneDir;
+  auto scene = loadHydraScene(gScene, lo);
+  ParamSet ps;
+  for (const auto& [k, v] : c.params) ps.set(k, v, SourceLoc{"bench", 0});
+  auto integ = IntegratorRegistry::instance().create("integrator", c.integrator, SourceLoc{"bench", 0}, ps);
+  ps.checkUnused("integrator");
+  RenderOptions opt;
+  opt.width = W;
+  opt.height = H;
+  opt.spp = spp;
+  opt.seed = seed;
+  auto t0 = std::chrono::steady_clock::now();
+  integ->prepare(*scene, opt);
+  RenderStats st = integ->render(*scene, opt);
+  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  (void)st;
+  if (desc) *desc = integ->describe();
+  return integ->image();
+}
+
+static Vec3 meanColour(const Image& img) {
+  double s[3] = {0, 0, 0};
+  for (int i = 0; i < img.width * img.height; ++i)
+    for (int c = 0; c < 3; ++c) s[c] += img.data[size_t(i) * img.channels + c];
+  double n = double(img.width) * img.height;
+  return Vec3(float(s[0] / n), float(s[1] / n), float(s[2] / n));
+}
+
+static Result measure(const Config& c, const Image& ref, int W, int H, int spp, uint64_t seed) {
+  Result r;
+  Image img = render(c, W, H, spp, seed, &r.seconds, &r.description);
+  CompareResult cr = compareImages(img, ref, CropRect{});
+  r.meanDE = cr.meanDeltaE;
+  r.maxDE = cr.maxDeltaE;
+  r.psnr = cr.psnr;
+  r.rmse = cr.rmse;
+  Vec3 m = meanColour(img), mr = meanColour(ref);
+  for (int k = 0; k < 3; ++k) r.meanDev[k] = mr[k] != 0 ? m[k] / mr[k] - 1 : 0;
+  return r;
+}
+
+int main(int argc, char** argv) {
+  std::string out = "out/bench_scenes", experiments = "table,spp,m";
+  int W = 128, H = 128, spp = 64, refSpp = 4096, repeats = 1;
+  gScene = std::string(HF_SOURCE_DIR) + "/scenes/fourier/scene2_peaks.xml";
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto next = [&]() { return std::string(i + 1 < argc ? argv[++i] : ""); };
+    if (a == "--scene") gScene = next();
+    else if (a == "--scn-dir") gSceneDir = next();
+    else if (a == "--out") out = next();
+    else if (a == "--width") W = std::stoi(next());
+    else if (a == "--height") H = std::stoi(next());
+    else if (a == "--spp") spp = std::stoi(next());
+    else if (a == "--ref-spp") refSpp = std::stoi(next());
+    else if (a == "--repeats") repeats = std::stoi(next());
+    else if (a == "--experiments") experiments = next();
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  std::filesystem::create_directories(out);
+  // Reference: spec32 at high spp, cached.
+  std::string refPath = out + "/reference_spec32_" + std::to_string(W) + "x" + std::to_string(H) + "_" +
+                        std::to_string(refSpp) + "spp.exr";
+  Image ref;
+  if (std::filesystem::exists(refPath)) {
+    ref = readImage(refPath);
+    std::printf("reference: %s (cached)\n", refPath.c_str());
+  } else {
+    double sec = 0;
+    ref = render({"ref", "spec32", {}}, W, H, refSpp, 987654321ull, &sec, nullptr);
+    writeImage(refPath, ref);
+    std::printf("reference: spec32 %d spp in %.1f s -> %s\n", refSpp, sec, refPath.c_str());
+    // Its own noise: a second reference with another seed at a quarter of the spp, scaled by 1/2.
+    double sec2 = 0;
+    Image ref2 = render({"ref", "spec32", {}}, W, H, refSpp / 4, 123456789ull, &sec2, nullptr);
+    CompareResult cr = compareImages(ref2, ref, CropRect{});
+    std::printf("reference noise: a %d-spp spec32 render differs from it by mean dE %.4f, PSNR %.2f dB; "
+                "the reference itself is about half as noisy\n", refSpp / 4, cr.meanDeltaE, cr.psnr);
+  }
+
+  auto has = [&](const char* e) { return experiments.find(e) != std::string::npos; };
+  if (has("table")) {
+    std::vector<Config> cfgs;
+    for (const char* fb : {"coefficients", "rgb"})
+      for (const char* col : {"series", "lut", "zeroth", "mese"})
+        cfgs.push_back({std::string("fourier-") + col + "-" + fb, "fourier",
+                        {{"color", col}, {"framebuffer", fb}, {"coefficients", "16"}}});
+    cfgs.push_back({"spectral", "spectral", {}});
+    cfgs.push_back({"spec32", "spec32", {}});
+    std::ofstream csv(out + "/table.csv");
+    csv << "config,seconds,mean_dE,max_dE,psnr,rmse,mean_dev_r,mean_dev_g,mean_dev_b,description\n";
+    std::printf("\n%-30s %8s %9s %8s %8s %22s\n", "config", "time s", "mean dE", "PSNR", "RMSE", "mean colour dev (RGB)");
+    for (const Config& c : cfgs) {
+      Result best;
+      for (int r = 0; r < repeats; ++r) {
+        Result x = measure(c, ref, W, H, spp, 1);
+        if (r == 0 || x.seconds < best.seconds) best = x;
+      }
+      std::printf("%-30s %8.3f %9.4f %8.2f %8.4f   %+6.2f%% %+6.2f%% %+6.2f%%\n", c.label.c_str(), best.seconds,
+                  best.meanDE, best.psnr, best.rmse, 100 * best.meanDev[0], 100 * best.meanDev[1],
+                  100 * best.meanDev[2]);
+      csv << c.label << "," << best.seconds << "," << best.meanDE << "," << best.maxDE << "," << best.psnr << ","
+          << best.rmse << "," << best.meanDev[0] << "," << best.meanDev[1] << "," << best.meanDev[2] << ",\""
+          << best.description << "\"\n";
+    }
+  }
+  if (has("spp")) {
+    std::ofstream csv(out + "/spp.csv");
+    csv << "config,spp,seconds,mean_dE,psnr\n";
+    std::vector<Config> cfgs = {{"fourier", "fourier", {{"coefficients", "16"}}},
+                                {"spec32", "spec32", {}},
+                                {"spectral", "spectral", {}}};
+    std::printf("\n%-10s %6s %8s %9s %8s\n", "config", "spp", "time s", "mean dE", "PSNR");
+    for (const Config& c : cfgs)
+      for (int s = 1; s <= 256; s *= 2) {
+        Result x = measure(c, ref, W, H, s, 1);
+        std::printf("%-10s %6d %8.3f %9.4f %8.2f\n", c.label.c_str(), s, x.seconds, x.meanDE, x.psnr);
+        csv << c.label << "," << s << "," << x.seconds << "," << x.meanDE << "," << x.psnr << "\n";
+      }
+  }
+  if (has("m")) {
+    std::ofstream csv(out + "/m.csv");
+    csv << "coefficients,seconds,mean_dE,psnr,mean_dev_r,mean_dev_g,mean_dev_b\n";
+    std::printf("\n%6s %8s %9s %8s %22s\n", "M+1", "time s", "mean dE", "PSNR", "mean colour dev (RGB)");
+    for (int n : {4, 6, 8, 12, 16, 24, 32}) {
+      Result x = measure({"fourier", "fourier", {{"coefficients", std::to_string(n)}}}, ref, W, H, spp, 1);
+      std::printf("%6d %8.3f %9.4f %8.2f   %+6.2f%% %+6.2f%% %+6.2f%%\n", n, x.seconds, x.meanDE, x.psnr,
+                  100 * x.meanDev[0], 100 * x.meanDev[1], 100 * x.meanDev[2]);
+      csv << n << "," << x.seconds << "," << x.meanDE << "," << x.psnr << "," << x.meanDev[0] << "," << x.meanDev[1]
+          << "," << x.meanDev[2] << "\n";
+    }
+  }
+  return 0;
+}
