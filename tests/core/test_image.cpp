@@ -1,0 +1,168 @@
+// Image writing (atomic), reading, and the compare metrics.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "hydra_core/color.h"
+#include "hydra_core/image.h"
+#include "hydra_core/image_metrics.h"
+
+using namespace hf;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path tmpDir() {
+  static fs::path d = [] {
+    fs::path p = fs::temp_directory_path() / ("hf_test_image_" + std::to_string(::getpid()));
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+Image ramp(int w, int h, int c) {
+  Image img(w, h, c);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int k = 0; k < c; ++k) img.at(x, y)[k] = 0.1f * k + 0.01f * x + 0.02f * y;
+  return img;
+}
+size_t countTempFiles(const fs::path& dir) {
+  size_t n = 0;
+  for (auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) ++n;
+  return n;
+}
+}  // namespace
+
+TEST(Image, ExrRoundTripWithNamesAndAttributes) {
+  Image img = ramp(5, 3, 4);
+  img.channelNames = {"c0", "c1", "c2", "c3"};
+  img.attributes = {{"hf:representation", "fourier"}, {"hf:lambda", "360-830"}};
+  img.at(1, 1)[0] = NAN;  // never written as NaN
+  std::string p = (tmpDir() / "a.exr").string();
+  writeImage(p, img);
+  Image r = readImage(p);
+  ASSERT_EQ(r.width, 5);
+  ASSERT_EQ(r.height, 3);
+  ASSERT_EQ(r.channels, 4);
+  EXPECT_EQ(r.channelNames, img.channelNames);
+  EXPECT_FLOAT_EQ(r.at(4, 2)[3], img.at(4, 2)[3]);
+  EXPECT_FLOAT_EQ(r.at(2, 1)[1], img.at(2, 1)[1]);
+  EXPECT_EQ(r.at(1, 1)[0], 0.0f);
+  int found = 0;
+  for (auto& kv : r.attributes)
+    if ((kv.first == "hf:representation" && kv.second == "fourier") || (kv.first == "hf:lambda" && kv.second == "360-830"))
+      ++found;
+  EXPECT_EQ(found, 2);
+  EXPECT_EQ(countTempFiles(tmpDir()), 0u);
+}
+
+TEST(Image, PngIsSRGBEncodedAndClamped) {
+  Image img(2, 1, 3);
+  img.at(0, 0)[0] = 0.214041f;  // sRGB 0.5
+  img.at(0, 0)[1] = 5.0f;       // clamped to 1
+  img.at(0, 0)[2] = -1.0f;      // clamped to 0
+  img.at(1, 0)[0] = INFINITY;   // not finite -> 0
+  std::string p = (tmpDir() / "b.png").string();
+  writeImage(p, img);
+  Image r = readImage(p);  // decoded back to linear
+  ASSERT_EQ(r.channels, 3);
+  EXPECT_NEAR(r.at(0, 0)[0], 0.214041f, 0.003f);
+  EXPECT_FLOAT_EQ(r.at(0, 0)[1], 1.0f);
+  EXPECT_FLOAT_EQ(r.at(0, 0)[2], 0.0f);
+  EXPECT_FLOAT_EQ(r.at(1, 0)[0], 0.0f);
+  writeImage((tmpDir() / "b.jpg").string(), img);
+  writeImage((tmpDir() / "b.bmp").string(), img);
+  EXPECT_TRUE(fs::exists(tmpDir() / "b.jpg"));
+  EXPECT_TRUE(fs::exists(tmpDir() / "b.bmp"));
+}
+
+TEST(Image, FailedWriteLeavesExistingFileUntouched) {
+  std::string p = (tmpDir() / "keep.png").string();
+  writeImage(p, ramp(4, 4, 3));
+  const std::string before = slurp(p);
+  ASSERT_FALSE(before.empty());
+  // 1. Invalid image: rejected before anything is written.
+  Image bad(4, 4, 3);
+  bad.data.resize(5);
+  EXPECT_THROW(writeImage(p, bad), Error);
+  // 2. The temporary file cannot be created (a directory is in the way).
+  fs::path blocker = p + ".tmp-" + std::to_string(::getpid());
+  fs::create_directories(blocker / "x");
+  try {
+    writeImage(p, ramp(8, 8, 3));
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+  fs::remove_all(blocker);
+  EXPECT_EQ(slurp(p), before);
+  // 3. The final rename fails (the target is a non-empty directory): the temp file is removed.
+  fs::path dirTarget = tmpDir() / "dir.exr";
+  fs::create_directories(dirTarget / "child");
+  EXPECT_THROW(writeImage(dirTarget.string(), ramp(2, 2, 3)), Error);
+  EXPECT_TRUE(fs::is_directory(dirTarget));
+  EXPECT_EQ(countTempFiles(tmpDir()), 0u);
+  // 4. Unknown format and missing folder.
+  EXPECT_THROW(writeImage((tmpDir() / "x.tiffy").string(), ramp(2, 2, 3)), Error);
+  EXPECT_THROW(writeImage((tmpDir() / "no/such/dir/x.exr").string(), ramp(2, 2, 3)), Error);
+  EXPECT_EQ(slurp(p), before);
+  // A successful write replaces it.
+  writeImage(p, ramp(8, 8, 3));
+  EXPECT_NE(slurp(p), before);
+  EXPECT_EQ(readImage(p).width, 8);
+}
+
+TEST(Image, ReadErrors) {
+  EXPECT_THROW(readImage((tmpDir() / "missing.exr").string()), Error);
+  std::ofstream((tmpDir() / "junk.exr").string()) << "not an image";
+  EXPECT_THROW(readImage((tmpDir() / "junk.exr").string()), Error);
+}
+
+TEST(Compare, Metrics) {
+  Image a(4, 2, 3), b(4, 2, 3);
+  for (float& v : a.data) v = 0.5f;
+  b = a;
+  CompareResult same = compareImages(a, b, CropRect{});
+  EXPECT_EQ(same.meanDeltaE, 0.0);
+  EXPECT_EQ(same.maxDeltaE, 0.0);
+  EXPECT_EQ(same.rmse, 0.0);
+  EXPECT_TRUE(std::isinf(same.psnr));
+  // One channel of one pixel off by 0.1: MSE = 0.01 / (8 * 3).
+  b.at(1, 1)[0] = 0.6f;
+  CompareResult r = compareImages(a, b, CropRect{});
+  double mse = 0.01 / 24.0;
+  EXPECT_NEAR(r.rmse, std::sqrt(mse), 1e-6);
+  EXPECT_NEAR(r.psnr, 10 * std::log10(1.0 / mse), 1e-3);
+  float e = deltaE76(xyzToLab(linearSRGBToXYZ(Vec3(0.5f))), xyzToLab(linearSRGBToXYZ(Vec3(0.6f, 0.5f, 0.5f))));
+  EXPECT_NEAR(r.maxDeltaE, e, 1e-4);
+  EXPECT_NEAR(r.meanDeltaE, e / 8.0, 1e-4);
+  EXPECT_EQ(r.maxX, 1);
+  EXPECT_EQ(r.maxY, 1);
+  // Values are clamped to [0,1] before comparing.
+  Image c = a, d = a;
+  c.at(0, 0)[1] = 3.0f;
+  d.at(0, 0)[1] = 1.0f;
+  EXPECT_EQ(compareImages(c, d, CropRect{}).rmse, 0.0);
+  // Crop excludes the differing pixel.
+  CompareResult cr = compareImages(a, b, CropRect{true, 2, 0, 4, 2});
+  EXPECT_EQ(cr.maxDeltaE, 0.0);
+  EXPECT_EQ(cr.pixels, 4u);
+  // Errors: size mismatch, bad crop, too few channels.
+  Image s(3, 2, 3);
+  EXPECT_THROW(compareImages(a, s, CropRect{}), Error);
+  EXPECT_THROW(compareImages(a, b, CropRect{true, 3, 0, 2, 2}), Error);
+  EXPECT_THROW(compareImages(a, b, CropRect{true, 0, 0, 5, 2}), Error);
+  Image g(4, 2, 1);
+  EXPECT_THROW(compareImages(a, g, CropRect{}), Error);
+}

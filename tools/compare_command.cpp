@@ -1,0 +1,137 @@
+// `hydra-fourier compare A B [--json] [--heatmap out.png] [--heatmap-max DE] [--crop x0 y0 x1 y1]`
+// Colour difference of two renders (metrics defined in hydra_core/image_metrics.h and
+// docs/COLOR.md). Exit code 0 on success, 1 on an error (unreadable file, size mismatch, ...),
+// 2 on a usage error.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "hydra_core/error.h"
+#include "hydra_core/image.h"
+#include "hydra_core/image_metrics.h"
+#include "hydra_core/integrator.h"
+
+namespace hf {
+namespace {
+
+const char* kUsage =
+    "usage: hydra-fourier compare A.exr B.exr [--json] [--heatmap out.png] [--heatmap-max DE]\n"
+    "                             [--crop x0 y0 x1 y1]\n"
+    "  Per pixel: linear sRGB clamped to [0,1] -> XYZ -> CIELAB (D65); reports mean/max CIE76 dE,\n"
+    "  RMSE and PSNR (MSE over pixels and 3 channels, MAX = 1). --crop compares the pixel rectangle\n"
+    "  [x0,x1) x [y0,y1). --heatmap writes dE as a colour ramp (black 0 .. red >= DE, default 10).\n";
+
+std::string jsonString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if ((unsigned char)c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
+      o += buf;
+    } else {
+      o += c;
+    }
+  }
+  return o + "\"";
+}
+
+bool parseInt(const char* s, int& out) {
+  char* end = nullptr;
+  long v = std::strtol(s, &end, 10);
+  if (!end || *end || end == s) return false;
+  out = int(v);
+  return true;
+}
+
+class CompareCommand : public Command {
+ public:
+  int run(int argc, char** argv) override {
+    std::string a, b, heatmap;
+    bool json = false;
+    float heatMax = 10.0f;
+    CropRect crop;
+    for (int i = 1; i < argc; ++i) {
+      std::string arg = argv[i];
+      if (arg == "--json") {
+        json = true;
+      } else if (arg == "--heatmap" && i + 1 < argc) {
+        heatmap = argv[++i];
+      } else if (arg == "--heatmap-max" && i + 1 < argc) {
+        char* end = nullptr;
+        heatMax = std::strtof(argv[++i], &end);
+        if (!end || *end || !(heatMax > 0)) return usage("--heatmap-max needs a positive number");
+      } else if (arg == "--crop" && i + 4 < argc) {
+        crop.enabled = true;
+        if (!parseInt(argv[i + 1], crop.x0) || !parseInt(argv[i + 2], crop.y0) || !parseInt(argv[i + 3], crop.x1) ||
+            !parseInt(argv[i + 4], crop.y1))
+          return usage("--crop needs four integers x0 y0 x1 y1");
+        i += 4;
+      } else if (arg == "-h" || arg == "--help") {
+        std::fputs(kUsage, stdout);
+        return 0;
+      } else if (!arg.empty() && arg[0] == '-') {
+        return usage("unknown or incomplete option '" + arg + "'");
+      } else if (a.empty()) {
+        a = arg;
+      } else if (b.empty()) {
+        b = arg;
+      } else {
+        return usage("too many file names");
+      }
+    }
+    if (b.empty()) return usage("two images are needed");
+    try {
+      Image ia = readImage(a), ib = readImage(b);
+      CompareResult r;
+      try {
+        r = compareImages(ia, ib, crop);
+      } catch (const Error& e) {
+        fail(a + " vs " + b + ": " + e.what());
+      }
+      if (!heatmap.empty()) writeImage(heatmap, deltaEHeatmap(r.deltaE, heatMax));
+      if (json) {
+        std::printf("{\"a\": %s, \"b\": %s, \"width\": %d, \"height\": %d, \"pixels\": %zu, ", jsonString(a).c_str(),
+                    jsonString(b).c_str(), r.width, r.height, r.pixels);
+        if (crop.enabled) std::printf("\"crop\": [%d, %d, %d, %d], ", crop.x0, crop.y0, crop.x1, crop.y1);
+        std::printf("\"mean_delta_e\": %.6g, \"max_delta_e\": %.6g, \"max_delta_e_at\": [%d, %d], \"rmse\": %.6g, ",
+                    r.meanDeltaE, r.maxDeltaE, r.maxX, r.maxY, r.rmse);
+        if (std::isfinite(r.psnr))
+          std::printf("\"psnr\": %.6g", r.psnr);
+        else
+          std::printf("\"psnr\": null");
+        if (!heatmap.empty()) std::printf(", \"heatmap\": %s", jsonString(heatmap).c_str());
+        std::printf("}\n");
+      } else {
+        std::printf("%s vs %s: %dx%d pixels", a.c_str(), b.c_str(), r.width, r.height);
+        if (crop.enabled) std::printf(" (crop %d %d %d %d)", crop.x0, crop.y0, crop.x1, crop.y1);
+        std::printf("\n  mean dE76  %.4f\n  max dE76   %.4f at (%d, %d)\n  RMSE       %.6f\n", r.meanDeltaE, r.maxDeltaE,
+                    r.maxX, r.maxY, r.rmse);
+        if (std::isfinite(r.psnr))
+          std::printf("  PSNR       %.2f dB\n", r.psnr);
+        else
+          std::printf("  PSNR       inf (identical)\n");
+        if (!heatmap.empty()) std::printf("  heat map   %s (red >= %g dE)\n", heatmap.c_str(), heatMax);
+      }
+      return 0;
+    } catch (const Error& e) {
+      std::fprintf(stderr, "hydra-fourier compare: %s\n", e.what());
+      return 1;
+    }
+  }
+
+ private:
+  static int usage(const std::string& msg) {
+    std::fprintf(stderr, "hydra-fourier compare: %s\n%s", msg.c_str(), kUsage);
+    return 2;
+  }
+};
+
+}  // namespace
+
+HF_REGISTER_COMMAND(CompareCommand, "compare", "colour difference of two images (mean/max dE76, PSNR, RMSE, heat map)");
+
+}  // namespace hf
