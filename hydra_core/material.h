@@ -59,6 +59,9 @@ class Material {
   // produced wi when wi came from sample() (required for delta lobes), else nullptr.
   virtual void eval(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
                     const SpectralQuery& q, float* out) const = 0;
+  // Emission defined by the material itself (hydra_material <emission>), or nullptr. The surface's
+  // radiance is provided by the area light tied to the mesh; this only exposes the parameter.
+  virtual const SpectralParam* emission() const { return nullptr; }
 };
 
 class Scene;

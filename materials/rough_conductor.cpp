@@ -1,0 +1,134 @@
+// `rough_conductor` material (HydraCore3): <bsdf type="ggx"/>, <alpha/> or <alpha_u/>+<alpha_v/>,
+// <eta/> and <k/> (values, RGB or spectra), optional <reflectance/> tint.
+//   f(wo, wi) cos(theta_i) = tint * F(wo.m; eta + i k) * D(m) G2(wo, wi) / (4 cos(theta_o))
+// with the exact complex Fresnel per channel / wavelength (MATH.md §8.3), anisotropic GGX with
+// Smith height-correlated masking-shadowing, and visible-normal sampling (Heitz 2018).
+// max(alpha_u, alpha_v) < 1e-3 is a perfect mirror (delta lobe, kSpecular).
+// Two-sided like HydraCore3: the normal is flipped to wo's side.
+#include <algorithm>
+#include <cmath>
+
+#include "hydra_core/error.h"
+#include "hydra_core/material.h"
+#include "materials/fresnel.h"
+#include "materials/microfacet.h"
+#include "materials/sampling_util.h"
+
+namespace hf {
+
+namespace {
+
+float readAlpha(MaterialInput& in, const std::string& path, float def) {
+  float a = in.getFloat(path, def);
+  if (!(a > 0.0f && a <= 1.0f))
+    fail(in.loc(path), "rough_conductor '" + in.name() + "': " + path + " = " + std::to_string(a) +
+                           " is outside (0, 1] (use a value such as 1e-4 for a mirror)");
+  return a;
+}
+
+class RoughConductor final : public Material {
+ public:
+  explicit RoughConductor(MaterialInput& in) {
+    std::string bsdf = in.getAttr("bsdf", "type", "ggx");
+    if (bsdf != "ggx")
+      fail(in.loc("bsdf"), "rough_conductor '" + in.name() + "': unsupported bsdf type '" + bsdf +
+                               "'; valid choices are: ggx");
+    float au, av;
+    if (in.has("alpha_u") || in.has("alpha_v")) {
+      if (in.has("alpha"))
+        fail(in.loc("alpha"), "rough_conductor '" + in.name() +
+                                  "': give either alpha or alpha_u/alpha_v, not both");
+      au = readAlpha(in, "alpha_u", 0.1f);
+      av = in.has("alpha_v") ? readAlpha(in, "alpha_v", au) : au;
+    } else {
+      au = av = readAlpha(in, "alpha", 0.1f);
+    }
+    ggx_ = GGX(au, av);
+    // Defaults (documented in docs/MATERIALS.md): eta = 1.5, k = 1, the stand-in values of
+    // HydraCore3's spectral_cornell_conductor.xml.
+    eta_ = in.getSpectral("eta", SpectralParam::constant(1.5f), RGBUsage::Unbounded);
+    k_ = in.getSpectral("k", SpectralParam::constant(1.0f), RGBUsage::Unbounded);
+    hasTint_ = in.has("reflectance");
+    if (hasTint_) tint_ = in.getSpectral("reflectance", SpectralParam::constant(1.0f), RGBUsage::Albedo);
+  }
+  std::string typeName() const override { return "rough_conductor"; }
+  uint32_t flags() const override { return kReflection | (ggx_.effectivelySmooth() ? kSpecular : kGlossy); }
+
+  bool sample(const ShadingContext& sc, const Vec3& wo, float uc, Vec2 u, float heroLambda,
+              BSDFSample& s) const override {
+    Frame f;
+    if (!twoSidedFrame(sc, wo, f)) return false;
+    Vec3 lo = f.toLocal(wo);
+    if (!(lo.z > 0)) return false;
+    s.lobe = 0;
+    s.eta = 1;
+    s.wavelengthDependentDirection = false;
+    if (ggx_.effectivelySmooth()) {
+      s.wi = normalize(f.toWorld(Vec3(-lo.x, -lo.y, lo.z)));
+      s.pdf = 1.0f;
+      s.flags = kReflection | kSpecular;
+      return true;
+    }
+    Vec3 m = ggx_.sampleVisibleNormal(lo, u);
+    if (!(dot(lo, m) > 0)) return false;
+    Vec3 li = reflectAbout(lo, m);
+    if (!(li.z > 0)) return false;
+    float p = ggx_.reflectionPdf(lo, li);
+    if (!(p > 0) || !std::isfinite(p)) return false;
+    s.wi = normalize(f.toWorld(li));
+    s.pdf = p;
+    s.flags = kReflection | kGlossy;
+    return true;
+  }
+
+  float pdf(const ShadingContext& sc, const Vec3& wo, const Vec3& wi) const override {
+    if (ggx_.effectivelySmooth()) return 0.0f;
+    Frame f;
+    if (!twoSidedFrame(sc, wo, f)) return 0.0f;
+    return ggx_.reflectionPdf(f.toLocal(wo), f.toLocal(wi));
+  }
+
+  void eval(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
+            const SpectralQuery& q, float* out) const override {
+    int n = channelCount(q);
+    fillChannels(out, n, 0.0f);
+    Frame f;
+    if (!twoSidedFrame(sc, wo, f)) return;
+    Vec3 lo = f.toLocal(wo), li = f.toLocal(wi);
+    if (!(lo.z > 0) || !(li.z > 0)) return;
+    float geom, cosF;
+    if (ggx_.effectivelySmooth()) {
+      if (!s || !(s->flags & kSpecular)) return;  // a delta lobe has no value for other directions
+      geom = 1.0f;                               // value / pdf(=1) = F
+      cosF = lo.z;
+    } else {
+      geom = ggx_.reflectionTerm(lo, li);
+      if (!(geom > 0)) return;
+      cosF = dot(lo, halfVector(lo, li));
+    }
+    ChannelBuffer eta(n), k(n);
+    eta_.eval(sc.uv, q, eta.data());
+    k_.eval(sc.uv, q, k.data());
+    for (int i = 0; i < n; ++i) out[i] = geom * fresnelConductor(cosF, eta[i], k[i]);
+    if (hasTint_) {
+      ChannelBuffer t(n);
+      tint_.eval(sc.uv, q, t.data());
+      for (int i = 0; i < n; ++i) out[i] *= std::clamp(t[i], 0.0f, 1.0f);
+    }
+    sanitizeChannels(out, n);
+  }
+
+  const GGX& distribution() const { return ggx_; }
+
+ private:
+  GGX ggx_;
+  SpectralParam eta_, k_, tint_;
+  bool hasTint_ = false;
+};
+
+}  // namespace
+
+HF_REGISTER_MATERIAL(RoughConductor, "rough_conductor",
+                     "GGX rough conductor, exact complex Fresnel (eta, k), VNDF sampling");
+
+}  // namespace hf

@@ -1,0 +1,97 @@
+// Small helpers shared by the material plugins: the two-sided local shading frame, cosine-weighted
+// hemisphere sampling, per-channel scratch buffers and output sanitising.
+#pragma once
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "hydra_core/material.h"
+#include "hydra_core/math.h"
+
+namespace hf {
+
+// Number of channels a SpectralQuery asks for (RGB: always 3).
+inline int channelCount(const SpectralQuery& q) { return q.domain == SpectralQuery::RGB ? 3 : q.n; }
+
+// Scratch storage for n channels: on the stack up to kStack channels, on the heap beyond.
+class ChannelBuffer {
+ public:
+  static constexpr int kStack = 32;
+  explicit ChannelBuffer(int n) {
+    if (n > kStack) {
+      heap_.resize(size_t(n));
+      p_ = heap_.data();
+    } else {
+      p_ = stack_;
+    }
+  }
+  ChannelBuffer(const ChannelBuffer&) = delete;
+  ChannelBuffer& operator=(const ChannelBuffer&) = delete;
+  float* data() { return p_; }
+  float& operator[](int i) { return p_[i]; }
+
+ private:
+  float stack_[kStack];
+  std::vector<float> heap_;
+  float* p_;
+};
+
+inline void fillChannels(float* out, int n, float v) {
+  for (int i = 0; i < n; ++i) out[i] = v;
+}
+// BSDF values are finite and non-negative: anything else (NaN, Inf, negative) becomes 0.
+inline void sanitizeChannels(float* out, int n) {
+  for (int i = 0; i < n; ++i)
+    if (!(out[i] >= 0.0f && out[i] < std::numeric_limits<float>::infinity())) out[i] = 0.0f;
+}
+
+inline bool isUnitish(const Vec3& v) {
+  float l2 = dot(v, v);
+  return std::isfinite(l2) && std::abs(l2 - 1.0f) < 1e-2f;
+}
+
+// The shading frame of sc, flipped to the side of wo (two-sided shading as in HydraCore3: the normal
+// faces the viewer). Flipping n and t together keeps the frame right-handed and the tangent s (the
+// alpha_u direction) unchanged. A degenerate shading normal falls back to the geometric normal, a
+// degenerate tangent frame is rebuilt from the normal. Returns false if no usable normal exists or
+// wo lies in the tangent plane (or is not finite).
+inline bool twoSidedFrame(const ShadingContext& sc, const Vec3& wo, Frame& f) {
+  f = sc.frame;
+  if (!isUnitish(f.n)) {
+    Vec3 n = isUnitish(sc.ns) ? sc.ns : sc.ng;
+    if (!isUnitish(n)) return false;
+    f = Frame::fromNormal(normalize(n));
+  } else if (!isUnitish(f.s) || !isUnitish(f.t) || std::abs(dot(f.s, f.n)) > 1e-2f) {
+    f = Frame::fromNormalTangent(normalize(f.n), f.s);
+  }
+  float c = dot(wo, f.n);
+  if (!std::isfinite(c) || c == 0.0f) return false;
+  if (c < 0) {
+    f.n = -f.n;
+    f.t = -f.t;
+  }
+  return true;
+}
+
+// Cosine-weighted hemisphere sample (Malley's method on Shirley's concentric disk mapping); local z up.
+inline Vec3 sampleCosineHemisphere(Vec2 u) {
+  float a = 2.0f * u.x - 1.0f, b = 2.0f * u.y - 1.0f;
+  float r = 0, phi = 0;
+  if (a != 0 || b != 0) {
+    if (std::abs(a) > std::abs(b)) {
+      r = a;
+      phi = (kPi / 4) * (b / a);
+    } else {
+      r = b;
+      phi = (kPi / 2) - (kPi / 4) * (a / b);
+    }
+  }
+  float x = r * std::cos(phi), y = r * std::sin(phi);
+  return {x, y, safeSqrt(1.0f - x * x - y * y)};
+}
+inline float cosineHemispherePdf(float cosTheta) { return cosTheta > 0 ? cosTheta * kInvPi : 0.0f; }
+
+// Mirror reflection of w about the unit normal n (both pointing away from the surface).
+inline Vec3 reflectAbout(const Vec3& w, const Vec3& n) { return n * (2.0f * dot(w, n)) - w; }
+
+}  // namespace hf
