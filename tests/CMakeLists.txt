@@ -22,3 +22,8 @@ foreach(dir ${HF_TEST_DIRS})
     endif()
   endif()
 endforeach()
+
+# tests_core runs the hydra-fourier executable (tests/core/test_cli.cpp): build it first.
+if(TARGET tests_core AND TARGET hydra-fourier)
+  add_dependencies(tests_core hydra-fourier)
+endif()

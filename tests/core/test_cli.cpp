@@ -1,0 +1,205 @@
+// The hydra-fourier executable, run as a user would (std::system): plugin listing, HydraCore3 command
+// lines, errors with exit status and message, no output written on failure, the embedded scene.
+// Tests that need a component which is not registered yet (per --list-plugins) skip with a message.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "hydra_core/image.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kExe = HF_BINARY_DIR "/tools/hydra-fourier";
+const std::string kSrc = HF_SOURCE_DIR;
+
+struct Result {
+  int status = -1;  // exit status
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kExe)) GTEST_SKIP() << "hydra-fourier is not built (" << kExe << ")";
+    dir_ = fs::temp_directory_path() / ("hf_test_cli_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    if (!dir_.empty()) fs::remove_all(dir_, ec);
+  }
+  // Runs the executable with args (already shell-quoted where needed) in the temporary folder.
+  Result run(const std::string& args) {
+    Result r;
+    std::string cmd = "cd " + quote(dir_.string()) + " && " + quote(kExe) + " " + args + " >" +
+                      quote((dir_ / "stdout.txt").string()) + " 2>" + quote((dir_ / "stderr.txt").string());
+    int s = std::system(cmd.c_str());
+    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+    r.out = slurp(dir_ / "stdout.txt");
+    r.err = slurp(dir_ / "stderr.txt");
+    return r;
+  }
+  // Whether --list-plugins names `name` (an integrator, material, light or command).
+  bool hasPlugin(const std::string& name) {
+    static std::string listing;
+    if (listing.empty()) listing = run("--list-plugins").out;
+    return listing.find("\n  " + name + " ") != std::string::npos;
+  }
+  fs::path dir_;
+};
+
+#define REQUIRE_PLUGIN(name)                                                                   \
+  do {                                                                                         \
+    if (!hasPlugin(name)) GTEST_SKIP() << "'" << name << "' is not registered yet (skipping)"; \
+  } while (0)
+
+const std::string kSmall = " -spp 1 -width 16 -height 12 --quiet ";
+
+}  // namespace
+
+TEST_F(CliTest, ListPluginsPrintsEveryRegistry) {
+  Result r = run("--list-plugins");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* section : {"integrators:", "materials:", "lights:", "commands:"})
+    EXPECT_NE(r.out.find(section), std::string::npos) << section << "\n" << r.out;
+  for (const char* name : {"rgb", "spectral", "spec32", "diffuse", "area", "point", "sky"})
+    if (hasPlugin(name)) SUCCEED();
+    else ADD_FAILURE() << "'" << name << "' missing from --list-plugins:\n" << r.out;
+}
+
+TEST_F(CliTest, HelpListsOptionsAndCommands) {
+  Result r = run("--help");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* s : {"-in FILE", "-out FILE", "-spp N", "-integrator NAME", "-D name=value", "--spectral",
+                        "-scn_dir", "-gamma", "--threads", "commands:"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+}
+
+TEST_F(CliTest, UnknownIntegratorFailsNamingTheChoices) {
+  Result r = run("-integrator no_such_integrator -out x.png" + kSmall);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("unknown integrator 'no_such_integrator'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mispt"), std::string::npos) << r.err;
+  if (hasPlugin("spectral")) EXPECT_NE(r.err.find("spectral"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+}
+
+TEST_F(CliTest, UnknownParameterFailsNamingTheValidOnes) {
+  REQUIRE_PLUGIN("spectral");
+  Result r = run("-D no_such_param=3 -out x.png" + kSmall);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("command line: unknown parameter 'no_such_param' for integrator 'spectral'"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mode"), std::string::npos) << r.err;  // the valid names are listed
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+  // A bad value of a known parameter fails too, naming the choices.
+  r = run("-D mode=bogus -out x.png" + kSmall);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("naivept"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, MissingSceneFailsAndLeavesExistingOutputUntouched) {
+  {
+    std::ofstream f(dir_ / "keep.png");
+    f << "previous image";
+  }
+  Result r = run("-in no_such_scene.xml -out keep.png" + kSmall);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err.rfind("hydra-fourier: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("no_such_scene.xml"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir_ / "keep.png"), "previous image");
+}
+
+TEST_F(CliTest, BadCommandLinesAreUsageErrors) {
+  for (const char* args : {"-spp", "-spp abc", "-spp 0", "--no-such-option", "-out x.tiff", "-D novalue",
+                           "-channels 7", "-gamma dark", "a.xml b.xml"}) {
+    Result r = run(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("--help"), std::string::npos) << args << ": " << r.err;
+  }
+}
+
+TEST_F(CliTest, RendersTheEmbeddedSceneIntoTheWorkingFolder) {
+  REQUIRE_PLUGIN("spectral");
+  // No -in: the built-in scene, default output name in the current folder (the source tree is not read).
+  Result r = run("-spp 1 -width 16 -height 12");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::exists(dir_ / "hydra_fourier_default.png")) << r.out;
+  EXPECT_NE(r.out.find("hydra_fourier_default.png"), std::string::npos) << r.out;  // says where
+  for (const char* s : {"samples/s", "rays/s", "peak memory", "integrator"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+  hf::Image img = hf::readImage((dir_ / "hydra_fourier_default.png").string());
+  EXPECT_EQ(img.width, 16);
+  EXPECT_EQ(img.height, 12);
+  // The same scene by its virtual path, to EXR.
+  r = run("-in '<embedded>/cornell/cornell.xml' -out e.exr" + kSmall);
+  ASSERT_EQ(r.status, 0) << r.err;
+  img = hf::readImage((dir_ / "e.exr").string());
+  EXPECT_EQ(img.width, 16);
+  EXPECT_EQ(img.height, 12);
+  EXPECT_GE(img.channels, 3);
+}
+
+TEST_F(CliTest, HydraCore3CommandLineWorksUnchanged) {
+  REQUIRE_PLUGIN("spectral");
+  REQUIRE_PLUGIN("rough_conductor");
+  const std::string scene = kSrc + "/scenes/hydracore3/test_spectral/spectral_cornell_conductor.xml";
+  Result r = run("-in " + quote(scene) + " -out z_out.png -integrator mispt -spp 1 -width 16 -height 16 " +
+              "-scn_dir " + quote(kSrc + "/scenes/hydracore3") + " --spectral -gamma 2.2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "z_out.png"));
+  EXPECT_NE(r.out.find("mispt"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, IntegratorOptionReplacesTheSceneType) {
+  REQUIRE_PLUGIN("rgb");
+  Result r = run("-integrator rgb -spp 1 -width 8 -height 8 -out r.exr --threads 1 --seed 7");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("integrator   rgb"), std::string::npos) << r.out;
+  r = run("-integrator naivept -spp 1 -width 8 -height 8 -out n.exr");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("naivept"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, ValidateAcceptsAGoodSceneAndRejectsABrokenOne) {
+  REQUIRE_PLUGIN("validate");
+  Result r = run("validate " + quote(kSrc + "/scenes/cornell/cornell.xml"));
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  // Broken: a copy of the scene whose mesh file does not exist.
+  std::string xml = slurp(kSrc + "/scenes/cornell/cornell.xml");
+  size_t at = xml.find("meshes/boxes.vsgf");
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, std::string("meshes/boxes.vsgf").size(), "meshes/missing.vsgf");
+  fs::copy(kSrc + "/scenes/cornell/spd", dir_ / "spd");
+  fs::copy(kSrc + "/scenes/cornell/meshes", dir_ / "meshes");
+  {
+    std::ofstream f(dir_ / "broken.xml");
+    f << xml;
+  }
+  r = run("validate broken.xml");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE((r.out + r.err).find("missing.vsgf"), std::string::npos) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("broken.xml:"), std::string::npos) << "file:line expected: " << r.out << r.err;
+}
