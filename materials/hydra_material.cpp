@@ -164,7 +164,7 @@ class HydraMaterial final : public Material {
     if (!(lo.z > 0) || !(li.z > 0)) return;
     ChannelBuffer rs(n);
     if (hasCoat_) {
-      coat_.eval(sc.uv, q, rs.data());
+      evalParam(coat_, sc.uv, q, rs.data());
       for (int i = 0; i < n; ++i) rs[i] = std::clamp(rs[i], 0.0f, 1.0f);
     } else {
       fillChannels(rs.data(), n, 0.0f);

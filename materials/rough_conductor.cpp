@@ -107,12 +107,12 @@ class RoughConductor final : public Material {
       cosF = dot(lo, halfVector(lo, li));
     }
     ChannelBuffer eta(n), k(n);
-    eta_.eval(sc.uv, q, eta.data());
-    k_.eval(sc.uv, q, k.data());
+    evalParam(eta_, sc.uv, q, eta.data());
+    evalParam(k_, sc.uv, q, k.data());
     for (int i = 0; i < n; ++i) out[i] = geom * fresnelConductor(cosF, eta[i], k[i]);
     if (hasTint_) {
       ChannelBuffer t(n);
-      tint_.eval(sc.uv, q, t.data());
+      evalParam(tint_, sc.uv, q, t.data());
       for (int i = 0; i < n; ++i) out[i] *= std::clamp(t[i], 0.0f, 1.0f);
     }
     sanitizeChannels(out, n);

@@ -36,6 +36,17 @@ class ChannelBuffer {
   float* p_;
 };
 
+// SpectralParam::eval with the query normalised: an RGB query always asks for 3 channels (some
+// callers leave q.n at 0 in the RGB domain).
+inline void evalParam(const SpectralParam& p, Vec2 uv, const SpectralQuery& q, float* out) {
+  if (q.domain == SpectralQuery::RGB && q.n != 3) {
+    SpectralQuery q3{SpectralQuery::RGB, nullptr, 3};
+    p.eval(uv, q3, out);
+  } else {
+    p.eval(uv, q, out);
+  }
+}
+
 inline void fillChannels(float* out, int n, float v) {
   for (int i = 0; i < n; ++i) out[i] = v;
 }

@@ -451,3 +451,78 @@ TEST(Materials, ChiSquareRejectsAWrongSampler) {
 
 }  // namespace
 }  // namespace hf
+
+namespace hf {
+namespace {
+
+// Non-constant spectra: per-wavelength Fresnel from tabulated eta/k, RGB albedo, textures.
+TEST(MaterialsSpectral, ConductorUsesTabulatedEtaKPerWavelength) {
+  auto eta = std::make_shared<TabulatedSpectrum>(std::vector<float>{400, 500, 600, 700},
+                                                 std::vector<float>{1.2f, 0.9f, 0.3f, 0.2f});
+  auto k = std::make_shared<TabulatedSpectrum>(std::vector<float>{400, 500, 600, 700},
+                                               std::vector<float>{2.0f, 2.4f, 3.0f, 4.0f});
+  FakeMaterialInput in;
+  in.set("alpha", 1e-4f).setSpectral("eta", SpectralParam::spectrum(eta)).setSpectral("k", SpectralParam::spectrum(k));
+  auto m = make("rough_conductor", in);
+  ShadingContext sc = test::makeContext();
+  Vec3 wo = test::dirFrom(sc, 0.5f, 0.7f);
+  BSDFSample s;
+  ASSERT_TRUE(m->sample(sc, wo, 0.5f, Vec2(0.5f, 0.5f), 550, s));
+  const float lambdas[] = {400, 450, 600, 700};
+  SpectralQuery q{SpectralQuery::Wavelengths, lambdas, 4};
+  float out[4];
+  m->eval(sc, wo, s.wi, &s, q, out);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(out[i] / s.pdf, fresnelConductor(0.5f, eta->eval(lambdas[i]), k->eval(lambdas[i])), 1e-5f) << i;
+}
+
+TEST(MaterialsSpectral, DiffuseRGBAlbedo) {
+  FakeMaterialInput in;
+  in.set("reflectance", Vec3(0.8f, 0.4f, 0.1f));
+  auto m = make("diffuse", in);
+  ShadingContext sc = test::makeContext();
+  Vec3 wo = test::dirFrom(sc, 0.9f, 0.0f), wi = test::dirFrom(sc, 0.6f, 1.0f);
+  SpectralQuery rgb{SpectralQuery::RGB, nullptr, 3};
+  float out[3];
+  m->eval(sc, wo, wi, nullptr, rgb, out);
+  EXPECT_NEAR(out[0], 0.8f * 0.6f / kPi, 1e-3f);
+  EXPECT_NEAR(out[1], 0.4f * 0.6f / kPi, 1e-3f);
+  EXPECT_NEAR(out[2], 0.1f * 0.6f / kPi, 1e-3f);
+  // RGB query with n left at 0: still 3 channels.
+  SpectralQuery rgb0{SpectralQuery::RGB, nullptr, 0};
+  float out0[3] = {-1, -1, -1};
+  m->eval(sc, wo, wi, nullptr, rgb0, out0);
+  EXPECT_NEAR(out0[1], out[1], 1e-7f);
+  // Upsampled spectrum: a reflectance in [0, 1] at every wavelength, reddish.
+  const float lambdas[] = {450, 550, 650};
+  SpectralQuery wl{SpectralQuery::Wavelengths, lambdas, 3};
+  float s[3];
+  m->eval(sc, wo, wi, nullptr, wl, s);
+  for (float v : s) {
+    EXPECT_GE(v, 0.0f);
+    EXPECT_LE(v, 0.6f / kPi + 1e-6f);
+  }
+  EXPECT_GT(s[2], s[0]);
+}
+
+TEST(MaterialsSpectral, TexturedHydraDiffuse) {
+  auto tex = std::make_shared<Texture>(2, 2, std::vector<Vec4>(4, Vec4{0.5f, 0.25f, 1.0f, 1.0f}), "flat");
+  TextureRef ref;
+  ref.texture = tex;
+  SpectralParam p = SpectralParam::rgb(Vec3(1.0f, 1.0f, 1.0f), RGBUsage::Albedo);
+  p.setTexture(ref);
+  FakeMaterialInput in;
+  in.setAttr("diffuse", "brdf_type", "lambert").setSpectral("diffuse/color", p);
+  auto m = make("hydra_material", in);
+  ShadingContext sc = test::makeContext();
+  Vec3 wo = test::dirFrom(sc, 0.9f, 0.0f), wi = test::dirFrom(sc, 1.0f, 0.0f);
+  SpectralQuery rgb{SpectralQuery::RGB, nullptr, 3};
+  float out[3];
+  m->eval(sc, wo, wi, nullptr, rgb, out);
+  EXPECT_NEAR(out[0] * kPi, 0.5f, 2e-3f);
+  EXPECT_NEAR(out[1] * kPi, 0.25f, 2e-3f);
+  EXPECT_NEAR(out[2] * kPi, 1.0f, 2e-3f);
+}
+
+}  // namespace
+}  // namespace hf
