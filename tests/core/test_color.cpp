@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <string>
 
 #include "hydra_core/color.h"
 
@@ -169,4 +171,47 @@ TEST(Color, UnboundedAndIlluminant) {
   // Negative inputs are clamped to 0 (no negative spectra).
   RGBSpectrum neg = rgbToSpectrum(Vec3(-1.0f, 0.5f, 0.5f), RGBUsage::Unbounded);
   for (float l = 360; l <= 830; l += 10) EXPECT_GE(neg.eval(l), 0.0f);
+}
+
+// The embedded arrays equal the CSV data they were generated from (scripts/gen_cie_data.py).
+TEST(Color, EmbeddedTablesMatchData) {
+  const std::string cmf = std::string(HF_SOURCE_DIR) + "/data/spectra/cmf/cie1931_2deg_xyz_1nm.csv";
+  TabulatedSpectrum x = loadCsvSpectrum(cmf, "xbar"), y = loadCsvSpectrum(cmf, "ybar"), z = loadCsvSpectrum(cmf, "zbar");
+  TabulatedSpectrum d =
+      loadCsvSpectrum(std::string(HF_SOURCE_DIR) + "/data/spectra/illuminants/cie_std_illum_D65_1nm.csv", "D65");
+  for (int i = 0; i < kCieCount; ++i) {
+    float l = kLambdaMin + float(i);
+    EXPECT_EQ(cieX()[i], x.eval(l)) << l;
+    EXPECT_EQ(cieY()[i], y.eval(l)) << l;
+    EXPECT_EQ(cieZ()[i], z.eval(l)) << l;
+    EXPECT_EQ(cieD65()[i], d.eval(l)) << l;
+  }
+}
+
+// Every table node (every 3rd x/y node, all z nodes, all three slices) through the float run-time
+// look-up, measured with the 1 nm sum: ΔE76 < 0.5.
+TEST(Color, SigmoidTableNodesAt1nm) {
+  const int res = 64;
+  auto ss = [](double t) { return t * t * (3 - 2 * t); };
+  double maxE = 0, sum = 0;
+  int n = 0;
+  for (int l = 0; l < 3; ++l)
+    for (int k = 1; k < res; ++k)
+      for (int j = 0; j < res; j += 3)
+        for (int i = 0; i < res; i += 3) {
+          float zv = float(ss(ss(double(k) / (res - 1))));
+          Vec3 rgb;
+          rgb[l] = zv;
+          rgb[(l + 1) % 3] = zv * float(i) / (res - 1);
+          rgb[(l + 2) % 3] = zv * float(j) / (res - 1);
+          SigmoidPoly p = rgbToSigmoid(rgb);
+          Vec3 lab = xyzToLab(reflectanceXYZ([&](float w) { return p.eval(w); }));
+          float e = deltaE76(lab, xyzToLab(linearSRGBToXYZ(rgb)));
+          maxE = std::max(maxE, double(e));
+          sum += e;
+          ++n;
+        }
+  std::printf("table nodes: %d colours, max dE76 %.3f mean %.4f\n", n, maxE, sum / n);
+  EXPECT_LT(maxE, 0.5);
+  EXPECT_LT(sum / n, 0.1);
 }
