@@ -14,7 +14,12 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#define HF_FOURIER_SSE 1
+#endif
 
 namespace hf::fourier {
 
@@ -34,12 +39,14 @@ constexpr int paddedSize(int n) { return (n + 3) & ~3; }
 
 // A runtime-size coefficient vector with fixed capacity (no heap): usable on the hot path.
 // Convention P (see top of file). T = float for transport, double for projection / tables.
-// Invariant: c[n .. paddedSize(n)) are zero (the fixed-size kernels read whole groups of 4);
-// entries beyond paddedSize(n) are unspecified and never read.
+// Invariant: c[n .. paddedSize(n) + 4) are zero (the fixed-size kernels read whole groups of 4
+// and one group beyond); entries further out are unspecified and never read. Every function of
+// this library keeps it; code that fills c[] by hand must start from BasicCoeffs(n) / resize(n)
+// (which zero everything) and write only c[0..n).
 template <class T>
 struct BasicCoeffs {
   static constexpr char kConvention = 'P';
-  alignas(32) T c[kMaxCoeffs];
+  alignas(32) T c[kMaxCoeffs + 4];
   int n = 0;
 
   BasicCoeffs() = default;  // n = 0; storage uninitialised (cheap to declare on the hot path)
@@ -59,7 +66,11 @@ struct BasicCoeffs {
   void resize(int size) {
     assert(size >= 1 && size <= kMaxCoeffs);
     n = size;
-    std::memset(c, 0, sizeof(T) * paddedSize(size));
+    std::memset(c, 0, sizeof(T) * (paddedSize(size) + 4));
+  }
+  // Re-establishes the invariant after c[n..) was written (e.g. by a padded-width kernel).
+  void zeroTail() {
+    for (int k = n; k < paddedSize(n) + 4; ++k) c[k] = T(0);
   }
   int size() const { return n; }
   int degree() const { return n - 1; }  // M
@@ -119,6 +130,7 @@ BasicCoeffs<T> operator+(const BasicCoeffs<T>& a, const BasicCoeffs<T>& b) {
   if (a.n == b.n) {
     r.n = a.n;
     for (int k = 0; k < paddedSize(a.n); ++k) r.c[k] = a.c[k] + b.c[k];
+    r.zeroTail();
     return r;
   }
   r.resize(std::max(a.n, b.n));
@@ -129,7 +141,7 @@ BasicCoeffs<T> operator+(const BasicCoeffs<T>& a, const BasicCoeffs<T>& b) {
 template <class T>
 BasicCoeffs<T> operator-(const BasicCoeffs<T>& a, const BasicCoeffs<T>& b) {
   BasicCoeffs<T> nb = b;
-  for (int k = 0; k < paddedSize(nb.n); ++k) nb.c[k] = -nb.c[k];
+  for (int k = 0; k < nb.n; ++k) nb.c[k] = -nb.c[k];
   return a + nb;
 }
 template <class T>
@@ -137,6 +149,7 @@ BasicCoeffs<T> operator*(const BasicCoeffs<T>& a, T s) {  // scale (NOT a spectr
   BasicCoeffs<T> r;
   r.n = a.n;
   for (int k = 0; k < paddedSize(a.n); ++k) r.c[k] = a.c[k] * s;
+  r.zeroTail();
   return r;
 }
 template <class T>
@@ -145,7 +158,7 @@ BasicCoeffs<T> operator*(T s, const BasicCoeffs<T>& a) { return a * s; }
 template <class T>
 void addScaled(BasicCoeffs<T>& acc, const BasicCoeffs<T>& a, T s) {
   assert(acc.n == a.n);
-  for (int k = 0; k < paddedSize(a.n); ++k) acc.c[k] += s * a.c[k];
+  for (int k = 0; k < a.n; ++k) acc.c[k] += s * a.c[k];
 }
 // Affine blend (1 − w)·a + w·constant(v): Schlick-type Fresnel in coefficient space (MATH §8.1).
 template <class T>
@@ -181,12 +194,60 @@ inline void productFixed(const T* __restrict a, const T* __restrict b, T* __rest
   for (int k = 0; k < N; ++k) p[k] = acc[k];
 }
 
+#if HF_FOURIER_SSE
+// Hand-scheduled SSE2 kernel for float (x86-64 baseline; no -march needed). Output packet v holds
+// k = 4v..4v+3. Every operand slice is read straight from b (no temporary array, so no
+// store-to-load forwarding stalls):
+//   lo = b_{|k−j|}: offset o = 4v − j ≥ 0: load b[o..o+3]; o = −1..−3: one shuffle of b[0..3];
+//        o < −3: load b[−o−3..−o] and reverse;
+//   hi = b_{k+j}: load b[4v+j..]; skipped when 4v + j > M (all zero), so it reads at most up to
+//        index N + 2 (zero by the padding invariant).
+// After unrolling every branch is resolved at compile time; a_j is broadcast once per j.
+template <int N>
+inline void productFixedSse(const float* a, const float* b, float* p) {
+  constexpr int M = N - 1, V = N / 4;
+  const __m128 B0 = _mm_loadu_ps(b);
+  __m128 acc[V];
+#pragma GCC unroll 16
+  for (int v = 0; v < V; ++v) acc[v] = _mm_mul_ps(_mm_set1_ps(a[0]), _mm_loadu_ps(b + 4 * v));
+#pragma GCC unroll 64
+  for (int j = 1; j <= M; ++j) {
+    const __m128 aj = _mm_set1_ps(a[j]);
+#pragma GCC unroll 16
+    for (int v = 0; v < V; ++v) {
+      const int o = 4 * v - j;
+      __m128 s;
+      if (o >= 0) s = _mm_loadu_ps(b + o);
+      else if (o == -1) s = _mm_shuffle_ps(B0, B0, _MM_SHUFFLE(2, 1, 0, 1));  // b1 b0 b1 b2
+      else if (o == -2) s = _mm_shuffle_ps(B0, B0, _MM_SHUFFLE(1, 0, 1, 2));  // b2 b1 b0 b1
+      else if (o == -3) s = _mm_shuffle_ps(B0, B0, _MM_SHUFFLE(0, 1, 2, 3));  // b3 b2 b1 b0
+      else {
+        const __m128 x = _mm_loadu_ps(b + (-o - 3));
+        s = _mm_shuffle_ps(x, x, _MM_SHUFFLE(0, 1, 2, 3));
+      }
+      if (4 * v + j <= M) s = _mm_add_ps(s, _mm_loadu_ps(b + 4 * v + j));
+      acc[v] = _mm_add_ps(acc[v], _mm_mul_ps(aj, s));
+    }
+  }
+#pragma GCC unroll 16
+  for (int v = 0; v < V; ++v) _mm_storeu_ps(p + 4 * v, acc[v]);
+}
+#endif
+
 // Dispatch on the padded size (multiple of 4, 4..64): every size has a fixed-size kernel.
 template <class T>
 inline void productPadded(const T* a, const T* b, T* p, int padded) {
   switch (padded >> 2) {
+#if HF_FOURIER_SSE
+#define HF_FOURIER_CASE(Q)                                                \
+  case Q:                                                                 \
+    if constexpr (std::is_same_v<T, float>) productFixedSse<4 * Q>(a, b, p); \
+    else productFixed<T, 4 * Q>(a, b, p);                                 \
+    break;
+#else
 #define HF_FOURIER_CASE(Q) \
   case Q: productFixed<T, 4 * Q>(a, b, p); break;
+#endif
     HF_FOURIER_CASE(1) HF_FOURIER_CASE(2) HF_FOURIER_CASE(3) HF_FOURIER_CASE(4)
     HF_FOURIER_CASE(5) HF_FOURIER_CASE(6) HF_FOURIER_CASE(7) HF_FOURIER_CASE(8)
     HF_FOURIER_CASE(9) HF_FOURIER_CASE(10) HF_FOURIER_CASE(11) HF_FOURIER_CASE(12)
@@ -214,7 +275,7 @@ inline BasicCoeffs<T> product(const BasicCoeffs<T>& a, const BasicCoeffs<T>& b) 
     r.n = n;
     detail::productPadded(ea.c, eb.c, r.c, paddedSize(n));
   }
-  for (int k = r.n; k < paddedSize(r.n); ++k) r.c[k] = T(0);  // keep the padding invariant
+  r.zeroTail();  // keep the padding invariant
   return r;
 }
 // The same, written into an existing vector (may alias neither operand... aliasing IS allowed:

@@ -49,6 +49,23 @@ class ColorMatcher {
   // Float hot path (per sample / per pixel): 3 dot products, 4-lane vectorisable.
   XYZf xyzZeroth(const Coeffs& c) const {
     const int np = paddedSize(c.n);
+#if HF_FOURIER_SSE
+    __m128 ax = _mm_setzero_ps(), ay = ax, az = ax;
+    for (int k = 0; k < np; k += 4) {
+      const __m128 v = _mm_load_ps(c.c + k);
+      ax = _mm_add_ps(ax, _mm_mul_ps(_mm_load_ps(wf_[0] + k), v));
+      ay = _mm_add_ps(ay, _mm_mul_ps(_mm_load_ps(wf_[1] + k), v));
+      az = _mm_add_ps(az, _mm_mul_ps(_mm_load_ps(wf_[2] + k), v));
+    }
+    // Horizontal sums of the three packets.
+    const __m128 s = _mm_add_ps(_mm_unpacklo_ps(ax, ay), _mm_unpackhi_ps(ax, ay));  // x02 y02 x13 y13
+    const __m128 xy = _mm_add_ps(s, _mm_movehl_ps(s, s));                           // x y . .
+    const __m128 z2 = _mm_add_ps(az, _mm_movehl_ps(az, az));
+    const __m128 z1 = _mm_add_ss(z2, _mm_shuffle_ps(z2, z2, 1));
+    alignas(16) float out[4];
+    _mm_store_ps(out, xy);
+    return {out[0], out[1], _mm_cvtss_f32(z1)};
+#else
     float ax[4] = {}, ay[4] = {}, az[4] = {};
     for (int k = 0; k < np; k += 4)
       for (int l = 0; l < 4; ++l) {
@@ -58,6 +75,7 @@ class ColorMatcher {
       }
     return {(ax[0] + ax[1]) + (ax[2] + ax[3]), (ay[0] + ay[1]) + (ay[2] + ay[3]),
             (az[0] + az[1]) + (az[2] + az[3])};
+#endif
   }
   // (a) Clenshaw reconstruction on the 1 nm grid + trapezoid.
   XYZ xyzSeries(const CoeffsD& c) const;

@@ -165,7 +165,7 @@ TEST(FourierProduct, AllSizesMatchNaiveConvolution) {
     CoeffsD p = product(a, b), ref = naiveProduct(a, b);
     ASSERT_EQ(p.n, n);
     for (int k = 0; k < n; ++k) EXPECT_NEAR(p.c[k], ref.c[k], 1e-15) << n << " " << k;
-    for (int k = n; k < paddedSize(n); ++k) EXPECT_EQ(p.c[k], 0.0);  // padding invariant
+    for (int k = n; k < paddedSize(n) + 4; ++k) EXPECT_EQ(p.c[k], 0.0);  // padding invariant
     Coeffs pf = product(a.cast<float>(), b.cast<float>());
     for (int k = 0; k < n; ++k) EXPECT_NEAR(pf.c[k], ref.c[k], 2e-6) << n << " " << k;
     CoeffsD q = product(b, a);  // commutative

@@ -1,0 +1,203 @@
+// hydra_fourier micro-benchmarks: truncated product, XYZ conversion (three methods + MESE),
+// MESE / bounded MESE prepare and evaluate, for M+1 = 4, 8, 12, 16, 24, 32.
+// Run under the build lock: flock /tmp/hf-build.lock ./build-X/bench/bench_fourier
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hydra_fourier/fourier.h"
+
+using namespace hf::fourier;
+
+namespace {
+const ColorMatcher& cie() {
+  static const ColorMatcher cm = [] {
+    std::ifstream in(std::string(HF_SOURCE_DIR) + "/data/spectra/cmf/cie1931_2deg_xyz_1nm.csv");
+    std::string line;
+    std::getline(in, line);
+    std::vector<double> x, y, z;
+    while (std::getline(in, line)) {
+      std::stringstream ss(line);
+      std::string c;
+      std::getline(ss, c, ',');
+      std::getline(ss, c, ',');
+      x.push_back(std::stod(c));
+      std::getline(ss, c, ',');
+      y.push_back(std::stod(c));
+      std::getline(ss, c, ',');
+      z.push_back(std::stod(c));
+    }
+    if (x.size() != size_t(kGridCount)) throw std::runtime_error("CMF table not found");
+    return ColorMatcher(x.data(), y.data(), z.data());
+  }();
+  return cm;
+}
+
+// A smooth positive reflectance-like spectrum.
+CoeffsD spectrum(int n, double shift) {
+  return projectFunction(
+      [&](double l) { return 0.3 + 0.25 * std::sin((l - 360 + shift) / 60.0) + 0.2 * std::exp(-std::pow((l - 520) / 30, 2)); },
+      n);
+}
+}  // namespace
+
+static void BM_Product(benchmark::State& st) {
+  const int n = int(st.range(0));
+  Coeffs a = spectrum(n, 0).cast<float>(), b = spectrum(n, 40).cast<float>();
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a);
+    benchmark::DoNotOptimize(b);
+    Coeffs p = product(a, b);
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_Product)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32)->Arg(64);
+
+// A chain of products (light *= reflectance), the transport use; latency-bound.
+static void BM_ProductChain(benchmark::State& st) {
+  const int n = int(st.range(0));
+  Coeffs r = spectrum(n, 0).cast<float>(), l = Coeffs::constant(n, 1.0f);
+  for (auto _ : st) {
+    l = product(l, r);
+    l.c[0] += 0.5f;  // keep it from decaying to denormals
+    benchmark::DoNotOptimize(l);
+  }
+}
+BENCHMARK(BM_ProductChain)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32);
+
+static void BM_ProductDouble(benchmark::State& st) {
+  const int n = int(st.range(0));
+  CoeffsD a = spectrum(n, 0), b = spectrum(n, 40);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a);
+    CoeffsD p = product(a, b);
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_ProductDouble)->Arg(12)->Arg(32);
+
+static void BM_XyzZeroth(benchmark::State& st) {
+  const int n = int(st.range(0));
+  const ColorMatcher& cm = cie();
+  Coeffs a = spectrum(n, 0).cast<float>();
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a);
+    XYZf v = cm.xyzZeroth(a);
+    benchmark::DoNotOptimize(v);
+  }
+}
+BENCHMARK(BM_XyzZeroth)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32);
+
+static void BM_XyzLut(benchmark::State& st) {
+  const int n = int(st.range(0));
+  const ColorMatcher& cm = cie();
+  CosineLut lut(cm, n);
+  Coeffs a = spectrum(n, 0).cast<float>();
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a);
+    XYZf v = lut.xyz(a);
+    benchmark::DoNotOptimize(v);
+  }
+}
+BENCHMARK(BM_XyzLut)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32);
+
+static void BM_XyzSeries(benchmark::State& st) {
+  const int n = int(st.range(0));
+  const ColorMatcher& cm = cie();
+  Coeffs a = spectrum(n, 0).cast<float>();
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a);
+    XYZf v = cm.xyzSeries(a);
+    benchmark::DoNotOptimize(v);
+  }
+}
+BENCHMARK(BM_XyzSeries)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32);
+
+static void BM_XyzMese(benchmark::State& st) {
+  const int n = int(st.range(0));
+  const ColorMatcher& cm = cie();
+  CoeffsD a = spectrum(n, 0);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a);
+    XYZ v = cm.xyzMese(a);
+    benchmark::DoNotOptimize(v);
+  }
+}
+BENCHMARK(BM_XyzMese)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32);
+
+static void BM_MesePrepare(benchmark::State& st) {
+  const int n = int(st.range(0));
+  CoeffsD a = spectrum(n, 0);
+  Mese m;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a);
+    m.prepare(a);
+    benchmark::DoNotOptimize(m);
+  }
+}
+BENCHMARK(BM_MesePrepare)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32);
+
+static void BM_MeseEval(benchmark::State& st) {
+  const int n = int(st.range(0));
+  Mese m(spectrum(n, 0));
+  double l = 500;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(l);
+    double v = m.eval(l);
+    benchmark::DoNotOptimize(v);
+  }
+}
+BENCHMARK(BM_MeseEval)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32);
+
+static void BM_BoundedMesePrepare(benchmark::State& st) {
+  const int n = int(st.range(0));
+  CoeffsD a = spectrum(n, 0);
+  BoundedMese m;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a);
+    m.prepare(a);
+    benchmark::DoNotOptimize(m);
+  }
+}
+BENCHMARK(BM_BoundedMesePrepare)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32);
+
+static void BM_BoundedMeseEval(benchmark::State& st) {
+  const int n = int(st.range(0));
+  BoundedMese m(spectrum(n, 0));
+  double l = 500;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(l);
+    double v = m.eval(l);
+    benchmark::DoNotOptimize(v);
+  }
+}
+BENCHMARK(BM_BoundedMeseEval)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32);
+
+static void BM_EvalSeriesFloat(benchmark::State& st) {
+  const int n = int(st.range(0));
+  Coeffs a = spectrum(n, 0).cast<float>();
+  double l = 500;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(l);
+    float v = evalSeries(a, l);
+    benchmark::DoNotOptimize(v);
+  }
+}
+BENCHMARK(BM_EvalSeriesFloat)->Arg(4)->Arg(12)->Arg(32);
+
+static void BM_ProjectTabulated(benchmark::State& st) {
+  const int n = int(st.range(0));
+  std::vector<double> l, v;
+  for (int i = 0; i <= 94; ++i) l.push_back(360 + 5 * i), v.push_back(0.5 + 0.4 * std::sin(i * 0.3));
+  for (auto _ : st) {
+    CoeffsD c = projectTabulated(l.data(), v.data(), int(l.size()), n);
+    benchmark::DoNotOptimize(c);
+  }
+}
+BENCHMARK(BM_ProjectTabulated)->Arg(12)->Arg(32);
+
+BENCHMARK_MAIN();
