@@ -50,9 +50,17 @@ class Light {
   virtual float power() const = 0;
   const SpectralParam& emission() const { return emission_; }
   void setEmission(const SpectralParam& e) { emission_ = e; }
+  // Hydra's visible="1|0": whether camera rays see the light (its mesh or sky) directly; an
+  // invisible light still illuminates. Set by the loader from the <light> attribute.
+  bool visible() const { return visible_; }
+  void setVisible(bool v) { visible_ = v; }
+  // Sky lights: the optional <back> texture that camera rays see instead of the sky (lat-long
+  // mapping as the sky's own texture; nullptr if none).
+  virtual const TextureRef* backTexture() const { return nullptr; }
 
  protected:
   SpectralParam emission_;
+  bool visible_ = true;
 };
 
 // What a light plugin reads: one <light> element of a Hydra XML file, for one instance_light.
@@ -72,6 +80,9 @@ class LightInput {
   virtual const Mat4& matrix() const = 0;                  // the instance_light matrix
   virtual std::vector<Triangle> meshTriangles() const = 0; // visible mesh instance tied to it (world)
   virtual std::string resolvePath(const std::string& loc) const = 0;  // relative to the scene dir
+  // The bytes of a file named like a loc attribute (resolved as resolvePath, through the loader's
+  // virtual file system if any); fails with the light's file:line if it cannot be read.
+  virtual std::string readFile(const std::string& loc) const = 0;
 };
 
 using LightRegistry = Registry<Light, LightInput&>;

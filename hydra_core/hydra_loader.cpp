@@ -1,0 +1,916 @@
+// Hydra XML scene loader. Structure: parse the XML once (as a fragment: top-level siblings with no
+// root element, or inside a <root> wrapper), index every library by id, then build in dependency
+// order: spectra, textures, meshes, materials (plugins, on demand for references), scene instances,
+// lights (plugins, one per instance_light), camera, render settings.
+#include "hydra_loader.h"
+
+#include <pugixml.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <unistd.h>
+
+#include "vsgf.h"
+
+namespace hf {
+
+namespace fs = std::filesystem;
+
+std::string readFileBytes(const std::string& path, const LoadOptions& opt, const SourceLoc& loc) {
+  if (opt.readFile) {
+    if (auto b = opt.readFile(path)) return *b;
+  }
+  std::ifstream f(path, std::ios::binary);
+  if (!f) fail(loc, "cannot open '" + path + "'");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) fail(loc, "cannot read '" + path + "'");
+  return ss.str();
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Numbers
+
+std::vector<std::string> splitWs(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  std::string w;
+  while (in >> w) out.push_back(w);
+  return out;
+}
+
+float toFloat(const std::string& w, const SourceLoc& loc, const std::string& what) {
+  const char* c = w.c_str();
+  char* end = nullptr;
+  errno = 0;
+  double d = std::strtod(c, &end);
+  if (end == c || *end != '\0') fail(loc, "bad number '" + w + "' in " + what);
+  if (!std::isfinite(d)) fail(loc, "non-finite number '" + w + "' in " + what);
+  if (std::abs(d) > double(std::numeric_limits<float>::max()))
+    fail(loc, "number '" + w + "' in " + what + " is out of the float range");
+  return float(d);  // tiny values underflow to denormals or 0, which is fine
+}
+
+std::vector<float> toFloats(const std::string& s, const SourceLoc& loc, const std::string& what) {
+  std::vector<float> v;
+  for (const auto& w : splitWs(s)) v.push_back(toFloat(w, loc, what));
+  return v;
+}
+
+long toInt(const std::string& s0, const SourceLoc& loc, const std::string& what) {
+  std::string s = s0;
+  s.erase(0, s.find_first_not_of(" \t\r\n"));
+  s.erase(s.find_last_not_of(" \t\r\n") + 1);
+  const char* c = s.c_str();
+  char* end = nullptr;
+  errno = 0;
+  long v = std::strtol(c, &end, 10);
+  if (end == c || *end != '\0' || errno == ERANGE) {
+    // Accept integral floats ("2.0", "1e3") as some exporters write them.
+    double d = std::strtod(c, &end);
+    if (end != c && *end == '\0' && std::isfinite(d) && d == std::floor(d) && std::abs(d) < 2e9) return long(d);
+    fail(loc, "bad integer '" + s0 + "' in " + what);
+  }
+  return v;
+}
+
+bool isBlank(const char* s) {
+  for (; *s; ++s)
+    if (!std::isspace(static_cast<unsigned char>(*s))) return false;
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The XML document with line numbers
+
+struct XmlDoc {
+  std::string file;
+  std::string bytes;
+  std::vector<size_t> lineStarts;
+  pugi::xml_document doc;
+  pugi::xml_node top;  // the node whose children are the libraries
+
+  int lineOf(ptrdiff_t off) const {
+    if (off < 0) return 0;
+    return int(std::upper_bound(lineStarts.begin(), lineStarts.end(), size_t(off)) - lineStarts.begin());
+  }
+  SourceLoc loc(const pugi::xml_node& n) const { return SourceLoc{file, n ? lineOf(n.offset_debug()) : 0}; }
+};
+
+const std::set<std::string> kLibs = {"textures_lib", "materials_lib", "geometry_lib", "lights_lib",
+                                     "spectra_lib",  "cam_lib",       "render_lib",   "scenes"};
+
+void parseXml(XmlDoc& x) {
+  x.lineStarts.push_back(0);
+  for (size_t i = 0; i < x.bytes.size(); ++i)
+    if (x.bytes[i] == '\n') x.lineStarts.push_back(i + 1);
+  pugi::xml_parse_result r =
+      x.doc.load_buffer(x.bytes.data(), x.bytes.size(), pugi::parse_default | pugi::parse_fragment);
+  if (!r) fail(SourceLoc{x.file, x.lineOf(r.offset)}, std::string("malformed XML: ") + r.description());
+  x.top = x.doc;
+  bool anyLib = false;
+  int elements = 0;
+  pugi::xml_node only;
+  for (auto n : x.doc.children()) {
+    if (n.type() != pugi::node_element) continue;
+    ++elements;
+    only = n;
+    if (kLibs.count(n.name())) anyLib = true;
+  }
+  if (!anyLib && elements == 1) x.top = only;  // <root> (or any single wrapper element)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Loader state
+
+struct TexEntry {
+  pugi::xml_node node;
+  std::string path;
+  std::map<float, std::shared_ptr<const Texture>> byGamma;
+};
+
+struct Loader;
+
+// Strict reader of one <material>/<light> element: records which elements were read.
+class ElementReader {
+ public:
+  ElementReader(Loader& L, pugi::xml_node root) : L_(L), root_(root) {}
+  pugi::xml_node find(const std::string& path) const;
+  void markUsed(pugi::xml_node n);
+  void markSubtree(pugi::xml_node n);
+  SourceLoc locOf(const std::string& path) const;
+  float readFloat(const std::string& path, float def);
+  Vec3 readVec3(const std::string& path, const Vec3& def);
+  std::string readAttr(const std::string& path, const std::string& attr, const std::string& def);
+  SpectralParam readSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage);
+  std::shared_ptr<const Texture> readTexture(const std::string& path);
+  TextureRef textureRef(pugi::xml_node tex);
+  // Fails on the first element below root that nothing read.
+  void finish(const std::string& what) const;
+
+ protected:
+  std::vector<float> values(pugi::xml_node n, const std::string& path);
+  Loader& L_;
+  pugi::xml_node root_;
+  std::set<const void*> used_;
+  std::vector<std::string> read_;  // paths read, for the error message
+};
+
+struct Loader {
+  LoadOptions opt;
+  XmlDoc x;
+  Scene* scene = nullptr;
+  std::string dir;
+
+  std::map<int, pugi::xml_node> spectrumNodes, textureNodes, meshNodes, materialNodes, lightNodes;
+  std::map<int, std::shared_ptr<const TabulatedSpectrum>> spectra;
+  std::map<int, TexEntry> textures;
+  std::map<int, int> meshIndex;
+  std::vector<int> materialState;  // 0 = not built, 1 = building, 2 = built
+  std::vector<pugi::xml_node> materialByIndex;
+
+  std::string resolve(const std::string& loc) const {
+    if (loc.empty()) return loc;
+    fs::path p(loc);
+    if (p.is_absolute()) return loc;
+    return (fs::path(dir) / p).lexically_normal().string();
+  }
+  std::string read(const std::string& path, const SourceLoc& loc) const { return readFileBytes(path, opt, loc); }
+  bool existsOnDisk(const std::string& path) const {
+    std::error_code ec;
+    return fs::is_regular_file(path, ec);
+  }
+  bool inVfs(const std::string& path, std::string* bytes) const {
+    if (!opt.readFile) return false;
+    auto b = opt.readFile(path);
+    if (!b) return false;
+    if (bytes) *bytes = std::move(*b);
+    return true;
+  }
+
+  int intAttr(pugi::xml_node n, const char* a, const std::string& what) {
+    pugi::xml_attribute at = n.attribute(a);
+    if (!at) fail(x.loc(n), "<" + std::string(n.name()) + "> needs attribute '" + a + "'" + what);
+    return int(toInt(at.value(), x.loc(n), std::string("attribute '") + a + "'"));
+  }
+  int intAttrOr(pugi::xml_node n, const char* a, int def) {
+    pugi::xml_attribute at = n.attribute(a);
+    if (!at || isBlank(at.value())) return def;
+    return int(toInt(at.value(), x.loc(n), std::string("attribute '") + a + "'"));
+  }
+
+  void indexLib(const char* lib, const char* elem, std::map<int, pugi::xml_node>& out) {
+    for (auto l : x.top.children(lib))
+      for (auto n : l.children(elem)) {
+        int id = intAttr(n, "id", "");
+        auto [it, fresh] = out.emplace(id, n);
+        if (!fresh)
+          fail(x.loc(n), std::string("duplicate ") + elem + " id " + std::to_string(id) + " (first at line " +
+                             std::to_string(x.loc(it->second).line) + ")");
+      }
+  }
+
+  std::shared_ptr<const TabulatedSpectrum> spectrum(int id, const SourceLoc& where) {
+    auto it = spectra.find(id);
+    if (it == spectra.end())
+      fail(where, "spectrum id " + std::to_string(id) + " is not in spectra_lib" +
+                      (spectra.empty() ? std::string(" (no spectra defined)") : ""));
+    return it->second;
+  }
+  std::shared_ptr<const Texture> texture(int id, float gamma, const SourceLoc& where);
+
+  void loadSpectra();
+  void loadTextures();
+  void loadMeshes();
+  void loadMaterials();
+  const Material* material(int id, const SourceLoc& where);
+  void buildMaterial(int index);
+  void loadScene();
+  void loadCamera();
+  void loadRender();
+  Mat4 matrixAttr(pugi::xml_node n, const char* attr);
+
+  // instance_light data for the lights
+  struct LightInst {
+    pugi::xml_node node;  // <instance_light>
+    int id = -1, lightId = -1;
+    Mat4 matrix;
+  };
+  std::vector<LightInst> lightInsts;
+  void buildLights();
+};
+
+// ---------------------------------------------------------------------------------------------
+// ElementReader
+
+pugi::xml_node ElementReader::find(const std::string& path) const {
+  pugi::xml_node n = root_;
+  if (path.empty()) return n;
+  size_t s = 0;
+  while (s <= path.size()) {
+    size_t e = path.find('/', s);
+    if (e == std::string::npos) e = path.size();
+    n = n.child(path.substr(s, e - s).c_str());
+    if (!n) return n;
+    s = e + 1;
+  }
+  return n;
+}
+
+void ElementReader::markUsed(pugi::xml_node n) {
+  for (; n && n != root_; n = n.parent()) used_.insert(n.internal_object());
+}
+void ElementReader::markSubtree(pugi::xml_node n) {
+  used_.insert(n.internal_object());
+  for (auto c : n.children())
+    if (c.type() == pugi::node_element) markSubtree(c);
+}
+
+SourceLoc ElementReader::locOf(const std::string& path) const {
+  pugi::xml_node n = find(path);
+  return L_.x.loc(n ? n : root_);
+}
+
+std::vector<float> ElementReader::values(pugi::xml_node n, const std::string& path) {
+  pugi::xml_attribute v = n.attribute("val");
+  const char* s = v ? v.value() : n.child_value();
+  return toFloats(s, L_.x.loc(n), "'" + path + "'");
+}
+
+float ElementReader::readFloat(const std::string& path, float def) {
+  read_.push_back(path);
+  pugi::xml_node n = find(path);
+  if (!n) return def;
+  markUsed(n);
+  auto v = values(n, path);
+  if (v.empty()) return def;
+  if (v.size() != 1)
+    fail(L_.x.loc(n), "'" + path + "' must be one number, got " + std::to_string(v.size()));
+  return v[0];
+}
+
+Vec3 ElementReader::readVec3(const std::string& path, const Vec3& def) {
+  read_.push_back(path);
+  pugi::xml_node n = find(path);
+  if (!n) return def;
+  markUsed(n);
+  auto v = values(n, path);
+  if (v.empty()) return def;
+  if (v.size() == 1) return Vec3(v[0]);
+  if (v.size() == 3 || v.size() == 4) return {v[0], v[1], v[2]};
+  fail(L_.x.loc(n), "'" + path + "' must be 1 or 3 numbers, got " + std::to_string(v.size()));
+}
+
+std::string ElementReader::readAttr(const std::string& path, const std::string& attr, const std::string& def) {
+  read_.push_back(path.empty() ? "@" + attr : path + "@" + attr);
+  pugi::xml_node n = find(path);
+  if (!n) return def;
+  markUsed(n);
+  pugi::xml_attribute a = n.attribute(attr.c_str());
+  return a ? std::string(a.value()) : def;
+}
+
+TextureRef ElementReader::textureRef(pugi::xml_node t) {
+  SourceLoc loc = L_.x.loc(t);
+  TextureRef r;
+  int id = L_.intAttr(t, "id", " (a texture id of textures_lib)");
+  if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = toFloat(g.value(), loc, "input_gamma");
+  if (!(r.inputGamma > 0)) fail(loc, "input_gamma must be positive");
+  r.texture = L_.texture(id, r.inputGamma, loc);
+  if (pugi::xml_attribute m = t.attribute("matrix")) {
+    auto v = toFloats(m.value(), loc, "texture matrix");
+    if (v.size() == 16) {
+      const float t6[6] = {v[0], v[1], v[3], v[4], v[5], v[7]};
+      std::copy(t6, t6 + 6, r.matrix);
+    } else if (v.size() == 6) {
+      std::copy(v.begin(), v.end(), r.matrix);
+    } else {
+      fail(loc, "texture matrix must have 16 (row-major 4x4) or 6 numbers, got " + std::to_string(v.size()));
+    }
+  }
+  auto mode = [&](const char* a) {
+    std::string s = t.attribute(a).as_string("wrap");
+    if (s == "wrap" || s.empty()) return AddressMode::Wrap;
+    if (s == "clamp") return AddressMode::Clamp;
+    if (s == "mirror") return AddressMode::Mirror;
+    fail(loc, std::string(a) + " must be wrap, clamp or mirror, got '" + s + "'");
+  };
+  r.modeU = mode("addressing_mode_u");
+  r.modeV = mode("addressing_mode_v");
+  std::string alpha = t.attribute("input_alpha").as_string("alpha");
+  r.alphaFromRGB = (alpha == "rgb" || alpha == "luminance");
+  return r;
+}
+
+SpectralParam ElementReader::readSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) {
+  read_.push_back(path);
+  pugi::xml_node n = find(path);
+  if (!n) return def;
+  markUsed(n);
+  pugi::xml_node spec = n.child("spectrum");
+  pugi::xml_node tex = n.child("texture");
+  auto v = values(n, path);
+  SpectralParam p;
+  if (spec) {
+    markSubtree(spec);
+    // The spectrum replaces the value (HydraCore3's spectral mode); the val is only the RGB stand-in
+    // of RGB-mode renderers and is not used here.
+    p = SpectralParam::spectrum(L_.spectrum(L_.intAttr(spec, "id", " (a spectrum id of spectra_lib)"), L_.x.loc(spec)), 1.0f);
+  } else if (v.empty()) {
+    if (!tex) return def;
+    p = usage == RGBUsage::Illuminant ? SpectralParam::rgb(Vec3(1.0f), usage) : SpectralParam::constant(1.0f);
+  } else if (v.size() == 1) {
+    // A single number: a flat spectrum; for emission a grey of the RGB white (D65-shaped) so that
+    // RGB and spectral renders agree on "white".
+    p = usage == RGBUsage::Illuminant ? SpectralParam::rgb(Vec3(v[0]), usage) : SpectralParam::constant(v[0]);
+  } else if (v.size() == 3 || v.size() == 4) {
+    p = SpectralParam::rgb({v[0], v[1], v[2]}, usage);
+  } else {
+    fail(L_.x.loc(n), "'" + path + "' must be 1, 3 or 4 numbers, got " + std::to_string(v.size()));
+  }
+  if (tex) {
+    markSubtree(tex);
+    p.setTexture(textureRef(tex));
+  }
+  return p;
+}
+
+std::shared_ptr<const Texture> ElementReader::readTexture(const std::string& path) {
+  read_.push_back(path + "/texture");
+  pugi::xml_node n = find(path);
+  if (!n) return nullptr;
+  markUsed(n);
+  pugi::xml_node t = n.name() == std::string("texture") ? n : n.child("texture");
+  if (!t) return nullptr;
+  markSubtree(t);
+  return textureRef(t).texture;
+}
+
+void ElementReader::finish(const std::string& what) const {
+  // Depth-first: report the first (outermost) unread element.
+  std::vector<std::pair<pugi::xml_node, std::string>> stack;
+  for (auto c = root_.last_child(); c; c = c.previous_sibling())
+    if (c.type() == pugi::node_element) stack.push_back({c, c.name()});
+  while (!stack.empty()) {
+    auto [n, path] = stack.back();
+    stack.pop_back();
+    if (!used_.count(n.internal_object())) {
+      std::set<std::string> r(read_.begin(), read_.end());
+      fail(L_.x.loc(n), "unknown parameter '" + path + "' in " + what + "; it reads: " +
+                            (r.empty() ? std::string("(nothing)") : joinNames(r)));
+    }
+    for (auto c = n.last_child(); c; c = c.previous_sibling())
+      if (c.type() == pugi::node_element) stack.push_back({c, path + "/" + c.name()});
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// MaterialInput / LightInput implementations
+
+class MaterialInputImpl : public MaterialInput, public ElementReader {
+ public:
+  MaterialInputImpl(Loader& L, pugi::xml_node n, int id) : ElementReader(L, n), id_(id), name_(n.attribute("name").value()) {}
+  int id() const override { return id_; }
+  const std::string& name() const override { return name_; }
+  SourceLoc loc() const override { return L_.x.loc(root_); }
+  SourceLoc loc(const std::string& path) const override { return locOf(path); }
+  bool has(const std::string& path) const override { return bool(find(path)); }
+  float getFloat(const std::string& path, float def) override { return readFloat(path, def); }
+  Vec3 getVec3(const std::string& path, const Vec3& def) override { return readVec3(path, def); }
+  std::string getAttr(const std::string& path, const std::string& attr, const std::string& def) override {
+    return readAttr(path, attr, def);
+  }
+  SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) override {
+    return readSpectral(path, def, usage);
+  }
+  const Material* getMaterial(const std::string& path) override {
+    read_.push_back(path + "@id");
+    pugi::xml_node n = find(path);
+    if (!n) fail(loc(), "material '" + name_ + "' needs <" + path + " id=.../>");
+    markSubtree(n);
+    return L_.material(L_.intAttr(n, "id", " (a material id)"), L_.x.loc(n));
+  }
+
+ private:
+  int id_;
+  std::string name_;
+};
+
+class LightInputImpl : public LightInput, public ElementReader {
+ public:
+  LightInputImpl(Loader& L, pugi::xml_node n, int id, const Mat4& m, std::vector<Triangle> tris)
+      : ElementReader(L, n), id_(id), name_(n.attribute("name").value()), m_(m), tris_(std::move(tris)) {}
+  int id() const override { return id_; }
+  const std::string& name() const override { return name_; }
+  SourceLoc loc(const std::string& path) const override { return locOf(path); }
+  bool has(const std::string& path) const override { return bool(find(path)); }
+  float getFloat(const std::string& path, float def) override { return readFloat(path, def); }
+  Vec3 getVec3(const std::string& path, const Vec3& def) override { return readVec3(path, def); }
+  std::string getAttr(const std::string& path, const std::string& attr, const std::string& def) override {
+    return readAttr(path, attr, def);
+  }
+  SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) override {
+    return readSpectral(path, def, usage);
+  }
+  std::shared_ptr<const Texture> getTexture(const std::string& path) override { return readTexture(path); }
+  const Mat4& matrix() const override { return m_; }
+  std::vector<Triangle> meshTriangles() const override { return tris_; }
+  std::string resolvePath(const std::string& loc) const override { return L_.resolve(loc); }
+  std::string readFile(const std::string& loc) const override {
+    return L_.read(L_.resolve(loc), L_.x.loc(root_));
+  }
+
+ private:
+  int id_;
+  std::string name_;
+  Mat4 m_;
+  std::vector<Triangle> tris_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Libraries
+
+// .spd text from the virtual file system (disk files go through loadSpectrumFile).
+TabulatedSpectrum parseSpdText(const std::string& text, const std::string& file) {
+  std::vector<float> l, v;
+  std::istringstream in(text);
+  std::string line;
+  int no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    size_t h = line.find('#');
+    if (h != std::string::npos) line.resize(h);
+    auto w = splitWs(line);
+    if (w.empty()) continue;
+    if (w.size() != 2) fail(SourceLoc{file, no}, "expected 'wavelength value', got '" + line + "'");
+    l.push_back(toFloat(w[0], SourceLoc{file, no}, "wavelength"));
+    v.push_back(toFloat(w[1], SourceLoc{file, no}, "value"));
+  }
+  if (l.empty()) fail(SourceLoc{file, 0}, "empty spectrum file");
+  return TabulatedSpectrum(l, v, SourceLoc{file, 0});
+}
+
+void Loader::loadSpectra() {
+  for (auto& [id, n] : spectrumNodes) {
+    SourceLoc loc = x.loc(n);
+    std::shared_ptr<TabulatedSpectrum> s;
+    pugi::xml_attribute val = n.attribute("value");
+    pugi::xml_attribute locA = n.attribute("loc");
+    if (val) {
+      auto v = toFloats(val.value(), loc, "spectrum value");
+      if (v.size() < 2 || v.size() % 2) fail(loc, "spectrum value must be 'lambda value' pairs, got " + std::to_string(v.size()) + " numbers");
+      std::vector<float> l, y;
+      for (size_t i = 0; i < v.size(); i += 2) l.push_back(v[i]), y.push_back(v[i + 1]);
+      try {
+        s = std::make_shared<TabulatedSpectrum>(l, y, loc);
+      } catch (const Error& e) {
+        fail(loc, e.what());
+      }
+    } else if (locA && !isBlank(locA.value())) {
+      std::string path = resolve(locA.value());
+      std::string bytes;
+      if (inVfs(path, &bytes)) {
+        s = std::make_shared<TabulatedSpectrum>(parseSpdText(bytes, path));
+      } else {
+        std::string file = path.substr(0, path.rfind(':') > path.rfind('/') && path.rfind(':') != std::string::npos ? path.rfind(':') : path.size());
+        if (!existsOnDisk(file)) fail(loc, "spectrum file '" + file + "' not found");
+        s = std::make_shared<TabulatedSpectrum>(loadSpectrumFile(path));
+      }
+    } else {
+      fail(loc, "<spectrum> needs a 'loc' (file) or 'value' (\"lambda v lambda v ...\") attribute");
+    }
+    s->name = n.attribute("name").value();
+    spectra[id] = s;
+    scene->spectra.push_back(s);
+  }
+}
+
+std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const SourceLoc& where) {
+  auto it = textures.find(id);
+  if (it == textures.end())
+    fail(where, "texture id " + std::to_string(id) + " is not in textures_lib" +
+                    (textures.empty() ? std::string(" (no textures defined)") : ""));
+  TexEntry& e = it->second;
+  auto g = e.byGamma.find(gamma);
+  if (g != e.byGamma.end()) return g->second;
+  SourceLoc loc = x.loc(e.node);
+  std::string ext = fs::path(e.path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  std::string bytes;
+  bool vfs = inVfs(e.path, &bytes);
+  if (!vfs && !existsOnDisk(e.path)) fail(loc, "texture file '" + e.path + "' not found");
+  std::shared_ptr<const Texture> t;
+  const int offset = intAttrOr(e.node, "offset", 8);
+  if (ext == ".image4ub" && !vfs && offset == 8) {
+    t = loadImage4ub(e.path, gamma, loc);
+  } else if (ext == ".image4ub") {
+    if (!vfs) bytes = read(e.path, loc);
+    int32_t hw[2] = {0, 0};
+    if (bytes.size() >= 8) std::memcpy(hw, bytes.data(), 8);
+    int w = intAttrOr(e.node, "width", hw[0]), h = intAttrOr(e.node, "height", hw[1]);
+    if (w <= 0 || h <= 0 || offset < 0 || size_t(offset) + size_t(w) * h * 4 > bytes.size())
+      fail(loc, "texture '" + e.path + "': " + std::to_string(w) + "x" + std::to_string(h) +
+                    " RGBA8 texels at offset " + std::to_string(offset) + " exceed the file (" +
+                    std::to_string(bytes.size()) + " bytes)");
+    std::vector<Vec4> tex(size_t(w) * h);
+    const unsigned char* p = reinterpret_cast<const unsigned char*>(bytes.data()) + offset;
+    for (size_t i = 0; i < tex.size(); ++i) {
+      auto dec = [&](unsigned char c) { return std::pow(c / 255.0f, gamma); };
+      tex[i] = {dec(p[4 * i]), dec(p[4 * i + 1]), dec(p[4 * i + 2]), p[4 * i + 3] / 255.0f};
+    }
+    t = std::make_shared<Texture>(w, h, std::move(tex), e.node.attribute("name").value());
+  } else if (vfs) {
+    // OpenImageIO reads files only: spill the virtual file to a temporary one.
+    fs::path tmp = fs::temp_directory_path() / ("hf-vfs-" + std::to_string(::getpid()) + "-" + std::to_string(id) + ext);
+    { std::ofstream o(tmp, std::ios::binary); o.write(bytes.data(), std::streamsize(bytes.size())); }
+    try {
+      t = loadImageOIIO(tmp.string(), gamma, loc);
+    } catch (...) {
+      fs::remove(tmp);
+      throw;
+    }
+    fs::remove(tmp);
+  } else {
+    t = loadImageOIIO(e.path, gamma, loc);
+  }
+  e.byGamma[gamma] = t;
+  scene->textures.push_back(t);
+  return t;
+}
+
+void Loader::loadTextures() {
+  for (auto& [id, n] : textureNodes) {
+    std::string loc = n.attribute("loc").value();
+    if (isBlank(loc.c_str())) loc = n.attribute("path").value();
+    if (isBlank(loc.c_str())) fail(x.loc(n), "<texture> needs a 'loc' attribute");
+    textures[id] = TexEntry{n, resolve(loc), {}};
+  }
+  // Load every texture once (default gamma 2.2, as TextureRef) so that missing or broken files are
+  // reported even when nothing references them; other gammas are loaded on demand.
+  for (auto& [id, e] : textures) texture(id, TextureRef{}.inputGamma, x.loc(e.node));
+}
+
+void Loader::loadMeshes() {
+  for (auto& [id, n] : meshNodes) {
+    SourceLoc loc = x.loc(n);
+    std::string type = n.attribute("type").as_string("vsgf");
+    if (type != "vsgf") fail(loc, "unsupported mesh type '" + type + "' (supported: vsgf)");
+    std::string l = n.attribute("loc").value();
+    if (isBlank(l.c_str())) fail(loc, "<mesh> needs a 'loc' attribute");
+    std::string path = resolve(l);
+    if (!opt.readFile && !existsOnDisk(path)) fail(loc, "mesh file '" + path + "' not found");
+    std::string bytes;
+    if (!inVfs(path, &bytes)) {
+      if (!existsOnDisk(path)) fail(loc, "mesh file '" + path + "' not found");
+      bytes = read(path, loc);
+    }
+    Mesh m = parseVsgf(bytes, path, loc);
+    m.name = n.attribute("name").value();
+    meshIndex[id] = int(scene->meshes.size());
+    scene->meshes.push_back(std::move(m));
+  }
+}
+
+void Loader::loadMaterials() {
+  int index = 0;
+  for (auto& [id, n] : materialNodes) {
+    scene->materialIndexById[id] = index++;
+    scene->materialNames.push_back(n.attribute("name").value());
+    materialByIndex.push_back(n);
+  }
+  if (!opt.buildMaterials) return;
+  scene->materials.resize(materialByIndex.size());
+  materialState.assign(materialByIndex.size(), 0);
+  for (int i = 0; i < int(materialByIndex.size()); ++i) buildMaterial(i);
+}
+
+const Material* Loader::material(int id, const SourceLoc& where) {
+  auto it = scene->materialIndexById.find(id);
+  if (it == scene->materialIndexById.end()) fail(where, "material id " + std::to_string(id) + " is not in materials_lib");
+  if (materialState[it->second] == 1) fail(where, "material id " + std::to_string(id) + " references itself (cycle)");
+  buildMaterial(it->second);
+  return scene->materials[it->second].get();
+}
+
+void Loader::buildMaterial(int index) {
+  if (materialState[index] != 0) return;
+  materialState[index] = 1;
+  pugi::xml_node n = materialByIndex[index];
+  SourceLoc loc = x.loc(n);
+  std::string type = n.attribute("type").value();
+  std::string name = n.attribute("name").value();
+  const auto& reg = MaterialRegistry::instance();
+  if (type.empty()) fail(loc, "material '" + name + "' has no type attribute; registered material types: " + joinNames(reg.names()));
+  if (!reg.has(type))
+    fail(loc, "unsupported material type '" + type + "' (material '" + name + "'); registered material types: " +
+                  (reg.names().empty() ? std::string("(none)") : joinNames(reg.names())));
+  MaterialInputImpl in(*this, n, intAttr(n, "id", ""));
+  auto m = reg.create("material", type, loc, in);
+  in.finish("material '" + name + "' (type '" + type + "')");
+  scene->materials[index] = std::move(m);
+  materialState[index] = 2;
+}
+
+Mat4 Loader::matrixAttr(pugi::xml_node n, const char* attr) {
+  Mat4 m;
+  pugi::xml_attribute a = n.attribute(attr);
+  if (!a || isBlank(a.value())) return m;
+  auto v = toFloats(a.value(), x.loc(n), std::string("attribute '") + attr + "'");
+  if (v.size() != 16) fail(x.loc(n), std::string("attribute '") + attr + "' must have 16 numbers, got " + std::to_string(v.size()));
+  std::copy(v.begin(), v.end(), m.m);
+  return m;
+}
+
+void Loader::loadScene() {
+  pugi::xml_node sc;
+  for (auto s : x.top.children("scenes"))
+    if ((sc = s.child("scene"))) break;
+  if (!sc) fail(SourceLoc{x.file, 0}, "no <scenes><scene> element");
+  std::map<int, std::map<int, int>> remaps;
+  for (auto rl : sc.children("remap_lists"))
+    for (auto r : rl.children("remap_list")) {
+      int id = intAttr(r, "id", "");
+      auto v = toFloats(r.attribute("val").value(), x.loc(r), "remap_list val");
+      if (v.size() % 2) fail(x.loc(r), "remap_list val must be 'from to' pairs, got " + std::to_string(v.size()) + " numbers");
+      std::map<int, int> m;
+      for (size_t i = 0; i < v.size(); i += 2) {
+        int to = int(v[i + 1]);
+        if (!scene->materialIndexById.count(to))
+          fail(x.loc(r), "remap_list " + std::to_string(id) + " maps to material id " + std::to_string(to) + " which is not in materials_lib");
+        m[int(v[i])] = to;
+      }
+      if (!remaps.emplace(id, std::move(m)).second) fail(x.loc(r), "duplicate remap_list id " + std::to_string(id));
+    }
+  // instance_lights first: mesh instances refer to them.
+  std::map<int, int> linstIndex;
+  for (auto il : sc.children("instance_light")) {
+    LightInst li;
+    li.node = il;
+    li.id = intAttrOr(il, "id", int(lightInsts.size()));
+    li.lightId = intAttr(il, "light_id", "");
+    if (!lightNodes.count(li.lightId))
+      fail(x.loc(il), "instance_light light_id " + std::to_string(li.lightId) + " is not in lights_lib");
+    li.matrix = matrixAttr(il, "matrix");
+    if (!linstIndex.emplace(li.id, int(lightInsts.size())).second) fail(x.loc(il), "duplicate instance_light id " + std::to_string(li.id));
+    lightInsts.push_back(li);
+  }
+  for (auto in : sc.children("instance")) {
+    SourceLoc loc = x.loc(in);
+    Instance inst;
+    int meshId = intAttr(in, "mesh_id", "");
+    auto mi = meshIndex.find(meshId);
+    if (mi == meshIndex.end()) fail(loc, "instance mesh_id " + std::to_string(meshId) + " is not in geometry_lib");
+    inst.mesh = mi->second;
+    inst.matrix = matrixAttr(in, "matrix");
+    int rmap = intAttrOr(in, "rmap_id", -1);
+    if (rmap >= 0) {
+      auto r = remaps.find(rmap);
+      if (r == remaps.end()) fail(loc, "instance rmap_id " + std::to_string(rmap) + " is not in remap_lists");
+      inst.remap = r->second;
+    }
+    int lightId = intAttrOr(in, "light_id", -1);
+    if (lightId >= 0) {
+      if (!lightNodes.count(lightId)) fail(loc, "instance light_id " + std::to_string(lightId) + " is not in lights_lib");
+      int linst = intAttrOr(in, "linst_id", -1);
+      if (linst >= 0) {
+        auto li = linstIndex.find(linst);
+        if (li == linstIndex.end()) fail(loc, "instance linst_id " + std::to_string(linst) + " is not an instance_light id");
+        if (lightInsts[li->second].lightId != lightId)
+          fail(loc, "instance light_id " + std::to_string(lightId) + " disagrees with instance_light " + std::to_string(linst) +
+                        " (light_id " + std::to_string(lightInsts[li->second].lightId) + ")");
+        inst.light = li->second;
+      } else {
+        for (size_t i = 0; i < lightInsts.size(); ++i)
+          if (lightInsts[i].lightId == lightId) { inst.light = int(i); break; }
+        if (inst.light < 0) fail(loc, "instance light_id " + std::to_string(lightId) + " has no instance_light");
+      }
+    }
+    // Every material id the instance uses must exist (after the remap).
+    std::set<uint32_t> ids(scene->meshes[inst.mesh].materialIds.begin(), scene->meshes[inst.mesh].materialIds.end());
+    for (uint32_t id : ids) {
+      if (id == 0xFFFFFFFFu) continue;
+      auto r = inst.remap.find(int(id));
+      int to = r == inst.remap.end() ? int(id) : r->second;
+      if (!scene->materialIndexById.count(to))
+        fail(loc, "mesh '" + scene->meshes[inst.mesh].name + "' (id " + std::to_string(meshId) + ") uses material id " +
+                      std::to_string(to) + (r == inst.remap.end() ? "" : " (after remap_list " + std::to_string(rmap) + ")") +
+                      " which is not in materials_lib");
+    }
+    scene->instances.push_back(std::move(inst));
+  }
+}
+
+void Loader::buildLights() {
+  const auto& reg = LightRegistry::instance();
+  for (size_t li = 0; li < lightInsts.size(); ++li) {
+    const LightInst& L = lightInsts[li];
+    pugi::xml_node n = lightNodes[L.lightId];
+    SourceLoc loc = x.loc(n);
+    std::string type = n.attribute("type").value();
+    std::string name = n.attribute("name").value();
+    if (!reg.has(type))
+      fail(loc, "unsupported light type '" + type + "' (light '" + name + "'); registered light types: " +
+                    (reg.names().empty() ? std::string("(none)") : joinNames(reg.names())));
+    std::vector<Triangle> tris;
+    for (const Instance& inst : scene->instances) {
+      if (inst.light != int(li)) continue;
+      const Mesh& m = scene->meshes[inst.mesh];
+      for (size_t t = 0; t < m.triangleCount(); ++t) {
+        Triangle tr;
+        Vec3* P[3] = {&tr.p0, &tr.p1, &tr.p2};
+        Vec3* N[3] = {&tr.n0, &tr.n1, &tr.n2};
+        Vec2* U[3] = {&tr.uv0, &tr.uv1, &tr.uv2};
+        Vec3 ng = cross(m.positions[m.indices[3 * t + 1]] - m.positions[m.indices[3 * t]],
+                        m.positions[m.indices[3 * t + 2]] - m.positions[m.indices[3 * t]]);
+        for (int k = 0; k < 3; ++k) {
+          uint32_t v = m.indices[3 * t + k];
+          *P[k] = inst.matrix.point(m.positions[v]);
+          *N[k] = inst.matrix.normal(m.normals.empty() ? ng : m.normals[v]);
+          *U[k] = m.texcoords.empty() ? Vec2{} : m.texcoords[v];
+        }
+        tris.push_back(tr);
+      }
+    }
+    LightInputImpl in(*this, n, L.lightId, L.matrix, std::move(tris));
+    auto light = reg.create("light", type, loc, in);
+    in.finish("light '" + name + "' (type '" + type + "')");
+    std::string vis = n.attribute("visible").as_string("1");
+    light->setVisible(!(vis == "0" || vis == "false"));
+    scene->lights.push_back(std::move(light));
+  }
+}
+
+void Loader::loadCamera() {
+  pugi::xml_node cam;
+  for (auto c : x.top.children("cam_lib"))
+    if ((cam = c.child("camera"))) break;
+  if (!cam) return;  // defaults
+  Camera& c = scene->camera;
+  auto nums = [&](const char* e, size_t count, float* out) {
+    pugi::xml_node n = cam.child(e);
+    if (!n) return false;
+    auto v = toFloats(n.attribute("val") ? n.attribute("val").value() : n.child_value(), x.loc(n), std::string("<") + e + ">");
+    if (v.size() != count) fail(x.loc(n), std::string("<") + e + "> must be " + (count == 1 ? "one number" : "three numbers"));
+    std::copy(v.begin(), v.end(), out);
+    return true;
+  };
+  auto vec = [&](const char* e, Vec3& out) {
+    float f[3];
+    if (nums(e, 3, f)) out = {f[0], f[1], f[2]};
+  };
+  nums("fov", 1, &c.fovY);
+  nums("nearClipPlane", 1, &c.nearClip);
+  nums("farClipPlane", 1, &c.farClip);
+  vec("position", c.position);
+  vec("look_at", c.lookAt);
+  vec("up", c.up);
+  nums("exposure_mult", 1, &c.exposure);
+  float dof = 0;
+  nums("enable_dof", 1, &dof);
+  float radius = 0;
+  nums("dof_lens_radius", 1, &radius);
+  c.lensRadius = dof != 0 ? radius : 0.0f;
+  c.focalDistance = length(c.lookAt - c.position);  // Hydra focuses on the look_at point
+  if (!(c.fovY > 0 && c.fovY < 180)) fail(x.loc(cam.child("fov")), "camera fov must be in (0, 180) degrees");
+  if (!(length(c.lookAt - c.position) > 0)) fail(x.loc(cam), "camera position and look_at coincide");
+}
+
+void Loader::loadRender() {
+  pugi::xml_node rs;
+  for (auto r : x.top.children("render_lib"))
+    if ((rs = r.child("render_settings"))) break;
+  if (!rs) return;
+  RenderSettings& s = scene->settings;
+  auto integer = [&](const char* e, int& out) {
+    pugi::xml_node n = rs.child(e);
+    if (!n) return;
+    out = int(toInt(n.attribute("val") ? n.attribute("val").value() : n.child_value(), x.loc(n), std::string("<") + e + ">"));
+  };
+  integer("width", s.width);
+  integer("height", s.height);
+  integer("trace_depth", s.traceDepth);
+  if (s.traceDepth == 0) s.traceDepth = 6;  // HydraCore3: 0 means the default
+  integer("diff_trace_depth", s.diffTraceDepth);
+  integer("maxRaysPerPixel", s.spp);
+  if (s.width <= 0 || s.height <= 0) fail(x.loc(rs), "render_settings width and height must be positive");
+  if (s.traceDepth < 0 || s.diffTraceDepth < 0) fail(x.loc(rs), "trace depths must not be negative");
+  if (s.spp <= 0) fail(x.loc(rs.child("maxRaysPerPixel")), "maxRaysPerPixel must be positive");
+  // Our own element: <integrator type="NAME"> <param val="..."/> ... </integrator>.
+  if (pugi::xml_node in = rs.child("integrator")) {
+    IntegratorSpec& spec = scene->integrator;
+    spec.loc = x.loc(in);
+    std::string t = in.attribute("type").value();
+    if (!isBlank(t.c_str())) spec.type = t;
+    for (auto p : in.children()) {
+      if (p.type() != pugi::node_element) continue;
+      std::string v = p.attribute("val") ? p.attribute("val").value() : p.child_value();
+      v.erase(0, v.find_first_not_of(" \t\r\n"));
+      v.erase(v.find_last_not_of(" \t\r\n") + 1);
+      if (spec.params.has(p.name())) fail(x.loc(p), std::string("integrator parameter '") + p.name() + "' given twice");
+      spec.params.set(p.name(), v, x.loc(p));
+    }
+  }
+  // Every other Hydra render setting (method_primary, qmc_variant, ...) is ignored, as HydraCore3 does.
+}
+
+}  // namespace
+
+std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions& opt) {
+  auto scene = std::make_unique<Scene>();
+  Loader L;
+  L.opt = opt;
+  L.scene = scene.get();
+  L.x.file = path;
+  L.x.bytes = readFileBytes(path, opt, SourceLoc{});
+  scene->path = path;
+  L.dir = !opt.sceneDir.empty() ? opt.sceneDir : fs::path(path).parent_path().string();
+  if (L.dir.empty()) L.dir = ".";
+  scene->dir = L.dir;
+  parseXml(L.x);
+
+  L.indexLib("spectra_lib", "spectrum", L.spectrumNodes);
+  L.indexLib("textures_lib", "texture", L.textureNodes);
+  L.indexLib("geometry_lib", "mesh", L.meshNodes);
+  L.indexLib("materials_lib", "material", L.materialNodes);
+  L.indexLib("lights_lib", "light", L.lightNodes);
+
+  L.loadSpectra();
+  L.loadTextures();
+  L.loadMeshes();
+  L.loadMaterials();
+  L.loadScene();
+  L.buildLights();
+  L.loadCamera();
+  L.loadRender();
+
+  // Scene bounds for directional and environment lights.
+  Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  auto grow = [&](const Vec3& p) {
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  };
+  for (const Instance& inst : scene->instances)
+    for (const Vec3& p : scene->meshes[inst.mesh].positions) grow(inst.matrix.point(p));
+  for (const auto& l : scene->lights)
+    if (const auto* t = l->triangles())
+      for (const Triangle& tr : *t) grow(tr.p0), grow(tr.p1), grow(tr.p2);
+  Vec3 center(0.0f);
+  float radius = 1;
+  if (lo.x <= hi.x) {
+    center = (lo + hi) * 0.5f;
+    radius = std::max(1e-3f, length(hi - lo) * 0.5f);
+  }
+  for (auto& l : scene->lights) l->preprocess(center, radius);
+  return scene;
+}
+
+}  // namespace hf

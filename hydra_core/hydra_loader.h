@@ -1,0 +1,37 @@
+// Hydra XML scene loader (HydraAPI / HydraCore3 "statex" files). See docs/SCENE_FORMAT.md for every
+// element that is read, the units and the error messages.
+//
+//   hf::LoadOptions opt;
+//   opt.sceneDir = "scenes/hydracore3";          // -scn_dir; empty = the scene file's folder
+//   auto scene = hf::loadHydraScene("scenes/hydracore3/test_spectral/x.xml", opt);
+//
+// Every problem (malformed XML, dangling id, missing file, bad number, unknown material/light
+// parameter or type) throws hf::Error with "file:line: what is wrong".
+#pragma once
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "scene.h"
+
+namespace hf {
+
+struct LoadOptions {
+  // Base folder of relative loc paths (HydraCore3's -scn_dir); empty = the scene file's folder.
+  std::string sceneDir;
+  // Optional virtual file system: returns a file's bytes, or nullopt to fall back to the disk.
+  // Consulted for the scene file itself and for every referenced file (.vsgf, .spd, .image4ub,
+  // .ies). Used for the embedded default scene and by tests.
+  std::function<std::optional<std::string>(const std::string& path)> readFile;
+  // false: parse and check everything but create no Material objects (Scene::materials stays
+  // empty; materialIndexById/materialNames are still filled). Lights are always built.
+  bool buildMaterials = true;
+};
+
+std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions& opt = {});
+
+// Reads a file through opt.readFile or the disk; fails "loc: cannot open 'path'".
+std::string readFileBytes(const std::string& path, const LoadOptions& opt, const SourceLoc& loc);
+
+}  // namespace hf

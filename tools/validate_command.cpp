@@ -1,0 +1,96 @@
+// hydra-fourier validate scene.xml [-scn_dir DIR]
+// Loads a Hydra scene and builds everything (meshes, textures, spectra, material and light
+// plugins) without rendering; prints the counts and exits 0, or prints "file:line: what is wrong"
+// and exits 1.
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+
+#include "hydra_core/hydra_loader.h"
+#include "hydra_core/integrator.h"
+#include "embedded_scene.h"
+
+namespace hf {
+namespace {
+
+struct ValidateCommand : Command {
+  int run(int argc, char** argv) override {
+    std::string scenePath;
+    LoadOptions opt;
+    // "<embedded>/..." paths name the default scene compiled into the executable.
+    opt.readFile = [](const std::string& p) -> std::optional<std::string> {
+      if (embedded::isEmbeddedPath(p)) return embedded::read(p);
+      return std::nullopt;
+    };
+    for (int i = 1; i < argc; ++i) {
+      std::string a = argv[i];
+      if ((a == "-scn_dir" || a == "--scn_dir") && i + 1 < argc) {
+        opt.sceneDir = argv[++i];
+      } else if (a == "-in" && i + 1 < argc) {
+        scenePath = argv[++i];
+      } else if (a == "-h" || a == "--help") {
+        std::printf("usage: hydra-fourier validate scene.xml [-scn_dir DIR]\n"
+                    "Loads the scene, builds every material and light, renders nothing.\n");
+        return 0;
+      } else if (!a.empty() && a[0] == '-') {
+        std::fprintf(stderr, "validate: unknown option '%s' (usage: hydra-fourier validate scene.xml [-scn_dir DIR])\n", a.c_str());
+        return 1;
+      } else if (scenePath.empty()) {
+        scenePath = a;
+      } else {
+        std::fprintf(stderr, "validate: more than one scene file given ('%s', '%s')\n", scenePath.c_str(), a.c_str());
+        return 1;
+      }
+    }
+    if (scenePath.empty()) {
+      std::fprintf(stderr, "usage: hydra-fourier validate scene.xml [-scn_dir DIR]\n");
+      return 1;
+    }
+    try {
+      auto s = loadHydraScene(scenePath, opt);
+      size_t meshTris = 0;
+      for (const auto& m : s->meshes) meshTris += m.triangleCount();
+      std::printf("scene:       %s (paths relative to %s)\n", scenePath.c_str(), s->dir.c_str());
+      std::printf("meshes:      %zu (%zu triangles)\n", s->meshes.size(), meshTris);
+      std::printf("instances:   %zu (%zu triangles)\n", s->instances.size(), s->triangleCount());
+      std::printf("materials:   %zu:", s->materials.size());
+      for (size_t i = 0; i < s->materials.size(); ++i)
+        std::printf(" %s%s(%s)", i ? ", " : "", s->materialNames[i].c_str(), s->materials[i]->typeName().c_str());
+      std::printf("\n");
+      std::printf("lights:      %zu:", s->lights.size());
+      for (size_t i = 0; i < s->lights.size(); ++i)
+        std::printf("%s %s (power %.4g%s)", i ? "," : "", s->lights[i]->typeName().c_str(), s->lights[i]->power(),
+                    s->lights[i]->visible() ? "" : ", invisible");
+      std::printf("\n");
+      std::printf("spectra:     %zu\n", s->spectra.size());
+      std::printf("textures:    %zu\n", s->textures.size());
+      const Camera& c = s->camera;
+      std::printf("camera:      fov %g, position (%g %g %g), look_at (%g %g %g), up (%g %g %g), exposure %g%s\n", c.fovY,
+                  c.position.x, c.position.y, c.position.z, c.lookAt.x, c.lookAt.y, c.lookAt.z, c.up.x, c.up.y, c.up.z,
+                  c.exposure, c.lensRadius > 0 ? ", depth of field" : "");
+      const RenderSettings& r = s->settings;
+      std::printf("settings:    %dx%d, %d spp, trace_depth %d, diff_trace_depth %d\n", r.width, r.height, r.spp,
+                  r.traceDepth, r.diffTraceDepth);
+      std::printf("integrator:  %s", s->integrator.type.c_str());
+      for (const auto& n : s->integrator.params.names())
+        std::printf(" %s=%s", n.c_str(), s->integrator.params.getString(n, "").c_str());
+      std::printf("\n");
+      if (!IntegratorRegistry::instance().names().empty() && !IntegratorRegistry::instance().has(s->integrator.type)) {
+        std::fprintf(stderr, "%s: unknown integrator '%s'; valid choices are: %s\n", s->integrator.loc.str().c_str(),
+                     s->integrator.type.c_str(), joinNames(IntegratorRegistry::instance().names()).c_str());
+        return 1;
+      }
+      std::printf("OK\n");
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 1;
+    }
+  }
+};
+
+}  // namespace
+
+HF_REGISTER_COMMAND(ValidateCommand, "validate", "load a scene and build everything without rendering; print counts");
+
+}  // namespace hf
