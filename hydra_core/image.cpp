@@ -28,8 +28,15 @@ std::string lowerExt(const std::string& path) {
 std::vector<std::string> defaultNames(int n) {
   static const char* rgba[] = {"R", "G", "B", "A"};
   std::vector<std::string> v;
-  for (int i = 0; i < n; ++i) v.push_back(n <= 4 ? std::string(rgba[i]) : "c" + std::to_string(i));
-  if (n == 1) v[0] = "Y";
+  if (n == 1) {
+    v.emplace_back(1, 'Y');
+    return v;
+  }
+  for (int i = 0; i < n; ++i) {
+    std::string name = n <= 4 ? rgba[i] : "c";
+    if (n > 4) name.append(std::to_string(i));
+    v.push_back(name);
+  }
   return v;
 }
 
