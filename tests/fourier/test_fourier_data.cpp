@@ -77,8 +77,12 @@ TEST(FourierExtremes, SizesOneTwoSixtyFour) {
     EXPECT_GT(Mese(c).eval(600), 0.0);
     const double b = BoundedMese(c).eval(600);
     EXPECT_TRUE(b >= 0 && b <= 1);
-    if (n == 1) EXPECT_NEAR(z.y, ref.y, 0.6 * ref.y);  // the mean only: a grey of the same mean
-    if (n == 64) EXPECT_LT(relErr(z, ref), 1e-4);
+    if (n == 1) {
+      EXPECT_NEAR(z.y, ref.y, 0.6 * ref.y);  // the mean only: a grey of the same mean
+    }
+    if (n == 64) {
+      EXPECT_LT(relErr(z, ref), 1e-4);
+    }
   }
 }
 

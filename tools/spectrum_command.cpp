@@ -1,0 +1,282 @@
+// `hydra-fourier spectrum FILE.spd|FILE.csv[:column] --coeffs N [--json] [--plot out.png] [--min-m]`
+// Projects a tabulated spectrum to N = M+1 Fourier coefficients (convention P, hydra_fourier) and
+// prints the coefficients, XYZ by each conversion method (zeroth coefficient, cosine LUT, Clenshaw
+// series, MESE) next to the 1 nm reference, and the reconstruction error (max / RMS over the 1 nm
+// grid). --min-m adds the smallest M with CIE76 ΔE < 1 (as an emitter, Y normalised to 1, D65
+// white; and, for values in [0,1], as a reflectance under D65). --plot writes a PNG via
+// /usr/bin/python3 + matplotlib. Exit codes: 0 ok, 1 error (file:line: message), 2 usage.
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "hydra_core/color.h"
+#include "hydra_core/error.h"
+#include "hydra_core/integrator.h"
+#include "hydra_core/spectrum.h"
+#include "hydra_fourier/fourier.h"
+
+namespace hf {
+namespace {
+
+namespace fo = hf::fourier;
+
+const char* kUsage =
+    "usage: hydra-fourier spectrum FILE.spd|FILE.csv[:column] --coeffs N [--json] [--plot out.png]\n"
+    "                              [--min-m]\n"
+    "  N = M+1 coefficients, 1..64. Coefficients in convention P: c_k = (1/pi) int_{-pi}^{0} f cos(k phi),\n"
+    "  phi = pi (lambda-360)/470 - pi, f = c0 + 2 sum c_k cos(k phi); outside the tabulated range the\n"
+    "  outermost value is held. XYZ = int f cmf dlambda / int ybar dlambda (CIE 1931 2 deg, 1 nm).\n";
+
+// Line number (1-based) of the idx-th data row of a spectrum file, for messages; 0 if unknown.
+int dataLine(const std::string& pathAndColumn, int idx) {
+  std::string path = pathAndColumn;
+  const auto csvPos = path.find(".csv:");
+  if (csvPos != std::string::npos) path = path.substr(0, csvPos + 4);
+  const bool csv = path.size() > 4 && path.substr(path.size() - 4) == ".csv";
+  std::ifstream in(path);
+  std::string line;
+  int lineNo = 0, data = 0;
+  bool header = csv;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    size_t p = line.find_first_not_of(" \t\r");
+    if (p == std::string::npos || line[p] == '#') continue;
+    if (header) {
+      header = false;
+      continue;
+    }
+    if (data++ == idx) return lineNo;
+  }
+  return 0;
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+std::string xyzJson(const fo::XYZ& v) { return "[" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "]"; }
+
+struct MinMResult {
+  int m = -1;
+  double deAtM = 0;
+};
+// Smallest M with ΔE < 1 for every M' ≥ M up to 63 (xyzAt(n) with n = M+1).
+template <class F>
+MinMResult minM(const F& xyzAt, const fo::XYZ& ref, double yScale) {
+  auto lab = [&](const fo::XYZ& v) { return fo::xyzToLab({v.x / yScale, v.y / yScale, v.z / yScale}); };
+  const auto labRef = lab(ref);
+  MinMResult r;
+  int last = -1;
+  double lastDe = 0;
+  for (int n = fo::kMaxCoeffs; n >= 1; --n) {
+    const double de = fo::deltaE76(lab(xyzAt(n)), labRef);
+    if (de < 1 && (n == fo::kMaxCoeffs || last == n + 1)) last = n, lastDe = de;
+  }
+  if (last > 0) r.m = last - 1, r.deAtM = lastDe;
+  return r;
+}
+
+const char* kPlotScript = R"PY(
+import sys
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+rows = [list(map(float, l.split())) for l in open(sys.argv[1]) if l.strip()]
+lam = [r[0] for r in rows]
+fig, ax = plt.subplots(figsize=(8, 4.5), dpi=100)
+ax.plot(lam, [r[1] for r in rows], "k-", lw=1.5, label="data (piecewise linear)")
+ax.plot(lam, [r[2] for r in rows], "C0-", lw=1.2, label="Fourier series")
+ax.plot(lam, [r[3] for r in rows], "C1--", lw=1.2, label="MESE")
+ax.plot(lam, [r[4] for r in rows], "C2:", lw=1.2, label="Jackson window")
+ax.set_xlabel("wavelength (nm)")
+ax.set_xlim(360, 830)
+ax.set_title(sys.argv[3])
+ax.grid(alpha=0.3)
+ax.legend()
+fig.tight_layout()
+fig.savefig(sys.argv[2])
+)PY";
+
+bool writePlot(const std::string& out, const std::string& title, const std::vector<double>& data,
+               const fo::CoeffsD& c, std::string& err) {
+  const std::string base = out + ".tmp" + std::to_string(std::rand());
+  const std::string dat = base + ".txt", py = base + ".py";
+  {
+    std::ofstream d(dat), s(py);
+    if (!d || !s) {
+      err = "cannot write temporary files next to " + out;
+      return false;
+    }
+    fo::Mese mese(c);
+    for (int i = 0; i < fo::kGridCount; ++i) {
+      const double l = fo::kLambdaMin + i;
+      d << l << " " << data[i] << " " << fo::evalSeries(c, l) << " " << mese.eval(l) << " "
+        << fo::evalWindowed(c, l, fo::Window::Jackson) << "\n";
+    }
+    s << kPlotScript;
+  }
+  std::string safeTitle;
+  for (char ch : title) safeTitle += (std::isalnum((unsigned char)ch) || std::strchr(" ._:-()/+=", ch)) ? ch : '_';
+  const std::string cmd = "/usr/bin/python3 '" + py + "' '" + dat + "' '" + out + "' '" + safeTitle + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::remove(dat.c_str());
+  std::remove(py.c_str());
+  if (rc != 0) {
+    err = "plot failed (needs /usr/bin/python3 with matplotlib): exit status " + std::to_string(rc);
+    return false;
+  }
+  return true;
+}
+
+class SpectrumCommand : public Command {
+ public:
+  int run(int argc, char** argv) override {
+    std::string file, plot;
+    int n = 0;
+    bool json = false, wantMinM = false;
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--coeffs" && i + 1 < argc) {
+        char* end = nullptr;
+        const long v = std::strtol(argv[++i], &end, 10);
+        if (!end || *end || v < 1 || v > fo::kMaxCoeffs) return usage("--coeffs expects an integer in 1..64");
+        n = int(v);
+      } else if (arg == "--json") {
+        json = true;
+      } else if (arg == "--min-m") {
+        wantMinM = true;
+      } else if (arg == "--plot" && i + 1 < argc) {
+        plot = argv[++i];
+      } else if (arg == "-h" || arg == "--help") {
+        std::fputs(kUsage, stdout);
+        return 0;
+      } else if (!arg.empty() && arg[0] == '-') {
+        return usage("unknown or incomplete option '" + arg + "'");
+      } else if (file.empty()) {
+        file = arg;
+      } else {
+        return usage("unexpected argument '" + arg + "'");
+      }
+    }
+    if (file.empty()) return usage("missing spectrum file");
+    if (n == 0) return usage("missing --coeffs N");
+    try {
+      return runFor(file, n, json, plot, wantMinM);
+    } catch (const fo::FourierError& e) {
+      const int line = e.index() >= 0 ? dataLine(file, e.index()) : 0;
+      std::fprintf(stderr, "%s: %s\n", (line > 0 ? file + ":" + std::to_string(line) : file).c_str(), e.what());
+      return 1;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 1;
+    }
+  }
+
+ private:
+  static int usage(const std::string& msg) {
+    std::fprintf(stderr, "hydra-fourier spectrum: %s\n%s", msg.c_str(), kUsage);
+    return 2;
+  }
+
+  int runFor(const std::string& file, int n, bool json, const std::string& plot, bool wantMinM) {
+    const TabulatedSpectrum spec = loadSpectrumFile(file);
+    std::vector<double> l(spec.lambdas().begin(), spec.lambdas().end());
+    std::vector<double> v(spec.values().begin(), spec.values().end());
+    const int count = int(l.size());
+    const fo::ColorMatcher cm(cieX(), cieY(), cieZ());
+    const fo::CoeffsD c = fo::projectTabulated(l.data(), v.data(), count, n);
+
+    // Reference: the piecewise-linear data on the 1 nm grid, trapezoid (the library's rule).
+    std::vector<double> grid(fo::kGridCount);
+    for (int i = 0; i < fo::kGridCount; ++i) grid[i] = fo::evalTabulated(l.data(), v.data(), count, 360.0 + i);
+    const fo::XYZ ref = cm.xyzOfGrid(grid.data());
+    const fo::CosineLut lut(cm, n);
+    const fo::XYZ xZeroth = cm.xyzZeroth(c), xLut = lut.xyz(c), xSeries = cm.xyzSeries(c), xMese = cm.xyzMese(c);
+
+    double maxErr = 0, sumSq = 0, maxErrM = 0, sumSqM = 0, vmin = 1e300, vmax = -1e300;
+    fo::Mese mese(c);
+    for (int i = 0; i < fo::kGridCount; ++i) {
+      const double e = fo::evalSeries(c, 360.0 + i) - grid[i], em = mese.eval(360.0 + i) - grid[i];
+      maxErr = std::max(maxErr, std::abs(e));
+      sumSq += e * e;
+      maxErrM = std::max(maxErrM, std::abs(em));
+      sumSqM += em * em;
+      vmin = std::min(vmin, grid[i]);
+      vmax = std::max(vmax, grid[i]);
+    }
+    const double rms = std::sqrt(sumSq / fo::kGridCount), rmsM = std::sqrt(sumSqM / fo::kGridCount);
+
+    MinMResult emitM, reflM;
+    bool haveRefl = false;
+    if (wantMinM) {
+      if (ref.y > 0)
+        emitM = minM([&](int k) { return cm.xyzZeroth(fo::projectTabulated(l.data(), v.data(), count, k)); }, ref, ref.y);
+      if (vmin >= 0 && vmax <= 1) {
+        haveRefl = true;
+        std::vector<double> d65(fo::kGridCount), prod(fo::kGridCount);
+        for (int i = 0; i < fo::kGridCount; ++i) d65[i] = cieD65()[i], prod[i] = d65[i] * grid[i];
+        const fo::XYZ refR = cm.xyzOfGrid(prod.data()), white = cm.xyzOfGrid(d65.data());
+        reflM = minM(
+            [&](int k) {
+              return cm.xyzZeroth(fo::product(fo::projectTabulated(l.data(), v.data(), count, k), fo::projectGrid(d65.data(), k)));
+            },
+            refR, white.y);
+      }
+    }
+
+    if (json) {
+      std::string s = "{\n  \"file\": \"" + file + "\",\n  \"convention\": \"P\",\n  \"coeffs\": [";
+      for (int k = 0; k < n; ++k) s += (k ? ", " : "") + num(c.c[k]);
+      s += "],\n  \"xyz\": {\"reference\": " + xyzJson(ref) + ", \"zeroth\": " + xyzJson(xZeroth) +
+           ", \"lut\": " + xyzJson(xLut) + ", \"series\": " + xyzJson(xSeries) + ", \"mese\": " + xyzJson(xMese) +
+           "},\n  \"reconstruction_error\": {\"series\": {\"max\": " + num(maxErr) + ", \"rms\": " + num(rms) +
+           "}, \"mese\": {\"max\": " + num(maxErrM) + ", \"rms\": " + num(rmsM) + "}}";
+      if (wantMinM) {
+        s += ",\n  \"min_m\": {\"emitter\": " + std::to_string(emitM.m);
+        if (haveRefl) s += ", \"reflectance_under_d65\": " + std::to_string(reflM.m);
+        s += "}";
+      }
+      s += "\n}\n";
+      std::fputs(s.c_str(), stdout);
+    } else {
+      std::printf("%s: %d samples, %.6g..%.6g nm; %d coefficients (M = %d), convention P\n", file.c_str(), count,
+                  l.front(), l.back(), n, n - 1);
+      for (int k = 0; k < n; ++k) std::printf("  c[%2d] = % .10e\n", k, c.c[k]);
+      auto row = [](const char* name, const fo::XYZ& x) { std::printf("  %-10s X = %.8g  Y = %.8g  Z = %.8g\n", name, x.x, x.y, x.z); };
+      std::printf("XYZ (/ integral of ybar):\n");
+      row("reference", ref);
+      row("zeroth", xZeroth);
+      row("lut", xLut);
+      row("series", xSeries);
+      row("mese", xMese);
+      std::printf("reconstruction error over 360..830 nm (1 nm): series max %.4g rms %.4g; mese max %.4g rms %.4g\n",
+                  maxErr, rms, maxErrM, rmsM);
+      if (wantMinM) {
+        std::printf("min M for CIE76 dE < 1: emitter %s", emitM.m >= 0 ? std::to_string(emitM.m).c_str() : "> 63");
+        if (haveRefl) std::printf(", reflectance under D65 %s", reflM.m >= 0 ? std::to_string(reflM.m).c_str() : "> 63");
+        std::printf("\n");
+      }
+    }
+    if (!plot.empty()) {
+      std::string err;
+      if (!writePlot(plot, file + " (M = " + std::to_string(n - 1) + ")", grid, c, err)) {
+        std::fprintf(stderr, "%s: %s\n", plot.c_str(), err.c_str());
+        return 1;
+      }
+      if (!json) std::printf("plot written to %s\n", plot.c_str());
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+HF_REGISTER_COMMAND(SpectrumCommand, "spectrum", "project a spectrum file to Fourier coefficients; XYZ and error");
+
+}  // namespace hf
