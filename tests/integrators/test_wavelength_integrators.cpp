@@ -14,8 +14,8 @@ namespace {
 
 // Furnace: a reflectance-1 diffuse sphere inside a constant sky. The sphere (image centre) must
 // have the sky's colour (image corners see the sky directly).
-void furnace(const std::string& integ, const std::map<std::string, std::string>& params = {}) {
-  RenderResult r = renderScene("scenes/fourier/furnace.xml", integ, params, 48, 48, 64);
+void furnace(const std::string& integ, const std::map<std::string, std::string>& params = {}, int spp = 64) {
+  RenderResult r = renderScene("scenes/fourier/furnace.xml", integ, params, 48, 48, spp);
   ASSERT_TRUE(allFinite(r.image));
   Vec3 sky = meanRGB(r.image, 0, 0, 4, 4);
   Vec3 sphere = meanRGB(r.image, 18, 18, 30, 30);
@@ -32,8 +32,9 @@ TEST(Furnace, Spectral) { furnace("spectral"); }
 TEST(Furnace, Spec32) { furnace("spec32"); }
 TEST(Furnace, SpectralVisibleWavelengths) { furnace("spectral", {{"wavelengths", "visible"}}); }
 TEST(Furnace, SpectralNaiveAndShadow) {
-  furnace("spectral", {{"mode", "naivept"}});
-  furnace("spectral", {{"mode", "shadowpt"}});
+  // Light sampling alone of a uniform sky is noisier (per-sample std ≈ 1.3 for ρ = 1): more spp.
+  furnace("spectral", {{"mode", "naivept"}}, 256);
+  furnace("spectral", {{"mode", "shadowpt"}}, 256);
 }
 
 // A point light of intensity I at the centre of a diffuse sphere (radius r, reflectance ρ, flat
