@@ -203,3 +203,71 @@ TEST_F(CliTest, ValidateAcceptsAGoodSceneAndRejectsABrokenOne) {
   EXPECT_NE((r.out + r.err).find("missing.vsgf"), std::string::npos) << r.out << r.err;
   EXPECT_NE((r.out + r.err).find("broken.xml:"), std::string::npos) << "file:line expected: " << r.out << r.err;
 }
+
+namespace {
+// The embedded Cornell scene with its <integrator type="spectral" /> replaced by `element`,
+// written into dir (with its meshes and spectra).
+fs::path writeCornellWith(const fs::path& dir, const std::string& name, const std::string& element) {
+  std::string xml = slurp(kSrc + "/scenes/cornell/cornell.xml");
+  const std::string old = "<integrator type=\"spectral\" />";
+  size_t at = xml.find(old);
+  if (at == std::string::npos) return {};
+  xml.replace(at, old.size(), element);
+  std::error_code ec;
+  fs::copy(kSrc + "/scenes/cornell/spd", dir / "spd", fs::copy_options::recursive | fs::copy_options::skip_existing, ec);
+  fs::copy(kSrc + "/scenes/cornell/meshes", dir / "meshes", fs::copy_options::recursive | fs::copy_options::skip_existing, ec);
+  std::ofstream(dir / name) << xml;
+  return dir / name;
+}
+}  // namespace
+
+TEST_F(CliTest, SceneIntegratorElementAndItsOverrides) {
+  REQUIRE_PLUGIN("spectral");
+  REQUIRE_PLUGIN("rgb");
+  // Unknown type in the scene: the scene's file:line and the registered names.
+  ASSERT_FALSE(writeCornellWith(dir_, "badtype.xml", "<integrator type=\"nope\" />").empty());
+  Result r = run("-in badtype.xml -out x.png" + kSmall);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("badtype.xml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown integrator 'nope'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("spectral"), std::string::npos) << r.err;
+  // Unknown parameter in the scene: where it was written.
+  writeCornellWith(dir_, "badparam.xml", "<integrator type=\"spectral\"><no_such val=\"1\"/></integrator>");
+  r = run("-in badparam.xml -out x.png" + kSmall);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("badparam.xml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown parameter 'no_such'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+  // A scene parameter is overridden by -D and by a HydraCore3 mode name.
+  writeCornellWith(dir_, "mode.xml", "<integrator type=\"spectral\"><mode val=\"shadowpt\"/></integrator>");
+  r = run("-in mode.xml -out m.exr -spp 1 -width 8 -height 8");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("shadowpt"), std::string::npos) << r.out;
+  r = run("-in mode.xml -out m.exr -spp 1 -width 8 -height 8 -D mode=naivept");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("naivept"), std::string::npos) << r.out;
+  r = run("-in mode.xml -out m.exr -spp 1 -width 8 -height 8 -integrator mispt");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("mispt"), std::string::npos) << r.out;
+  // Another type drops the scene's parameters, with a note.
+  r = run("-in mode.xml -out m.exr -spp 1 -width 8 -height 8 -integrator rgb");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("parameters are ignored: mode"), std::string::npos) << r.err;
+  // --spectral turns an rgb scene spectral.
+  writeCornellWith(dir_, "rgb.xml", "<integrator type=\"rgb\" />");
+  r = run("-in rgb.xml -out s.exr -spp 1 -width 8 -height 8 --spectral");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("integrator   spectral"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, SeedMakesRendersReproducible) {
+  REQUIRE_PLUGIN("spectral");
+  for (const char* o : {"a.exr", "b.exr"}) ASSERT_EQ(run(std::string("-out ") + o + kSmall + "--seed 5").status, 0);
+  ASSERT_EQ(run("-out c.exr" + kSmall + "--seed 6").status, 0);
+  ASSERT_EQ(run("-out d.exr" + kSmall + "--seed 5 --threads 1").status, 0);
+  hf::Image a = hf::readImage((dir_ / "a.exr").string()), b = hf::readImage((dir_ / "b.exr").string()),
+            c = hf::readImage((dir_ / "c.exr").string()), d = hf::readImage((dir_ / "d.exr").string());
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_NE(a.data, c.data);
+  EXPECT_EQ(a.data, d.data) << "the image must not depend on the thread count";
+}
