@@ -5,14 +5,16 @@
 
 #include "hydra_core/error.h"
 #include "hydra_core/material.h"
+#include "materials/coefficient_material.h"
 #include "materials/lambert.h"
+#include "materials/spectral_coeffs.h"
 #include "materials/sampling_util.h"
 
 namespace hf {
 
 namespace {
 
-class DiffuseMaterial final : public Material {
+class DiffuseMaterial final : public Material, public CoefficientMaterial {
  public:
   explicit DiffuseMaterial(MaterialInput& in) {
     std::string bsdf = in.getAttr("bsdf", "type", "lambert");
@@ -35,8 +37,25 @@ class DiffuseMaterial final : public Material {
     lambert_.eval(sc, wo, wi, q, out);
   }
 
+  // Coefficient form: coef[R](uv) · cos θi / π (R is not clamped in coefficient space).
+  void prepareCoefficients(int n) override { coeffR_ = CoeffParam(lambert_.reflectance, n); }
+  bool evalCoefficients(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
+                        fourier::Coeffs& out) const override {
+    Frame f;
+    if (!twoSidedFrame(sc, wo, f)) return false;
+    float c = LambertLobe::pdfLocal(f.toLocal(wo), f.toLocal(wi));
+    if (!(c > 0)) return false;
+    coeffR_.eval(sc.uv, out);
+    for (int k = 0; k < out.n; ++k) out[k] *= c;
+    return true;
+  }
+  size_t coefficientMemoryBytes() const override { return coeffR_.memoryBytes(); }
+  std::string coefficientDescription() const override { return "Lambert, projected reflectance"; }
+  std::vector<SpectralParam> spectralParams() const override { return {lambert_.reflectance}; }
+
  private:
   LambertLobe lambert_;
+  CoeffParam coeffR_;
 };
 
 }  // namespace

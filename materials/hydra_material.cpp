@@ -16,10 +16,12 @@
 
 #include "hydra_core/error.h"
 #include "hydra_core/material.h"
+#include "materials/coefficient_material.h"
 #include "materials/fresnel.h"
 #include "materials/lambert.h"
 #include "materials/microfacet.h"
 #include "materials/sampling_util.h"
+#include "materials/spectral_coeffs.h"
 
 namespace hf {
 
@@ -28,7 +30,7 @@ namespace {
 constexpr int kLobeDiffuse = 0;
 constexpr int kLobeCoat = 1;
 
-class HydraMaterial final : public Material {
+class HydraMaterial final : public Material, public CoefficientMaterial {
  public:
   explicit HydraMaterial(MaterialInput& in) {
     const std::string who = "hydra_material '" + in.name() + "'";
@@ -191,6 +193,60 @@ class HydraMaterial final : public Material {
     sanitizeChannels(out, n);
   }
 
+  // Coefficient form: the same model with truncated products,
+  //   coat:    coef[rho_s] · Fc(wo.m) D G2 / (4 cos_o)
+  //   diffuse: coef[rho_d] ⊙ (1 − (Fo + Fi) coef[rho_s] + Fo Fi coef[rho_s²]) · cos_i / π
+  // (coef[rho_s²] = coef[rho_s] ⊙ coef[rho_s], precomputed when rho_s is untextured).
+  void prepareCoefficients(int n) override {
+    cd_ = CoeffParam(base_.reflectance, n);
+    cs_ = CoeffParam(coat_, n);
+    if (!coat_.hasTexture()) cs2_ = fourier::product(cs_.base(), cs_.base());
+  }
+  bool evalCoefficients(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
+                        fourier::Coeffs& out) const override {
+    Frame f;
+    if (!twoSidedFrame(sc, wo, f)) return false;
+    Vec3 lo = f.toLocal(wo), li = f.toLocal(wi);
+    if (!(lo.z > 0) || !(li.z > 0)) return false;
+    const int n = cd_.size();
+    out.resize(n);
+    fourier::Coeffs rs;
+    if (hasCoat_) cs_.eval(sc.uv, rs);
+    float fo = coatFresnel(lo.z);
+    if (hasCoat_ && ggx_.effectivelySmooth()) {
+      if (s && (s->flags & kSpecular)) {
+        out = rs * fo;
+        return true;
+      }
+    } else if (hasCoat_) {
+      float spec = ggx_.reflectionTerm(lo, li) * coatFresnel(dot(lo, halfVector(lo, li)));
+      out = rs * spec;
+    }
+    if (hasDiffuse_) {
+      fourier::Coeffs rd;
+      cd_.eval(sc.uv, rd);
+      float c = li.z * kInvPi;
+      if (hasCoat_) {
+        float fi = coatFresnel(li.z);
+        fourier::Coeffs rs2 = coat_.hasTexture() ? fourier::product(rs, rs) : cs2_;
+        fourier::Coeffs w = fourier::Coeffs::constant(n, 1.0f);
+        fourier::addScaled(w, rs, -(fo + fi));
+        fourier::addScaled(w, rs2, fo * fi);
+        rd = fourier::product(rd, w);
+      }
+      fourier::addScaled(out, rd, c);
+    }
+    return out.allFinite();
+  }
+  size_t coefficientMemoryBytes() const override { return cd_.memoryBytes() + cs_.memoryBytes(); }
+  std::string coefficientDescription() const override { return "Lambert + dielectric-Fresnel GGX coat"; }
+  std::vector<SpectralParam> spectralParams() const override {
+    std::vector<SpectralParam> r;
+    if (hasDiffuse_) r.push_back(base_.reflectance);
+    if (hasCoat_) r.push_back(coat_);
+    return r;
+  }
+
  private:
   float coatFresnel(float cosTheta) const {
     return fresnel_ ? fresnelDielectric(std::clamp(cosTheta, 0.0f, 1.0f), ior_) : 1.0f;
@@ -212,6 +268,8 @@ class HydraMaterial final : public Material {
   }
 
   LambertLobe base_;
+  CoeffParam cd_, cs_;
+  fourier::Coeffs cs2_;
   SpectralParam coat_, emission_;
   GGX ggx_;
   bool fresnel_ = true, hasCoat_ = false, hasDiffuse_ = false, hasEmission_ = false;

@@ -7,11 +7,15 @@
 // Two-sided like HydraCore3: the normal is flipped to wo's side.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "hydra_core/error.h"
 #include "hydra_core/material.h"
+#include "materials/coefficient_material.h"
 #include "materials/fresnel.h"
+#include "materials/fresnel_coeffs.h"
 #include "materials/microfacet.h"
+#include "materials/spectral_coeffs.h"
 #include "materials/sampling_util.h"
 
 namespace hf {
@@ -26,7 +30,7 @@ float readAlpha(MaterialInput& in, const std::string& path, float def) {
   return a;
 }
 
-class RoughConductor final : public Material {
+class RoughConductor final : public Material, public CoefficientMaterial {
  public:
   explicit RoughConductor(MaterialInput& in) {
     std::string bsdf = in.getAttr("bsdf", "type", "ggx");
@@ -50,6 +54,8 @@ class RoughConductor final : public Material {
     k_ = in.getSpectral("k", SpectralParam::constant(1.0f), RGBUsage::Unbounded);
     hasTint_ = in.has("reflectance");
     if (hasTint_) tint_ = in.getSpectral("reflectance", SpectralParam::constant(1.0f), RGBUsage::Albedo);
+    loc_ = in.loc();
+    name_ = in.name();
   }
   std::string typeName() const override { return "rough_conductor"; }
   uint32_t flags() const override { return kReflection | (ggx_.effectivelySmooth() ? kSpecular : kGlossy); }
@@ -120,10 +126,66 @@ class RoughConductor final : public Material {
 
   const GGX& distribution() const { return ggx_; }
 
+  // Coefficient form: the Fresnel spectrum from a per-angle coefficient table (MATH §8.3; the
+  // untextured tint is baked into it, a textured tint multiplies with a truncated product).
+  void prepareCoefficients(int n) override {
+    if (eta_.hasTexture() || k_.hasTexture())
+      fail(loc_, "rough_conductor '" + name_ + "': textured eta/k have no coefficient (Fourier) form");
+    bool bake = hasTint_ && !tint_.hasTexture();
+    table_.build(eta_, k_, bake ? &tint_ : nullptr, n);
+    if (hasTint_ && !bake) coeffTint_ = CoeffParam(tint_, n);
+    texturedTint_ = hasTint_ && !bake;
+  }
+  bool evalCoefficients(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
+                        fourier::Coeffs& out) const override {
+    Frame f;
+    if (!twoSidedFrame(sc, wo, f)) return false;
+    Vec3 lo = f.toLocal(wo), li = f.toLocal(wi);
+    if (!(lo.z > 0) || !(li.z > 0)) return false;
+    float geom, cosF;
+    if (ggx_.effectivelySmooth()) {
+      if (!s || !(s->flags & kSpecular)) return false;
+      geom = 1.0f;
+      cosF = lo.z;
+    } else {
+      geom = ggx_.reflectionTerm(lo, li);
+      if (!(geom > 0)) return false;
+      cosF = dot(lo, halfVector(lo, li));
+    }
+    table_.eval(cosF, out);
+    if (texturedTint_) {
+      fourier::Coeffs t;
+      coeffTint_.eval(sc.uv, t);
+      out = fourier::product(out, t);
+    }
+    for (int k = 0; k < out.n; ++k) out[k] *= geom;
+    return out.allFinite();
+  }
+  size_t coefficientMemoryBytes() const override { return table_.memoryBytes() + coeffTint_.memoryBytes(); }
+  std::string coefficientDescription() const override {
+    return "exact conductor Fresnel table " + std::to_string(ConductorFresnelTable::kAngles) + "x" +
+           std::to_string(table_.size());
+  }
+  std::vector<SpectralParam> spectralParams() const override {
+    // The normal-incidence reflectance spectrum F0(λ) (× tint) stands for the material.
+    std::vector<float> l, v;
+    for (float x = kLambdaMin; x <= kLambdaMax; x += 5.0f) {
+      l.push_back(x);
+      float t = hasTint_ ? std::clamp(tint_.evalBase(x), 0.0f, 1.0f) : 1.0f;
+      v.push_back(t * fresnelConductor(1.0f, eta_.evalBase(x), k_.evalBase(x)));
+    }
+    return {SpectralParam::spectrum(std::make_shared<TabulatedSpectrum>(l, v))};
+  }
+
  private:
   GGX ggx_;
   SpectralParam eta_, k_, tint_;
   bool hasTint_ = false;
+  SourceLoc loc_;
+  std::string name_;
+  ConductorFresnelTable table_;
+  CoeffParam coeffTint_;
+  bool texturedTint_ = false;
 };
 
 }  // namespace
