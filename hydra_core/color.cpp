@@ -180,6 +180,11 @@ SigmoidPoly rgbToSigmoid(const Vec3& rgbIn) {
   return p;
 }
 
+SigmoidTableView sigmoidTable() {
+  const Table& t = table();
+  return {t.res, t.scale, t.data};
+}
+
 // Albedo: clamp to [0, 1]. Unbounded / Illuminant: negative components are clamped to 0, then
 // m = max(rgb), scale = 2m and the polynomial fits rgb / scale (whose largest component is ½).
 // Black gives scale 0 (and c2 = -1e6), i.e. exactly zero.

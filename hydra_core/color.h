@@ -54,6 +54,16 @@ struct RGBSpectrum {
 // The coefficient table (3 × 64³ × 3, built at build time by tools/rgb2spec_opt from the CIE data).
 RGBSpectrum rgbToSpectrum(const Vec3& linearSRGB, RGBUsage usage);
 SigmoidPoly rgbToSigmoid(const Vec3& rgbInUnitCube);
+// Read-only view of the embedded table (e.g. to precompute another representation on the same
+// grid, MATH.md §9.3): coeffs[((l*res + k)*res + j)*res + i]*3 + c holds c0/c1/c2 (λ in nm) for
+// largest component l, z = scale[k] = rgb[l], x = i/(res-1) = rgb[(l+1)%3]/z, y = j/(res-1) =
+// rgb[(l+2)%3]/z. rgbToSigmoid interpolates these trilinearly.
+struct SigmoidTableView {
+  int res = 0;
+  const float* scale = nullptr;   // res z nodes
+  const float* coeffs = nullptr;  // 3 * res^3 * 3 floats
+};
+SigmoidTableView sigmoidTable();
 
 // Spectrum -> colour: XYZ = Σ_i f(λ_i) cmf(λ_i) · 1 nm / kCieYIntegral over the 1 nm grid
 // (trapezoid weights at the ends). Used by the rgb representation to turn spectral inputs into RGB.

@@ -215,3 +215,23 @@ TEST(Color, SigmoidTableNodesAt1nm) {
   EXPECT_LT(maxE, 0.5);
   EXPECT_LT(sum / n, 0.1);
 }
+
+TEST(Color, SigmoidTableView) {
+  SigmoidTableView t = sigmoidTable();
+  ASSERT_EQ(t.res, 64);
+  EXPECT_EQ(t.scale[0], 0.0f);
+  EXPECT_EQ(t.scale[63], 1.0f);
+  // A node colour returns the node's coefficients: l = 1 (green largest), k = 40, j = 10, i = 50.
+  const int l = 1, k = 40, j = 10, i = 50;
+  float z = t.scale[k];
+  Vec3 rgb;
+  rgb[l] = z;
+  rgb[(l + 1) % 3] = z * 50.0f / 63.0f;
+  rgb[(l + 2) % 3] = z * 10.0f / 63.0f;
+  SigmoidPoly p = rgbToSigmoid(rgb);
+  const float* c = t.coeffs + ((((size_t(l) * 64 + k) * 64 + j) * 64 + i) * 3);
+  for (float lam : {400.0f, 550.0f, 700.0f}) {
+    SigmoidPoly q{c[0], c[1], c[2]};
+    EXPECT_NEAR(p.eval(lam), q.eval(lam), 1e-4) << lam;
+  }
+}

@@ -29,10 +29,10 @@ std::string writeBytes(const std::string& name, const std::vector<unsigned char>
   return p.string();
 }
 std::vector<unsigned char> image4ub(int32_t w, int32_t h, const std::vector<unsigned char>& rgba) {
-  std::vector<unsigned char> b(8);
+  std::vector<unsigned char> b(8 + rgba.size());
   std::memcpy(b.data(), &w, 4);
   std::memcpy(b.data() + 4, &h, 4);
-  b.insert(b.end(), rgba.begin(), rgba.end());
+  for (size_t i = 0; i < rgba.size(); ++i) b[8 + i] = rgba[i];
   return b;
 }
 template <class F>
