@@ -143,7 +143,16 @@ Args parseArgs(int argc, char** argv) {
     if (positional.size() > 1 || !a.in.empty())
       throw UsageError("unexpected argument '" + positional.back() + "' (sub-commands are: " +
                        hf::joinNames(hf::CommandRegistry::instance().names()) + ")");
-    a.in = positional[0];
+    if (positional[0] == "help") {
+      a.help = true;
+    } else {
+      std::error_code ec;
+      // A bare word that is no file and has no extension is most likely a mistyped sub-command.
+      if (fs::path(positional[0]).extension().empty() && !fs::exists(positional[0], ec))
+        throw UsageError("unknown command '" + positional[0] + "'; commands are: " +
+                         hf::joinNames(hf::CommandRegistry::instance().names()));
+      a.in = positional[0];
+    }
   }
   return a;
 }

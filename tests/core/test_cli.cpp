@@ -134,7 +134,7 @@ TEST_F(CliTest, MissingSceneFailsAndLeavesExistingOutputUntouched) {
 
 TEST_F(CliTest, BadCommandLinesAreUsageErrors) {
   for (const char* args : {"-spp", "-spp abc", "-spp 0", "--no-such-option", "-out x.tiff", "-D novalue",
-                           "-channels 7", "-gamma dark", "a.xml b.xml"}) {
+                           "-channels 7", "-gamma dark", "a.xml b.xml", "no_such_command"}) {
     Result r = run(args);
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find("--help"), std::string::npos) << args << ": " << r.err;
