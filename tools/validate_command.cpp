@@ -55,7 +55,7 @@ struct ValidateCommand : Command {
       std::printf("instances:   %zu (%zu triangles)\n", s->instances.size(), s->triangleCount());
       std::printf("materials:   %zu:", s->materials.size());
       for (size_t i = 0; i < s->materials.size(); ++i)
-        std::printf(" %s%s(%s)", i ? ", " : "", s->materialNames[i].c_str(), s->materials[i]->typeName().c_str());
+        std::printf("%s %s(%s)", i ? "," : "", s->materialNames[i].c_str(), s->materials[i]->typeName().c_str());
       std::printf("\n");
       std::printf("lights:      %zu:", s->lights.size());
       for (size_t i = 0; i < s->lights.size(); ++i)
