@@ -25,9 +25,10 @@ class CoeffFramebuffer {
   int size() const { return n_; }  // coefficients per pixel
   size_t pixelCount() const { return size_t(w_) * h_; }
 
-  // Adds weight·c to pixel (x, y) and weight to its weight. c.n must equal size().
+  // Adds weight·c to pixel (x, y) and weight to its weight. Returns false (and adds nothing) if
+  // c.n != size() or any value is NaN/Inf.
   bool accumulate(int x, int y, const Coeffs& c, float weight = 1.0f) {
-    if (!c.allFinite() || !std::isfinite(weight)) return false;
+    if (c.n != n_ || !c.allFinite() || !std::isfinite(weight)) return false;
     const size_t p = size_t(y) * w_ + x, stride = pixelCount();
     float* d = data_.data() + p;
     for (int k = 0; k < n_; ++k) d[k * stride] += weight * c.c[k];

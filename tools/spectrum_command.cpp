@@ -60,7 +60,11 @@ std::string num(double v) {
   std::snprintf(b, sizeof b, "%.10g", v);
   return b;
 }
-std::string xyzJson(const fo::XYZ& v) { return "[" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "]"; }
+std::string xyzJson(const fo::XYZ& v) {
+  std::string s("[");  // appended piecewise (GCC 12 warns falsely on "[" + std::string)
+  s.append(num(v.x)).append(", ").append(num(v.y)).append(", ").append(num(v.z)).append("]");
+  return s;
+}
 
 struct MinMResult {
   int m = -1;
@@ -92,7 +96,7 @@ lam = [r[0] for r in rows]
 fig, ax = plt.subplots(figsize=(8, 4.5), dpi=100)
 ax.plot(lam, [r[1] for r in rows], "k-", lw=1.5, label="data (piecewise linear)")
 ax.plot(lam, [r[2] for r in rows], "C0-", lw=1.2, label="Fourier series")
-ax.plot(lam, [r[3] for r in rows], "C1--", lw=1.2, label="MESE")
+ax.plot(lam, [r[3] for r in rows], "C1--", lw=1.2, label=sys.argv[4])
 ax.plot(lam, [r[4] for r in rows], "C2:", lw=1.2, label="Jackson window")
 ax.set_xlabel("wavelength (nm)")
 ax.set_xlim(360, 830)
@@ -105,25 +109,31 @@ fig.savefig(sys.argv[2])
 
 bool writePlot(const std::string& out, const std::string& title, const std::vector<double>& data,
                const fo::CoeffsD& c, std::string& err) {
-  const std::string base = out + ".tmp" + std::to_string(std::rand());
+  const std::string base = out + ".tmp-" + std::to_string(std::rand());
   const std::string dat = base + ".txt", py = base + ".py";
+  std::string mesLabel;
   {
     std::ofstream d(dat), s(py);
     if (!d || !s) {
       err = "cannot write temporary files next to " + out;
       return false;
     }
+    // Reflectance-like data (all values in [0, 1]): bounded MESE; otherwise the unbounded one.
+    bool bounded = true;
+    for (double x : data) bounded = bounded && x >= 0 && x <= 1;
+    mesLabel = bounded ? "bounded MESE" : "MESE";
     fo::Mese mese(c);
+    fo::BoundedMese bmese(c);
     for (int i = 0; i < fo::kGridCount; ++i) {
       const double l = fo::kLambdaMin + i;
-      d << l << " " << data[i] << " " << fo::evalSeries(c, l) << " " << mese.eval(l) << " "
+      d << l << " " << data[i] << " " << fo::evalSeries(c, l) << " " << (bounded ? bmese.eval(l) : mese.eval(l)) << " "
         << fo::evalWindowed(c, l, fo::Window::Jackson) << "\n";
     }
     s << kPlotScript;
   }
   std::string safeTitle;
   for (char ch : title) safeTitle += (std::isalnum((unsigned char)ch) || std::strchr(" ._:-()/+=", ch)) ? ch : '_';
-  const std::string cmd = "/usr/bin/python3 '" + py + "' '" + dat + "' '" + out + "' '" + safeTitle + "' 2>&1";
+  const std::string cmd = "/usr/bin/python3 '" + py + "' '" + dat + "' '" + out + "' '" + safeTitle + "' '" + mesLabel + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   std::remove(dat.c_str());
   std::remove(py.c_str());

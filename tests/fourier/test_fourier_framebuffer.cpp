@@ -33,6 +33,7 @@ TEST(FourierFramebuffer, PlanarLayoutAccumulateMerge) {
   bad.c[4] = NAN;
   EXPECT_FALSE(a.accumulate(0, 0, bad));
   EXPECT_FALSE(a.accumulate(0, 0, s, INFINITY));
+  EXPECT_FALSE(a.accumulate(0, 0, sampleFor(0, 0, 8)));  // wrong size
   EXPECT_EQ(a.plane(n)[0], 0.0f);
   CoeffFramebuffer other(W, H, 8);
   EXPECT_THROW(a.merge(other), FourierError);
