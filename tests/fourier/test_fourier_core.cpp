@@ -300,3 +300,32 @@ TEST(FourierColor, LabAndDeltaE) {
   const double t = std::pow(6.0 / 29.0, 3);
   EXPECT_NEAR(xyzToLab({0, t * (1 + 1e-12), 0})[0], xyzToLab({0, t * (1 - 1e-12), 0})[0], 1e-8);
 }
+
+// What one truncation loses (MATH §3.3), against a high-M product: with "true" spectra a, b of
+// degree 31, the 64-coefficient product is exact (degree 62), and
+//   P_M(a·b) − product(P_M a, P_M b) = P_M(t_a·b + P_M a·t_b),   t = tail above M.
+TEST(FourierProduct, TruncationErrorMatchesHighMProduct) {
+  CoeffsD a(64), b(64);
+  CoeffsD a31 = randomSmooth(32, 11, 0.9), b31 = randomSmooth(32, 12, 0.9);
+  for (int k = 0; k < 32; ++k) a.c[k] = a31.c[k], b.c[k] = b31.c[k];
+  const CoeffsD exact = product(a, b);  // all 64 coefficients exact
+  for (int n : {4, 8, 12, 16}) {
+    CoeffsD am(n), bm(n), ta(64), tb(64), amx(64);
+    for (int k = 0; k < 64; ++k) {
+      if (k < n) am.c[k] = a.c[k], bm.c[k] = b.c[k], amx.c[k] = a.c[k];
+      else ta.c[k] = a.c[k], tb.c[k] = b.c[k];
+    }
+    const CoeffsD trunc = product(am, bm);
+    const CoeffsD err = product(ta, b) + product(amx, tb);
+    double lost = 0;
+    for (int k = 0; k < n; ++k) {
+      EXPECT_NEAR(exact.c[k] - trunc.c[k], err.c[k], 1e-14) << n << " " << k;
+      lost = std::max(lost, std::abs(exact.c[k] - trunc.c[k]));
+    }
+    // p₀ misses exactly Σ_{j>M} 2 a_j b_j.
+    double tail = 0;
+    for (int j = n; j < 64; ++j) tail += 2 * a.c[j] * b.c[j];
+    EXPECT_NEAR(exact.c[0] - trunc.c[0], tail, 1e-15);
+    EXPECT_GT(lost, 0.0);
+  }
+}
