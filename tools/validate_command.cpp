@@ -71,15 +71,19 @@ struct ValidateCommand : Command {
       const RenderSettings& r = s->settings;
       std::printf("settings:    %dx%d, %d spp, trace_depth %d, diff_trace_depth %d\n", r.width, r.height, r.spp,
                   r.traceDepth, r.diffTraceDepth);
-      std::printf("integrator:  %s", s->integrator.type.c_str());
-      for (const auto& n : s->integrator.params.names())
-        std::printf(" %s=%s", n.c_str(), s->integrator.params.getString(n, "").c_str());
-      std::printf("\n");
-      if (!IntegratorRegistry::instance().names().empty() && !IntegratorRegistry::instance().has(s->integrator.type)) {
-        std::fprintf(stderr, "%s: unknown integrator '%s'; valid choices are: %s\n", s->integrator.loc.str().c_str(),
-                     s->integrator.type.c_str(), joinNames(IntegratorRegistry::instance().names()).c_str());
-        return 1;
+      // The integrator and its parameters are checked too (constructing one is cheap: the
+      // heavy work happens in prepare()).
+      const auto& integrators = IntegratorRegistry::instance();
+      ParamSet params = s->integrator.params;  // a copy: the queried-marks stay local
+      std::string described = s->integrator.type;
+      if (!integrators.names().empty()) {
+        auto integ = integrators.create("integrator", s->integrator.type, s->integrator.loc, params);
+        params.checkUnused("integrator '" + s->integrator.type + "'");
+        described = integ->describe();
       }
+      std::printf("integrator:  %s", described.c_str());
+      for (const auto& n : params.names()) std::printf(" %s=%s", n.c_str(), params.getString(n, "").c_str());
+      std::printf("\n");
       std::printf("OK\n");
       return 0;
     } catch (const std::exception& e) {

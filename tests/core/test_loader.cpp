@@ -114,7 +114,9 @@ TEST(Vsgf, FlagsSelectTheArrays) {
     EXPECT_EQ(m.positions[1].x, 1.0f);
     EXPECT_EQ(m.positions[2].y, 1.0f);
     EXPECT_EQ(m.normals.size(), (flags & 8) ? 0u : 3u);
-    if (!(flags & 8)) EXPECT_NEAR(m.normals[0].z, 1.0f, 1e-6f);
+    if (!(flags & 8)) {
+      EXPECT_NEAR(m.normals[0].z, 1.0f, 1e-6f);
+    }
     EXPECT_EQ(m.tangents.size(), (flags & 1) ? 3u : 0u);
     ASSERT_EQ(m.texcoords.size(), 3u);
     EXPECT_EQ(m.texcoords[2].y, 1.0f);
@@ -382,8 +384,9 @@ void expectError(test::Vfs& vfs, const std::string& xml, const ErrorCase& c) {
   std::string e = vfs.error(xml);
   ASSERT_FALSE(e.empty()) << "expected an error containing '" << c.what << "'";
   EXPECT_NE(e.find(c.what), std::string::npos) << e;
-  if (!c.lineMark.empty())
+  if (!c.lineMark.empty()) {
     EXPECT_EQ(e.rfind("vfs/scene.xml:" + std::to_string(lineOf(xml, c.lineMark)) + ": ", 0), 0u) << e;
+  }
 }
 
 TEST_F(LoaderTest, MalformedXmlLineNumber) {
