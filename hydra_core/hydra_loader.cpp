@@ -260,7 +260,19 @@ pugi::xml_node ElementReader::find(const std::string& path) const {
   while (s <= path.size()) {
     size_t e = path.find('/', s);
     if (e == std::string::npos) e = path.size();
-    n = n.child(path.substr(s, e - s).c_str());
+    // A segment "name[k]" is the k-th (0-based) child element called name (repeated elements such
+    // as thin_film's <layers><layer/><layer/></layers>); plain "name" is the first one.
+    std::string seg = path.substr(s, e - s);
+    size_t br = seg.find('[');
+    if (br != std::string::npos && seg.back() == ']') {
+      int k = std::atoi(seg.c_str() + br + 1);
+      std::string nm = seg.substr(0, br);
+      pugi::xml_node c = n.child(nm.c_str());
+      for (int i = 0; c && i < k; ++i) c = c.next_sibling(nm.c_str());
+      n = c;
+    } else {
+      n = n.child(seg.c_str());
+    }
     if (!n) return n;
     s = e + 1;
   }
@@ -522,7 +534,11 @@ void Loader::loadSpectra() {
       if (inVfs(path, &bytes)) {
         s = std::make_shared<TabulatedSpectrum>(parseSpdText(bytes, path));
       } else {
-        std::string file = path.substr(0, path.rfind(':') > path.rfind('/') && path.rfind(':') != std::string::npos ? path.rfind(':') : path.size());
+        // "file.csv:column" names a column; the file is what precedes the last ':' after the last '/'.
+        std::string file = path;
+        size_t colon = path.rfind(':'), slash = path.rfind('/');
+        if (colon != std::string::npos && (slash == std::string::npos || colon > slash) && !existsOnDisk(path))
+          file = path.substr(0, colon);
         if (!existsOnDisk(file)) fail(loc, "spectrum file '" + file + "' not found");
         s = std::make_shared<TabulatedSpectrum>(loadSpectrumFile(path));
       }

@@ -231,6 +231,16 @@ TEST_F(LoaderTest, SpdFileThroughVfsAndDisk) {
   ASSERT_EQ(s->spectra.size(), 2u);
   EXPECT_NEAR(s->spectra[0]->eval(550), 0.5f, 1e-6f);
   EXPECT_GT(s->spectra[1]->maxValue(), 90.0f);  // D50 used as given (peaks near 100)
+  // A CSV column on disk: "file.csv:column".
+  std::string csv = ::testing::TempDir() + "/hf_loader_spec.csv";
+  {
+    std::ofstream f(csv);
+    f << "lambda,a,b\n400,0.1,0.2\n700,0.3,0.4\n";
+  }
+  SceneText c;
+  c.spectra = "<spectra_lib><spectrum id=\"0\" name=\"b\" loc=\"" + csv + ":b\"/></spectra_lib>";
+  auto s2 = vfs.load(c.str());
+  EXPECT_NEAR(s2->spectra[0]->eval(400), 0.2f, 1e-6f);
 }
 
 TEST_F(LoaderTest, IdsOutOfOrderWithGapsAndRemap) {
@@ -502,10 +512,11 @@ TEST_F(LoaderTest, BadNumbers) {
       <alpha val="1e60"/></material></materials_lib>)";
     expectError(vfs, t.str(), {"out of the float range", "1e60"});
   }
-  {  // tiny numbers are fine
+  for (const char* v : {"1e-60", "1.5e-42", "3.0e38", "-2.5E+37", "+0.5", ".25"}) {  // tiny and huge are fine
     SceneText t;
-    t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat"><alpha val="1e-60"/></material></materials_lib>)";
-    EXPECT_EQ(vfs.error(t.str()), "");
+    t.materials = std::string(R"(<materials_lib><material id="0" name="m0" type="loader_test_mat"><alpha val=")") + v +
+                  R"("/></material></materials_lib>)";
+    EXPECT_EQ(vfs.error(t.str()), "") << v;
   }
 }
 
