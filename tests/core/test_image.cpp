@@ -166,3 +166,22 @@ TEST(Compare, Metrics) {
   Image g(4, 2, 1);
   EXPECT_THROW(compareImages(a, g, CropRect{}), Error);
 }
+
+TEST(Compare, HeatmapRamp) {
+  Image dE(4, 1, 1);
+  dE.data = {0.0f, 5.0f, 10.0f, NAN};
+  Image h = deltaEHeatmap(dE, 10.0f);
+  ASSERT_EQ(h.channels, 3);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(h.at(0, 0)[c], 0.0f);  // 0: black
+  EXPECT_NEAR(h.at(1, 0)[1], 1.0f, 1e-6);                          // middle: green
+  EXPECT_NEAR(h.at(1, 0)[2], srgbDecode(0.5f), 1e-6);              // half-way from cyan to green
+  EXPECT_EQ(h.at(1, 0)[0], 0.0f);
+  EXPECT_NEAR(h.at(2, 0)[0], 1.0f, 1e-6);                          // max: red
+  EXPECT_NEAR(h.at(2, 0)[1], 0.0f, 1e-6);
+  EXPECT_NEAR(h.at(3, 0)[0], 1.0f, 1e-6);  // not finite: red
+  // Written as PNG, the ramp colours come back (sRGB round trip).
+  std::string p = (tmpDir() / "heat.png").string();
+  writeImage(p, h);
+  Image r = readImage(p);
+  EXPECT_NEAR(srgbEncode(r.at(1, 0)[2]), 0.5f, 0.003f);
+}
