@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "hydra_core/color.h"
+#include "hydra_core/image_metrics.h"
 #include "tests/integrators/render_util.h"
 
 using namespace hf;
@@ -30,22 +31,23 @@ TEST(FourierAnalytic, PointLightInDiffuseSphere) {
   EXPECT_NEAR(Y / expected, 1.0, 0.02) << r.description;
 }
 
-// Scene 2 (sharp lamp peaks): the colour error of fourier's mean image colour shrinks as M grows.
+// Scene 2 (sharp lamp peaks, CIE FL12): fourier's colour error against a spec32 reference shrinks
+// as M grows (mean per-pixel CIE76 ΔE, the `compare` metric; the spp is fixed, so the error falls
+// to the noise floor).
 TEST(FourierConvergence, Scene2ColourErrorShrinksWithM) {
-  Vec3 ref = meanRGB(renderScene("scenes/fourier/scene2_peaks.xml", "spec32", {}, 24, 24, 256, 5).image);
-  Vec3 labRef = xyzToLab(linearSRGBToXYZ(ref) / std::max(1e-6f, linearSRGBToXYZ(ref).y));
+  Image ref = renderScene("scenes/fourier/scene2_peaks.xml", "spec32", {}, 24, 24, 512, 5).image;
   std::vector<double> err;
   for (int n : {4, 8, 16, 32}) {
-    Vec3 m = meanRGB(renderScene("scenes/fourier/scene2_peaks.xml", "fourier", {{"coefficients", std::to_string(n)}},
-                                 24, 24, 64, 5)
-                         .image);
-    Vec3 lab = xyzToLab(linearSRGBToXYZ(m) / std::max(1e-6f, linearSRGBToXYZ(ref).y));
-    err.push_back(deltaE76(lab, labRef));
-    std::cout << "M+1 = " << n << ": mean-colour dE76 = " << err.back() << "\n";
+    Image img = renderScene("scenes/fourier/scene2_peaks.xml", "fourier", {{"coefficients", std::to_string(n)}}, 24,
+                            24, 64, 6)
+                    .image;
+    ASSERT_TRUE(allFinite(img));
+    err.push_back(compareImages(img, ref, CropRect{}).meanDeltaE);
+    std::cout << "M+1 = " << n << ": mean dE76 = " << err.back() << "\n";
   }
-  EXPECT_LT(err[3], err[0]);
-  EXPECT_LT(err[2], err[0]);
-  EXPECT_LT(err[3], 2.0);
+  EXPECT_LT(err[1], 0.5 * err[0]);
+  EXPECT_LT(err[2], err[1]);
+  EXPECT_LT(err[3], err[1]);
 }
 
 TEST(FourierErrors, BadParametersAreClearErrors) {
