@@ -164,6 +164,10 @@ class ElementReader {
   pugi::xml_node root_;
   std::set<const void*> used_;
   std::vector<std::string> read_;  // paths read, for the error message
+  // Elements read through getAttr ("attribute-style", e.g. <size half_length half_width/>): every
+  // attribute they carry must have been read (typos in attribute names never pass silently).
+  std::map<const void*, std::set<std::string>> readAttrs_;
+  std::set<const void*> attrStyle_;
 };
 
 struct Loader {
@@ -295,6 +299,7 @@ SourceLoc ElementReader::locOf(const std::string& path) const {
 
 std::vector<float> ElementReader::values(pugi::xml_node n, const std::string& path) {
   pugi::xml_attribute v = n.attribute("val");
+  readAttrs_[n.internal_object()].insert("val");
   const char* s = v ? v.value() : n.child_value();
   return toFloats(s, L_.x.loc(n), "'" + path + "'");
 }
@@ -328,6 +333,8 @@ std::string ElementReader::readAttr(const std::string& path, const std::string& 
   pugi::xml_node n = find(path);
   if (!n) return def;
   markUsed(n);
+  if (n != root_) attrStyle_.insert(n.internal_object());
+  readAttrs_[n.internal_object()].insert(attr);
   pugi::xml_attribute a = n.attribute(attr.c_str());
   return a ? std::string(a.value()) : def;
 }
@@ -420,6 +427,13 @@ void ElementReader::finish(const std::string& what) const {
       std::set<std::string> r(read_.begin(), read_.end());
       fail(L_.x.loc(n), "unknown parameter '" + path + "' in " + what + "; it reads: " +
                             (r.empty() ? std::string("(nothing)") : joinNames(r)));
+    }
+    if (attrStyle_.count(n.internal_object())) {
+      const auto& ra = readAttrs_.at(n.internal_object());
+      for (auto a : n.attributes())
+        if (!ra.count(a.name()))
+          fail(L_.x.loc(n), "unknown attribute '" + std::string(a.name()) + "' of <" + path + "> in " + what +
+                                "; it reads: " + joinNames(ra));
     }
     for (auto c = n.last_child(); c; c = c.previous_sibling())
       if (c.type() == pugi::node_element) stack.push_back({c, path + "/" + c.name()});
@@ -778,8 +792,9 @@ void Loader::buildLights() {
       fail(loc, "unsupported light type '" + type + "' (light '" + name + "'); registered light types: " +
                     (reg.names().empty() ? std::string("(none)") : joinNames(reg.names())));
     std::vector<Triangle> tris;
-    for (const Instance& inst : scene->instances) {
+    for (Instance& inst : scene->instances) {
       if (inst.light != int(li)) continue;
+      inst.lightTriangleOffset = int(tris.size());
       const Mesh& m = scene->meshes[inst.mesh];
       for (size_t t = 0; t < m.triangleCount(); ++t) {
         Triangle tr;

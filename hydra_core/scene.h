@@ -30,6 +30,9 @@ struct Instance {
   Mat4 matrix;
   std::map<int, int> remap;  // material id -> material id
   int light = -1;          // index into Scene::lights if this instance is a light's visible mesh
+  // Where this instance's triangles start in that light's triangles() list (non-zero only when
+  // several instances show the same light): light triangle = lightTriangleOffset + mesh triangle.
+  int lightTriangleOffset = 0;
 };
 
 struct Camera {

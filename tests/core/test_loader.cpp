@@ -564,6 +564,13 @@ TEST_F(LoaderTest, UnknownLightParameterAndType) {
   }
 }
 
+TEST_F(LoaderTest, UnknownAttributeOfAnAttributeStyleElement) {
+  SceneText t;
+  t.lights = R"(<lights_lib><light id="0" name="a" type="area" shape="rect">
+      <size half_lenght="1" half_width="1"/><intensity><color val="1"/><multiplier val="1"/></intensity></light></lights_lib>)";
+  expectError(vfs, t.str(), {"unknown attribute 'half_lenght' of <size> in light 'a' (type 'area')", "half_lenght"});
+}
+
 TEST_F(LoaderTest, DuplicateIds) {
   SceneText t;
   t.materials = R"(<materials_lib><material id="0" name="a" type="loader_test_mat"/>
