@@ -24,6 +24,21 @@ TabulatedSpectrum::TabulatedSpectrum(std::vector<float> lambda, std::vector<floa
       fail(loc, "spectrum wavelengths must be strictly ascending (" + std::to_string(lambda_[i - 1]) +
                     " then " + std::to_string(lambda_[i]) + " nm)");
   }
+  buildBuckets();
+}
+
+void TabulatedSpectrum::buildBuckets() {
+  bucket_.clear();
+  double span = double(lambda_.back()) - double(lambda_.front());
+  if (lambda_.size() < 2 || !(span > 0) || span > 1e6) return;  // binary search fallback
+  size_t nb = size_t(std::ceil(span)) + 1;
+  bucket_.resize(nb);
+  size_t i = 0;
+  for (size_t b = 0; b < nb; ++b) {
+    float edge = float(double(lambda_.front()) + double(b));
+    while (i < lambda_.size() && !(lambda_[i] > edge)) ++i;
+    bucket_[b] = uint32_t(i);
+  }
 }
 
 // Piecewise-linear; the outermost value is held outside [lambda.front(), lambda.back()].
@@ -33,7 +48,15 @@ float TabulatedSpectrum::eval(float lambda) const {
   if (!(lambda > lambda_.front())) return value_.front();  // also catches NaN input
   if (lambda >= lambda_.back()) return value_.back();
   // First sample strictly greater than lambda; i >= 1 and i <= n-1 here.
-  size_t i = size_t(std::upper_bound(lambda_.begin(), lambda_.end(), lambda) - lambda_.begin());
+  size_t i;
+  if (!bucket_.empty()) {
+    // one bucket back: float rounding of (lambda - front) may land on the next integer
+    size_t b = std::min(bucket_.size() - 1, size_t(lambda - lambda_.front()));
+    i = std::max<size_t>(1, bucket_[b > 0 ? b - 1 : 0]);
+    while (i < n - 1 && !(lambda_[i] > lambda)) ++i;
+  } else {
+    i = size_t(std::upper_bound(lambda_.begin(), lambda_.end(), lambda) - lambda_.begin());
+  }
   float l0 = lambda_[i - 1], l1 = lambda_[i];
   float t = (lambda - l0) / (l1 - l0);
   return lerp(t, value_[i - 1], value_[i]);

@@ -1,5 +1,6 @@
 // Tabulated spectra and the visible range. Wavelengths in nm.
 #pragma once
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +32,10 @@ class TabulatedSpectrum {
 
  private:
   std::vector<float> lambda_, value_;
+  // O(1) lookup: bucket_[b] = index of the first sample with λ > front + b (1 nm buckets), so
+  // eval() walks at most the samples inside one nanometre instead of a binary search.
+  std::vector<uint32_t> bucket_;
+  void buildBuckets();
 };
 
 // Readers. Both fail with "file:line: ..." on malformed input (non-numbers, NaN/Inf, unsorted or

@@ -1,0 +1,39 @@
+// TabulatedSpectrum::eval uses a 1 nm bucket index instead of a binary search; it must return
+// exactly what the plain piecewise-linear definition returns, for irregular and very dense data.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "hydra_core/spectrum.h"
+
+using namespace hf;
+
+TEST(SpectrumLookup, BucketIndexEqualsBinarySearch) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> U(0, 1);
+  for (int t = 0; t < 100; ++t) {
+    int n = 2 + int(rng() % 60);
+    std::vector<float> l(n), v(n);
+    float x = 300 + U(rng) * 100;
+    for (int i = 0; i < n; ++i) {
+      x += (t % 3 == 0 ? 0.01f : 0.0f) + U(rng) * (t % 2 ? 0.3f : 20.f);  // dense and sparse
+      l[i] = x;
+      v[i] = U(rng);
+    }
+    TabulatedSpectrum s(l, v);
+    for (int k = 0; k < 5000; ++k) {
+      float q = 250 + U(rng) * 900;
+      float ref;
+      if (!(q > l.front())) ref = v.front();
+      else if (q >= l.back()) ref = v.back();
+      else {
+        size_t i = std::upper_bound(l.begin(), l.end(), q) - l.begin();
+        ref = v[i - 1] + (q - l[i - 1]) / (l[i] - l[i - 1]) * (v[i] - v[i - 1]);
+      }
+      ASSERT_EQ(s.eval(q), ref) << "at " << q << " nm, spectrum " << t;
+    }
+    // exactly at the knots
+    for (int i = 0; i < n; ++i) ASSERT_FLOAT_EQ(s.eval(l[i]), v[i]);
+  }
+}
