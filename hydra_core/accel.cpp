@@ -42,6 +42,7 @@ Accel::Accel(const Scene& scene) {
     for (size_t t = 0; t < m.triangleCount(); ++t)
       g.material[t] = scene.resolveMaterial(inst, t < m.materialIds.size() ? m.materialIds[t] : 0u);
     g.light = inst.light;
+    g.lightTriangleOffset = inst.lightTriangleOffset;
     if (inst.light >= 0) lightHasMesh[inst.light] = true;
     geoms_.push_back(std::move(g));
   }
@@ -150,7 +151,7 @@ bool Accel::intersect(const Ray& ray, SurfaceHit& hit) const {
     hit.tangent = Vec3(0);
   hit.material = g.material[prim];
   hit.light = g.light;
-  hit.lightTriangle = g.light >= 0 ? int(prim) : -1;
+  hit.lightTriangle = g.light >= 0 ? g.lightTriangleOffset + int(prim) : -1;
   hit.geometry = int(rh.hit.geomID);
   hit.primitive = int(prim);
   return true;

@@ -46,6 +46,7 @@ class Accel {
     std::vector<uint32_t> idx;
     std::vector<int> material;  // per triangle
     int light = -1;
+    int lightTriangleOffset = 0;  // first triangle of this instance in the light's triangle list
   };
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;

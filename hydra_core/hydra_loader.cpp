@@ -384,7 +384,7 @@ SpectralParam ElementReader::readSpectral(const std::string& path, const Spectra
     markSubtree(spec);
     // The spectrum replaces the value (HydraCore3's spectral mode); the val is only the RGB stand-in
     // of RGB-mode renderers and is not used here.
-    p = SpectralParam::spectrum(L_.spectrum(L_.intAttr(spec, "id", " (a spectrum id of spectra_lib)"), L_.x.loc(spec)), 1.0f);
+    p = SpectralParam::spectrum(L_.spectrum(L_.intAttr(spec, "id", " (a spectrum id of spectra_lib)"), L_.x.loc(spec)), 1.0f, usage);
   } else if (v.empty()) {
     if (!tex) return def;
     p = usage == RGBUsage::Illuminant ? SpectralParam::rgb(Vec3(1.0f), usage) : SpectralParam::constant(1.0f);
