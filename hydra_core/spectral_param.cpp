@@ -152,7 +152,17 @@ void SpectralParam::eval(Vec2 uv, const SpectralQuery& q, float* out) const {
     for (int i = 3; i < q.n; ++i) out[i] = 0.0f;
     return;
   }
-  for (int i = 0; i < q.n; ++i) out[i] = evalBase(q.lambda[i]);
+  switch (kind_) {
+    case Kind::Constant:
+      for (int i = 0; i < q.n; ++i) out[i] = constant_ * scale_;
+      break;
+    case Kind::Spectrum:
+      spec_->evalMany(q.lambda, q.n, out);
+      for (int i = 0; i < q.n; ++i) out[i] *= scale_;
+      break;
+    default:
+      for (int i = 0; i < q.n; ++i) out[i] = evalBase(q.lambda[i]);
+  }
   if (hasTexture_) {
     Vec4 t = texture_.sample(uv);
     RGBSpectrum ts = rgbToSpectrum(Vec3(t.x, t.y, t.z), RGBUsage::Albedo);

@@ -29,6 +29,20 @@ TabulatedSpectrum::TabulatedSpectrum(std::vector<float> lambda, std::vector<floa
 
 void TabulatedSpectrum::buildBuckets() {
   bucket_.clear();
+  uniform_ = false;
+  if (lambda_.size() >= 2) {
+    double d0 = double(lambda_[1]) - lambda_[0];
+    bool uni = d0 > 0;
+    for (size_t i = 1; uni && i < lambda_.size(); ++i) {
+      double expect = double(lambda_[0]) + d0 * double(i);
+      uni = std::abs(double(lambda_[i]) - expect) <= 1e-5 * std::max(1.0, std::abs(expect));
+    }
+    if (uni) {
+      uniform_ = true;
+      step_ = float((double(lambda_.back()) - lambda_[0]) / double(lambda_.size() - 1));
+      invStep_ = 1.0f / step_;
+    }
+  }
   double span = double(lambda_.back()) - double(lambda_.front());
   if (lambda_.size() < 2 || !(span > 0) || span > 1e6) return;  // binary search fallback
   size_t nb = size_t(std::ceil(span)) + 1;
@@ -60,6 +74,23 @@ float TabulatedSpectrum::eval(float lambda) const {
   float l0 = lambda_[i - 1], l1 = lambda_[i];
   float t = (lambda - l0) / (l1 - l0);
   return lerp(t, value_[i - 1], value_[i]);
+}
+
+void TabulatedSpectrum::evalMany(const float* lambda, int n, float* out) const {
+  if (!uniform_) {
+    for (int i = 0; i < n; ++i) out[i] = eval(lambda[i]);
+    return;
+  }
+  const float l0 = lambda_.front();
+  const int last = int(lambda_.size()) - 1;
+  const float* v = value_.data();
+  for (int i = 0; i < n; ++i) {
+    float t = (lambda[i] - l0) * invStep_;
+    t = t > 0 ? (t < float(last) ? t : float(last)) : 0.0f;  // hold the outermost values (NaN -> 0)
+    int k = std::min(int(t), last - 1);
+    float f = t - float(k);
+    out[i] = v[k] + f * (v[k + 1] - v[k]);
+  }
 }
 
 float TabulatedSpectrum::maxValue() const {

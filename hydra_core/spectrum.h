@@ -25,6 +25,9 @@ class TabulatedSpectrum {
   static TabulatedSpectrum constant(float v) { return TabulatedSpectrum({kLambdaMin}, {v}); }
 
   float eval(float lambda) const;
+  // out[i] = eval(lambda[i]); a branch-light loop for uniformly spaced data (the common 1/4/5 nm
+  // tables), which the compiler vectorises.
+  void evalMany(const float* lambda, int n, float* out) const;
   const std::vector<float>& lambdas() const { return lambda_; }
   const std::vector<float>& values() const { return value_; }
   float maxValue() const;
@@ -35,6 +38,8 @@ class TabulatedSpectrum {
   // O(1) lookup: bucket_[b] = index of the first sample with λ > front + b (1 nm buckets), so
   // eval() walks at most the samples inside one nanometre instead of a binary search.
   std::vector<uint32_t> bucket_;
+  bool uniform_ = false;  // equally spaced samples: direct index
+  float step_ = 1, invStep_ = 1;
   void buildBuckets();
 };
 

@@ -17,7 +17,7 @@ TEST(SpectrumLookup, BucketIndexEqualsBinarySearch) {
     std::vector<float> l(n), v(n);
     float x = 300 + U(rng) * 100;
     for (int i = 0; i < n; ++i) {
-      x += (t % 3 == 0 ? 0.01f : 0.0f) + U(rng) * (t % 2 ? 0.3f : 20.f);  // dense and sparse
+      x += (t % 3 == 0 ? 0.01f : 0.001f) + U(rng) * (t % 2 ? 0.3f : 20.f);  // dense and sparse
       l[i] = x;
       v[i] = U(rng);
     }
@@ -36,4 +36,23 @@ TEST(SpectrumLookup, BucketIndexEqualsBinarySearch) {
     // exactly at the knots
     for (int i = 0; i < n; ++i) ASSERT_FLOAT_EQ(s.eval(l[i]), v[i]);
   }
+}
+
+TEST(SpectrumLookup, EvalManyEqualsEvalForUniformAndIrregularData) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> U(0, 1);
+  for (float step : {1.0f, 4.0f, 5.0f, 0.5f}) {
+    std::vector<float> l, v;
+    for (int i = 0; i < 100; ++i) l.push_back(380 + step * i), v.push_back(U(rng));
+    TabulatedSpectrum s(l, v);
+    std::vector<float> q(1000), a(1000);
+    for (float& x : q) x = 300 + U(rng) * 600;
+    q[0] = l.front(), q[1] = l.back(), q[2] = l[17];
+    s.evalMany(q.data(), int(q.size()), a.data());
+    for (size_t i = 0; i < q.size(); ++i) ASSERT_NEAR(a[i], s.eval(q[i]), 1e-5f) << q[i] << " step " << step;
+  }
+  TabulatedSpectrum irregular({400, 401.5f, 430, 431}, {0.1f, 0.9f, 0.3f, 0.7f});
+  float q[4] = {399, 401, 430.5f, 500}, a[4];
+  irregular.evalMany(q, 4, a);
+  for (int i = 0; i < 4; ++i) EXPECT_FLOAT_EQ(a[i], irregular.eval(q[i]));
 }
