@@ -231,9 +231,12 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
     float uc = sampler.next1D();
     Vec2 u = sampler.next2D();
     if (!mat.sample(sc, wo, uc, u, rep_.heroLambda(path), bs) || !(bs.pdf > 0)) break;
+    // Dispersion: the secondary wavelengths (or, in the Fourier representation, the coefficient
+    // vector) are terminated BEFORE this sample's BSDF value is taken, so that the value is only
+    // ever evaluated for the wavelength whose direction was sampled (the hero).
+    if (bs.wavelengthDependentDirection) rep_.terminateSecondary(path, beta);
     if (!rep_.bsdf(hit.material, mat, sc, wo, bs.wi, &bs, path, f)) break;
     rep_.mulScale(beta, f, 1.0f / bs.pdf, path);
-    if (bs.wavelengthDependentDirection) rep_.terminateSecondary(path, beta);
     specularBounce = (bs.flags & kSpecular) != 0;
     prevPdf = bs.pdf;
     prevP = hit.p;
