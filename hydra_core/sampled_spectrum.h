@@ -75,9 +75,9 @@ struct SampledRep {
   bool bsdf(int, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
             const Path& p, Spec& out) const {
     m.eval(sc, wo, wi, bs, query(p), out.v);
-    float mx = 0;
-    for (int j = 0; j < C; ++j) mx = std::max(mx, out.v[j]);
-    return mx > 0;
+    float sum = 0;  // values are >= 0 (materials guarantee it): any positive <=> sum > 0
+    for (int j = 0; j < C; ++j) sum += out.v[j];
+    return sum > 0;
   }
   void mulScale(Spec& a, const Spec& b, float s, Path&) const {
     for (int j = 0; j < C; ++j) a.v[j] *= b.v[j] * s;
@@ -92,9 +92,11 @@ struct SampledRep {
     for (int j = 0; j < C; ++j) acc.v[j] += a.v[j] * b.v[j] * c.v[j] * s;
   }
   float rrValue(const Spec& beta, const Path&) const {
-    float m = 0;
-    for (int j = 0; j < C; ++j) m = std::max(m, beta.v[j]);
-    return m;
+    // 4-lane max so that the compiler emits packed max instructions
+    float m[4] = {0, 0, 0, 0};
+    for (int j = 0; j < C; j += 4)
+      for (int l = 0; l < 4 && j + l < C; ++l) m[l] = beta.v[j + l] > m[l] ? beta.v[j + l] : m[l];
+    return std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
   }
   float heroLambda(const Path& p) const { return p.lambda[0]; }
   void terminateSecondary(Path& p, Spec& beta) const {

@@ -45,6 +45,9 @@ void TabulatedSpectrum::buildBuckets() {
   }
   double span = double(lambda_.back()) - double(lambda_.front());
   if (lambda_.size() < 2 || !(span > 0) || span > 1e6) return;  // binary search fallback
+  slope_.resize(lambda_.size() - 1);
+  for (size_t i = 0; i + 1 < lambda_.size(); ++i)
+    slope_[i] = (value_[i + 1] - value_[i]) / (lambda_[i + 1] - lambda_[i]);
   size_t nb = size_t(std::ceil(span)) + 1;
   bucket_.resize(nb);
   size_t i = 0;
@@ -71,6 +74,7 @@ float TabulatedSpectrum::eval(float lambda) const {
   } else {
     i = size_t(std::upper_bound(lambda_.begin(), lambda_.end(), lambda) - lambda_.begin());
   }
+  if (!slope_.empty()) return value_[i - 1] + (lambda - lambda_[i - 1]) * slope_[i - 1];
   float l0 = lambda_[i - 1], l1 = lambda_[i];
   float t = (lambda - l0) / (l1 - l0);
   return lerp(t, value_[i - 1], value_[i]);
@@ -78,7 +82,31 @@ float TabulatedSpectrum::eval(float lambda) const {
 
 void TabulatedSpectrum::evalMany(const float* lambda, int n, float* out) const {
   if (!uniform_) {
-    for (int i = 0; i < n; ++i) out[i] = eval(lambda[i]);
+    if (bucket_.empty()) {
+      for (int i = 0; i < n; ++i) out[i] = eval(lambda[i]);
+      return;
+    }
+    // Same result as eval(): bucket start, short forward walk, slope form of the lerp.
+    const float* L = lambda_.data();
+    const float* V = value_.data();
+    const float* S = slope_.data();
+    const float lo = L[0], hi = lambda_.back();
+    const size_t last = lambda_.size() - 1, nb = bucket_.size();
+    for (int j = 0; j < n; ++j) {
+      float x = lambda[j];
+      if (!(x > lo)) {
+        out[j] = V[0];
+        continue;
+      }
+      if (x >= hi) {
+        out[j] = V[last];
+        continue;
+      }
+      size_t b = std::min(nb - 1, size_t(x - lo));
+      size_t i = std::max<size_t>(1, bucket_[b > 0 ? b - 1 : 0]);
+      while (i < last && !(L[i] > x)) ++i;
+      out[j] = V[i - 1] + (x - L[i - 1]) * S[i - 1];
+    }
     return;
   }
   const float l0 = lambda_.front();

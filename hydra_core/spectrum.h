@@ -38,6 +38,7 @@ class TabulatedSpectrum {
   // O(1) lookup: bucket_[b] = index of the first sample with λ > front + b (1 nm buckets), so
   // eval() walks at most the samples inside one nanometre instead of a binary search.
   std::vector<uint32_t> bucket_;
+  std::vector<float> slope_;  // (v[i+1] - v[i]) / (λ[i+1] - λ[i])
   bool uniform_ = false;  // equally spaced samples: direct index
   float step_ = 1, invStep_ = 1;
   void buildBuckets();

@@ -31,7 +31,7 @@ TEST(SpectrumLookup, BucketIndexEqualsBinarySearch) {
         size_t i = std::upper_bound(l.begin(), l.end(), q) - l.begin();
         ref = v[i - 1] + (q - l[i - 1]) / (l[i] - l[i - 1]) * (v[i] - v[i - 1]);
       }
-      ASSERT_EQ(s.eval(q), ref) << "at " << q << " nm, spectrum " << t;
+      ASSERT_NEAR(s.eval(q), ref, 2e-6f) << "at " << q << " nm, spectrum " << t;  // slope form: ulps apart
     }
     // exactly at the knots
     for (int i = 0; i < n; ++i) ASSERT_FLOAT_EQ(s.eval(l[i]), v[i]);
@@ -51,6 +51,14 @@ TEST(SpectrumLookup, EvalManyEqualsEvalForUniformAndIrregularData) {
     s.evalMany(q.data(), int(q.size()), a.data());
     for (size_t i = 0; i < q.size(); ++i) ASSERT_NEAR(a[i], s.eval(q[i]), 1e-5f) << q[i] << " step " << step;
   }
+  // irregular spacing goes through the bucket path of evalMany
+  std::vector<float> l, v;
+  for (int i = 0; i < 300; ++i) l.push_back(350 + 1.7f * i + 0.9f * U(rng)), v.push_back(U(rng));
+  TabulatedSpectrum s(l, v);
+  std::vector<float> q(2000), a(2000);
+  for (float& x : q) x = 300 + U(rng) * 700;
+  s.evalMany(q.data(), int(q.size()), a.data());
+  for (size_t i = 0; i < q.size(); ++i) ASSERT_EQ(a[i], s.eval(q[i])) << q[i];
   TabulatedSpectrum irregular({400, 401.5f, 430, 431}, {0.1f, 0.9f, 0.3f, 0.7f});
   float q[4] = {399, 401, 430.5f, 500}, a[4];
   irregular.evalMany(q, 4, a);
