@@ -52,13 +52,15 @@ TEST(SpectrumLookup, EvalManyEqualsEvalForUniformAndIrregularData) {
     for (size_t i = 0; i < q.size(); ++i) ASSERT_NEAR(a[i], s.eval(q[i]), 1e-5f) << q[i] << " step " << step;
   }
   // irregular spacing goes through the bucket path of evalMany
-  std::vector<float> l, v;
-  for (int i = 0; i < 300; ++i) l.push_back(350 + 1.7f * i + 0.9f * U(rng)), v.push_back(U(rng));
-  TabulatedSpectrum s(l, v);
-  std::vector<float> q(2000), a(2000);
-  for (float& x : q) x = 300 + U(rng) * 700;
-  s.evalMany(q.data(), int(q.size()), a.data());
-  for (size_t i = 0; i < q.size(); ++i) ASSERT_EQ(a[i], s.eval(q[i])) << q[i];
+  {
+    std::vector<float> l, v;
+    for (int i = 0; i < 300; ++i) l.push_back(350 + 1.7f * i + 0.9f * U(rng)), v.push_back(U(rng));
+    TabulatedSpectrum s(l, v);
+    std::vector<float> q(2000), a(2000);
+    for (float& x : q) x = 300 + U(rng) * 700;
+    s.evalMany(q.data(), int(q.size()), a.data());
+    for (size_t i = 0; i < q.size(); ++i) ASSERT_EQ(a[i], s.eval(q[i])) << q[i];
+  }
   TabulatedSpectrum irregular({400, 401.5f, 430, 431}, {0.1f, 0.9f, 0.3f, 0.7f});
   float q[4] = {399, 401, 430.5f, 500}, a[4];
   irregular.evalMany(q, 4, a);
