@@ -30,6 +30,7 @@ TabulatedSpectrum::TabulatedSpectrum(std::vector<float> lambda, std::vector<floa
 void TabulatedSpectrum::buildBuckets() {
   bucket_.clear();
   uniform_ = false;
+  uniformValues_.clear();
   if (lambda_.size() >= 2) {
     double d0 = double(lambda_[1]) - lambda_[0];
     bool uni = d0 > 0;
@@ -37,10 +38,25 @@ void TabulatedSpectrum::buildBuckets() {
       double expect = double(lambda_[0]) + d0 * double(i);
       uni = std::abs(double(lambda_[i]) - expect) <= 1e-5 * std::max(1.0, std::abs(expect));
     }
+    bool integral = !uni && double(lambda_.back()) - lambda_.front() <= 20000;
+    for (size_t i = 0; integral && i < lambda_.size(); ++i) integral = lambda_[i] == std::round(lambda_[i]);
     if (uni) {
       uniform_ = true;
       step_ = float((double(lambda_.back()) - lambda_[0]) / double(lambda_.size() - 1));
       invStep_ = 1.0f / step_;
+      uniformValues_ = value_;
+    } else if (integral) {
+      uniform_ = true;
+      step_ = invStep_ = 1.0f;
+      size_t count = size_t(lambda_.back() - lambda_.front()) + 1;
+      uniformValues_.resize(count);
+      size_t seg = 0;
+      for (size_t j = 0; j < count; ++j) {
+        float x = lambda_.front() + float(j);
+        while (seg + 2 < lambda_.size() && lambda_[seg + 1] <= x) ++seg;
+        float t = (x - lambda_[seg]) / (lambda_[seg + 1] - lambda_[seg]);
+        uniformValues_[j] = value_[seg] + t * (value_[seg + 1] - value_[seg]);
+      }
     }
   }
   double span = double(lambda_.back()) - double(lambda_.front());
@@ -110,8 +126,8 @@ void TabulatedSpectrum::evalMany(const float* lambda, int n, float* out) const {
     return;
   }
   const float l0 = lambda_.front();
-  const int last = int(lambda_.size()) - 1;
-  const float* v = value_.data();
+  const int last = int(uniformValues_.size()) - 1;
+  const float* v = uniformValues_.data();
   for (int i = 0; i < n; ++i) {
     float t = (lambda[i] - l0) * invStep_;
     t = t > 0 ? (t < float(last) ? t : float(last)) : 0.0f;  // hold the outermost values (NaN -> 0)

@@ -39,8 +39,11 @@ class TabulatedSpectrum {
   // eval() walks at most the samples inside one nanometre instead of a binary search.
   std::vector<uint32_t> bucket_;
   std::vector<float> slope_;  // (v[i+1] - v[i]) / (λ[i+1] - λ[i])
-  bool uniform_ = false;  // equally spaced samples: direct index
+  // Direct-index path: equally spaced samples, or samples that all sit on whole nanometres
+  // (resampled once at 1 nm: the same piecewise-linear function, since every knot is a node).
+  bool uniform_ = false;
   float step_ = 1, invStep_ = 1;
+  std::vector<float> uniformValues_;
   void buildBuckets();
 };
 

@@ -66,3 +66,15 @@ TEST(SpectrumLookup, EvalManyEqualsEvalForUniformAndIrregularData) {
   irregular.evalMany(q, 4, a);
   for (int i = 0; i < 4; ++i) EXPECT_FLOAT_EQ(a[i], irregular.eval(q[i]));
 }
+
+TEST(SpectrumLookup, WholeNanometreKnotsUseTheDenseTableExactly) {
+  // Knots on whole nanometres but unevenly spaced (like HydraCore3's Cornell .spd extended to
+  // 360 nm): resampling at 1 nm keeps the same piecewise-linear function.
+  TabulatedSpectrum s({360, 400, 404, 408, 500, 830}, {0.04f, 0.04f, 0.046f, 0.048f, 0.3f, 0.9f});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> U(300, 900);
+  std::vector<float> q(3000), a(3000);
+  for (float& x : q) x = U(rng);
+  s.evalMany(q.data(), int(q.size()), a.data());
+  for (size_t i = 0; i < q.size(); ++i) ASSERT_NEAR(a[i], s.eval(q[i]), 1e-6f) << q[i];
+}
