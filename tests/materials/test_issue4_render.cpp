@@ -1,0 +1,109 @@
+// Issue 4 materials in the renderer: white-furnace scenes (scenes/fourier/furnace.xml with the
+// sphere's material replaced). A lossless object in a uniform sky of radiance 1 is invisible:
+// every pixel is 1 at every wavelength. This checks the η² radiance convention of `dielectric`
+// (radiance is η² inside and 1 again outside), dispersion (hero collapse in the fourier
+// integrator, secondary termination in spectral) and the lossless transparent thin film, in the
+// wavelength and the coefficient integrators.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "hydra_core/color.h"
+#include "hydra_core/hydra_loader.h"
+#include "hydra_core/integrator.h"
+#include "hydra_core/scene.h"
+
+namespace hf {
+namespace {
+
+std::string furnaceWith(const std::string& material, const std::string& extraSpectra = "") {
+  std::ifstream f(std::string(HF_SOURCE_DIR) + "/scenes/fourier/furnace.xml");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  std::string s = ss.str();
+  size_t a = s.find("<materials_lib>"), b = s.find("</materials_lib>");
+  EXPECT_NE(a, std::string::npos);
+  s = s.substr(0, a) + "<materials_lib>" + material + s.substr(b);
+  if (!extraSpectra.empty()) {
+    size_t e = s.find("</spectra_lib>");
+    s = s.substr(0, e) + extraSpectra + s.substr(e);
+  }
+  return s;
+}
+
+// Mean linear RGB of the central pixels (inside the sphere's silhouette) divided by that of the
+// pixels outside the silhouette (the sky seen directly: the sRGB of a flat spectrum is not (1,1,1)).
+Vec3 renderCentre(const std::string& xml, const std::string& integrator, const std::map<std::string, std::string>& params,
+                  int spp, uint64_t* rejected = nullptr) {
+  const std::string path = std::string(HF_SOURCE_DIR) + "/scenes/fourier/issue4_furnace_virtual.xml";
+  LoadOptions lo;
+  lo.readFile = [&](const std::string& p) -> std::optional<std::string> {
+    if (p == path) return xml;
+    return std::nullopt;
+  };
+  auto scene = loadHydraScene(path, lo);
+  ParamSet ps;
+  for (const auto& [k, v] : params) ps.set(k, v, SourceLoc{"test", 0});
+  auto integ = IntegratorRegistry::instance().create("integrator", integrator, SourceLoc{"test", 0}, ps);
+  RenderOptions opt;
+  opt.width = 24;
+  opt.height = 24;
+  opt.spp = spp;
+  opt.seed = 3;
+  integ->prepare(*scene, opt);
+  integ->render(*scene, opt);
+  Image img = integ->image();
+  double s[3] = {0, 0, 0};
+  int cnt = 0;
+  for (int y = 8; y < 16; ++y)
+    for (int x = 8; x < 16; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_TRUE(std::isfinite(img.at(x, y)[c]));
+        s[c] += img.at(x, y)[c];
+      }
+      ++cnt;
+    }
+  double k[3] = {0, 0, 0};
+  int kc = 0;
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x) {
+      if ((x - 11.5) * (x - 11.5) + (y - 11.5) * (y - 11.5) < 10.0 * 10.0) continue;  // the sphere is r ≈ 7.7 px
+      for (int c = 0; c < 3; ++c) k[c] += img.at(x, y)[c];
+      ++kc;
+    }
+  return Vec3(float(s[0] / cnt / (k[0] / kc)), float(s[1] / cnt / (k[1] / kc)), float(s[2] / cnt / (k[2] / kc)));
+}
+
+const char* kGlass = R"(<material id="0" name="glass" type="dielectric"><int_ior val="1.5"/><ext_ior val="1"/></material>)";
+const char* kDispersive =
+    R"(<material id="0" name="flint" type="dielectric"><int_ior val="1.6"><spectrum id="1" type="ref"/></int_ior></material>)";
+const char* kDispersionSpectrum = R"(<spectrum id="1" name="flint_ior" value="360 1.70 500 1.62 830 1.57"/>)";
+const char* kBubble = R"(<material id="0" name="bubble" type="thin_film"><alpha val="0.0001"/><eta val="1.5"/><k val="0"/>
+  <transparent val="1"/><layers><layer><thickness val="450"/><eta val="1.33"/></layer></layers></material>)";
+
+struct IntegratorRun {
+  const char* integrator;
+  std::map<std::string, std::string> params;
+};
+
+TEST(Issue4Render, LosslessObjectsVanishInTheFurnace) {
+  std::vector<IntegratorRun> runs = {{"spectral", {}}, {"fourier", {{"coefficients", "12"}}}};
+  struct Mat {
+    const char* name;
+    std::string xml;
+    double tol;
+  };
+  std::vector<Mat> mats = {{"glass", furnaceWith(kGlass), 0.02},
+                           {"dispersive glass", furnaceWith(kDispersive, kDispersionSpectrum), 0.03},
+                           {"thin-film bubble", furnaceWith(kBubble), 0.02}};
+  for (const auto& m : mats)
+    for (const auto& r : runs) {
+      Vec3 c = renderCentre(m.xml, r.integrator, r.params, 256);
+      std::cout << m.name << " " << r.integrator << ": " << c.x << " " << c.y << " " << c.z << "\n";
+      for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(c[ch], 1.0f, m.tol) << m.name << " " << r.integrator << " ch " << ch;
+    }
+}
+
+}  // namespace
+}  // namespace hf
