@@ -110,13 +110,19 @@ struct SampledRep {
     p.invPdf[0] *= float(C);
   }
   Vec3 toXYZ(const Spec& L, const Path& p) const {
+    // Inline 1 nm lerp of the CMFs (the wavelengths are inside 360..830 by construction).
+    const float* tx = cieX();
+    const float* ty = cieY();
+    const float* tz = cieZ();
     float X = 0, Y = 0, Z = 0;
     for (int j = 0; j < C; ++j) {
-      Vec3 c = cieXYZ(p.lambda[j]);
+      float x = clampv(p.lambda[j] - kLambdaMin, 0.0f, float(kCieCount - 1));
+      int i = std::min(int(x), kCieCount - 2);
+      float f = x - float(i);
       float w = L.v[j] * p.invPdf[j];
-      X += w * c.x;
-      Y += w * c.y;
-      Z += w * c.z;
+      X += w * (tx[i] + f * (tx[i + 1] - tx[i]));
+      Y += w * (ty[i] + f * (ty[i + 1] - ty[i]));
+      Z += w * (tz[i] + f * (tz[i + 1] - tz[i]));
     }
     float k = 1.0f / (float(C) * kCieYIntegral);
     return {X * k, Y * k, Z * k};
