@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "hydra_fourier/projection.h"
 
 namespace hf {
@@ -50,8 +53,8 @@ AiryResult airyStack(double lambdaNm, double cos0, const Complex* media, const d
       Complex rij, tij;
       interface(j - 1, j, rij, tij);
       Complex delta = (4.0 * fourier::kPi / lambdaNm) * media[j] * thickness[j] * c[j];
-      Complex e = std::exp(Complex(0, 1) * delta);
       Complex eh = std::exp(Complex(0, 0.5) * delta);
+      Complex e = eh * eh;
       Complex den = 1.0 + rij * r * e;
       Complex rn = (rij + r * e) / den;
       Complex tn = tij * t * eh / den;
@@ -101,6 +104,37 @@ void AngleThicknessTable::build(const Fn& f, int n, double dMin, double dMax, in
       for (int k = 0; k < n; ++k) dst[k] = float(cd[k]);
     }
   }
+}
+
+void AngleThicknessTable::buildMany(AngleThicknessTable* const* tables, int count, const MultiFn& f, int n,
+                                    double dMin, double dMax, int thicknessSamples) {
+  const int K = std::max(1, thicknessSamples);
+  for (int t = 0; t < count; ++t) {
+    AngleThicknessTable& T = *tables[t];
+    T.n_ = n;
+    T.K_ = K;
+    T.dMin_ = dMin;
+    T.dMax_ = K == 1 ? dMin : dMax;
+    T.table_.assign(size_t(K) * kAngles * n, 0.0f);
+  }
+  const AngleThicknessTable& first = *tables[0];
+  tbb::parallel_for(tbb::blocked_range<int>(0, K * kAngles), [&](const tbb::blocked_range<int>& r) {
+    std::vector<double> v(size_t(count) * fourier::kGridCount);
+    std::vector<double> tmp(static_cast<size_t>(count));
+    for (int node = r.begin(); node < r.end(); ++node) {
+      const int q = node / kAngles, j = node % kAngles;
+      const double d = first.nodeThickness(q), c = nodeCos(j);
+      for (int i = 0; i < fourier::kGridCount; ++i) {
+        f(c, fourier::kLambdaMin + i, d, tmp.data());
+        for (int t = 0; t < count; ++t) v[size_t(t) * fourier::kGridCount + i] = tmp[t];
+      }
+      for (int t = 0; t < count; ++t) {
+        fourier::CoeffsD cd = fourier::projectGrid(&v[size_t(t) * fourier::kGridCount], n);
+        float* dst = &tables[t]->table_[(size_t(q) * kAngles + j) * n];
+        for (int k = 0; k < n; ++k) dst[k] = float(cd[k]);
+      }
+    }
+  });
 }
 
 void AngleThicknessTable::eval(float cosTheta, float d, fourier::Coeffs& out) const {

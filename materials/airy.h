@@ -42,6 +42,11 @@ class AngleThicknessTable {
   static constexpr int kAngles = 180;
   using Fn = std::function<double(double cosTheta, double lambda, double d)>;
   void build(const Fn& f, int n, double dMin = 0, double dMax = 0, int thicknessSamples = 1);
+  // Several tables on the same nodes from one callable: f(cosθ, λ, d, out[count]) fills `count`
+  // values per (θ, λ, d) (e.g. R and T of one Airy evaluation). Parallel over the nodes (TBB).
+  using MultiFn = std::function<void(double cosTheta, double lambda, double d, double* out)>;
+  static void buildMany(AngleThicknessTable* const* tables, int count, const MultiFn& f, int n, double dMin,
+                        double dMax, int thicknessSamples);
   void eval(float cosTheta, float d, fourier::Coeffs& out) const;
   // Node access (tests): the stored coefficients at angle j and thickness q.
   const float* node(int j, int q) const { return &table_[(size_t(q) * kAngles + j) * n_]; }

@@ -133,23 +133,10 @@ class ThinFilm final : public Material, public CoefficientMaterial {
   }
   bool smooth() const { return ggx_.effectivelySmooth(); }
 
-  // Airy R and T at one wavelength, incidence cos θ from outside (fromOutside) or the substrate;
-  // the transmitted value includes the radiance factor (η_o/η_i)².
-  AiryResult airy(double lambda, double cosTheta, double d0, bool fromOutside) const {
+  // The stack's media at one wavelength, ordered for incidence from outside (fromOutside) or from
+  // the substrate; m and t hold layers_.size() + 2 entries.
+  void media(float l, double d0, bool fromOutside, Complex* m, double* t) const {
     const int L = int(layers_.size());
-    Complex media[18];
-    double th[18];
-    std::vector<Complex> mh;
-    std::vector<double> thh;
-    Complex* m = media;
-    double* t = th;
-    if (L + 2 > 18) {
-      mh.resize(L + 2);
-      thh.resize(L + 2);
-      m = mh.data();
-      t = thh.data();
-    }
-    const float l = float(lambda);
     Complex sub(subEta_.evalBase(l), subK_.evalBase(l));
     for (int j = 0; j < L; ++j) {
       int dst = fromOutside ? j + 1 : L - j;
@@ -158,10 +145,31 @@ class ThinFilm final : public Material, public CoefficientMaterial {
     }
     m[0] = fromOutside ? Complex(ext_) : Complex(sub.real());
     m[L + 1] = fromOutside ? sub : Complex(ext_);
-    AiryResult r = airyStack(lambda, cosTheta, m, t, L + 2);
-    double ratio = m[0].real() / m[L + 1].real();  // η_o / η_i
+    t[0] = t[L + 1] = 0;
+  }
+  // Airy R and T for given media; the transmitted value includes the radiance factor (η_o/η_i)².
+  static AiryResult airyOf(double lambda, double cosTheta, const Complex* m, const double* t, int count) {
+    AiryResult r = airyStack(lambda, cosTheta, m, t, count);
+    double ratio = m[0].real() / m[count - 1].real();  // η_o / η_i
     r.T *= ratio * ratio;
     return r;
+  }
+  AiryResult airy(double lambda, double cosTheta, double d0, bool fromOutside) const {
+    const int count = int(layers_.size()) + 2;
+    Complex ms[18];
+    double ts[18];
+    std::vector<Complex> mh;
+    std::vector<double> th;
+    Complex* m = ms;
+    double* t = ts;
+    if (count > 18) {  // deep stacks only: the heap
+      mh.resize(count);
+      th.resize(count);
+      m = mh.data();
+      t = th.data();
+    }
+    media(float(lambda), d0, fromOutside, m, t);
+    return airyOf(lambda, cosTheta, m, t, count);
   }
   double topThickness(const ShadingContext& sc) const {
     if (layers_.empty()) return 0;
@@ -287,17 +295,32 @@ class ThinFilm final : public Material, public CoefficientMaterial {
       dMax = tMax_;
       K = std::clamp(int(std::ceil((tMax_ - tMin_) / 5.0)) + 1, 2, 128);
     }
-    auto fn = [this](bool outside, bool refl) {
-      return [this, outside, refl](double c, double l, double d) {
-        AiryResult r = airy(l, c, d, outside);
-        return refl ? r.R : r.T;
+    // The media on the 1 nm grid once per side (the thickness of the top layer is set per node).
+    const int count = int(layers_.size()) + 2;
+    for (int side = 0; side < (transparent_ ? 2 : 1); ++side) {
+      const bool outside = side == 0;
+      std::vector<Complex> gm(size_t(fourier::kGridCount) * count);
+      std::vector<double> gt(size_t(fourier::kGridCount) * count);
+      for (int i = 0; i < fourier::kGridCount; ++i)
+        media(float(fourier::kLambdaMin + i), 0.0, outside, &gm[size_t(i) * count], &gt[size_t(i) * count]);
+      const int top = outside ? 1 : count - 2;  // index of the top layer in this order
+      auto fn = [&](double c, double l, double d, double* out) {
+        const int i = std::clamp(int(std::lround(l - fourier::kLambdaMin)), 0, fourier::kGridCount - 1);
+        double t[64];
+        std::vector<double> th;
+        double* tp = t;
+        if (count > 64) {
+          th.resize(count);
+          tp = th.data();
+        }
+        for (int j = 0; j < count; ++j) tp[j] = gt[size_t(i) * count + j];
+        if (count > 2) tp[top] = d;
+        AiryResult r = airyOf(l, c, &gm[size_t(i) * count], tp, count);
+        out[0] = r.R;
+        out[1] = r.T;
       };
-    };
-    rExt_.build(fn(true, true), n, dMin, dMax, K);
-    if (transparent_) {
-      tExt_.build(fn(true, false), n, dMin, dMax, K);
-      rInt_.build(fn(false, true), n, dMin, dMax, K);
-      tInt_.build(fn(false, false), n, dMin, dMax, K);
+      AngleThicknessTable* tabs[2] = {outside ? &rExt_ : &rInt_, outside ? &tExt_ : &tInt_};
+      AngleThicknessTable::buildMany(tabs, transparent_ ? 2 : 1, fn, n, dMin, dMax, K);
     }
   }
   bool evalCoefficients(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,

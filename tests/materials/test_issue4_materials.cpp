@@ -352,6 +352,44 @@ TEST(Issue4Coefficients, DielectricBothIorKinds) {
   }
 }
 
+TEST(Issue4Coefficients, BlendWithDeltaChild) {
+  // A delta lobe of a child keeps value/pdf of the child; eval/evalCoefficients agree.
+  auto glass = make("dielectric", [](FakeMaterialInput& in) { in.set("int_ior", 1.5f); });
+  auto pl = make("plastic", [](FakeMaterialInput& in) { in.set("reflectance", 0.5f); });
+  auto bl = make("blend", [&](FakeMaterialInput& in) {
+    in.set("weight", 0.4f).setMaterial("bsdf_1", pl.get()).setMaterial("bsdf_2", glass.get());
+  });
+  EXPECT_EQ(bl->flags(), glass->flags() | pl->flags());
+  auto* cm = dynamic_cast<CoefficientMaterial*>(bl.get());
+  cm->prepareCoefficients(8);
+  ShadingContext sc = test::makeContext();
+  Vec3 wo = test::dirFrom(sc, 0.7f, 0.3f);
+  test::Rng rng(1);
+  int deltas = 0, glossy = 0;
+  for (int i = 0; i < 2000; ++i) {
+    BSDFSample s;
+    if (!bl->sample(sc, wo, rng.uniform(), rng.uniform2(), 550.0f, s)) continue;
+    float l = 550, v;
+    bl->eval(sc, wo, s.wi, &s, SpectralQuery{SpectralQuery::Wavelengths, &l, 1}, &v);
+    fourier::Coeffs c;
+    ASSERT_TRUE(cm->evalCoefficients(sc, wo, s.wi, &s, c));
+    EXPECT_NEAR(c[0], v, 1e-5);
+    if (s.flags & kSpecular) {
+      ++deltas;
+      BSDFSample cs = s;
+      cs.lobe = s.lobe >> 1;
+      float vc;
+      glass->eval(sc, wo, s.wi, &cs, SpectralQuery{SpectralQuery::Wavelengths, &l, 1}, &vc);
+      EXPECT_NEAR(v / s.pdf, vc / (s.pdf / 0.4f), 1e-5);
+    } else {
+      ++glossy;
+      EXPECT_NEAR(s.pdf, bl->pdf(sc, wo, s.wi), 1e-4f * s.pdf);
+    }
+  }
+  EXPECT_NEAR(deltas / 2000.0, 0.4, 0.05);
+  EXPECT_GT(glossy, 0);
+}
+
 // ------------------------------------------------------------------ Airy
 TEST(Issue4Airy, NoLayerIsFresnel) {
   for (double c : {1.0, 0.7, 0.3, 0.05}) {
@@ -429,6 +467,24 @@ TEST(Issue4ThinFilm, TableEqualsProjectedAiryAtNodes) {
       EXPECT_LT(maxDiff(got, want), 1e-5) << "map " << map << " j " << j;
     }
   }
+}
+
+TEST(Issue4ThinFilm, ThicknessInterpolationBetweenNodes) {
+  // Between thickness samples (every 5 nm) the bilinear table stays close to the projection.
+  ShadingContext sc = test::makeContext();
+  auto m = make("thin_film", [&](FakeMaterialInput& in) {
+    in.set("alpha", 1e-4f).set("eta", 1.5f).set("layers/layer[0]/thickness", 0.0f).set("layers/layer[0]/eta", 1.33f);
+    in.setAttr("thickness_map", "min", "200").setAttr("thickness_map", "max", "400").set("thickness_map", 0.3131f);
+  });
+  auto* cm = dynamic_cast<CoefficientMaterial*>(m.get());
+  cm->prepareCoefficients(12);
+  EXPECT_EQ(cm->coefficientMemoryBytes(), size_t(180) * 41 * 12 * sizeof(float)) << cm->coefficientDescription();
+  Vec3 wo = test::dirFrom(sc, 0.77f, 0.5f);
+  BSDFSample s;
+  s.flags = kReflection | kSpecular;
+  fourier::Coeffs got;
+  ASSERT_TRUE(cm->evalCoefficients(sc, wo, wo, &s, got));
+  EXPECT_LT(maxDiff(got, projectedEval(*m, sc, wo, wo, &s, 12)), 5e-3);
 }
 
 TEST(Issue4ThinFilm, TransparentConservesEnergy) {
