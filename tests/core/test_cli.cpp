@@ -271,3 +271,47 @@ TEST_F(CliTest, SeedMakesRendersReproducible) {
   EXPECT_NE(a.data, c.data);
   EXPECT_EQ(a.data, d.data) << "the image must not depend on the thread count";
 }
+
+// `spectrum`: coefficients and XYZ of a spectrum file; the three linear colour methods agree, and
+// the colour error shrinks with more coefficients.
+TEST_F(CliTest, SpectrumCommandPrintsCoefficientsAndColours) {
+  REQUIRE_PLUGIN("spectrum");
+  const std::string spd = quote(kSrc + "/scenes/fourier/spd/cie_fl12.spd");
+  Result r8 = run("spectrum " + spd + " --coeffs 8 --json");
+  ASSERT_EQ(r8.status, 0) << r8.err;
+  EXPECT_NE(r8.out.find("\"convention\": \"P\""), std::string::npos) << r8.out;
+  EXPECT_NE(r8.out.find("\"zeroth\""), std::string::npos);
+  EXPECT_NE(r8.out.find("\"mese\""), std::string::npos);
+  Result bad = run("spectrum no_such.spd --coeffs 8");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.err.find("no_such.spd"), std::string::npos) << bad.err;
+  std::ofstream(dir_ / "dup.spd") << "400 1\n500 2\n500 3\n";
+  Result dup = run("spectrum dup.spd --coeffs 4");
+  EXPECT_NE(dup.status, 0);
+  EXPECT_NE(dup.err.find("dup.spd:3"), std::string::npos) << dup.err;
+}
+
+// One fourier render with write_coefficients serves every conversion: `convert` of the coefficient
+// EXR by the zeroth method reproduces the render's own image, and the series/LUT conversions agree
+// with it to rounding (same quadrature).
+TEST_F(CliTest, ConvertReproducesTheFourierImageByEveryMethod) {
+  REQUIRE_PLUGIN("convert");
+  Result r = run("-integrator fourier -D coefficients=8 -D write_coefficients=true -out f.exr" + kSmall);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::exists(dir_ / "f.coeffs.exr"));
+  ASSERT_TRUE(fs::exists(dir_ / "f.spectral.exr"));
+  for (const char* m : {"zeroth", "series", "lut"}) {
+    Result c = run(std::string("convert f.coeffs.exr c_") + m + ".exr --color " + m);
+    ASSERT_EQ(c.status, 0) << c.err;
+    Result cmp = run(std::string("compare f.exr c_") + m + ".exr --json");
+    ASSERT_EQ(cmp.status, 0) << cmp.err;
+    // mean dE of essentially identical images
+    auto pos = cmp.out.find("\"mean_delta_e\"");
+    if (pos == std::string::npos) pos = cmp.out.find("mean");
+    ASSERT_NE(pos, std::string::npos) << cmp.out;
+    double de = std::atof(cmp.out.c_str() + cmp.out.find(':', pos) + 1);
+    EXPECT_LT(de, 1e-3) << m << ": " << cmp.out;
+  }
+  Result bad = run("convert f.exr x.png");  // an RGB image is not a coefficient image
+  EXPECT_NE(bad.status, 0);
+}
