@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "vsgf.h"
+#include "spectral_texture.h"
 
 namespace hf {
 
@@ -137,6 +138,7 @@ struct TexEntry {
   pugi::xml_node node;
   std::string path;
   std::map<float, std::shared_ptr<const Texture>> byGamma;
+  std::shared_ptr<const SpectralTexture> spectral;  // spectral EXR / spectral_bands entries
 };
 
 struct Loader;
@@ -346,6 +348,7 @@ TextureRef ElementReader::textureRef(pugi::xml_node t) {
   if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = toFloat(g.value(), loc, "input_gamma");
   if (!(r.inputGamma > 0)) fail(loc, "input_gamma must be positive");
   r.texture = L_.texture(id, r.inputGamma, loc);
+  r.spectral = L_.textures.at(id).spectral;
   if (pugi::xml_attribute m = t.attribute("matrix")) {
     auto v = toFloats(m.value(), loc, "texture matrix");
     if (v.size() == 16) {
@@ -573,6 +576,12 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
   TexEntry& e = it->second;
   auto g = e.byGamma.find(gamma);
   if (g != e.byGamma.end()) return g->second;
+  if (e.spectral) {
+    // A spectral texture's RGB form is its precomputed linear-sRGB image (input_gamma does not apply).
+    if (e.byGamma.empty()) scene->textures.push_back(e.spectral->rgbImage());
+    e.byGamma[gamma] = e.spectral->rgbImage();
+    return e.spectral->rgbImage();
+  }
   SourceLoc loc = x.loc(e.node);
   std::string ext = fs::path(e.path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
@@ -622,8 +631,48 @@ void Loader::loadTextures() {
   for (auto& [id, n] : textureNodes) {
     std::string loc = n.attribute("loc").value();
     if (isBlank(loc.c_str())) loc = n.attribute("path").value();
+    const std::string type = n.attribute("type").value();
+    if (type == "spectral_bands") {
+      // docs/SPECTRAL_TEXTURES.md: loc = a folder of per-band images named by wavelength, or
+      // <band lambda="..." loc="..."/> children (relative to loc when given, else to the scene).
+      const std::string dirPath = isBlank(loc.c_str()) ? std::string() : resolve(loc);
+      std::vector<SpectralBandFile> files;
+      bool anyBand = false;
+      for (auto b : n.children("band")) {
+        anyBand = true;
+        std::string bl = b.attribute("loc").value();
+        if (isBlank(bl.c_str())) fail(x.loc(b), "<band> needs a 'loc' attribute (an image file)");
+        if (!b.attribute("lambda")) fail(x.loc(b), "<band> needs a 'lambda' attribute (nm)");
+        const float l = toFloat(b.attribute("lambda").value(), x.loc(b), "band lambda");
+        fs::path bp(bl);
+        files.push_back({l, bp.is_absolute() || dirPath.empty() ? resolve(bl) : (fs::path(dirPath) / bp).lexically_normal().string()});
+      }
+      if (!anyBand) {
+        if (dirPath.empty()) fail(x.loc(n), "spectral_bands <texture> needs a 'loc' folder or <band lambda loc/> children");
+        files = listSpectralBandFolder(dirPath, x.loc(n));
+      }
+      float gamma = 1.0f;
+      if (pugi::xml_attribute g = n.attribute("input_gamma")) gamma = toFloat(g.value(), x.loc(n), "input_gamma");
+      const std::string name = isBlank(n.attribute("name").value()) ? (dirPath.empty() ? "spectral_bands " + std::to_string(id) : dirPath)
+                                                                   : std::string(n.attribute("name").value());
+      TexEntry e{n, dirPath, {}, nullptr};
+      e.spectral = loadSpectralBands(std::move(files), gamma, name, x.loc(n));
+      textures[id] = std::move(e);
+      continue;
+    }
     if (isBlank(loc.c_str())) fail(x.loc(n), "<texture> needs a 'loc' attribute");
-    textures[id] = TexEntry{n, resolve(loc), {}};
+    TexEntry e{n, resolve(loc), {}, nullptr};
+    std::string ext = fs::path(e.path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (!type.empty() && type != "spectral")
+      fail(x.loc(n), "texture type must be spectral or spectral_bands (or absent), got '" + type + "'");
+    // A multispectral EXR (S0.<λ>nm channels) is spectral whether or not type="spectral" says so.
+    const bool onDisk = !inVfs(e.path, nullptr) && existsOnDisk(e.path);
+    if (type == "spectral" || (ext == ".exr" && onDisk && hasSpectralChannels(e.path))) {
+      if (!onDisk) fail(x.loc(n), "spectral texture file '" + e.path + "' not found (spectral textures are read from disk)");
+      e.spectral = loadSpectralEXR(e.path, x.loc(n));
+    }
+    textures[id] = std::move(e);
   }
   // Load every texture once (default gamma 2.2, as TextureRef) so that missing or broken files are
   // reported even when nothing references them; other gammas are loaded on demand.

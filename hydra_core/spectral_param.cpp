@@ -11,7 +11,14 @@
 //    Negative sRGB components (out-of-gamut spectra) are clamped to 0.
 //  * Texture: the RGB domain multiplies by the texel rgb, the Wavelengths domain by
 //    rgbToSpectrum(texel rgb, Albedo).eval(λ).
+//  * Spectral texture (TextureRef::spectral): the Wavelengths domain multiplies by the texel
+//    spectrum (bilinear in space, linear in λ between bands); the RGB domain by the precomputed
+//    linear-sRGB image (TextureRef::texture). docs/SPECTRAL_TEXTURES.md.
 #include "spectral_param.h"
+
+#include <algorithm>
+
+#include "spectral_texture.h"
 
 namespace hf {
 
@@ -162,6 +169,16 @@ void SpectralParam::eval(Vec2 uv, const SpectralQuery& q, float* out) const {
       break;
     default:
       for (int i = 0; i < q.n; ++i) out[i] = evalBase(q.lambda[i]);
+  }
+  if (hasTexture_ && texture_.spectral) {
+    // Spectral texture: base(λ) × bilinear-in-space, linear-in-λ band values (no upsampling).
+    float tv[64];
+    for (int i0 = 0; i0 < q.n; i0 += 64) {
+      const int m = std::min(64, q.n - i0);
+      texture_.spectral->sample(texture_.transform(uv), texture_.modeU, texture_.modeV, q.lambda + i0, m, tv);
+      for (int i = 0; i < m; ++i) out[i0 + i] *= tv[i];
+    }
+    return;
   }
   if (hasTexture_) {
     Vec4 t = texture_.sample(uv);

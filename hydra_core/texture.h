@@ -12,6 +12,8 @@ namespace hf {
 
 enum class AddressMode { Wrap, Clamp, Mirror };
 
+class SpectralTexture;  // spectral_texture.h: per-texel band spectra
+
 class Texture {
  public:
   Texture(int w, int h, std::vector<Vec4> texels, std::string name = {});
@@ -73,6 +75,12 @@ struct TextureRef {
   AddressMode modeU = AddressMode::Wrap, modeV = AddressMode::Wrap;
   float inputGamma = 2.2f;  // texels decoded with this gamma at load (1 = already linear)
   bool alphaFromRGB = false;
+  // Set for spectral textures (textures_lib entries with S0.<λ>nm channels or type="spectral_bands"):
+  // the wavelength and coefficient domains read it; `texture` is then its linear-sRGB image.
+  std::shared_ptr<const SpectralTexture> spectral;
+  Vec2 transform(Vec2 uv) const {
+    return {matrix[0] * uv.x + matrix[1] * uv.y + matrix[2], matrix[3] * uv.x + matrix[4] * uv.y + matrix[5]};
+  }
   Vec4 sample(Vec2 uv) const {
     Vec2 t{matrix[0] * uv.x + matrix[1] * uv.y + matrix[2], matrix[3] * uv.x + matrix[4] * uv.y + matrix[5]};
     return texture->sample(t, modeU, modeV);

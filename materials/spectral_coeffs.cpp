@@ -3,9 +3,21 @@
 #include <cstring>
 #include <unordered_map>
 
+#include "hydra_core/spectral_texture.h"
 #include "hydra_fourier/projection.h"
 
+#include <cstdio>
+#include <string>
+
 namespace hf {
+
+namespace {
+std::string mib(size_t bytes) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f MiB", double(bytes) / (1024.0 * 1024.0));
+  return b;
+}
+}  // namespace
 
 fourier::CoeffsD projectSpectralBase(const SpectralParam& p, int n) {
   switch (p.kind()) {
@@ -32,6 +44,10 @@ CoeffParam::CoeffParam(const SpectralParam& p, int n) : n_(n) {
   w_ = t.width();
   h_ = t.height();
   planes_.assign(size_t(w_) * h_ * n, 0.0f);
+  if (tex_.spectral) {
+    projectSpectralTexture(p, n);
+    return;
+  }
   // Texel spectrum = base(λ) × upsampled texel RGB (as the wavelength domain evaluates it).
   double baseGrid[fourier::kGridCount];
   for (int i = 0; i < fourier::kGridCount; ++i) baseGrid[i] = p.evalBase(float(fourier::kLambdaMin + i));
@@ -56,6 +72,52 @@ CoeffParam::CoeffParam(const SpectralParam& p, int n) : n_(n) {
       }
       std::memcpy(&planes_[(size_t(y) * w_ + x) * n], it->second.data(), sizeof(float) * n);
     }
+  logTextureMemoryOnce(tex_.texture.get(), n,
+                       "texture '" + t.name() + "': " + std::to_string(w_) + "x" + std::to_string(h_) +
+                           " RGBA float " + mib(t.memoryBytes()) + " as loaded; " + std::to_string(n) +
+                           " coefficients " + mib(memoryBytes()));
+}
+
+// Spectral texture: each texel's band spectrum projected once. Constant base: projectTabulated of
+// the bands (exact for the piecewise-linear texel) × the constant. Other bases: the product
+// base(λ)·texel(λ) projected on the 1 nm grid (projectGrid), so that the coefficient and wavelength
+// domains see the same function (docs/SPECTRAL_TEXTURES.md). Identical texels are projected once.
+void CoeffParam::projectSpectralTexture(const SpectralParam& p, int n) {
+  const SpectralTexture& st = *tex_.spectral;
+  const int B = st.bands();
+  const bool constantBase = p.kind() == SpectralParam::Kind::Constant;
+  const double k0 = double(p.constantValue()) * p.scale();
+  double baseGrid[fourier::kGridCount];
+  if (!constantBase)
+    for (int i = 0; i < fourier::kGridCount; ++i) baseGrid[i] = p.evalBase(float(fourier::kLambdaMin + i));
+  std::vector<double> lam(st.lambdas().begin(), st.lambdas().end()), vals(B);
+  std::unordered_map<std::string, std::vector<float>> cache;
+  for (int y = 0; y < h_; ++y)
+    for (int x = 0; x < w_; ++x) {
+      const float* b = st.texelBands(x, y);
+      std::string key(reinterpret_cast<const char*>(b), sizeof(float) * B);
+      auto it = cache.find(key);
+      if (it == cache.end()) {
+        fourier::CoeffsD cd;
+        if (constantBase) {
+          for (int i = 0; i < B; ++i) vals[i] = b[i];
+          cd = fourier::projectTabulated(lam.data(), vals.data(), B, n) * k0;
+        } else {
+          double v[fourier::kGridCount];
+          for (int i = 0; i < fourier::kGridCount; ++i) v[i] = baseGrid[i] * st.texelValue(x, y, float(fourier::kLambdaMin + i));
+          cd = fourier::projectGrid(v, n);
+        }
+        std::vector<float> cf(n);
+        for (int k = 0; k < n; ++k) cf[k] = float(cd[k]);
+        it = cache.emplace(std::move(key), std::move(cf)).first;
+      }
+      std::memcpy(&planes_[(size_t(y) * w_ + x) * n], it->second.data(), sizeof(float) * n);
+    }
+  logTextureMemoryOnce(&st, n,
+                       "spectral texture '" + st.name() + "': " + std::to_string(w_) + "x" + std::to_string(h_) + ", " +
+                           std::to_string(B) + " bands: " + mib(st.memoryBytes()) + " as loaded (+ sRGB image " +
+                           mib(st.rgbImage()->memoryBytes()) + "); " + std::to_string(n) + " coefficients " +
+                           mib(memoryBytes()));
 }
 
 void CoeffParam::evalTexture(Vec2 uv, fourier::Coeffs& out) const {

@@ -6,6 +6,10 @@
 //                           projected once; lookups interpolate coefficient vectors bilinearly
 //                           (lerping coefficients = coefficients of the lerped spectrum, exactly).
 //                           Unique texel colours are projected once.
+//   spectral texture     -> each texel's band spectrum projected once (constant base:
+//                           projectTabulated × constant, exact; otherwise projectGrid of
+//                           base(λ)·texel(λ) on the 1 nm grid). docs/SPECTRAL_TEXTURES.md.
+// Construction reports each texture's memory once (setTextureMemoryLog, spectral_texture.h).
 // Wavelength-domain lookups of a textured parameter interpolate RGB before upsampling, the
 // coefficient domain interpolates spectra: the two differ only inside texels of differing colour.
 #pragma once
@@ -37,6 +41,7 @@ class CoeffParam {
 
  private:
   void evalTexture(Vec2 uv, fourier::Coeffs& out) const;
+  void projectSpectralTexture(const SpectralParam& p, int n);  // TextureRef::spectral set
   int n_ = 0;
   fourier::Coeffs base_;
   bool textured_ = false;
