@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "hydra_fourier/projection.h"
+#include "materials/belcour.h"
 #include "materials/fresnel.h"
 
 namespace hf {
@@ -39,6 +40,62 @@ void ConductorFresnelTable::eval(float cosTheta, fourier::Coeffs& out) const {
   const float* a = &table_[size_t(i) * n_];
   const float* b = a + n_;
   for (int q = 0; q < n_; ++q) out[q] = a[q] + w * (b[q] - a[q]);
+}
+
+namespace {
+// eta, k and the clamped tint (1 without one) on the 1 nm grid.
+void gridParams(const SpectralParam& eta, const SpectralParam& k, const SpectralParam* tint, double* etaG,
+                double* kG, double* tG) {
+  for (int i = 0; i < fourier::kGridCount; ++i) {
+    float l = float(fourier::kLambdaMin + i);
+    etaG[i] = eta.evalBase(l);
+    kG[i] = k.evalBase(l);
+    tG[i] = tint ? std::clamp(double(tint->evalBase(l)), 0.0, 1.0) : 1.0;
+  }
+}
+}  // namespace
+
+void SchlickFresnelCoeffs::build(const SpectralParam& eta, const SpectralParam& k, const SpectralParam* tint,
+                                 int n) {
+  n_ = n;
+  hasTint_ = tint != nullptr;
+  double etaG[fourier::kGridCount], kG[fourier::kGridCount], tG[fourier::kGridCount], v[fourier::kGridCount];
+  gridParams(eta, k, tint, etaG, kG, tG);
+  for (int i = 0; i < fourier::kGridCount; ++i) v[i] = tG[i] * fresnelConductorNormal(float(etaG[i]), float(kG[i]));
+  f0_ = fourier::projectGrid(v, n).cast<float>();
+  tint_ = hasTint_ ? fourier::projectGrid(tG, n).cast<float>() : fourier::Coeffs::constant(n, 1.0f);
+}
+
+void SchlickFresnelCoeffs::eval(float cosTheta, fourier::Coeffs& out) const {
+  float m = 1.0f - std::clamp(cosTheta, 0.0f, 1.0f);
+  float m2 = m * m, w = m2 * m2 * m;
+  if (!hasTint_) {
+    out = fourier::blendConstant(f0_, w, 1.0f);
+    return;
+  }
+  out = f0_ * (1.0f - w);
+  fourier::addScaled(out, tint_, w);
+}
+
+void BelcourFresnelCoeffs::build(const SpectralParam& eta, const SpectralParam& k, const SpectralParam* tint,
+                                 int n) {
+  n_ = n;
+  double etaG[fourier::kGridCount], kG[fourier::kGridCount], tG[fourier::kGridCount];
+  gridParams(eta, k, tint, etaG, kG, tG);
+  static thread_local double v[4][fourier::kGridCount];
+  for (int i = 0; i < fourier::kGridCount; ++i) {
+    double c[4];
+    belcour::conductorCoeffs(float(etaG[i]), float(kG[i]), c);
+    for (int q = 0; q < 4; ++q) v[q][i] = tG[i] * c[q];
+  }
+  for (int q = 0; q < 4; ++q) c_[q] = fourier::projectGrid(v[q], n).cast<float>();
+}
+
+void BelcourFresnelCoeffs::eval(float cosTheta, fourier::Coeffs& out) const {
+  float b[4];
+  belcour::basis(cosTheta, b);
+  out = c_[0];
+  for (int q = 1; q < 4; ++q) fourier::addScaled(out, c_[q], b[q]);
 }
 
 }  // namespace hf

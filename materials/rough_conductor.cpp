@@ -1,5 +1,13 @@
 // `rough_conductor` material (HydraCore3): <bsdf type="ggx"/>, <alpha/> or <alpha_u/>+<alpha_v/>,
-// <eta/> and <k/> (values, RGB or spectra), optional <reflectance/> tint.
+// <eta/> and <k/> (values, RGB or spectra), optional <reflectance/> tint, optional
+// <fresnel type="exact|schlick|belcour"/> (default exact; docs/FRESNEL.md):
+//   exact   complex-IOR Fresnel (MATH §8.3); coefficient form: per-angle table (fresnel_coeffs.h)
+//   schlick F0 + (1 − F0)(1 − cos)^5, F0 = ((n−1)² + k²)/((n+1)² + k²) (MATH §8.1); coefficients
+//           by blendConstant, exact, no table
+//   belcour the 4-term Belcour–Bati–Barla decomposition with the project's basis (materials/belcour.h,
+//           MATH §8.2); coefficients Σ b_i(cos)·coef[c_i], exact, no table
+// The same model is used in both domains, so a Fourier render converges to the spectral render of
+// the same choice.
 //   f(wo, wi) cos(theta_i) = tint * F(wo.m; eta + i k) * D(m) G2(wo, wi) / (4 cos(theta_o))
 // with the exact complex Fresnel per channel / wavelength (MATH.md §8.3), anisotropic GGX with
 // Smith height-correlated masking-shadowing, and visible-normal sampling (Heitz 2018).
@@ -11,6 +19,7 @@
 
 #include "hydra_core/error.h"
 #include "hydra_core/material.h"
+#include "materials/belcour.h"
 #include "materials/coefficient_material.h"
 #include "materials/fresnel.h"
 #include "materials/fresnel_coeffs.h"
@@ -28,6 +37,30 @@ float readAlpha(MaterialInput& in, const std::string& path, float def) {
     fail(in.loc(path), "rough_conductor '" + in.name() + "': " + path + " = " + std::to_string(a) +
                            " is outside (0, 1] (use a value such as 1e-4 for a mirror)");
   return a;
+}
+
+enum class FresnelType { Exact, Schlick, Belcour };
+
+FresnelType readFresnelType(MaterialInput& in) {
+  std::string t = in.getAttr("fresnel", "type", "exact");
+  if (t == "exact") return FresnelType::Exact;
+  if (t == "schlick") return FresnelType::Schlick;
+  if (t == "belcour") return FresnelType::Belcour;
+  fail(in.loc("fresnel"), "rough_conductor '" + in.name() + "': unknown fresnel type '" + t +
+                              "'; valid choices are: exact, schlick, belcour");
+}
+
+// Wavelength-domain Fresnel of one channel for the chosen model.
+inline float fresnelOf(FresnelType t, float cosF, float n, float k) {
+  switch (t) {
+    case FresnelType::Schlick: return fresnelSchlick(fresnelConductorNormal(n, k), cosF);
+    case FresnelType::Belcour: {
+      double c[4];
+      belcour::conductorCoeffs(n, k, c);
+      return belcour::evalModel(cosF, c);
+    }
+    default: return fresnelConductor(cosF, n, k);
+  }
 }
 
 class RoughConductor final : public Material, public CoefficientMaterial {
@@ -48,6 +81,7 @@ class RoughConductor final : public Material, public CoefficientMaterial {
       au = av = readAlpha(in, "alpha", 0.1f);
     }
     ggx_ = GGX(au, av);
+    fresnel_ = readFresnelType(in);
     // Defaults (documented in docs/MATERIALS.md): eta = 1.5, k = 1, the stand-in values of
     // HydraCore3's spectral_cornell_conductor.xml.
     eta_ = in.getSpectral("eta", SpectralParam::constant(1.5f), RGBUsage::Unbounded);
@@ -115,7 +149,7 @@ class RoughConductor final : public Material, public CoefficientMaterial {
     ChannelBuffer eta(n), k(n);
     evalParam(eta_, sc.uv, q, eta.data());
     evalParam(k_, sc.uv, q, k.data());
-    for (int i = 0; i < n; ++i) out[i] = geom * fresnelConductor(cosF, eta[i], k[i]);
+    for (int i = 0; i < n; ++i) out[i] = geom * fresnelOf(fresnel_, cosF, eta[i], k[i]);
     if (hasTint_) {
       ChannelBuffer t(n);
       evalParam(tint_, sc.uv, q, t.data());
@@ -132,7 +166,10 @@ class RoughConductor final : public Material, public CoefficientMaterial {
     if (eta_.hasTexture() || k_.hasTexture())
       fail(loc_, "rough_conductor '" + name_ + "': textured eta/k have no coefficient (Fourier) form");
     bool bake = hasTint_ && !tint_.hasTexture();
-    table_.build(eta_, k_, bake ? &tint_ : nullptr, n);
+    const SpectralParam* t = bake ? &tint_ : nullptr;
+    if (fresnel_ == FresnelType::Exact) table_.build(eta_, k_, t, n);
+    if (fresnel_ == FresnelType::Schlick) schlick_.build(eta_, k_, t, n);
+    if (fresnel_ == FresnelType::Belcour) belcour_.build(eta_, k_, t, n);
     if (hasTint_ && !bake) coeffTint_ = CoeffParam(tint_, n);
     texturedTint_ = hasTint_ && !bake;
   }
@@ -152,7 +189,11 @@ class RoughConductor final : public Material, public CoefficientMaterial {
       if (!(geom > 0)) return false;
       cosF = dot(lo, halfVector(lo, li));
     }
-    table_.eval(cosF, out);
+    switch (fresnel_) {
+      case FresnelType::Schlick: schlick_.eval(cosF, out); break;
+      case FresnelType::Belcour: belcour_.eval(cosF, out); break;
+      default: table_.eval(cosF, out);
+    }
     if (texturedTint_) {
       fourier::Coeffs t;
       coeffTint_.eval(sc.uv, t);
@@ -161,8 +202,16 @@ class RoughConductor final : public Material, public CoefficientMaterial {
     for (int k = 0; k < out.n; ++k) out[k] *= geom;
     return out.allFinite();
   }
-  size_t coefficientMemoryBytes() const override { return table_.memoryBytes() + coeffTint_.memoryBytes(); }
+  // Per-material coefficient data (the belcour basis table, belcour::kTableBytes, is shared by
+  // all materials and not counted here).
+  size_t coefficientMemoryBytes() const override {
+    return table_.memoryBytes() + schlick_.memoryBytes() + belcour_.memoryBytes() + coeffTint_.memoryBytes();
+  }
   std::string coefficientDescription() const override {
+    if (fresnel_ == FresnelType::Schlick)
+      return "Schlick Fresnel (blendConstant), " + std::to_string(schlick_.size()) + " coefficients";
+    if (fresnel_ == FresnelType::Belcour)
+      return "Belcour 4-term Fresnel, 4x" + std::to_string(belcour_.size()) + " coefficients";
     return "exact conductor Fresnel table " + std::to_string(ConductorFresnelTable::kAngles) + "x" +
            std::to_string(table_.size());
   }
@@ -172,7 +221,7 @@ class RoughConductor final : public Material, public CoefficientMaterial {
     for (float x = kLambdaMin; x <= kLambdaMax; x += 5.0f) {
       l.push_back(x);
       float t = hasTint_ ? std::clamp(tint_.evalBase(x), 0.0f, 1.0f) : 1.0f;
-      v.push_back(t * fresnelConductor(1.0f, eta_.evalBase(x), k_.evalBase(x)));
+      v.push_back(t * fresnelConductor(1.0f, eta_.evalBase(x), k_.evalBase(x)));  // F0: same for all models
     }
     return {SpectralParam::spectrum(std::make_shared<TabulatedSpectrum>(l, v))};
   }
@@ -183,7 +232,10 @@ class RoughConductor final : public Material, public CoefficientMaterial {
   bool hasTint_ = false;
   SourceLoc loc_;
   std::string name_;
+  FresnelType fresnel_ = FresnelType::Exact;
   ConductorFresnelTable table_;
+  SchlickFresnelCoeffs schlick_;
+  BelcourFresnelCoeffs belcour_;
   CoeffParam coeffTint_;
   bool texturedTint_ = false;
 };
@@ -191,6 +243,6 @@ class RoughConductor final : public Material, public CoefficientMaterial {
 }  // namespace
 
 HF_REGISTER_MATERIAL(RoughConductor, "rough_conductor",
-                     "GGX rough conductor, exact complex Fresnel (eta, k), VNDF sampling");
+                     "GGX rough conductor, complex Fresnel (eta, k; exact, schlick or belcour), VNDF sampling");
 
 }  // namespace hf
