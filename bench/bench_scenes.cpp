@@ -2,7 +2,8 @@
 // (the paper's Table 1 and Figures 6/10). Not a test: run on an idle machine.
 //
 //   bench_scenes --scene scenes/fourier/scene2_peaks.xml --out out/scene2 [--width 128 --height 128]
-//                [--spp 64] [--ref-spp 4096] [--experiments table,spp,m]
+//                [--spp 64] [--ref-spp 4096] [--experiments table,spp,m] [--coefficients N|0=auto]
+//                [--repeats R (best of R timings)]
 //
 // Writes CSV files into --out (table.csv, spp.csv, m.csv) and the reference EXR (cached: reused
 // if it exists with the same size and spp). Every configuration renders the same scene, same
@@ -80,6 +81,7 @@ static Result measure(const Config& c, const Image& ref, int W, int H, int spp, 
 int main(int argc, char** argv) {
   std::string out = "out/bench_scenes", experiments = "table,spp,m";
   int W = 128, H = 128, spp = 64, refSpp = 4096, repeats = 1;
+  std::string coeffs = "0";  // fourier M+1 for the table and spp sweep (0 = automatic)
   gScene = std::string(HF_SOURCE_DIR) + "/scenes/fourier/scene2_peaks.xml";
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -93,6 +95,7 @@ int main(int argc, char** argv) {
     else if (a == "--ref-spp") refSpp = std::stoi(next());
     else if (a == "--repeats") repeats = std::stoi(next());
     else if (a == "--experiments") experiments = next();
+    else if (a == "--coefficients") coeffs = next();
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -125,7 +128,7 @@ int main(int argc, char** argv) {
     for (const char* fb : {"coefficients", "rgb"})
       for (const char* col : {"series", "lut", "zeroth", "mese"})
         cfgs.push_back({std::string("fourier-") + col + "-" + fb, "fourier",
-                        {{"color", col}, {"framebuffer", fb}, {"coefficients", "16"}}});
+                        {{"color", col}, {"framebuffer", fb}, {"coefficients", coeffs}}});
     cfgs.push_back({"spectral", "spectral", {}});
     cfgs.push_back({"spec32", "spec32", {}});
     std::ofstream csv(out + "/table.csv");
@@ -148,7 +151,7 @@ int main(int argc, char** argv) {
   if (has("spp")) {
     std::ofstream csv(out + "/spp.csv");
     csv << "config,spp,seconds,mean_dE,psnr\n";
-    std::vector<Config> cfgs = {{"fourier", "fourier", {{"coefficients", "16"}}},
+    std::vector<Config> cfgs = {{"fourier", "fourier", {{"coefficients", coeffs}}},
                                 {"spec32", "spec32", {}},
                                 {"spectral", "spectral", {}}};
     std::printf("\n%-10s %6s %8s %9s %8s\n", "config", "spp", "time s", "mean dE", "PSNR");

@@ -1,5 +1,7 @@
 #include "color.h"
 
+#include <xmmintrin.h>
+
 #include <cmath>
 
 #include "mese.h"
@@ -42,6 +44,12 @@ void ColorMatcher::init(double yn) {
     }
   xgrid_.resize(kGridCount);
   for (int i = 0; i < kGridCount; ++i) xgrid_[i] = std::cos(phaseOf(kLambdaMin + i));
+  xgridF_.assign(kGridPadded, 0.0f);
+  for (int c = 0; c < 3; ++c) cmfWF_[c].assign(kGridPadded, 0.0f);
+  for (int i = 0; i < kGridCount; ++i) {
+    xgridF_[i] = float(xgrid_[i]);
+    for (int c = 0; c < 3; ++c) cmfWF_[c][i] = float(gridWeight(i) * cmf_[c][i] / yn_);
+  }
 }
 
 XYZ ColorMatcher::xyzZeroth(const CoeffsD& c) const {
@@ -67,13 +75,35 @@ XYZ ColorMatcher::xyzSeries(const CoeffsD& c) const {
 }
 
 XYZf ColorMatcher::xyzSeries(const Coeffs& c) const {
-  float s[3] = {};
-  for (int i = 0; i < kGridCount; ++i) {
-    const float f = float(gridWeight(i)) * evalSeriesAtCos(c.c, c.n, float(xgrid_[i]));
-    for (int ch = 0; ch < 3; ++ch) s[ch] += f * float(cmf_[ch][i]);
+  // Clenshaw at 8 grid points at a time (two SSE registers across wavelengths; the recurrence over
+  // k is sequential): f(λ_i) = c₀ + x_i b₁ − b₂, b_k = 2c_k + 2 x_i b_{k+1} − b_{k+2}.
+  const float* xs = xgridF_.data();
+  const float* wx = cmfWF_[0].data();
+  const float* wy = cmfWF_[1].data();
+  const float* wz = cmfWF_[2].data();
+  const __m128 c0 = _mm_set1_ps(c.c[0]);
+  __m128 sx = _mm_setzero_ps(), sy = _mm_setzero_ps(), sz = _mm_setzero_ps();
+  for (int i0 = 0; i0 < kGridPadded; i0 += 8) {
+    const __m128 xa = _mm_loadu_ps(xs + i0), xb = _mm_loadu_ps(xs + i0 + 4);
+    const __m128 x2a = _mm_add_ps(xa, xa), x2b = _mm_add_ps(xb, xb);
+    __m128 b1a = _mm_setzero_ps(), b2a = _mm_setzero_ps(), b1b = _mm_setzero_ps(), b2b = _mm_setzero_ps();
+    for (int k = c.n - 1; k >= 1; --k) {
+      const __m128 a = _mm_set1_ps(2.0f * c.c[k]);
+      __m128 ba = _mm_sub_ps(_mm_add_ps(a, _mm_mul_ps(x2a, b1a)), b2a);
+      __m128 bb = _mm_sub_ps(_mm_add_ps(a, _mm_mul_ps(x2b, b1b)), b2b);
+      b2a = b1a, b1a = ba, b2b = b1b, b1b = bb;
+    }
+    const __m128 fa = _mm_sub_ps(_mm_add_ps(c0, _mm_mul_ps(xa, b1a)), b2a);
+    const __m128 fb = _mm_sub_ps(_mm_add_ps(c0, _mm_mul_ps(xb, b1b)), b2b);
+    sx = _mm_add_ps(sx, _mm_add_ps(_mm_mul_ps(fa, _mm_loadu_ps(wx + i0)), _mm_mul_ps(fb, _mm_loadu_ps(wx + i0 + 4))));
+    sy = _mm_add_ps(sy, _mm_add_ps(_mm_mul_ps(fa, _mm_loadu_ps(wy + i0)), _mm_mul_ps(fb, _mm_loadu_ps(wy + i0 + 4))));
+    sz = _mm_add_ps(sz, _mm_add_ps(_mm_mul_ps(fa, _mm_loadu_ps(wz + i0)), _mm_mul_ps(fb, _mm_loadu_ps(wz + i0 + 4))));
   }
-  const float inv = float(1.0 / yn_);
-  return {s[0] * inv, s[1] * inv, s[2] * inv};
+  alignas(16) float ox[4], oy[4], oz[4];
+  _mm_store_ps(ox, sx);
+  _mm_store_ps(oy, sy);
+  _mm_store_ps(oz, sz);
+  return {(ox[0] + ox[1]) + (ox[2] + ox[3]), (oy[0] + oy[1]) + (oy[2] + oy[3]), (oz[0] + oz[1]) + (oz[2] + oz[3])};
 }
 
 XYZ ColorMatcher::xyzMese(const CoeffsD& c) const {

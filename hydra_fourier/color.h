@@ -93,6 +93,11 @@ class ColorMatcher {
   alignas(32) float wf_[3][kMaxCoeffs];
   double yn_ = 1;
   std::vector<double> xgrid_;  // cos φ(λ_i)
+  // Float copies for the per-sample series path, padded to a multiple of 8 grid points (the
+  // padding has weight 0): cos φ(λ_i) and w_i · cmf_i / Y_n.
+  static constexpr int kGridPadded = (kGridCount + 7) & ~7;
+  std::vector<float> xgridF_;
+  std::vector<float> cmfWF_[3];
 };
 
 // (b) the cosine look-up table for n coefficients: LUT[i][k] = ω_k cos(kφ_i), i = 0..470

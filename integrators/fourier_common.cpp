@@ -22,8 +22,8 @@ fourier::ColorMethod parseColorMethod(const std::string& s) {
 
 FourierSetup::FourierSetup(const ParamSet& p) {
   requested = p.getInt("coefficients", 0);
-  if (p.has("coefficients") && (requested < 1 || requested > fourier::kMaxCoeffs))
-    fail(p.where("coefficients"), "coefficients (M+1) must be in 1.." + std::to_string(fourier::kMaxCoeffs) +
+  if (requested < 0 || requested > fourier::kMaxCoeffs)  // 0 = automatic
+    fail(p.where("coefficients"), "coefficients (M+1) must be in 1.." + std::to_string(fourier::kMaxCoeffs) + " (0 = automatic)" +
                                       ", got " + std::to_string(requested));
   targetDE = p.getFloat("target_de", 1.0f);
   if (!(targetDE > 0)) fail(p.where("target_de"), "target_de must be > 0");
