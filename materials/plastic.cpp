@@ -1,7 +1,8 @@
 // `plastic` material (HydraCore3): a diffuse base under a rough dielectric coat.
 //   <reflectance/> (base albedo, value/RGB/spectrum/texture), <int_ior/> (1.49), <ext_ior/> (1.0),
 //   <alpha/> (GGX, (0, 1], default 0.1; < 1e-3 is a smooth coat), <nonlinear val="0|1"/>,
-//   <fresnel type="exact|schlick"/> (default exact).
+//   <fresnel type="exact|schlick|belcour"/> (default exact; belcour = the 4-term preintegrable
+//   decomposition of materials/belcour.h fitted to the exact dielectric Fresnel of η).
 // IORs are scalars here (η = int_ior/ext_ior); a spectral plastic IOR is not supported.
 //
 // Model (the standard "Fresnel on entry and exit" approximation, Mitsuba's plastic/roughplastic):
@@ -26,6 +27,7 @@
 #include "hydra_core/error.h"
 #include "hydra_core/material.h"
 #include "hydra_fourier/projection.h"
+#include "materials/belcour.h"
 #include "materials/coefficient_material.h"
 #include "materials/fresnel.h"
 #include "materials/microfacet.h"
@@ -57,9 +59,11 @@ class Plastic final : public Material, public CoefficientMaterial {
     ggx_ = GGX(a, a);
     nonlinear_ = in.getFloat("nonlinear", 0.0f) != 0.0f;
     std::string fr = in.getAttr("fresnel", "type", "exact");
-    if (fr != "exact" && fr != "schlick")
-      fail(in.loc("fresnel"), who + ": unsupported fresnel type '" + fr + "'; valid choices are: exact, schlick");
+    if (fr != "exact" && fr != "schlick" && fr != "belcour")
+      fail(in.loc("fresnel"), who + ": unsupported fresnel type '" + fr + "'; valid choices are: exact, schlick, belcour");
     schlick_ = fr == "schlick";
+    belcour_ = fr == "belcour";
+    if (belcour_) belcour::conductorCoeffs(eta_, 0.0f, belcourC_);
     f0_ = dielectricF0(eta_);
     // F̄_ext by Gauss–Legendre-free midpoint quadrature in μ (2000 nodes: error ~1e-7).
     double acc = 0;
@@ -191,13 +195,14 @@ class Plastic final : public Material, public CoefficientMaterial {
   }
   size_t coefficientMemoryBytes() const override { return reff_.memoryBytes(); }
   std::string coefficientDescription() const override {
-    return std::string("GGX dielectric coat (") + (schlick_ ? "Schlick" : "exact") +
+    return std::string("GGX dielectric coat (") + (schlick_ ? "Schlick" : belcour_ ? "Belcour" : "exact") +
            " Fresnel, scalar) over a Lambert base" + (nonlinear_ ? " (nonlinear, projected R/(1-R Fint))" : "");
   }
   std::vector<SpectralParam> spectralParams() const override { return {reflectance_}; }
 
   float fresnel(float cosTheta) const {
     cosTheta = std::clamp(cosTheta, 0.0f, 1.0f);
+    if (belcour_) return std::clamp(belcour::evalModel(cosTheta, belcourC_), 0.0f, 1.0f);
     return schlick_ ? fresnelSchlick(f0_, cosTheta) : fresnelDielectric(cosTheta, eta_);
   }
   float effective(float r) const {
@@ -223,7 +228,8 @@ class Plastic final : public Material, public CoefficientMaterial {
   std::string name_;
   GGX ggx_;
   float eta_ = 1.49f, f0_ = 0.04f, fAvgExt_ = 0, fAvgInt_ = 0, albedoAvg_ = 0.5f;
-  bool nonlinear_ = false, schlick_ = false;
+  bool nonlinear_ = false, schlick_ = false, belcour_ = false;
+  double belcourC_[4] = {0, 0, 0, 0};
   int n_ = 0;
   CoeffParam reff_;
   fourier::Coeffs reffBase_;

@@ -86,6 +86,9 @@ std::vector<Case> roughCases() {
          in.set("reflectance", 0.9f).set("alpha", 0.6f).set("nonlinear", 1.0f).set("int_ior", 1.7f);
          in.setAttr("fresnel", "type", "schlick");
        }},
+      {"plastic", [](FakeMaterialInput& in) {
+         in.set("reflectance", Vec3(0.3f, 0.6f, 0.9f)).set("alpha", 0.3f).setAttr("fresnel", "type", "belcour");
+       }},
       {"gltf", [](FakeMaterialInput& in) { in.set("color", Vec3(0.7f, 0.5f, 0.2f)).set("roughness", 0.4f); }},
       {"gltf", [](FakeMaterialInput& in) {
          in.set("color", Vec3(0.9f, 0.6f, 0.3f)).set("metalness", 0.7f).set("coat", 0.5f).set("glossiness", 0.7f);
@@ -543,7 +546,7 @@ TEST(Issue4Validation, BadParameters) {
   EXPECT_NE(errorOf("plastic", [](FakeMaterialInput& in) { in.set("alpha", 0.0f); }).find("alpha"), std::string::npos);
   EXPECT_NE(errorOf("plastic", [](FakeMaterialInput& in) { in.set("alpha", 1.5f); }).find("outside (0, 1]"), std::string::npos);
   EXPECT_NE(errorOf("plastic", [](FakeMaterialInput& in) { in.set("int_ior", -1.0f); }).find("int_ior must be > 0"), std::string::npos);
-  EXPECT_NE(errorOf("plastic", [](FakeMaterialInput& in) { in.setAttr("fresnel", "type", "belcour"); }).find("valid choices"), std::string::npos);
+  EXPECT_NE(errorOf("plastic", [](FakeMaterialInput& in) { in.setAttr("fresnel", "type", "fancy"); }).find("valid choices"), std::string::npos);
   EXPECT_NE(errorOf("dielectric", [](FakeMaterialInput& in) { in.set("int_ior", 0.0f); }).find("fake.xml:int_ior"), std::string::npos);
   EXPECT_NE(errorOf("dielectric", [](FakeMaterialInput& in) { in.set("ext_ior", -2.0f); }).find("ext_ior must be > 0"), std::string::npos);
   EXPECT_NE(errorOf("gltf", [](FakeMaterialInput& in) { in.set("fresnel_ior", 0.0f); }).find("fresnel_ior"), std::string::npos);
