@@ -429,3 +429,24 @@ TEST(RegressionMeasure, DISABLED_SeedSpread) {
     std::printf("[ worst    ] %-22s %s\n", c.name.c_str(), str(worst).c_str());
   }
 }
+
+// ./tests_regression --gtest_also_run_disabled_tests --gtest_filter='*Sensitivity*'
+// the smallest uniform brightness error (image × k) each case's bounds detect.
+TEST(RegressionMeasure, DISABLED_BrightnessSensitivity) {
+  for (const Case& c : runnableCases()) {
+    Image img = render(c.scene, c.integrator, c.params, c.spp, kSeed);
+    std::string line;
+    for (float k : {1.01f, 1.02f, 1.03f, 1.04f, 1.05f, 1.07f}) {
+      Metrics m = measure(scaled(img, k), reference(c.scene));
+      std::string b;
+      if (m.meanDE > c.maxMeanDE) b += "E";
+      if (m.psnr < c.minPSNR) b += "P";
+      if (m.coarseMeanDE > c.maxCoarseMeanDE) b += "e";
+      if (m.coarsePSNR < c.minCoarsePSNR) b += "p";
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "  x%.2f:%-4s", k, b.empty() ? "-" : b.c_str());
+      line += buf;
+    }
+    std::printf("[ sensitiv ] %-22s%s\n", c.name.c_str(), line.c_str());
+  }
+}
