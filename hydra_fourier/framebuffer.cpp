@@ -37,7 +37,13 @@ std::vector<float> CoeffFramebuffer::toXYZ(const ColorMatcher& cm, ColorMethod m
   std::vector<float> out(3 * pixelCount(), 0.0f);
   std::unique_ptr<CosineLut> lut;
   if (method == ColorMethod::Lut) lut = std::make_unique<CosineLut>(cm, n_);
-  for (int y = 0; y < h_; ++y)
+  toXYZRows(cm, method, lut.get(), 0, h_, out.data());
+  return out;
+}
+
+void CoeffFramebuffer::toXYZRows(const ColorMatcher& cm, ColorMethod method, const CosineLut* lut, int y0, int y1,
+                                 float* out) const {
+  for (int y = y0; y < y1; ++y)
     for (int x = 0; x < w_; ++x) {
       const CoeffsD c = pixelD(x, y);
       XYZ v;
@@ -47,12 +53,11 @@ std::vector<float> CoeffFramebuffer::toXYZ(const ColorMatcher& cm, ColorMethod m
         case ColorMethod::Zeroth: v = cm.xyzZeroth(c); break;
         case ColorMethod::Mese: v = cm.xyzMese(c); break;
       }
-      float* o = out.data() + 3 * (size_t(y) * w_ + x);
+      float* o = out + 3 * (size_t(y) * w_ + x);
       o[0] = std::isfinite(v.x) ? float(v.x) : 0.0f;
       o[1] = std::isfinite(v.y) ? float(v.y) : 0.0f;
       o[2] = std::isfinite(v.z) ? float(v.z) : 0.0f;
     }
-  return out;
 }
 
 }  // namespace hf::fourier

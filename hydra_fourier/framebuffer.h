@@ -50,6 +50,9 @@ class CoeffFramebuffer {
   // weight; pixels with weight 0 are black. Mese = unbounded MESE reconstruct + integrate.
   // Results are finite (non-finite conversions are written as 0).
   std::vector<float> toXYZ(const ColorMatcher& cm, ColorMethod method) const;
+  // The same for rows [y0, y1) into out (3 floats per pixel of the whole image); lets a caller
+  // convert rows in parallel. lut is required for ColorMethod::Lut (size() coefficients).
+  void toXYZRows(const ColorMatcher& cm, ColorMethod method, const CosineLut* lut, int y0, int y1, float* out) const;
 
  private:
   int w_ = 0, h_ = 0, n_ = 0;

@@ -4,6 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "hydra_core/color.h"
 
 namespace hf {
@@ -150,7 +153,21 @@ void FourierSetup::prepareScene(const Scene& scene, FourierRep& rep) {
 
 Image FourierSetup::framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourier::ColorMethod m,
                                      float exposure) const {
-  std::vector<float> xyz = fb.toXYZ(cieMatcher(), m);
+  // Rows in parallel (the library itself is single-threaded).
+  std::vector<float> xyz(3 * fb.pixelCount(), 0.0f);
+  std::unique_ptr<fourier::CosineLut> ownLut;
+  const fourier::CosineLut* l = nullptr;
+  if (m == fourier::ColorMethod::Lut) {
+    if (lut && lut->size() == fb.size()) {
+      l = lut.get();
+    } else {
+      ownLut = std::make_unique<fourier::CosineLut>(cieMatcher(), fb.size());
+      l = ownLut.get();
+    }
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, fb.height(), 4), [&](const tbb::blocked_range<int>& r) {
+    fb.toXYZRows(cieMatcher(), m, l, r.begin(), r.end(), xyz.data());
+  });
   Image img(fb.width(), fb.height(), 3);
   img.channelNames = {"R", "G", "B"};
   for (size_t p = 0; p < fb.pixelCount(); ++p) {
