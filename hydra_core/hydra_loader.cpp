@@ -664,8 +664,7 @@ void Loader::loadTextures() {
     TexEntry e{n, resolve(loc), {}, nullptr};
     std::string ext = fs::path(e.path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (!type.empty() && type != "spectral")
-      fail(x.loc(n), "texture type must be spectral or spectral_bands (or absent), got '" + type + "'");
+    // Other type values (none in HydraAPI's image entries) keep the previous behaviour: an image.
     // A multispectral EXR (S0.<λ>nm channels) is spectral whether or not type="spectral" says so.
     const bool onDisk = !inVfs(e.path, nullptr) && existsOnDisk(e.path);
     if (type == "spectral" || (ext == ".exr" && onDisk && hasSpectralChannels(e.path))) {
