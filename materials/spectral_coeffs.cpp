@@ -81,7 +81,8 @@ CoeffParam::CoeffParam(const SpectralParam& p, int n) : n_(n) {
 // Spectral texture: each texel's band spectrum projected once. Constant base: projectTabulated of
 // the bands (exact for the piecewise-linear texel) × the constant. Other bases: the product
 // base(λ)·texel(λ) projected on the 1 nm grid (projectGrid), so that the coefficient and wavelength
-// domains see the same function (docs/SPECTRAL_TEXTURES.md). Identical texels are projected once.
+// domains see the same function (docs/SPECTRAL_TEXTURES.md). Identical texels are projected once
+// (a cache of at most 65536 distinct spectra, cleared when full).
 void CoeffParam::projectSpectralTexture(const SpectralParam& p, int n) {
   const SpectralTexture& st = *tex_.spectral;
   const int B = st.bands();
@@ -98,6 +99,8 @@ void CoeffParam::projectSpectralTexture(const SpectralParam& p, int n) {
       std::string key(reinterpret_cast<const char*>(b), sizeof(float) * B);
       auto it = cache.find(key);
       if (it == cache.end()) {
+        // Bounded cache (a photograph-like texture has few repeats; keep memory near the planes).
+        if (cache.size() >= 65536) cache.clear();
         fourier::CoeffsD cd;
         if (constantBase) {
           for (int i = 0; i < B; ++i) vals[i] = b[i];
