@@ -2,7 +2,8 @@
 // material scenes scenes/materials/fresnel_spheres_{fl11,a}.xml with
 //   fourier (M+1 = --coefficients) x {exact, schlick, belcour}   and   spec32 x {exact, schlick, belcour}
 // at --spp and at --ref-spp, and compares each with a spec32 exact reference at --ref-spp (another
-// seed). Reports mean / max ΔE76 (hydra_core/image_metrics.h, as `hydra-fourier compare`), the render
+// seed). Also the mean ΔE against the exact-Fresnel render of the same integrator, spp and seed
+// ("vs exact"): the same paths, so it isolates the Fresnel model's bias from the noise. Reports mean / max ΔE76 (hydra_core/image_metrics.h, as `hydra-fourier compare`), the render
 // time (best of --repeats, prepare included) and the coefficient memory of the conductors
 // (CoefficientMaterial::coefficientMemoryBytes, summed over the 4 conductors).
 // The Fresnel choice is switched by rewriting <fresnel type="exact"/> in the scene text in memory
@@ -94,7 +95,7 @@ int main(int argc, char** argv) {
     }
   }
   std::ofstream csv(csvPath);
-  if (csv) csv << "scene,integrator,fresnel,spp,seconds,mean_dE,max_dE,psnr,coeff_bytes\n";
+  if (csv) csv << "scene,integrator,fresnel,spp,seconds,mean_dE,max_dE,psnr,mean_dE_vs_exact,coeff_bytes\n";
   std::stringstream sl(scenes);
   std::string sc;
   try {
@@ -103,10 +104,11 @@ int main(int argc, char** argv) {
       Run ref = render(path, "exact", "spec32", 0, refSpp, 987654321ull);
       std::printf("\n== %s: reference spec32 exact %d spp (%.1f s), 96x96; fourier M+1 = %d\n", sc.c_str(), refSpp,
                   ref.seconds, coeffs);
-      std::printf("%-8s %-8s %6s %9s %9s %8s %8s %12s\n", "integr.", "fresnel", "spp", "time s", "mean dE", "max dE",
-                  "PSNR", "coef bytes");
+      std::printf("%-8s %-8s %6s %9s %9s %8s %8s %10s %12s\n", "integr.", "fresnel", "spp", "time s", "mean dE",
+                  "max dE", "PSNR", "vs exact", "coef bytes");
       for (int s : {spp, refSpp})
-        for (const char* integ : {"fourier", "spec32"})
+        for (const char* integ : {"fourier", "spec32"}) {
+          Image exactImg;
           for (const char* fr : {"exact", "schlick", "belcour"}) {
             Run best;
             int reps = s == spp ? repeats : 1;
@@ -115,12 +117,16 @@ int main(int argc, char** argv) {
               if (r == 0 || x.seconds < best.seconds) best = std::move(x);
             }
             CompareResult cr = compareImages(best.img, ref.img, CropRect{});
-            std::printf("%-8s %-8s %6d %9.3f %9.4f %8.3f %8.2f %12zu\n", integ, fr, s, best.seconds, cr.meanDeltaE,
-                        cr.maxDeltaE, cr.psnr, best.coeffBytes);
+            if (std::string(fr) == "exact") exactImg = best.img;
+            double vsExact = compareImages(best.img, exactImg, CropRect{}).meanDeltaE;
+            std::printf("%-8s %-8s %6d %9.3f %9.4f %8.3f %8.2f %10.4f %12zu\n", integ, fr, s, best.seconds,
+                        cr.meanDeltaE, cr.maxDeltaE, cr.psnr, vsExact, best.coeffBytes);
+            std::fflush(stdout);
             if (csv)
               csv << sc << "," << integ << "," << fr << "," << s << "," << best.seconds << "," << cr.meanDeltaE << ","
-                  << cr.maxDeltaE << "," << cr.psnr << "," << best.coeffBytes << "\n";
+                  << cr.maxDeltaE << "," << cr.psnr << "," << vsExact << "," << best.coeffBytes << "\n";
           }
+        }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_fresnel: %s\n", e.what());

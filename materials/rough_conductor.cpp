@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "hydra_core/error.h"
 #include "hydra_core/material.h"
@@ -90,6 +91,17 @@ class RoughConductor final : public Material, public CoefficientMaterial {
     if (hasTint_) tint_ = in.getSpectral("reflectance", SpectralParam::constant(1.0f), RGBUsage::Albedo);
     loc_ = in.loc();
     name_ = in.name();
+    if (fresnel_ == FresnelType::Belcour && !eta_.hasTexture() && !k_.hasTexture()) {
+      // Wavelength domain: c_0..c_3 once on the 1 nm grid (the same values the coefficient form
+      // projects), lerped per wavelength; saves the 3 exact Fresnel evaluations per channel.
+      belcourGrid_.resize(size_t(kGridN) * 4);
+      for (int i = 0; i < kGridN; ++i) {
+        float l = kLambdaMin + float(i);
+        double c[4];
+        belcour::conductorCoeffs(eta_.evalBase(l), k_.evalBase(l), c);
+        for (int q = 0; q < 4; ++q) belcourGrid_[size_t(i) * 4 + q] = float(c[q]);
+      }
+    }
   }
   std::string typeName() const override { return "rough_conductor"; }
   uint32_t flags() const override { return kReflection | (ggx_.effectivelySmooth() ? kSpecular : kGlossy); }
@@ -146,10 +158,31 @@ class RoughConductor final : public Material, public CoefficientMaterial {
       if (!(geom > 0)) return;
       cosF = dot(lo, halfVector(lo, li));
     }
-    ChannelBuffer eta(n), k(n);
-    evalParam(eta_, sc.uv, q, eta.data());
-    evalParam(k_, sc.uv, q, k.data());
-    for (int i = 0; i < n; ++i) out[i] = geom * fresnelOf(fresnel_, cosF, eta[i], k[i]);
+    if (!belcourGrid_.empty() && q.domain == SpectralQuery::Wavelengths) {
+      float b[4];
+      belcour::basis(cosF, b);
+      for (int i = 0; i < n; ++i) {
+        float t = q.lambda[i] - kLambdaMin;
+        if (!(t >= 0.0f && t <= float(kGridN - 1))) {  // outside 360-830 nm: direct
+          double c[4];
+          belcour::conductorCoeffs(eta_.evalBase(q.lambda[i]), k_.evalBase(q.lambda[i]), c);
+          out[i] = geom * float(c[0] + c[1] * b[1] + c[2] * b[2] + c[3] * b[3]);
+          continue;
+        }
+        int j = std::min(int(t), kGridN - 2);
+        float w = t - float(j);
+        const float* c0 = &belcourGrid_[size_t(j) * 4];
+        const float* c1 = c0 + 4;
+        float f = 0;
+        for (int qq = 0; qq < 4; ++qq) f += (c0[qq] + w * (c1[qq] - c0[qq])) * b[qq];
+        out[i] = geom * f;
+      }
+    } else {
+      ChannelBuffer eta(n), k(n);
+      evalParam(eta_, sc.uv, q, eta.data());
+      evalParam(k_, sc.uv, q, k.data());
+      for (int i = 0; i < n; ++i) out[i] = geom * fresnelOf(fresnel_, cosF, eta[i], k[i]);
+    }
     if (hasTint_) {
       ChannelBuffer t(n);
       evalParam(tint_, sc.uv, q, t.data());
@@ -233,6 +266,8 @@ class RoughConductor final : public Material, public CoefficientMaterial {
   SourceLoc loc_;
   std::string name_;
   FresnelType fresnel_ = FresnelType::Exact;
+  static constexpr int kGridN = 471;  // 360..830 nm, 1 nm
+  std::vector<float> belcourGrid_;    // belcour, untextured η/k: c_0..c_3 per nm (wavelength domain)
   ConductorFresnelTable table_;
   SchlickFresnelCoeffs schlick_;
   BelcourFresnelCoeffs belcour_;
