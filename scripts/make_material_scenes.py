@@ -74,8 +74,12 @@ def main():
         sc.mesh("spheres", "meshes/spheres.vsgf", spheres, d)
         sc.rect_light("lamp", s, 12.0, (-1.0, 5.0, 2.0), 1.2)
         sc.sky_light("sky", s, 0.15)
-        sc.write(os.path.join(d, f"fresnel_spheres_{lamp_name}.xml"), camera, 96, 96, spp=64, trace_depth=6,
-                 diff_depth=6)
+        out = os.path.join(d, f"fresnel_spheres_{lamp_name}.xml")
+        sc.write(out, camera, 96, 96, spp=64, trace_depth=6, diff_depth=6)
+        with open(out) as f:  # SceneXML's header names make_scenes.py; these come from this script
+            text = f.read().replace("Written by scripts/make_scenes.py", "Written by scripts/make_material_scenes.py")
+        with open(out, "w") as f:
+            f.write(text)
 
 
 if __name__ == "__main__":

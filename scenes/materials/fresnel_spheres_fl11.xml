@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- Fresnel test: rough conductors (GGX alpha 0.15) gold, copper, silver, aluminium (eta/k from data/spectra/ior) on a diffuse floor (0.5), lit by CIE FL11 (tri-band fluorescent, narrow peaks): a square area lamp above and a dim sky of the same spectrum. Written by scripts/make_material_scenes.py. -->
-<!-- Written by scripts/make_scenes.py; edit that script, not this file. -->
+<!-- Written by scripts/make_material_scenes.py; edit that script, not this file. -->
 <textures_lib>
 </textures_lib>
 <spectra_lib>
