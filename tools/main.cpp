@@ -34,6 +34,7 @@
 #include "embedded_scene.h"
 #include "hydra_core/error.h"
 #include "hydra_core/hydra_loader.h"
+#include "hydra_core/spectral_texture.h"
 #include "hydra_core/image.h"
 #include "hydra_core/integrator.h"
 #include "hydra_core/light.h"
@@ -400,6 +401,7 @@ int render(const Args& a) {
   for (const auto& n : notes)
     if (!a.quiet) std::cerr << kProgram << ": note: " << n << "\n";
 
+  if (a.quiet) hf::setTextureMemoryLog(nullptr);  // texture memory lines are part of the log
   const bool showProgress = !a.quiet && isatty(STDERR_FILENO);
   ProgressBar bar(uint64_t(opt.width) * opt.height * opt.spp, showProgress);
   if (showProgress) opt.progress = [&bar](uint64_t n) { bar.add(n); };
