@@ -6,6 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-out/fourier}; W=${2:-128}; SPP=${3:-64}; REF=${4:-4096}
 B=${HF_BUILD_DIR:-build}
+mkdir -p "$OUT"
 for s in scene1_lamps scene2_peaks; do
   "$B/bench/bench_scenes" --scene scenes/fourier/$s.xml --out "$OUT/$s" --width "$W" --height "$W" \
       --spp "$SPP" --ref-spp "$REF" --experiments table,spp,m --repeats 2 | tee "$OUT/$s.log"
