@@ -19,7 +19,7 @@
   </material>
 </materials_lib>
 <geometry_lib>
-  <mesh id="0" name="plane" type="vsgf" loc="meshes/plane.vsgf" />
+  <mesh id="0" name="plane" type="vsgf" loc="meshes/plane.vsgf" vertNum="4" triNum="2" />
 </geometry_lib>
 <lights_lib>
   <light id="0" name="lamp" type="area" shape="rect" distribution="diffuse" visible="1">
