@@ -71,6 +71,9 @@ struct Case {
   double maxCoarseMeanDE, minCoarsePSNR;  // 4×4 block averages
 };
 
+// Readable names in ctest/gtest output instead of a byte dump of the parameter.
+inline void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 const Params kFourier16 = {{"coefficients", "16"}, {"color", "zeroth"}, {"framebuffer", "coefficients"}};
 
 // Bounds from the worst of seeds 1..8 (DISABLED_SeedSpread; values in docs/REGRESSION.md):
