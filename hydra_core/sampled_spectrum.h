@@ -42,6 +42,8 @@ struct SampledRep {
   struct Path {
     float lambda[C];
     float invPdf[C];  // 1 / p(λ_j), zero for terminated secondaries
+    int cell[C];      // ⌊λ_j − 360⌋ (0..469) and remainder: 1 nm grid look-ups (SpectralQuery)
+    float frac[C];
   };
   WavelengthSampling sampling = WavelengthSampling::Uniform;
   mutable RGBFilm* film = nullptr;
@@ -59,6 +61,9 @@ struct SampledRep {
         p.lambda[j] = l;
         p.invPdf[j] = 1.0f / visibleWavelengthPdf(l);
       }
+      float x = clampv(p.lambda[j] - kLambdaMin, 0.0f, float(kCieCount - 1));
+      p.cell[j] = std::min(int(x), kCieCount - 2);
+      p.frac[j] = x - float(p.cell[j]);
     }
   }
   void setOne(Spec& a, const Path&) const {
@@ -67,7 +72,9 @@ struct SampledRep {
   void setZero(Spec& a, const Path&) const {
     for (int j = 0; j < C; ++j) a.v[j] = 0;
   }
-  SpectralQuery query(const Path& p) const { return SpectralQuery{SpectralQuery::Wavelengths, p.lambda, C}; }
+  SpectralQuery query(const Path& p) const {
+    return SpectralQuery{SpectralQuery::Wavelengths, p.lambda, C, p.cell, p.frac};
+  }
   void emission(int, const Light& light, Vec2 uv, float w, const Path& p, Spec& out) const {
     light.emission().eval(uv, query(p), out.v);
     for (int j = 0; j < C; ++j) out.v[j] *= w;
@@ -116,9 +123,8 @@ struct SampledRep {
     const float* tz = cieZ();
     float X = 0, Y = 0, Z = 0;
     for (int j = 0; j < C; ++j) {
-      float x = clampv(p.lambda[j] - kLambdaMin, 0.0f, float(kCieCount - 1));
-      int i = std::min(int(x), kCieCount - 2);
-      float f = x - float(i);
+      const int i = p.cell[j];
+      const float f = p.frac[j];
       float w = L.v[j] * p.invPdf[j];
       X += w * (tx[i] + f * (tx[i + 1] - tx[i]));
       Y += w * (ty[i] + f * (ty[i + 1] - ty[i]));

@@ -164,7 +164,10 @@ void SpectralParam::eval(Vec2 uv, const SpectralQuery& q, float* out) const {
       for (int i = 0; i < q.n; ++i) out[i] = constant_ * scale_;
       break;
     case Kind::Spectrum:
-      spec_->evalMany(q.lambda, q.n, out);
+      if (q.gridIndex && spec_->hasGrid())
+        spec_->evalGrid(q.gridIndex, q.gridFrac, q.n, out);
+      else
+        spec_->evalMany(q.lambda, q.n, out);
       for (int i = 0; i < q.n; ++i) out[i] *= scale_;
       break;
     default:

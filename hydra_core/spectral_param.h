@@ -19,6 +19,11 @@ struct SpectralQuery {
   enum Domain { RGB, Wavelengths } domain = Wavelengths;
   const float* lambda = nullptr;
   int n = 0;
+  // Optional, precomputed once per path by the representation: the 1 nm grid cell of each
+  // wavelength (gridIndex = ⌊λ − 360⌋ in 0..469, gridFrac = the remainder), so that spectra
+  // tabulated on whole nanometres are looked up without any per-lookup search or conversion.
+  const int* gridIndex = nullptr;
+  const float* gridFrac = nullptr;
 };
 
 class SpectralParam {

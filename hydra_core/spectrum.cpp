@@ -29,6 +29,7 @@ TabulatedSpectrum::TabulatedSpectrum(std::vector<float> lambda, std::vector<floa
 
 void TabulatedSpectrum::buildBuckets() {
   bucket_.clear();
+  grid_.clear();
   uniform_ = false;
   uniformValues_.clear();
   if (lambda_.size() >= 2) {
@@ -71,6 +72,12 @@ void TabulatedSpectrum::buildBuckets() {
     float edge = float(double(lambda_.front()) + double(b));
     while (i < lambda_.size() && !(lambda_[i] > edge)) ++i;
     bucket_[b] = uint32_t(i);
+  }
+  bool integral = true;
+  for (float l : lambda_) integral = integral && l == std::round(l);
+  if (integral) {
+    grid_.resize(471);
+    for (int j = 0; j < 471; ++j) grid_[j] = eval(kLambdaMin + float(j));
   }
 }
 

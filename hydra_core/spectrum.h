@@ -28,6 +28,17 @@ class TabulatedSpectrum {
   // out[i] = eval(lambda[i]); a branch-light loop for uniformly spaced data (the common 1/4/5 nm
   // tables), which the compiler vectorises.
   void evalMany(const float* lambda, int n, float* out) const;
+  // Spectra whose knots all lie on whole nanometres are also kept on the 360..830 nm grid (471
+  // nodes; linear interpolation between nodes is the same function). evalGrid() then takes the
+  // precomputed grid cells of SpectralQuery.
+  bool hasGrid() const { return !grid_.empty(); }
+  void evalGrid(const int* cell, const float* frac, int n, float* out) const {
+    const float* g = grid_.data();
+    for (int j = 0; j < n; ++j) {
+      const float a = g[cell[j]], b = g[cell[j] + 1];
+      out[j] = a + frac[j] * (b - a);
+    }
+  }
   const std::vector<float>& lambdas() const { return lambda_; }
   const std::vector<float>& values() const { return value_; }
   float maxValue() const;
@@ -44,6 +55,7 @@ class TabulatedSpectrum {
   bool uniform_ = false;
   float step_ = 1, invStep_ = 1;
   std::vector<float> uniformValues_;
+  std::vector<float> grid_;  // values at 360, 361, ..., 830 nm (empty unless all knots are whole nm)
   void buildBuckets();
 };
 

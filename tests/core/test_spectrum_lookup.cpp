@@ -78,3 +78,23 @@ TEST(SpectrumLookup, WholeNanometreKnotsUseTheDenseTableExactly) {
   s.evalMany(q.data(), int(q.size()), a.data());
   for (size_t i = 0; i < q.size(); ++i) ASSERT_NEAR(a[i], s.eval(q[i]), 1e-6f) << q[i];
 }
+
+TEST(SpectrumLookup, GridCellsOfTheQueryGiveTheSameValues) {
+  // Whole-nanometre knots -> the 360..830 grid path of SpectralQuery (gridIndex/gridFrac).
+  TabulatedSpectrum s({380, 400, 404, 555, 780}, {0.1f, 0.2f, 0.9f, 0.4f, 0.3f});
+  ASSERT_TRUE(s.hasGrid());
+  EXPECT_FALSE(TabulatedSpectrum({380, 400.5f, 780}, {0, 1, 0}).hasGrid());
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> U(360, 830);
+  const int n = 500;
+  std::vector<float> l(n), f(n), a(n);
+  std::vector<int> c(n);
+  for (int j = 0; j < n; ++j) {
+    l[j] = j == 0 ? 360.0f : (j == 1 ? 830.0f : U(rng));
+    float x = std::min(std::max(l[j] - 360.0f, 0.0f), 470.0f);
+    c[j] = std::min(int(x), 469);
+    f[j] = x - float(c[j]);
+  }
+  s.evalGrid(c.data(), f.data(), n, a.data());
+  for (int j = 0; j < n; ++j) ASSERT_NEAR(a[j], s.eval(l[j]), 1e-6f) << l[j];
+}
