@@ -20,12 +20,13 @@ struct RenderResult {
   std::string description;
 };
 
-inline RenderResult renderScene(const std::string& relPath, const std::string& integrator,
-                                const std::map<std::string, std::string>& params, int w, int h, int spp,
-                                uint64_t seed = 1, const std::string& sceneDir = "") {
+// Renders a scene file (absolute path; absSceneDir = base of its relative paths, empty = its folder).
+inline RenderResult renderFile(const std::string& absPath, const std::string& absSceneDir, const std::string& integrator,
+                               const std::map<std::string, std::string>& params, int w, int h, int spp,
+                               uint64_t seed = 1) {
   LoadOptions lo;
-  if (!sceneDir.empty()) lo.sceneDir = scenePath(sceneDir);
-  auto scene = loadHydraScene(scenePath(relPath), lo);
+  lo.sceneDir = absSceneDir;
+  auto scene = loadHydraScene(absPath, lo);
   ParamSet ps;
   for (const auto& [k, v] : params) ps.set(k, v, SourceLoc{"test", 0});
   auto integ = IntegratorRegistry::instance().create("integrator", integrator, SourceLoc{"test", 0}, ps);
@@ -41,6 +42,14 @@ inline RenderResult renderScene(const std::string& relPath, const std::string& i
   r.image = integ->image();
   r.description = integ->describe();
   return r;
+}
+
+// The same for a path relative to the source tree (sceneDir relative too).
+inline RenderResult renderScene(const std::string& relPath, const std::string& integrator,
+                                const std::map<std::string, std::string>& params, int w, int h, int spp,
+                                uint64_t seed = 1, const std::string& sceneDir = "") {
+  return renderFile(scenePath(relPath), sceneDir.empty() ? std::string() : scenePath(sceneDir), integrator, params, w,
+                    h, spp, seed);
 }
 
 // Mean linear-sRGB colour over a pixel rectangle [x0,x1) x [y0,y1).

@@ -118,25 +118,12 @@ const Image& reference(const RefScene& s) {
   return it->second;
 }
 
-// Renders a scene file (absolute path) like renderScene, with an explicit base folder.
-Image renderFile(const std::string& absPath, const std::string& absSceneDir, const std::string& integrator,
+// Renders a scene file (absolute path) with an explicit base folder (tests/integrators/render_util.h).
+Image renderAbs(const std::string& absPath, const std::string& absSceneDir, const std::string& integrator,
                  const Params& params, int w, int h, int spp, uint64_t seed, std::string* description = nullptr) {
-  LoadOptions lo;
-  lo.sceneDir = absSceneDir;
-  auto scene = loadHydraScene(absPath, lo);
-  ParamSet ps;
-  for (const auto& [k, v] : params) ps.set(k, v, SourceLoc{"test", 0});
-  auto integ = IntegratorRegistry::instance().create("integrator", integrator, SourceLoc{"test", 0}, ps);
-  ps.checkUnused("integrator '" + integrator + "'");
-  RenderOptions opt;
-  opt.width = w;
-  opt.height = h;
-  opt.spp = spp;
-  opt.seed = seed;
-  integ->prepare(*scene, opt);
-  integ->render(*scene, opt);
-  if (description) *description = integ->describe();
-  return integ->image();
+  RenderResult r = hf::test::renderFile(absPath, absSceneDir, integrator, params, w, h, spp, seed);
+  if (description) *description = r.description;
+  return r.image;
 }
 
 Image render(const RefScene& s, const std::string& integrator, const Params& params, int spp, uint64_t seed) {
@@ -352,7 +339,7 @@ TEST(RegressionNegative, EditedSceneWithBrighterLampsBreaksTheBounds) {
   std::ofstream(file) << edited;
   for (const char* name : {"Scene1_spec32", "Scene1_spectral"}) {
     const Case& c = findCase(name);
-    Image img = renderFile(file.string(), scenePath("scenes/fourier"), c.integrator, c.params, c.scene.w, c.scene.h,
+    Image img = renderAbs(file.string(), scenePath("scenes/fourier"), c.integrator, c.params, c.scene.w, c.scene.h,
                            c.spp, kSeed);
     expectBroken(c, img, "lamps 16 -> 17.6 (XML)", kBlockDE | kBlockPSNR);
   }
