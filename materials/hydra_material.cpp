@@ -19,6 +19,7 @@
 #include "materials/coefficient_material.h"
 #include "materials/fresnel.h"
 #include "materials/lambert.h"
+#include "materials/coated_diffuse.h"
 #include "materials/microfacet.h"
 #include "materials/sampling_util.h"
 #include "materials/spectral_coeffs.h"
@@ -119,33 +120,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     Vec3 lo = f.toLocal(wo);
     if (!(lo.z > 0)) return false;
     if (!hasCoat_ && !hasDiffuse_) return false;  // black surface (e.g. an emitter)
-    float pc = coatProbability(lo.z);
-    s.eta = 1;
-    s.wavelengthDependentDirection = false;
-    if (uc < pc) {
-      s.lobe = kLobeCoat;
-      if (ggx_.effectivelySmooth()) {
-        s.wi = normalize(f.toWorld(Vec3(-lo.x, -lo.y, lo.z)));
-        s.pdf = pc;
-        s.flags = kReflection | kSpecular;
-        return true;
-      }
-      Vec3 m = ggx_.sampleVisibleNormal(lo, u);
-      if (!(dot(lo, m) > 0)) return false;
-      Vec3 li = reflectAbout(lo, m);
-      if (!(li.z > 0)) return false;
-      s.wi = normalize(f.toWorld(li));
-      s.flags = kReflection | kGlossy;
-      s.pdf = pdfLocal(lo, li, pc);
-    } else {
-      Vec3 li = sampleCosineHemisphere(u);
-      if (!(li.z > 0)) return false;
-      s.lobe = kLobeDiffuse;
-      s.wi = normalize(f.toWorld(li));
-      s.flags = kReflection | kDiffuse;
-      s.pdf = pdfLocal(lo, li, pc);
-    }
-    return s.pdf > 0 && std::isfinite(s.pdf);
+    return coated::sample(ggx_, hasCoat_, f, lo, uc, u, coatProbability(lo.z), kLobeCoat, kLobeDiffuse, s);
   }
 
   float pdf(const ShadingContext& sc, const Vec3& wo, const Vec3& wi) const override {
@@ -261,10 +236,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     return std::clamp(p, 0.05f, 0.95f);
   }
   float pdfLocal(const Vec3& lo, const Vec3& li, float pc) const {
-    if (!(lo.z > 0) || !(li.z > 0)) return 0.0f;
-    float p = (1.0f - pc) * LambertLobe::pdfLocal(lo, li);
-    if (hasCoat_ && !ggx_.effectivelySmooth()) p += pc * ggx_.reflectionPdf(lo, li);
-    return p;
+    return coated::pdfLocal(ggx_, hasCoat_, lo, li, pc);
   }
 
   LambertLobe base_;

@@ -30,6 +30,7 @@
 #include "materials/belcour.h"
 #include "materials/coefficient_material.h"
 #include "materials/fresnel.h"
+#include "materials/coated_diffuse.h"
 #include "materials/microfacet.h"
 #include "materials/sampling_util.h"
 #include "materials/spectral_coeffs.h"
@@ -89,33 +90,7 @@ class Plastic final : public Material, public CoefficientMaterial {
     if (!twoSidedFrame(sc, wo, f)) return false;
     Vec3 lo = f.toLocal(wo);
     if (!(lo.z > 0)) return false;
-    float pc = coatProbability(lo.z);
-    s.eta = 1;
-    s.wavelengthDependentDirection = false;
-    if (uc < pc) {
-      s.lobe = kLobeCoat;
-      if (ggx_.effectivelySmooth()) {
-        s.wi = normalize(f.toWorld(Vec3(-lo.x, -lo.y, lo.z)));
-        s.pdf = pc;
-        s.flags = kReflection | kSpecular;
-        return true;
-      }
-      Vec3 m = ggx_.sampleVisibleNormal(lo, u);
-      if (!(dot(lo, m) > 0)) return false;
-      Vec3 li = reflectAbout(lo, m);
-      if (!(li.z > 0)) return false;
-      s.wi = normalize(f.toWorld(li));
-      s.flags = kReflection | kGlossy;
-      s.pdf = pdfLocal(lo, f.toLocal(s.wi), pc);
-    } else {
-      Vec3 li = sampleCosineHemisphere(u);
-      if (!(li.z > 0)) return false;
-      s.lobe = kLobeBase;
-      s.wi = normalize(f.toWorld(li));
-      s.flags = kReflection | kDiffuse;
-      s.pdf = pdfLocal(lo, f.toLocal(s.wi), pc);
-    }
-    return s.pdf > 0 && std::isfinite(s.pdf);
+    return coated::sample(ggx_, true, f, lo, uc, u, coatProbability(lo.z), kLobeCoat, kLobeBase, s);
   }
 
   float pdf(const ShadingContext& sc, const Vec3& wo, const Vec3& wi) const override {
@@ -217,10 +192,7 @@ class Plastic final : public Material, public CoefficientMaterial {
     return std::clamp(p, 0.05f, 0.95f);
   }
   float pdfLocal(const Vec3& lo, const Vec3& li, float pc) const {
-    if (!(lo.z > 0) || !(li.z > 0)) return 0.0f;
-    float p = (1.0f - pc) * li.z * kInvPi;
-    if (!ggx_.effectivelySmooth()) p += pc * ggx_.reflectionPdf(lo, li);
-    return p;
+    return coated::pdfLocal(ggx_, true, lo, li, pc);
   }
 
   SpectralParam reflectance_;
