@@ -7,6 +7,7 @@
 
 #include "hydra_core/material.h"
 #include "hydra_core/math.h"
+#include "hydra_core/sampler.h"
 
 namespace hf {
 
@@ -84,22 +85,7 @@ inline bool twoSidedFrame(const ShadingContext& sc, const Vec3& wo, Frame& f) {
   return true;
 }
 
-// Cosine-weighted hemisphere sample (Malley's method on Shirley's concentric disk mapping); local z up.
-inline Vec3 sampleCosineHemisphere(Vec2 u) {
-  float a = 2.0f * u.x - 1.0f, b = 2.0f * u.y - 1.0f;
-  float r = 0, phi = 0;
-  if (a != 0 || b != 0) {
-    if (std::abs(a) > std::abs(b)) {
-      r = a;
-      phi = (kPi / 4) * (b / a);
-    } else {
-      r = b;
-      phi = (kPi / 2) - (kPi / 4) * (a / b);
-    }
-  }
-  float x = r * std::cos(phi), y = r * std::sin(phi);
-  return {x, y, safeSqrt(1.0f - x * x - y * y)};
-}
+// Cosine-weighted hemisphere sampling: hf::sampleCosineHemisphere (hydra_core/sampler.h).
 inline float cosineHemispherePdf(float cosTheta) { return cosTheta > 0 ? cosTheta * kInvPi : 0.0f; }
 
 // Mirror reflection of w about the unit normal n (both pointing away from the surface).
