@@ -51,15 +51,6 @@ SpectralParam readIor(MaterialInput& in, const std::string& type, const std::str
   return p;
 }
 
-// The shading frame, not flipped (dielectrics need to know the side).
-bool orientedFrame(const ShadingContext& sc, Frame& f) {
-  f = sc.frame;
-  if (isUnitish(f.n) && isUnitish(f.s) && isUnitish(f.t) && std::abs(dot(f.s, f.n)) < 1e-2f) return true;
-  Vec3 n = isUnitish(sc.frame.n) ? sc.frame.n : (isUnitish(sc.ns) ? sc.ns : sc.ng);
-  if (!isUnitish(n)) return false;
-  f = Frame::fromNormal(normalize(n));
-  return true;
-}
 
 class Dielectric final : public Material, public CoefficientMaterial {
  public:

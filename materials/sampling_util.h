@@ -67,6 +67,17 @@ inline bool isUnitish(const Vec3& v) {
 // alpha_u direction) unchanged. A degenerate shading normal falls back to the geometric normal, a
 // degenerate tangent frame is rebuilt from the normal. Returns false if no usable normal exists or
 // wo lies in the tangent plane (or is not finite).
+// The shading frame, not flipped (transmissive materials need to know the side); a broken frame
+// is rebuilt from the shading or geometric normal.
+inline bool orientedFrame(const ShadingContext& sc, Frame& f) {
+  f = sc.frame;
+  if (isUnitish(f.n) && isUnitish(f.s) && isUnitish(f.t) && std::abs(dot(f.s, f.n)) < 1e-2f) return true;
+  Vec3 n = isUnitish(sc.frame.n) ? sc.frame.n : (isUnitish(sc.ns) ? sc.ns : sc.ng);
+  if (!isUnitish(n)) return false;
+  f = Frame::fromNormal(normalize(n));
+  return true;
+}
+
 inline bool twoSidedFrame(const ShadingContext& sc, const Vec3& wo, Frame& f) {
   f = sc.frame;
   if (!isUnitish(f.n)) {
