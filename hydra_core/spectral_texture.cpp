@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -137,6 +139,38 @@ bool parseSpectralChannel(const std::string& name, float& lambda) {
   return std::isfinite(lambda);
 }
 
+std::vector<std::string> spectralChannelNames(const std::vector<double>& lambdas) {
+  int intWidth = 1, decimals = 0;
+  for (double l : lambdas) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.0f", std::floor(std::abs(l)));
+    intWidth = std::max(intWidth, int(std::strlen(b)));
+    // up to 3 decimals are kept (0.001 nm)
+    double frac = std::abs(l) - std::floor(std::abs(l));
+    for (int d = 0; d <= 3; ++d) {
+      double scaled = frac * std::pow(10.0, d);
+      if (std::abs(scaled - std::round(scaled)) < 1e-6) {
+        decimals = std::max(decimals, d);
+        break;
+      }
+      if (d == 3) decimals = 3;
+    }
+  }
+  std::vector<std::string> names;
+  for (double l : lambdas) {
+    char b[96];
+    if (decimals == 0)
+      std::snprintf(b, sizeof b, "S0.%0*.0fnm", intWidth, l);
+    else
+      std::snprintf(b, sizeof b, "S0.%0*.*fnm", intWidth + 1 + decimals, decimals, l);
+    std::string s = b;
+    if (decimals > 0) std::replace(s.begin(), s.end(), '.', ',');
+    s[2] = '.';  // the "S0." separator stays a point
+    names.push_back(s);
+  }
+  return names;
+}
+
 bool hasSpectralChannels(const std::string& path) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) return false;
@@ -155,7 +189,13 @@ std::shared_ptr<SpectralTexture> loadSpectralEXR(const std::string& path, const 
   std::vector<std::pair<float, int>> bands;  // (λ, channel)
   for (int c = 0; c < nc; ++c) {
     float l;
-    if (c < int(spec.channelnames.size()) && parseSpectralChannel(spec.channelnames[c], l)) bands.push_back({l, c});
+    const std::string name = c < int(spec.channelnames.size()) ? spec.channelnames[c] : std::string();
+    if (parseSpectralChannel(name, l)) {
+      if (!(l > 0)) fail(loc, path + ": channel '" + name + "': the wavelength must be positive");
+      bands.push_back({l, c});
+    } else if (name.rfind("S0.", 0) == 0) {
+      fail(loc, path + ": channel '" + name + "' is not a spectral band name S0.<wavelength>nm (e.g. S0.550nm, S0.550,5nm)");
+    }
   }
   if (bands.empty()) fail(loc, path + ": no spectral channels named S0.<wavelength>nm (e.g. S0.550nm)");
   std::sort(bands.begin(), bands.end());

@@ -56,7 +56,12 @@ class FourierIntegrator : public PathIntegratorBase {
     RenderStats st = pt.render(*camera_, opt);
     // Colour conversion of the coefficient framebuffer is part of the render time.
     auto t0 = std::chrono::steady_clock::now();
-    if (setup_.coefficientBuffer) final_ = setup_.framebufferToRGB(coeffFilm_, setup_.method, exposure_);
+    // The colour is converted from the normalised coefficients exactly as the coefficient EXR holds
+    // them, so that `convert` of that file reproduces this image bit for bit.
+    if (setup_.coefficientBuffer) {
+      normalized_ = normalizedFramebuffer(coeffFilm_, exposure_);
+      final_ = setup_.framebufferToRGB(normalized_, setup_.method, 1.0f);
+    }
     st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     st.prepareSeconds = prepareSeconds_;
     return st;
@@ -68,13 +73,14 @@ class FourierIntegrator : public PathIntegratorBase {
     if (!setup_.writeCoefficients) return {};
     if (!setup_.coefficientBuffer)
       fail(setup_.loc, "write_coefficients needs framebuffer=coefficients");
-    return writeCoefficientOutputs(coeffFilm_, outPath, exposure_);
+    return writeCoefficientOutputs(normalized_, outPath);
   }
 
  private:
   FourierSetup setup_;
   FourierRep rep_;
   fourier::CoeffFramebuffer coeffFilm_;
+  fourier::CoeffFramebuffer normalized_;  // mean coefficients x exposure, weight 1 (the coefficient EXR)
   RGBFilm rgbFilm_;
   Image final_;
 };

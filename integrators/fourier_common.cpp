@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "hydra_core/color.h"
+#include "hydra_core/spectral_texture.h"
 
 namespace hf {
 
@@ -182,30 +183,63 @@ static std::string stemOf(const std::string& outPath) {
   return (p.parent_path() / p.stem()).string();
 }
 
+std::string coefficientChannelName(int k) {
+  char b[16];
+  std::snprintf(b, sizeof b, "c%02d", k);
+  return b;
+}
+
+int parseCoefficientChannel(const std::string& name) {
+  if (name.size() < 2 || name.size() > 4 || name[0] != 'c') return -1;
+  int k = 0;
+  for (size_t i = 1; i < name.size(); ++i) {
+    if (name[i] < '0' || name[i] > '9') return -1;
+    k = k * 10 + (name[i] - '0');
+  }
+  return k;
+}
+
+fourier::CoeffFramebuffer normalizedFramebuffer(const fourier::CoeffFramebuffer& sums, float exposure) {
+  const int n = sums.size();
+  fourier::CoeffFramebuffer out(sums.width(), sums.height(), n);
+  const size_t P = sums.pixelCount();
+  const float* w = sums.plane(n);
+  for (int k = 0; k < n; ++k) {
+    const float* s = sums.plane(k);
+    float* d = out.plane(k);
+    for (size_t p = 0; p < P; ++p) d[p] = w[p] > 0 ? float(double(s[p]) / double(w[p]) * double(exposure)) : 0.0f;
+  }
+  float* ow = out.plane(n);
+  for (size_t p = 0; p < P; ++p) ow[p] = 1.0f;
+  return out;
+}
+
 std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& fb, const std::string& outPath,
-                                                 float exposure) {
+                                                 const std::vector<std::pair<std::string, std::string>>& attributes) {
   const int n = fb.size();
+  const size_t P = fb.pixelCount();
   Image ci(fb.width(), fb.height(), n);
-  for (int k = 0; k < n; ++k) ci.channelNames.push_back("c" + std::to_string(k));
-  ci.attributes = {
-      {"hydraFourier:convention",
-       "P: f(lambda) = c0 + 2 sum_{k=1..M} c_k cos(k phi), phi = pi (lambda - 360)/470 - pi, lambda in nm"},
-      {"hydraFourier:lambdaRange", "360 830"},
-      {"hydraFourier:coefficients", std::to_string(n)},
-      {"hydraFourier:units", "radiance relative to the scene's emitters (Y = 1 for white under E = 1)"}};
+  for (int k = 0; k < n; ++k) ci.channelNames.push_back(coefficientChannelName(k));
+  ci.attributes = {{kCoeffAttrConvention, kCoeffConventionP},
+                   {kCoeffAttrRange, "360 830"},
+                   {kCoeffAttrCount, std::to_string(n)},
+                   {"hydraFourier:units", "radiance relative to the scene's emitters (Y = 1 for white under E = 1)"}};
+  ci.attributes.insert(ci.attributes.end(), attributes.begin(), attributes.end());
   const int bands = 95;  // 360, 365, ..., 830
   Image si(fb.width(), fb.height(), bands);
-  for (int b = 0; b < bands; ++b) si.channelNames.push_back("S0." + std::to_string(360 + 5 * b) + "nm");
+  std::vector<double> lambdas;
+  for (int b = 0; b < bands; ++b) lambdas.push_back(360 + 5 * b);
+  si.channelNames = spectralChannelNames(lambdas);
   si.attributes = {{"spectralLayoutVersion", "1.0"}, {"emissiveUnits", "W.m^-2.sr^-1"},
                    {"hydraFourier:reconstruction", "truncated cosine series (may ring slightly below 0)"}};
-  for (int y = 0; y < fb.height(); ++y)
-    for (int x = 0; x < fb.width(); ++x) {
-      fourier::Coeffs c = fb.pixel(x, y);
-      float* cp = ci.at(x, y);
-      for (int k = 0; k < n; ++k) cp[k] = c.c[k] * exposure;
-      float* sp = si.at(x, y);
-      for (int b = 0; b < bands; ++b) sp[b] = float(fourier::evalSeries(c, 360.0 + 5.0 * b)) * exposure;
-    }
+  si.attributes.insert(si.attributes.end(), attributes.begin(), attributes.end());
+  for (size_t p = 0; p < P; ++p) {
+    fourier::Coeffs c(n);
+    float* cp = &ci.data[p * n];
+    for (int k = 0; k < n; ++k) cp[k] = c.c[k] = fb.plane(k)[p];
+    float* sp = &si.data[p * bands];
+    for (int b = 0; b < bands; ++b) sp[b] = float(fourier::evalSeries(c, 360.0 + 5.0 * b));
+  }
   std::string stem = stemOf(outPath);
   std::string cpath = stem + ".coeffs.exr", spath = stem + ".spectral.exr";
   writeImage(cpath, ci);
@@ -213,22 +247,84 @@ std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer
   return {cpath, spath};
 }
 
-fourier::CoeffFramebuffer readCoefficientImage(const std::string& path) {
-  Image img = readImage(path);
-  int n = 0;
-  for (const auto& name : img.channelNames)
-    if (name.size() > 1 && name[0] == 'c' && std::all_of(name.begin() + 1, name.end(), ::isdigit)) ++n;
-  if (n == 0 || n != img.channels)
-    fail(SourceLoc{path, 0}, "not a hydra-fourier coefficient image (expected channels c0..cM, got " +
-                   std::to_string(img.channels) + " channels)");
-  fourier::CoeffFramebuffer fb(img.width, img.height, n);
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) {
-      fourier::Coeffs c(n);
-      for (int k = 0; k < n; ++k) c.c[k] = img.at(x, y)[k];
-      fb.accumulate(x, y, c);
-    }
-  return fb;
+namespace {
+const std::string* findAttribute(const Image& img, const std::string& name) {
+  for (const auto& kv : img.attributes)
+    if (kv.first == name) return &kv.second;
+  return nullptr;
 }
+}  // namespace
+
+CoefficientImage readCoefficientExr(const std::string& path) {
+  const SourceLoc loc{path, 0};
+  Image img = readImage(path);
+  const int nc = img.channels;
+  // Channels by name: index -> channel position.
+  std::vector<int> where(fourier::kMaxCoeffs, -1);
+  int maxIndex = -1;
+  for (int c = 0; c < nc; ++c) {
+    const std::string name = c < int(img.channelNames.size()) ? img.channelNames[c] : std::string();
+    const int k = parseCoefficientChannel(name);
+    if (k < 0)
+      fail(loc, "unexpected channel '" + name + "': a coefficient image holds only the channels c00..cMM");
+    if (k >= fourier::kMaxCoeffs)
+      fail(loc, "channel '" + name + "': coefficient " + std::to_string(k) + " is beyond the largest M+1 = " +
+                    std::to_string(fourier::kMaxCoeffs));
+    if (where[k] >= 0)
+      fail(loc, "channels '" + img.channelNames[where[k]] + "' and '" + name + "' both hold coefficient " +
+                    std::to_string(k));
+    where[k] = c;
+    maxIndex = std::max(maxIndex, k);
+  }
+  if (maxIndex < 0) fail(loc, "not a hydra-fourier coefficient image: no channel c00..cMM");
+  // The header: M+1, convention, wavelength range.
+  int n = maxIndex + 1;
+  if (const std::string* a = findAttribute(img, kCoeffAttrCount)) {
+    char* end = nullptr;
+    long v = std::strtol(a->c_str(), &end, 10);
+    if (a->empty() || *end != '\0' || v < 1 || v > fourier::kMaxCoeffs)
+      fail(loc, std::string("header attribute ") + kCoeffAttrCount + " = '" + *a + "' is not an M+1 in 1.." +
+                    std::to_string(fourier::kMaxCoeffs));
+    n = int(v);
+    if (maxIndex >= n)
+      fail(loc, "extra channel '" + img.channelNames[where[maxIndex]] + "': the header says M+1 = " +
+                    std::to_string(n) + " (channels " + coefficientChannelName(0) + ".." +
+                    coefficientChannelName(n - 1) + ")");
+  }
+  for (int k = 0; k < n; ++k)
+    if (where[k] < 0)
+      fail(loc, "channel '" + coefficientChannelName(k) + "' (coefficient " + std::to_string(k) +
+                    ") is missing; M+1 = " + std::to_string(n) + " needs " + coefficientChannelName(0) + ".." +
+                    coefficientChannelName(n - 1));
+  if (const std::string* a = findAttribute(img, kCoeffAttrConvention))
+    if (a->rfind("P:", 0) != 0)
+      fail(loc, std::string("header attribute ") + kCoeffAttrConvention + " = '" + *a +
+                    "': only convention P is supported (" + kCoeffConventionP + ")");
+  if (const std::string* a = findAttribute(img, kCoeffAttrRange)) {
+    double lo = 0, hi = 0;
+    if (std::sscanf(a->c_str(), "%lf %lf", &lo, &hi) != 2 || lo != fourier::kLambdaMin || hi != fourier::kLambdaMax)
+      fail(loc, std::string("header attribute ") + kCoeffAttrRange + " = '" + *a + "': the coefficients must span 360 830 nm");
+  }
+  CoefficientImage out;
+  out.fb = fourier::CoeffFramebuffer(img.width, img.height, n);
+  const size_t P = size_t(img.width) * img.height;
+  for (int k = 0; k < n; ++k) {
+    float* d = out.fb.plane(k);
+    const int c = where[k];
+    for (size_t p = 0; p < P; ++p) {
+      const float v = img.data[p * nc + c];
+      if (!std::isfinite(v))
+        fail(loc, "channel '" + img.channelNames[c] + "' is not finite at pixel (" + std::to_string(p % img.width) +
+                      ", " + std::to_string(p / img.width) + ")");
+      d[p] = v;
+    }
+  }
+  float* w = out.fb.plane(n);
+  for (size_t p = 0; p < P; ++p) w[p] = 1.0f;
+  out.attributes = std::move(img.attributes);
+  return out;
+}
+
+fourier::CoeffFramebuffer readCoefficientImage(const std::string& path) { return readCoefficientExr(path).fb; }
 
 }  // namespace hf

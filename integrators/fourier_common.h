@@ -40,11 +40,38 @@ struct FourierSetup {
   Image framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourier::ColorMethod m, float exposure) const;
 };
 
-// Writes <stem>.coeffs.exr (channels c0..cM, convention in the header) and <stem>.spectral.exr
-// (bands S0.<λ>nm every 5 nm, series reconstruction); returns the paths.
-std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& fb, const std::string& outPath,
-                                                 float exposure);
-// Reads a coefficient EXR written above back into a framebuffer (weights 1).
-fourier::CoeffFramebuffer readCoefficientImage(const std::string& path);
+// The coefficient EXR (docs/COEFFICIENT_EXR.md): one float channel per coefficient, named c00, c01,
+// ..., c63 (two digits, so that the alphabetical order OpenEXR stores them in is the numeric order),
+// and the header attributes below. Readers find every channel by its name, never by its position.
+constexpr const char* kCoeffAttrCount = "hydraFourier:coefficients";
+constexpr const char* kCoeffAttrConvention = "hydraFourier:convention";
+constexpr const char* kCoeffAttrRange = "hydraFourier:lambdaRange";
+constexpr const char* kCoeffConventionP =
+    "P: f(lambda) = c0 + 2 sum_{k=1..M} c_k cos(k phi), phi = pi (lambda - 360)/470 - pi, lambda in nm";
+std::string coefficientChannelName(int k);  // "c07"
+// The index of a coefficient channel name: c<digits> (the written c07 and the older c7 alike);
+// -1 for any other name.
+int parseCoefficientChannel(const std::string& name);
+
+// The weight-normalised coefficients of every pixel times `exposure`, rounded once to float, in a
+// framebuffer of weight 1 per pixel: exactly what the coefficient EXR stores and what reading it
+// back gives, so that colour converted from it is the same bit for bit.
+fourier::CoeffFramebuffer normalizedFramebuffer(const fourier::CoeffFramebuffer& sums, float exposure);
+
+// Writes <stem>.coeffs.exr (channels c00..cMM, convention in the header) and <stem>.spectral.exr
+// (bands S0.<λ>nm every 5 nm, series reconstruction) from a normalised framebuffer (weights 1, see
+// normalizedFramebuffer); `attributes` are added to both headers. Returns the paths.
+std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& normalized, const std::string& outPath,
+                                                 const std::vector<std::pair<std::string, std::string>>& attributes = {});
+// The coefficient image of a coefficient EXR (weights 1) with its header. Channels are taken by
+// name; the file is refused ("path: what is wrong", naming the channel) when a coefficient channel is
+// missing, appears twice (c7 and c07) or is beyond the header's M+1, when another channel is present,
+// or when the header's M+1, convention or wavelength range disagree with the channels or with P.
+struct CoefficientImage {
+  fourier::CoeffFramebuffer fb;
+  std::vector<std::pair<std::string, std::string>> attributes;
+};
+CoefficientImage readCoefficientExr(const std::string& path);
+fourier::CoeffFramebuffer readCoefficientImage(const std::string& path);  // readCoefficientExr(path).fb
 
 }  // namespace hf

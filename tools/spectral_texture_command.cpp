@@ -137,8 +137,8 @@ class MakeSpectralTextureCommand : public Command {
     }
     if (lam.empty()) fail(csv + ": no wavelengths inside the range");
     const size_t B = lam.size();
-    std::vector<std::string> names;
-    for (double l : lam) names.push_back("S0." + lambdaName(l));
+    // Zero-padded so that the alphabetical channel order OpenEXR stores is the wavelength order.
+    std::vector<std::string> names = spectralChannelNames(lam);
     std::vector<float> px(size_t(W) * H * B);
     for (int y = 0; y < H; ++y)
       for (int x = 0; x < W; ++x) {

@@ -292,25 +292,23 @@ TEST_F(CliTest, SpectrumCommandPrintsCoefficientsAndColours) {
 }
 
 // One fourier render with write_coefficients serves every conversion: `convert` of the coefficient
-// EXR by the zeroth method reproduces the render's own image, and the series/LUT conversions agree
-// with it to rounding (same quadrature).
+// EXR reproduces the render's own image bit for bit, by every method, also for M+1 > 10 (the issue's
+// case: scene 2 with its automatic M+1 = 21, whose channels OpenEXR lists alphabetically).
 TEST_F(CliTest, ConvertReproducesTheFourierImageByEveryMethod) {
   REQUIRE_PLUGIN("convert");
-  Result r = run("-integrator fourier -D coefficients=8 -D write_coefficients=true -out f.exr" + kSmall);
-  ASSERT_EQ(r.status, 0) << r.err;
-  ASSERT_TRUE(fs::exists(dir_ / "f.coeffs.exr"));
-  ASSERT_TRUE(fs::exists(dir_ / "f.spectral.exr"));
-  for (const char* m : {"zeroth", "series", "lut"}) {
+  const std::string scene = quote(kSrc + "/scenes/fourier/scene2_peaks.xml");
+  for (const char* m : {"zeroth", "series", "lut", "mese"}) {
+    Result r = run("-in " + scene + " -integrator fourier -D write_coefficients=true -D color=" + m + " -out f.exr" +
+                   kSmall);
+    ASSERT_EQ(r.status, 0) << r.err;
+    ASSERT_TRUE(fs::exists(dir_ / "f.coeffs.exr"));
+    ASSERT_TRUE(fs::exists(dir_ / "f.spectral.exr"));
     Result c = run(std::string("convert f.coeffs.exr c_") + m + ".exr --color " + m);
     ASSERT_EQ(c.status, 0) << c.err;
-    Result cmp = run(std::string("compare f.exr c_") + m + ".exr --json");
-    ASSERT_EQ(cmp.status, 0) << cmp.err;
-    // mean dE of essentially identical images
-    auto pos = cmp.out.find("\"mean_delta_e\"");
-    if (pos == std::string::npos) pos = cmp.out.find("mean");
-    ASSERT_NE(pos, std::string::npos) << cmp.out;
-    double de = std::atof(cmp.out.c_str() + cmp.out.find(':', pos) + 1);
-    EXPECT_LT(de, 1e-3) << m << ": " << cmp.out;
+    EXPECT_NE(c.out.find("M+1 = 21"), std::string::npos) << c.out;
+    hf::Image a = hf::readImage((dir_ / "f.exr").string()), b = hf::readImage((dir_ / ("c_" + std::string(m) + ".exr")).string());
+    ASSERT_EQ(a.data.size(), b.data.size());
+    EXPECT_TRUE(a.data == b.data) << m << ": the converted image differs from the render";
   }
   Result bad = run("convert f.exr x.png");  // an RGB image is not a coefficient image
   EXPECT_NE(bad.status, 0);

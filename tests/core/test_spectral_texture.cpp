@@ -312,5 +312,57 @@ TEST(SpectralTexture, ChartRenderFourierAgreesWithSpec32) {
   EXPECT_LT(dS, 2.5);
 }
 
+// Bands are found by name and sorted by wavelength, whatever order the file lists them in: OpenEXR
+// stores channels alphabetically, so S0.1000nm, S0.400,5nm, S0.400nm, S0.95nm come in that order.
+TEST(SpectralTexture, ExrBandsStoredOutOfOrderReadInWavelengthOrder) {
+  const fs::path dir = fs::temp_directory_path() / ("hf-spectex-order-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::vector<std::string> names = {"S0.400nm", "S0.1000nm", "S0.95nm", "S0.400,5nm"};
+  const std::vector<float> lam = {400.0f, 1000.0f, 95.0f, 400.5f};
+  std::vector<float> px(2 * 1 * 4);
+  for (int p = 0; p < 2; ++p)
+    for (int c = 0; c < 4; ++c) px[p * 4 + c] = lam[c] / 1000.0f + p;  // band value encodes its wavelength
+  writeExr((dir / "order.exr").string(), 2, 1, names, px);
+  auto t = loadSpectralEXR((dir / "order.exr").string(), {});
+  ASSERT_EQ(t->bands(), 4);
+  const std::vector<float> sorted = {95.0f, 400.0f, 400.5f, 1000.0f};
+  for (int b = 0; b < 4; ++b) {
+    EXPECT_EQ(t->lambdas()[b], sorted[b]);
+    for (int p = 0; p < 2; ++p) EXPECT_FLOAT_EQ(t->texelBands(p, 0)[b], sorted[b] / 1000.0f + p) << b;
+  }
+  // A malformed band name and a wavelength given twice are refused naming the channels.
+  auto errorOf = [&](const std::vector<std::string>& n) {
+    writeExr((dir / "bad.exr").string(), 2, 1, n, px);
+    try {
+      loadSpectralEXR((dir / "bad.exr").string(), {});
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  std::string e = errorOf({"S0.400nm", "S0.5x0nm", "S0.600nm", "S0.700nm"});
+  EXPECT_NE(e.find("'S0.5x0nm'"), std::string::npos) << e;
+  e = errorOf({"S0.400nm", "S0.550nm", "S0.550,0nm", "S0.700nm"});
+  EXPECT_NE(e.find("'S0.550nm'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'S0.550,0nm'"), std::string::npos) << e;
+  fs::remove_all(dir);
+}
+
+// The names the project writes sort alphabetically in wavelength order.
+TEST(SpectralTexture, WrittenBandNamesSortAsWavelengths) {
+  std::vector<double> lam = {95, 400, 400.5, 550.25, 1000};
+  std::vector<std::string> n = spectralChannelNames(lam);
+  EXPECT_EQ(n[0], "S0.0095,00nm");
+  EXPECT_EQ(n[2], "S0.0400,50nm");
+  EXPECT_TRUE(std::is_sorted(n.begin(), n.end()));
+  for (size_t i = 0; i < lam.size(); ++i) {
+    float l = 0;
+    ASSERT_TRUE(parseSpectralChannel(n[i], l)) << n[i];
+    EXPECT_FLOAT_EQ(l, float(lam[i]));
+  }
+  std::vector<std::string> whole = spectralChannelNames({360, 365, 830});
+  EXPECT_EQ(whole, (std::vector<std::string>{"S0.360nm", "S0.365nm", "S0.830nm"}));
+}
+
 }  // namespace
 }  // namespace hf
