@@ -176,6 +176,7 @@ struct Loader {
   LoadOptions opt;
   XmlDoc x;
   Scene* scene = nullptr;
+  Diagnostics diag;
   std::string dir;
 
   std::map<int, pugi::xml_node> spectrumNodes, textureNodes, meshNodes, materialNodes, lightNodes;
@@ -469,6 +470,9 @@ class MaterialInputImpl : public MaterialInput, public ElementReader {
     markSubtree(n);
     return L_.material(L_.intAttr(n, "id", " (a material id)"), L_.x.loc(n));
   }
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    L_.diag.unsupported(locOf(path), kind, what);
+  }
 
  private:
   int id_;
@@ -497,6 +501,9 @@ class LightInputImpl : public LightInput, public ElementReader {
   std::string resolvePath(const std::string& loc) const override { return L_.resolve(loc); }
   std::string readFile(const std::string& loc) const override {
     return L_.read(L_.resolve(loc), L_.x.loc(root_));
+  }
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    L_.diag.unsupported(locOf(path), kind, what);
   }
 
  private:
@@ -948,6 +955,7 @@ std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions
   auto scene = std::make_unique<Scene>();
   Loader L;
   L.opt = opt;
+  L.diag = Diagnostics(opt.strict);
   L.scene = scene.get();
   L.x.file = path;
   L.x.bytes = readFileBytes(path, opt, SourceLoc{});
@@ -989,6 +997,7 @@ std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions
     radius = std::max(1e-3f, length(hi - lo) * 0.5f);
   }
   for (auto& l : scene->lights) l->preprocess(center, radius);
+  scene->warnings = L.diag.warnings();
   return scene;
 }
 

@@ -27,6 +27,9 @@ struct LoadOptions {
   // false: parse and check everything but create no Material objects (Scene::materials stays
   // empty; materialIndexById/materialNames are still filled). Lights are always built.
   bool buildMaterials = true;
+  // --strict: a recognised but unimplemented feature is an error instead of a warning
+  // (Scene::warnings; see diagnostics.h).
+  bool strict = false;
 };
 
 std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions& opt = {});

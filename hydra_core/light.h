@@ -83,6 +83,8 @@ class LightInput {
   // The bytes of a file named like a loc attribute (resolved as resolvePath, through the loader's
   // virtual file system if any); fails with the light's file:line if it cannot be read.
   virtual std::string readFile(const std::string& loc) const = 0;
+  // As MaterialInput::unsupported: a located warning (an error under --strict).
+  virtual void unsupported(const std::string& path, const std::string& kind, const std::string& whatIsDoneInstead) = 0;
 };
 
 using LightRegistry = Registry<Light, LightInput&>;

@@ -89,6 +89,10 @@ class MaterialInput {
   virtual SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) = 0;
   // A reference to another material by id attribute of the child (blend: "bsdf_1").
   virtual const Material* getMaterial(const std::string& path) = 0;
+  // A recognised feature that this plugin does not implement: a located warning (at `path`'s
+  // element) saying what is done instead; under --strict an error. `kind` groups repeats
+  // (e.g. "hydra_material/translucency"). See diagnostics.h.
+  virtual void unsupported(const std::string& path, const std::string& kind, const std::string& whatIsDoneInstead) = 0;
 };
 
 using MaterialRegistry = Registry<Material, MaterialInput&>;

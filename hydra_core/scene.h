@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "diagnostics.h"
 #include "light.h"
 #include "material.h"
 #include "math.h"
@@ -74,6 +75,8 @@ class Scene {
   Camera camera;
   RenderSettings settings;
   IntegratorSpec integrator;
+  // Located warnings of the loader (recognised features not implemented; see diagnostics.h).
+  std::vector<Warning> warnings;
 
   // Index into materials for a triangle's material id after the instance remap (-1 if none).
   int resolveMaterial(const Instance& inst, uint32_t materialId) const;

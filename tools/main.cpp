@@ -60,7 +60,7 @@ struct Args {
   std::optional<int> spp, width, height, threads, channels, camId;
   std::optional<uint64_t> seed;
   std::vector<std::pair<std::string, std::string>> defines;  // -D k=v, in order
-  bool spectral = false, quiet = false, help = false, listPlugins = false;
+  bool spectral = false, quiet = false, help = false, listPlugins = false, strict = false;
   float gamma = 0;  // 0 = sRGB curve for 8-bit outputs
 };
 
@@ -135,6 +135,7 @@ Args parseArgs(int argc, char** argv) {
       throw UsageError("option " + arg.substr(0, arg.find('=')) + " takes no value");
     } else if (name == "spectral") a.spectral = true;
     else if (name == "quiet" || name == "q") a.quiet = true;
+    else if (name == "strict") a.strict = true;
     else if (name == "help" || name == "h") a.help = true;
     else if (name == "list-plugins" || name == "list_plugins") a.listPlugins = true;
     else throw UsageError("unknown option '" + arg + "'");
@@ -203,6 +204,7 @@ void printUsage(std::ostream& os) {
      << "  --threads N          worker threads (default: all cores)\n"
      << "  --seed S             random seed (default 0; renders are deterministic per seed)\n"
      << "  --quiet              no progress bar, no summary\n"
+     << "  --strict             a recognised but unimplemented scene feature is an error, not a warning\n"
      << "  --list-plugins       list integrators, materials, lights and commands\n"
      << "  --help               this text\n\n"
      << "Scene integrator: <render_settings><integrator type=\"NAME\"> chooses it (default 'spectral');\n"
@@ -359,7 +361,10 @@ int render(const Args& a) {
   lo.sceneDir = a.scnDir;
   if (builtin && lo.sceneDir.empty()) lo.sceneDir = "<embedded>/cornell";
   lo.readFile = readVirtual;
+  lo.strict = a.strict;
   std::unique_ptr<hf::Scene> scene = hf::loadHydraScene(scenePath, lo);
+  // Warnings are part of the result, printed even with --quiet.
+  for (const std::string& w : hf::summarizeWarnings(scene->warnings)) std::cerr << kProgram << ": " << w << "\n";
   double loadSeconds = std::chrono::duration<double>(clock::now() - t0).count();
 
   // Resolve the integrator: the scene's <integrator type> and parameters, then the command line.

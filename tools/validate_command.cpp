@@ -6,6 +6,7 @@
 #include <cstring>
 #include <iostream>
 
+#include "hydra_core/diagnostics.h"
 #include "hydra_core/hydra_loader.h"
 #include "hydra_core/integrator.h"
 #include "embedded_scene.h"
@@ -26,11 +27,15 @@ struct ValidateCommand : Command {
       std::string a = argv[i];
       if ((a == "-scn_dir" || a == "--scn_dir") && i + 1 < argc) {
         opt.sceneDir = argv[++i];
+      } else if (a == "--strict" || a == "-strict") {
+        opt.strict = true;
       } else if (a == "-in" && i + 1 < argc) {
         scenePath = argv[++i];
       } else if (a == "-h" || a == "--help") {
-        std::printf("usage: hydra-fourier validate scene.xml [-scn_dir DIR]\n"
-                    "Loads the scene, builds every material and light, renders nothing.\n");
+        std::printf("usage: hydra-fourier validate scene.xml [-scn_dir DIR] [--strict]\n"
+                    "Loads the scene, builds every material and light, renders nothing; prints the\n"
+                    "warnings (recognised features that are not implemented, and what is done instead).\n"
+                    "--strict makes every such warning an error.\n");
         return 0;
       } else if (!a.empty() && a[0] == '-') {
         std::fprintf(stderr, "validate: unknown option '%s' (usage: hydra-fourier validate scene.xml [-scn_dir DIR])\n", a.c_str());
@@ -84,6 +89,9 @@ struct ValidateCommand : Command {
       std::printf("integrator:  %s", described.c_str());
       for (const auto& n : params.names()) std::printf(" %s=%s", n.c_str(), params.getString(n, "").c_str());
       std::printf("\n");
+      auto warnings = summarizeWarnings(s->warnings);
+      for (const auto& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
+      std::printf("warnings:    %zu\n", s->warnings.size());
       std::printf("OK\n");
       return 0;
     } catch (const std::exception& e) {

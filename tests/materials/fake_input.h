@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hydra_core/diagnostics.h"
 #include "hydra_core/material.h"
 
 namespace hf::test {
@@ -75,6 +76,11 @@ class FakeMaterialInput : public MaterialInput {
     auto it = materials_.find(path);
     return it == materials_.end() ? nullptr : it->second;
   }
+  // Recorded, not printed: tests inspect warnings().
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    warnings_.push_back(Warning{loc(path), kind, what});
+  }
+  const std::vector<Warning>& warnings() const { return warnings_; }
 
   // Paths / attributes set but never read.
   std::vector<std::string> unused() const {
@@ -95,6 +101,7 @@ class FakeMaterialInput : public MaterialInput {
   }
   std::string name_;
   int id_;
+  std::vector<Warning> warnings_;
   std::map<std::string, std::vector<float>> values_;
   std::map<std::string, SpectralParam> spectral_;
   std::map<std::string, std::string> attrs_;

@@ -1,0 +1,40 @@
+// Located warnings (hydra_core/diagnostics.h): recorded with their location, summarised once per
+// kind, and errors under strict.
+#include <gtest/gtest.h>
+
+#include "hydra_core/diagnostics.h"
+
+namespace hf {
+namespace {
+
+TEST(Diagnostics, RecordsLocatedWarnings) {
+  Diagnostics d;
+  d.unsupported(SourceLoc{"a.xml", 4}, "texture type=proc", "procedural texture 'falloff' is not implemented; white is used");
+  ASSERT_EQ(d.warnings().size(), 1u);
+  EXPECT_EQ(d.warnings()[0].str(), "a.xml:4: warning: procedural texture 'falloff' is not implemented; white is used");
+}
+
+TEST(Diagnostics, StrictMakesAWarningAnErrorWithTheSameLocation) {
+  Diagnostics d(true);
+  try {
+    d.unsupported(SourceLoc{"b.xml", 7}, "k", "translucency is ignored");
+    FAIL() << "no error under strict";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "b.xml:7: translucency is ignored (an error under --strict)");
+  }
+  EXPECT_TRUE(d.warnings().empty());
+}
+
+TEST(Diagnostics, SummaryGroupsByKindInFirstAppearanceOrder) {
+  std::vector<Warning> w;
+  for (int i = 0; i < 6; ++i) w.push_back(Warning{SourceLoc{"s.xml", 10 + i}, "opacity", "opacity ignored"});
+  w.insert(w.begin() + 2, Warning{SourceLoc{"s.xml", 3}, "dof", "depth of field ignored"});
+  auto lines = summarizeWarnings(w);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0], "s.xml:10: warning: opacity ignored (and 5 more like it: s.xml:11, s.xml:12, s.xml:13, ...)");
+  EXPECT_EQ(lines[1], "s.xml:3: warning: depth of field ignored");
+  EXPECT_TRUE(summarizeWarnings({}).empty());
+}
+
+}  // namespace
+}  // namespace hf
