@@ -1,4 +1,4 @@
-// Render benchmark (issue: renderer core): the default Cornell box at 256x256, 64 spp, all cores,
+// Render benchmark of the renderer core: the default Cornell box at 256x256, 64 spp, all cores,
 // for rgb, spectral and spec32 (and fourier), printing time, Msamples/s and rays/s, and Embree's
 // raw single-ray traversal throughput for the same number of incoherent rays as the ceiling.
 // Not a test: run it on an idle machine.

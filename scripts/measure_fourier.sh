@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue "Fourier integrators": Table 1, ΔE/PSNR against spp, ΔE against M, for scene 1, scene 2 and
+# Fourier integrator measurements: Table 1, ΔE/PSNR against spp, ΔE against M, for scene 1, scene 2 and
 # HydraCore3's spectral_cornell_conductor. Run on an idle machine after scripts/build.sh.
 #   scripts/measure_fourier.sh [OUT=out/fourier] [W=128] [SPP=64] [REF_SPP=4096]
 set -euo pipefail

@@ -1,4 +1,4 @@
-// Issue 4 materials: dielectric, plastic, blend, gltf, thin_film (+ the Airy stack). Sampling
+// Dielectric, plastic, blend, gltf and thin_film materials: dielectric, plastic, blend, gltf, thin_film (+ the Airy stack). Sampling
 // against pdf (χ²), energy (furnace), reciprocity, Fresnel conservation, coefficient forms against
 // the projected wavelength-domain values, thin-film tables against the projected Airy formula,
 // parameter validation (FakeMaterialInput and the real loader).
@@ -100,7 +100,7 @@ std::vector<Case> roughCases() {
   };
 }
 
-TEST(Issue4Sampling, Chi2NonDelta) {
+TEST(TransportSampling, Chi2NonDelta) {
   ShadingContext sc = test::makeContext();
   uint64_t seed = 11;
   for (const auto& c : roughCases()) {
@@ -117,7 +117,7 @@ TEST(Issue4Sampling, Chi2NonDelta) {
   }
 }
 
-TEST(Issue4Sampling, Chi2Blend) {
+TEST(TransportSampling, Chi2Blend) {
   auto a = make("plastic", [](FakeMaterialInput& in) { in.set("reflectance", 0.5f).set("alpha", 0.3f); });
   auto b = make("gltf", [](FakeMaterialInput& in) { in.set("color", 0.8f).set("metalness", 1.0f).set("roughness", 0.3f); });
   auto bl = make("blend", [&](FakeMaterialInput& in) {
@@ -129,7 +129,7 @@ TEST(Issue4Sampling, Chi2Blend) {
   EXPECT_EQ(r.pdfMismatch, 0);
 }
 
-TEST(Issue4Energy, FurnaceAtMostOne) {
+TEST(TransportEnergy, FurnaceAtMostOne) {
   ShadingContext sc = test::makeContext();
   std::vector<Case> cases = roughCases();
   cases.push_back({"plastic", [](FakeMaterialInput& in) { in.set("reflectance", 1.0f).set("alpha", 0.05f); }});
@@ -157,7 +157,7 @@ TEST(Issue4Energy, FurnaceAtMostOne) {
   }
 }
 
-TEST(Issue4Energy, Reciprocity) {
+TEST(TransportEnergy, Reciprocity) {
   ShadingContext sc = test::makeContext();
   test::Rng rng(7);
   std::vector<Case> cases = roughCases();
@@ -186,7 +186,7 @@ TEST(Issue4Energy, Reciprocity) {
 }
 
 // ------------------------------------------------------------------ dielectric
-TEST(Issue4Dielectric, FresnelConservationAndSnell) {
+TEST(TransportDielectric, FresnelConservationAndSnell) {
   for (float ior : {1.33f, 1.5f, 2.4f}) {
     auto m = make("dielectric", [&](FakeMaterialInput& in) { in.set("int_ior", ior).set("ext_ior", 1.0f); });
     ShadingContext sc = test::makeContext();
@@ -227,7 +227,7 @@ TEST(Issue4Dielectric, FresnelConservationAndSnell) {
   }
 }
 
-TEST(Issue4Dielectric, EnergyWithEtaUndone) {
+TEST(TransportDielectric, EnergyWithEtaUndone) {
   auto m = make("dielectric", [](FakeMaterialInput& in) { in.set("int_ior", 1.5f); });
   ShadingContext sc = test::makeContext();
   for (float cosO : {0.9f, 0.3f, -0.9f, -0.3f}) {
@@ -249,7 +249,7 @@ TEST(Issue4Dielectric, EnergyWithEtaUndone) {
   }
 }
 
-TEST(Issue4Dielectric, DispersionUsesTheHero) {
+TEST(TransportDielectric, DispersionUsesTheHero) {
   auto m = make("dielectric", [](FakeMaterialInput& in) { in.setSpectral("int_ior", glassIor()); });
   ShadingContext sc = test::makeContext();
   Vec3 wo = test::dirFrom(sc, 0.5f, 0.3f);
@@ -275,7 +275,7 @@ TEST(Issue4Dielectric, DispersionUsesTheHero) {
 }
 
 // ------------------------------------------------------------------ coefficient forms
-TEST(Issue4Coefficients, EqualProjectedWavelengthForms) {
+TEST(TransportCoefficients, EqualProjectedWavelengthForms) {
   ShadingContext sc = test::makeContext();
   Vec3 wo = test::dirFrom(sc, 0.8f, 0.3f), wi = test::dirFrom(sc, 0.55f, 3.3f);
   std::vector<Case> cases = roughCases();
@@ -300,7 +300,7 @@ TEST(Issue4Coefficients, EqualProjectedWavelengthForms) {
   }
 }
 
-TEST(Issue4Coefficients, BlendIsTheWeightedSum) {
+TEST(TransportCoefficients, BlendIsTheWeightedSum) {
   auto a = make("plastic", [](FakeMaterialInput& in) { in.set("reflectance", Vec3(0.9f, 0.2f, 0.2f)); });
   auto b = make("gltf", [](FakeMaterialInput& in) { in.set("color", Vec3(0.1f, 0.8f, 0.2f)); });
   auto inner = make("blend", [&](FakeMaterialInput& in) {
@@ -327,7 +327,7 @@ TEST(Issue4Coefficients, BlendIsTheWeightedSum) {
                                           0.5f * a->pdf(sc, wo, wi), 1e-6);
 }
 
-TEST(Issue4Coefficients, DielectricBothIorKinds) {
+TEST(TransportCoefficients, DielectricBothIorKinds) {
   ShadingContext sc = test::makeContext();
   for (bool spectral : {false, true}) {
     auto m = make("dielectric", [&](FakeMaterialInput& in) {
@@ -355,7 +355,7 @@ TEST(Issue4Coefficients, DielectricBothIorKinds) {
   }
 }
 
-TEST(Issue4Coefficients, BlendWithDeltaChild) {
+TEST(TransportCoefficients, BlendWithDeltaChild) {
   // A delta lobe of a child keeps value/pdf of the child; eval/evalCoefficients agree.
   auto glass = make("dielectric", [](FakeMaterialInput& in) { in.set("int_ior", 1.5f); });
   auto pl = make("plastic", [](FakeMaterialInput& in) { in.set("reflectance", 0.5f); });
@@ -394,7 +394,7 @@ TEST(Issue4Coefficients, BlendWithDeltaChild) {
 }
 
 // ------------------------------------------------------------------ Airy
-TEST(Issue4Airy, NoLayerIsFresnel) {
+TEST(TransportAiry, NoLayerIsFresnel) {
   for (double c : {1.0, 0.7, 0.3, 0.05}) {
     Complex m[2] = {Complex(1.0), Complex(1.5)};
     double t[2] = {0, 0};
@@ -406,7 +406,7 @@ TEST(Issue4Airy, NoLayerIsFresnel) {
   }
 }
 
-TEST(Issue4Airy, QuarterWaveAndLosslessStacks) {
+TEST(TransportAiry, QuarterWaveAndLosslessStacks) {
   // Normal incidence quarter-wave layer: R = ((n1 n3 − n2²)/(n1 n3 + n2²))².
   const double n1 = 1, n2 = 1.38, n3 = 1.52, lambda = 550, d = lambda / (4 * n2);
   Complex m[3] = {Complex(n1), Complex(n2), Complex(n3)};
@@ -441,7 +441,7 @@ TEST(Issue4Airy, QuarterWaveAndLosslessStacks) {
 }
 
 // ------------------------------------------------------------------ thin film
-TEST(Issue4ThinFilm, TableEqualsProjectedAiryAtNodes) {
+TEST(TransportThinFilm, TableEqualsProjectedAiryAtNodes) {
   ShadingContext sc = test::makeContext();
   for (bool map : {false, true}) {
     auto m = make("thin_film", [&](FakeMaterialInput& in) {
@@ -472,7 +472,7 @@ TEST(Issue4ThinFilm, TableEqualsProjectedAiryAtNodes) {
   }
 }
 
-TEST(Issue4ThinFilm, ThicknessInterpolationBetweenNodes) {
+TEST(TransportThinFilm, ThicknessInterpolationBetweenNodes) {
   // Between thickness samples (every 5 nm) the bilinear table stays close to the projection.
   ShadingContext sc = test::makeContext();
   auto m = make("thin_film", [&](FakeMaterialInput& in) {
@@ -490,7 +490,7 @@ TEST(Issue4ThinFilm, ThicknessInterpolationBetweenNodes) {
   EXPECT_LT(maxDiff(got, projectedEval(*m, sc, wo, wo, &s, 12)), 5e-3);
 }
 
-TEST(Issue4ThinFilm, TransparentConservesEnergy) {
+TEST(TransportThinFilm, TransparentConservesEnergy) {
   auto m = make("thin_film", [](FakeMaterialInput& in) {
     in.set("alpha", 1e-4f).set("eta", 1.5f).set("transparent", 1.0f);
     in.set("layers/layer[0]/thickness", 400.0f).set("layers/layer[0]/eta", 1.33f);
@@ -525,7 +525,7 @@ TEST(Issue4ThinFilm, TransparentConservesEnergy) {
   EXPECT_LT(maxDiff(got, projectedEval(*m, sc, wo, wo, &s, 12)), 1e-5);
 }
 
-TEST(Issue4ThinFilm, RoughTableAtNodes) {
+TEST(TransportThinFilm, RoughTableAtNodes) {
   // A rough film: evalCoefficients = table(wo·h) × geometry; at a half-vector angle that is a node
   // the result equals the projection.
   auto m = make("thin_film", [](FakeMaterialInput& in) {
@@ -542,7 +542,7 @@ TEST(Issue4ThinFilm, RoughTableAtNodes) {
 }
 
 // ------------------------------------------------------------------ validation
-TEST(Issue4Validation, BadParameters) {
+TEST(TransportValidation, BadParameters) {
   EXPECT_NE(errorOf("plastic", [](FakeMaterialInput& in) { in.set("alpha", 0.0f); }).find("alpha"), std::string::npos);
   EXPECT_NE(errorOf("plastic", [](FakeMaterialInput& in) { in.set("alpha", 1.5f); }).find("outside (0, 1]"), std::string::npos);
   EXPECT_NE(errorOf("plastic", [](FakeMaterialInput& in) { in.set("int_ior", -1.0f); }).find("int_ior must be > 0"), std::string::npos);
@@ -583,12 +583,12 @@ std::string sceneWith(const std::string& materials) {
 )";
 }
 
-struct Issue4Loader : ::testing::Test {
+struct TransportLoader : ::testing::Test {
   test::Vfs vfs;
   void SetUp() override { vfs.files["vfs/quad.vsgf"] = writeVsgf(test::quadMesh()); }
 };
 
-TEST_F(Issue4Loader, AllFiveTypesLoad) {
+TEST_F(TransportLoader, AllFiveTypesLoad) {
   auto scene = vfs.load(sceneWith(R"(<materials_lib>
   <material id="0" name="b" type="blend"><weight val="0.3"/><bsdf_1 id="1"/><bsdf_2 id="2"/></material>
   <material id="1" name="glass" type="dielectric"><int_ior val="1.5"><spectrum id="0" type="ref"/></int_ior><ext_ior val="1"/></material>
@@ -604,7 +604,7 @@ TEST_F(Issue4Loader, AllFiveTypesLoad) {
   EXPECT_NE(tf->coefficientDescription().find("2 layer"), std::string::npos) << tf->coefficientDescription();
 }
 
-TEST_F(Issue4Loader, BlendErrors) {
+TEST_F(TransportLoader, BlendErrors) {
   std::string cyc = sceneWith(R"(<materials_lib>
   <material id="0" name="a" type="blend"><weight val="0.3"/><bsdf_1 id="1"/><bsdf_2 id="1"/></material>
   <material id="1" name="b" type="blend"><weight val="0.3"/><bsdf_1 id="0"/><bsdf_2 id="0"/></material>

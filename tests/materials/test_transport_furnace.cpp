@@ -1,4 +1,4 @@
-// Issue 4 materials in the renderer: white-furnace scenes (scenes/fourier/furnace.xml with the
+// Dielectric, plastic, blend, gltf and thin_film in the renderer: white-furnace scenes (scenes/fourier/furnace.xml with the
 // sphere's material replaced). A lossless object in a uniform sky of radiance 1 is invisible:
 // every pixel is 1 at every wavelength. This checks the η² radiance convention of `dielectric`
 // (radiance is η² inside and 1 again outside), dispersion (hero collapse in the fourier
@@ -36,7 +36,7 @@ std::string furnaceWith(const std::string& material, const std::string& extraSpe
 // pixels outside the silhouette (the sky seen directly: the sRGB of a flat spectrum is not (1,1,1)).
 Vec3 renderCentre(const std::string& xml, const std::string& integrator, const std::map<std::string, std::string>& params,
                   int spp, uint64_t* rejected = nullptr) {
-  const std::string path = std::string(HF_SOURCE_DIR) + "/scenes/fourier/issue4_furnace_virtual.xml";
+  const std::string path = std::string(HF_SOURCE_DIR) + "/scenes/fourier/transport_furnace_virtual.xml";
   LoadOptions lo;
   lo.readFile = [&](const std::string& p) -> std::optional<std::string> {
     if (p == path) return xml;
@@ -87,7 +87,7 @@ struct IntegratorRun {
   std::map<std::string, std::string> params;
 };
 
-TEST(Issue4Render, LosslessObjectsVanishInTheFurnace) {
+TEST(TransportRender, LosslessObjectsVanishInTheFurnace) {
   std::vector<IntegratorRun> runs = {{"spectral", {}}, {"fourier", {{"coefficients", "12"}}}};
   struct Mat {
     const char* name;
