@@ -14,6 +14,7 @@
 
 #include "color.h"
 #include "error.h"
+#include "interrupt.h"
 
 namespace hf {
 
@@ -92,6 +93,11 @@ void writeImage(const std::string& path, const Image& img, float gamma) {
   }
 
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  // An immediate exit (second interrupt, interrupt.h) removes the temporary file.
+  struct TempSlot {
+    int slot;
+    ~TempSlot() { interrupt::unregisterTempFile(slot); }
+  } tempSlot{interrupt::registerTempFile(tmp)};
   auto cleanup = [&] {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);

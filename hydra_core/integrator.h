@@ -6,6 +6,8 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "image.h"
 #include "params.h"
@@ -14,6 +16,7 @@
 namespace hf {
 
 class Scene;
+class SampleFilm;
 
 struct RenderOptions {
   int spp = 16;
@@ -22,6 +25,22 @@ struct RenderOptions {
   int threads = 0;            // 0 = all cores
   // Called from worker threads with the number of finished pixel-samples (thread-safe).
   std::function<void(uint64_t)> progress;
+};
+
+// Memory a render will need, estimated before anything large is allocated (the command line refuses
+// a render that exceeds the available memory, docs/CLI.md). One line per item, bytes.
+struct MemoryItem {
+  std::string what;
+  uint64_t bytes = 0;
+};
+using MemoryEstimate = std::vector<MemoryItem>;
+
+// What the command line passes to writeExtraOutputs: header attributes for every file written (the
+// render's description, samples, partial state) and whether to add the exact-sum layer (film.h) to
+// files that hold a film (for `hydra-fourier merge`).
+struct ExtraOutputOptions {
+  std::vector<std::pair<std::string, std::string>> attributes;
+  bool sumLayer = false;
 };
 
 struct RenderStats {
@@ -37,12 +56,42 @@ class Integrator {
   virtual std::string typeName() const = 0;
   // Build what this integrator needs for this scene (tables, projections); called once.
   virtual void prepare(const Scene& scene, const RenderOptions& opt) {}
-  virtual RenderStats render(const Scene& scene, const RenderOptions& opt) = 0;
-  // Final image: linear sRGB (D65), 3 channels, camera exposure applied.
+  // Renders opt.spp samples per pixel in one go. The default (for progressive integrators) is
+  // startFilm() + addSamples(0, opt.spp) + finishFilm().
+  virtual RenderStats render(const Scene& scene, const RenderOptions& opt);
+  // Final image: linear sRGB (D65), 3 channels, camera exposure applied (of what has been added so
+  // far, for a progressive integrator).
   virtual Image image() const = 0;
   // Writes integrator-specific extra outputs next to outPath (e.g. "<stem>.coeffs.exr"); returns
   // the paths written.
   virtual std::vector<std::string> writeExtraOutputs(const std::string& outPath) const { return {}; }
+  virtual std::vector<std::string> writeExtraOutputs(const std::string& outPath, const ExtraOutputOptions&) const {
+    return writeExtraOutputs(outPath);
+  }
+
+  // Progressive rendering (what the command line uses: passes of increasing spp over the whole
+  // image, interruptible between passes). startFilm() allocates and clears the framebuffer;
+  // addSamples(s0, s1) adds samples s0..s1-1 of every pixel. The sampler is counter-based and films
+  // sum exactly (film.h), so the film does not depend on how a range is cut into calls nor on the
+  // thread count. finishFilm() prepares image() (e.g. the deferred colour conversion); it may be
+  // called after any addSamples (checkpoints) and adding may go on afterwards.
+  virtual bool progressive() const { return false; }
+  virtual void startFilm(const RenderOptions& opt) {}
+  virtual RenderStats addSamples(const Scene& scene, const RenderOptions& opt, uint32_t s0, uint32_t s1) {
+    return {};
+  }
+  virtual void finishFilm() {}
+  // The film behind image() and its channel names, when it can be merged exactly (RGB: "R","G","B"),
+  // and the scale image() applies (camera exposure). nullptr: no mergeable film.
+  virtual const SampleFilm* film() const { return nullptr; }
+  virtual std::vector<std::string> filmChannels() const { return {}; }
+  virtual float filmScale() const { return 1.0f; }
+  // What determines the film's content besides the scene, the samples and the seed (renders merge
+  // only when it is equal); default: describe().
+  virtual std::string filmDescription() const { return describe(); }
+  // Memory the render will need beyond the loaded scene (BVH, framebuffers, coefficient tables),
+  // called before prepare().
+  virtual void estimateMemory(const Scene& scene, const RenderOptions& opt, MemoryEstimate& out) const {}
   // One line for the log ("spectral: 4 wavelengths, hero rotation, mispt").
   virtual std::string describe() const { return typeName(); }
 };

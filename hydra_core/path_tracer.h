@@ -87,8 +87,10 @@ class PathTracer {
   void tracePixelSample(const PerspectiveCamera& cam, int x, int y, int width, uint64_t seed, uint32_t s,
                         RenderCounters& ctr) const;
 
-  // Renders all pixels with TBB over 16x16 tiles.
-  RenderStats render(const PerspectiveCamera& cam, const RenderOptions& opt) const {
+  // Renders samples s0..s1-1 of every pixel with TBB over 16x16 tiles (the whole image once per
+  // call: a progressive pass). Every sample is a pure function of (seed, pixel, sample index) and
+  // films sum exactly, so the result does not depend on the tiles, the threads or the passes.
+  RenderStats render(const PerspectiveCamera& cam, const RenderOptions& opt, uint32_t s0, uint32_t s1) const {
     auto t0 = std::chrono::steady_clock::now();
     std::atomic<uint64_t> rays{0}, rejected{0};
     int W = opt.width, H = opt.height;
@@ -96,17 +98,20 @@ class PathTracer {
       RenderCounters ctr;
       for (int y = r.rows().begin(); y < r.rows().end(); ++y)
         for (int x = r.cols().begin(); x < r.cols().end(); ++x)
-          for (int s = 0; s < opt.spp; ++s) tracePixelSample(cam, x, y, W, opt.seed, uint32_t(s), ctr);
+          for (uint32_t s = s0; s < s1; ++s) tracePixelSample(cam, x, y, W, opt.seed, s, ctr);
       rays += ctr.rays;
       rejected += ctr.rejected;
-      if (opt.progress) opt.progress(uint64_t(r.rows().size()) * r.cols().size() * opt.spp);
+      if (opt.progress) opt.progress(uint64_t(r.rows().size()) * r.cols().size() * (s1 - s0));
     });
     RenderStats st;
-    st.samples = uint64_t(W) * H * opt.spp;
+    st.samples = uint64_t(W) * H * (s1 - s0);
     st.rays = rays.load();
     st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rejectedSamples_ = rejected.load();
+    rejectedSamples_ += rejected.load();
     return st;
+  }
+  RenderStats render(const PerspectiveCamera& cam, const RenderOptions& opt) const {
+    return render(cam, opt, 0, uint32_t(opt.spp));
   }
   uint64_t rejectedSamples() const { return rejectedSamples_; }
 

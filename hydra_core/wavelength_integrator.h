@@ -19,6 +19,10 @@ class PathIntegratorBase : public Integrator {
  public:
   explicit PathIntegratorBase(const ParamSet& params);
   void prepare(const Scene& scene, const RenderOptions& opt) override;
+  // describe() plus the path depths (the depths are resolved in prepare()).
+  std::string filmDescription() const override;
+  // The BVH and the world-space geometry copies (Accel) for the scene's triangles.
+  void estimateMemory(const Scene& scene, const RenderOptions& opt, MemoryEstimate& out) const override;
 
  protected:
   PathTracerConfig config_;
@@ -34,15 +38,27 @@ template <class Rep>
 class WavelengthIntegrator : public PathIntegratorBase {
  public:
   using PathIntegratorBase::PathIntegratorBase;
-  RenderStats render(const Scene& scene, const RenderOptions& opt) override {
+  bool progressive() const override { return true; }
+  void startFilm(const RenderOptions& opt) override {
     film_.resize(opt.width, opt.height);
     rep_.film = &film_;
+  }
+  RenderStats addSamples(const Scene& scene, const RenderOptions& opt, uint32_t s0, uint32_t s1) override {
     PathTracer<Rep> pt(scene, *accel_, *lights_, rep_, config_);
-    RenderStats st = pt.render(*camera_, opt);
+    RenderStats st = pt.render(*camera_, opt, s0, s1);
     st.prepareSeconds = prepareSeconds_;
     return st;
   }
   Image image() const override { return film_.image(exposure_); }
+  const SampleFilm* film() const override { return &film_; }
+  std::vector<std::string> filmChannels() const override { return {"R", "G", "B"}; }
+  float filmScale() const override { return exposure_; }
+  void estimateMemory(const Scene& scene, const RenderOptions& opt, MemoryEstimate& out) const override {
+    PathIntegratorBase::estimateMemory(scene, opt, out);
+    out.push_back({"framebuffer " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
+                       " RGB (exact 128-bit sums + counts)",
+                   SampleFilm::bytesFor(opt.width, opt.height, 3)});
+  }
 
  protected:
   Rep rep_;

@@ -42,9 +42,10 @@ class FourierIntegrator : public PathIntegratorBase {
     prepareSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
-  RenderStats render(const Scene& scene, const RenderOptions& opt) override {
+  bool progressive() const override { return true; }
+  void startFilm(const RenderOptions& opt) override {
     if (setup_.coefficientBuffer) {
-      coeffFilm_ = fourier::CoeffFramebuffer(opt.width, opt.height, rep_.n);
+      coeffFilm_.resize(opt.width, opt.height, rep_.n);
       rep_.coeffFilm = &coeffFilm_;
       rep_.rgbFilm = nullptr;
     } else {
@@ -52,37 +53,100 @@ class FourierIntegrator : public PathIntegratorBase {
       rep_.rgbFilm = &rgbFilm_;
       rep_.coeffFilm = nullptr;
     }
+    dirty_ = true;
+  }
+  RenderStats addSamples(const Scene& scene, const RenderOptions& opt, uint32_t s0, uint32_t s1) override {
     PathTracer<FourierRep> pt(scene, *accel_, *lights_, rep_, config_);
-    RenderStats st = pt.render(*camera_, opt);
-    // Colour conversion of the coefficient framebuffer is part of the render time.
-    auto t0 = std::chrono::steady_clock::now();
-    // The colour is converted from the normalised coefficients exactly as the coefficient EXR holds
-    // them, so that `convert` of that file reproduces this image bit for bit.
-    if (setup_.coefficientBuffer) {
-      normalized_ = normalizedFramebuffer(coeffFilm_, exposure_);
-      final_ = setup_.framebufferToRGB(normalized_, setup_.method, 1.0f);
-    }
-    st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    RenderStats st = pt.render(*camera_, opt, s0, s1);
     st.prepareSeconds = prepareSeconds_;
+    dirty_ = true;
     return st;
   }
+  void finishFilm() override { update(); }
 
-  Image image() const override { return setup_.coefficientBuffer ? final_ : rgbFilm_.image(exposure_); }
+  Image image() const override {
+    if (!setup_.coefficientBuffer) return rgbFilm_.image(exposure_);
+    update();
+    return final_;
+  }
+  // The rgb framebuffer merges exactly in RGB; the coefficient framebuffer merges through its
+  // coefficient EXR (its RGB image is a colour conversion).
+  const SampleFilm* film() const override { return setup_.coefficientBuffer ? nullptr : &rgbFilm_; }
+  std::vector<std::string> filmChannels() const override {
+    return setup_.coefficientBuffer ? std::vector<std::string>{} : std::vector<std::string>{"R", "G", "B"};
+  }
+  float filmScale() const override { return exposure_; }
+  // The coefficient film's content does not depend on the colour method (converted afterwards).
+  std::string coefficientFilmDescription() const {
+    return "fourier: M+1 = " + std::to_string(rep_.n) + " coefficients, coefficient framebuffer, " +
+           pathModeName(config_.mode) + ", max depth " + std::to_string(config_.maxDepth) + ", max diffuse depth " +
+           std::to_string(config_.maxDiffuse);
+  }
+
+  void estimateMemory(const Scene& scene, const RenderOptions& opt, MemoryEstimate& out) const override {
+    PathIntegratorBase::estimateMemory(scene, opt, out);
+    const uint64_t P = uint64_t(opt.width) * opt.height;
+    const std::string size = std::to_string(opt.width) + "x" + std::to_string(opt.height);
+    int n = setup_.requested;
+    if (n <= 0) {
+      double worst = 0;
+      std::string why;
+      n = setup_.chooseSize(scene, &worst, &why);
+    }
+    if (setup_.coefficientBuffer) {
+      out.push_back({"framebuffer " + size + " x " + std::to_string(n) + " coefficients (exact 128-bit sums + counts)",
+                     SampleFilm::bytesFor(opt.width, opt.height, n)});
+      out.push_back({"colour conversion " + size + " (mean coefficients, XYZ, RGB)", P * 4 * uint64_t(n + 1 + 3 + 3)});
+      if (setup_.writeCoefficients)
+        out.push_back({"coefficient and spectral EXR images " + size + " (" + std::to_string(n) + " + 95 channels, "
+                       "written one after the other)",
+                       P * 4 * uint64_t(std::max(n + 6 * n + 1, 95) * 2)});
+    } else {
+      out.push_back({"framebuffer " + size + " RGB (exact 128-bit sums + counts)", SampleFilm::bytesFor(opt.width, opt.height, 3)});
+    }
+    // Coefficient textures: n floats per texel of every textured parameter.
+    uint64_t tex = 0;
+    for (const auto& m : scene.materials)
+      if (auto* cm = dynamic_cast<const CoefficientMaterial*>(m.get()))
+        for (const SpectralParam& sp : cm->spectralParams())
+          if (sp.hasTexture() && sp.texture().texture)
+            tex += uint64_t(sp.texture().texture->width()) * sp.texture().texture->height() * 4 * n;
+    if (tex) out.push_back({"coefficient textures (" + std::to_string(n) + " floats per texel)", tex});
+  }
 
   std::vector<std::string> writeExtraOutputs(const std::string& outPath) const override {
+    return writeExtraOutputs(outPath, ExtraOutputOptions{});
+  }
+  std::vector<std::string> writeExtraOutputs(const std::string& outPath, const ExtraOutputOptions& o) const override {
     if (!setup_.writeCoefficients) return {};
-    if (!setup_.coefficientBuffer)
-      fail(setup_.loc, "write_coefficients needs framebuffer=coefficients");
-    return writeCoefficientOutputs(normalized_, outPath);
+    if (!setup_.coefficientBuffer) fail(setup_.loc, "write_coefficients needs framebuffer=coefficients");
+    update();
+    auto attrs = o.attributes;
+    bool film = false;
+    for (auto& kv : attrs)
+      if (kv.first == "hydra_fourier:film") kv.second = coefficientFilmDescription(), film = true;
+    if (!film) attrs.emplace_back("hydra_fourier:film", coefficientFilmDescription());
+    return writeCoefficientOutputs(normalized_, outPath, attrs, o.sumLayer ? &coeffFilm_ : nullptr);
   }
 
  private:
+  // The deferred colour conversion of the coefficient film (when samples were added since).
+  void update() const {
+    if (!setup_.coefficientBuffer || !dirty_) return;
+    // The colour is converted from the normalised coefficients exactly as the coefficient EXR holds
+    // them, so that `convert` of that file reproduces this image bit for bit.
+    normalized_ = normalizedFramebuffer(coeffFilm_, exposure_);
+    final_ = setup_.framebufferToRGB(normalized_, setup_.method, 1.0f);
+    dirty_ = false;
+  }
+
   FourierSetup setup_;
   FourierRep rep_;
-  fourier::CoeffFramebuffer coeffFilm_;
-  fourier::CoeffFramebuffer normalized_;  // mean coefficients x exposure, weight 1 (the coefficient EXR)
+  SampleFilm coeffFilm_;                           // exact sums of the coefficients
+  mutable fourier::CoeffFramebuffer normalized_;  // mean coefficients x exposure, weight 1 (the coefficient EXR)
   RGBFilm rgbFilm_;
-  Image final_;
+  mutable Image final_;
+  mutable bool dirty_ = true;
 };
 
 }  // namespace

@@ -199,32 +199,51 @@ int parseCoefficientChannel(const std::string& name) {
   return k;
 }
 
-fourier::CoeffFramebuffer normalizedFramebuffer(const fourier::CoeffFramebuffer& sums, float exposure) {
-  const int n = sums.size();
+fourier::CoeffFramebuffer normalizedFramebuffer(const SampleFilm& sums, float exposure) {
+  const int n = sums.channels();
   fourier::CoeffFramebuffer out(sums.width(), sums.height(), n);
   const size_t P = sums.pixelCount();
-  const float* w = sums.plane(n);
   for (int k = 0; k < n; ++k) {
-    const float* s = sums.plane(k);
     float* d = out.plane(k);
-    for (size_t p = 0; p < P; ++p) d[p] = w[p] > 0 ? float(double(s[p]) / double(w[p]) * double(exposure)) : 0.0f;
+    for (size_t p = 0; p < P; ++p) d[p] = float(sums.mean(p, k) * double(exposure));
   }
   float* ow = out.plane(n);
   for (size_t p = 0; p < P; ++p) ow[p] = 1.0f;
   return out;
 }
 
-std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& fb, const std::string& outPath,
-                                                 const std::vector<std::pair<std::string, std::string>>& attributes) {
+namespace {
+std::vector<std::string> coefficientNames(int n) {
+  std::vector<std::string> v;
+  for (int k = 0; k < n; ++k) v.push_back(coefficientChannelName(k));
+  return v;
+}
+}  // namespace
+
+void writeCoefficientExr(const std::string& path, const fourier::CoeffFramebuffer& fb, const Attributes& attributes,
+                         const SampleFilm* sums) {
   const int n = fb.size();
   const size_t P = fb.pixelCount();
   Image ci(fb.width(), fb.height(), n);
-  for (int k = 0; k < n; ++k) ci.channelNames.push_back(coefficientChannelName(k));
+  ci.channelNames = coefficientNames(n);
   ci.attributes = {{kCoeffAttrConvention, kCoeffConventionP},
                    {kCoeffAttrRange, "360 830"},
                    {kCoeffAttrCount, std::to_string(n)},
                    {"hydraFourier:units", "radiance relative to the scene's emitters (Y = 1 for white under E = 1)"}};
   ci.attributes.insert(ci.attributes.end(), attributes.begin(), attributes.end());
+  for (size_t p = 0; p < P; ++p)
+    for (int k = 0; k < n; ++k) ci.data[p * n + k] = fb.plane(k)[p];
+  if (sums) appendSumLayer(ci, *sums, ci.channelNames);
+  writeImage(path, ci);
+}
+
+std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& fb, const std::string& outPath,
+                                                 const Attributes& attributes, const SampleFilm* sums) {
+  const int n = fb.size();
+  const size_t P = fb.pixelCount();
+  const std::string stem = stemOf(outPath);
+  const std::string cpath = stem + ".coeffs.exr", spath = stem + ".spectral.exr";
+  writeCoefficientExr(cpath, fb, attributes, sums);
   const int bands = 95;  // 360, 365, ..., 830
   Image si(fb.width(), fb.height(), bands);
   std::vector<double> lambdas;
@@ -235,14 +254,10 @@ std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer
   si.attributes.insert(si.attributes.end(), attributes.begin(), attributes.end());
   for (size_t p = 0; p < P; ++p) {
     fourier::Coeffs c(n);
-    float* cp = &ci.data[p * n];
-    for (int k = 0; k < n; ++k) cp[k] = c.c[k] = fb.plane(k)[p];
+    for (int k = 0; k < n; ++k) c.c[k] = fb.plane(k)[p];
     float* sp = &si.data[p * bands];
     for (int b = 0; b < bands; ++b) sp[b] = float(fourier::evalSeries(c, 360.0 + 5.0 * b));
   }
-  std::string stem = stemOf(outPath);
-  std::string cpath = stem + ".coeffs.exr", spath = stem + ".spectral.exr";
-  writeImage(cpath, ci);
   writeImage(spath, si);
   return {cpath, spath};
 }
@@ -264,6 +279,7 @@ CoefficientImage readCoefficientExr(const std::string& path) {
   int maxIndex = -1;
   for (int c = 0; c < nc; ++c) {
     const std::string name = c < int(img.channelNames.size()) ? img.channelNames[c] : std::string();
+    if (isSumLayerChannel(name)) continue;  // the exact-sum layer, read below
     const int k = parseCoefficientChannel(name);
     if (k < 0)
       fail(loc, "unexpected channel '" + name + "': a coefficient image holds only the channels c00..cMM");
@@ -321,6 +337,10 @@ CoefficientImage readCoefficientExr(const std::string& path) {
   }
   float* w = out.fb.plane(n);
   for (size_t p = 0; p < P; ++p) w[p] = 1.0f;
+  // The exact-sum layer, named after the channels as this file spells them (c07 or c7).
+  std::vector<std::string> names(n);
+  for (int k = 0; k < n; ++k) names[k] = img.channelNames[where[k]];
+  out.hasSums = readSumLayer(img, names, path, out.sums);
   out.attributes = std::move(img.attributes);
   return out;
 }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "hydra_core/film.h"
 #include "hydra_core/image.h"
 #include "hydra_core/params.h"
 #include "hydra_core/scene.h"
@@ -56,20 +57,27 @@ int parseCoefficientChannel(const std::string& name);
 // The weight-normalised coefficients of every pixel times `exposure`, rounded once to float, in a
 // framebuffer of weight 1 per pixel: exactly what the coefficient EXR stores and what reading it
 // back gives, so that colour converted from it is the same bit for bit.
-fourier::CoeffFramebuffer normalizedFramebuffer(const fourier::CoeffFramebuffer& sums, float exposure);
+fourier::CoeffFramebuffer normalizedFramebuffer(const SampleFilm& sums, float exposure);
 
 // Writes <stem>.coeffs.exr (channels c00..cMM, convention in the header) and <stem>.spectral.exr
 // (bands S0.<λ>nm every 5 nm, series reconstruction) from a normalised framebuffer (weights 1, see
-// normalizedFramebuffer); `attributes` are added to both headers. Returns the paths.
+// normalizedFramebuffer); `attributes` are added to both headers; with `sums`, the coefficient EXR
+// also carries the film's exact sums (film.h, for an exact `merge`). Returns the paths.
+using Attributes = std::vector<std::pair<std::string, std::string>>;
 std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& normalized, const std::string& outPath,
-                                                 const std::vector<std::pair<std::string, std::string>>& attributes = {});
+                                                 const Attributes& attributes = {}, const SampleFilm* sums = nullptr);
+// The coefficient EXR alone, at `path`.
+void writeCoefficientExr(const std::string& path, const fourier::CoeffFramebuffer& normalized,
+                         const Attributes& attributes, const SampleFilm* sums);
 // The coefficient image of a coefficient EXR (weights 1) with its header. Channels are taken by
 // name; the file is refused ("path: what is wrong", naming the channel) when a coefficient channel is
 // missing, appears twice (c7 and c07) or is beyond the header's M+1, when another channel is present,
 // or when the header's M+1, convention or wavelength range disagree with the channels or with P.
 struct CoefficientImage {
   fourier::CoeffFramebuffer fb;
-  std::vector<std::pair<std::string, std::string>> attributes;
+  Attributes attributes;
+  bool hasSums = false;  // the exact-sum layer (hf_sum.*) was present and is in `sums`
+  SampleFilm sums;
 };
 CoefficientImage readCoefficientExr(const std::string& path);
 fourier::CoeffFramebuffer readCoefficientImage(const std::string& path);  // readCoefficientExr(path).fb

@@ -51,7 +51,7 @@ struct FourierRep {
   std::vector<CoeffParam> emitters;                   // by light index
   // Output: either a coefficient framebuffer (colour once at the end) or an RGB film fed with
   // per-sample colour.
-  mutable fourier::CoeffFramebuffer* coeffFilm = nullptr;
+  mutable SampleFilm* coeffFilm = nullptr;  // n channels: exact sums of the coefficients
   mutable RGBFilm* rgbFilm = nullptr;
   int width = 0;
   FourierColor color;
@@ -131,12 +131,13 @@ struct FourierRep {
       for (int k = 0; k < n; ++k) withLine.c[k] += float(a * std::cos(k * phi));
       L = &withLine;
     }
-    int x = int(pixel % size_t(width)), y = int(pixel / size_t(width));
     if (coeffFilm) {
-      if (!coeffFilm->accumulate(x, y, *L)) {
+      if (!L->allFinite()) {
         ++ctr.rejected;
-        coeffFilm->accumulate(x, y, Spec::constant(n, 0.0f));
+        coeffFilm->addRejected(pixel);
+        return;
       }
+      coeffFilm->add(pixel, L->c);
       return;
     }
     fourier::XYZf xyz = color.toXYZ(*L);

@@ -1,4 +1,4 @@
-# The hydra-fourier executable: main.cpp (render CLI) plus sub-command files (*_command.cpp).
+# The hydra-fourier executable: main.cpp (command line) plus sub-command files (*_command.cpp).
 # hf_commands also holds the embedded default scene (tools/embedded_scene.h), so sub-commands can
 # read "<embedded>/..." paths too.
 file(GLOB HF_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cpp)
@@ -32,7 +32,10 @@ file(CONFIGURE OUTPUT ${HF_EMBED_DIR}/embedded_scene_files.S CONTENT "${asm}" @O
 file(CONFIGURE OUTPUT ${HF_EMBED_DIR}/embedded_scene_files.inc CONTENT "${inc}" @ONLY)
 set_source_files_properties(${HF_EMBED_DIR}/embedded_scene_files.S PROPERTIES OBJECT_DEPENDS "${deps}")
 
+# render_driver.cpp: the render loop of the command line (passes, interrupts, outputs); render_output.cpp:
+# what renders write besides pixels (shared with the merge command).
 add_library(hf_commands STATIC ${HF_TOOL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/embedded_scene.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/render_driver.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render_output.cpp
   ${HF_EMBED_DIR}/embedded_scene_files.S)
 target_include_directories(hf_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${HF_EMBED_DIR})
 target_link_libraries(hf_commands PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,hydra_core,hf_materials>" hydra_fourier)

@@ -1,8 +1,13 @@
 // `hydra-fourier compare A B [--json] [--heatmap out.png] [--heatmap-max DE] [--crop x0 y0 x1 y1]`
+// `hydra-fourier compare A B --exact`: bit-for-bit equality of every channel (but the exact-sum
+// layer); exit 0 when identical, 1 when not.
 // Colour difference of two renders (metrics defined in hydra_core/image_metrics.h and
 // docs/COLOR.md). Exit code 0 on success, 1 on an error (unreadable file, size mismatch, ...),
 // 2 on a usage error.
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <vector>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -20,7 +25,59 @@ const char* kUsage =
     "                             [--crop x0 y0 x1 y1]\n"
     "  Per pixel: linear sRGB clamped to [0,1] -> XYZ -> CIELAB (D65); reports mean/max CIE76 dE,\n"
     "  RMSE and PSNR (MSE over pixels and 3 channels, MAX = 1). --crop compares the pixel rectangle\n"
-    "  [x0,x1) x [y0,y1). --heatmap writes dE as a colour ramp (black 0 .. red >= DE, default 10).\n";
+    "  [x0,x1) x [y0,y1). --heatmap writes dE as a colour ramp (black 0 .. red >= DE, default 10).\n"
+    "       hydra-fourier compare A.exr B.exr --exact\n"
+    "  Bit-for-bit equality of all channels by name (the exact-sum layer hf_sum.* is left out);\n"
+    "  exit status 0 when identical, 1 when they differ.\n";
+
+// --exact: the channels of both images (by name, hf_sum.* left out) compared bit for bit.
+int compareExact(const std::string& a, const std::string& b) {
+  Image ia = readImage(a), ib = readImage(b);
+  auto visible = [](const Image& img) {
+    std::vector<std::pair<std::string, int>> v;
+    for (int c = 0; c < img.channels; ++c) {
+      const std::string n = c < int(img.channelNames.size()) ? img.channelNames[c] : std::to_string(c);
+      if (n.rfind("hf_sum.", 0) != 0) v.emplace_back(n, c);
+    }
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  auto ca = visible(ia), cb = visible(ib);
+  if (ia.width != ib.width || ia.height != ib.height) {
+    std::printf("differ: %s is %dx%d, %s is %dx%d\n", a.c_str(), ia.width, ia.height, b.c_str(), ib.width, ib.height);
+    return 1;
+  }
+  std::vector<std::string> na, nb;
+  for (auto& x : ca) na.push_back(x.first);
+  for (auto& x : cb) nb.push_back(x.first);
+  if (na != nb) {
+    std::printf("differ: channels %s vs %s\n", joinNames(na).c_str(), joinNames(nb).c_str());
+    return 1;
+  }
+  size_t differ = 0, total = 0;
+  std::string first;
+  for (size_t k = 0; k < ca.size(); ++k)
+    for (size_t p = 0; p < size_t(ia.width) * ia.height; ++p) {
+      const float va = ia.data[p * ia.channels + ca[k].second], vb = ib.data[p * ib.channels + cb[k].second];
+      ++total;
+      if (std::memcmp(&va, &vb, sizeof va) != 0) {
+        if (!differ) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "first at pixel (%zu, %zu) channel %s: %.9g vs %.9g", p % ia.width,
+                        p / ia.width, ca[k].first.c_str(), va, vb);
+          first = buf;
+        }
+        ++differ;
+      }
+    }
+  if (differ) {
+    std::printf("differ: %zu of %zu values (%s)\n", differ, total, first.c_str());
+    return 1;
+  }
+  std::printf("identical: %zu values in %zu channels (%s), %dx%d\n", total, ca.size(), joinNames(na).c_str(), ia.width,
+              ia.height);
+  return 0;
+}
 
 std::string jsonString(const std::string& s) {
   std::string o = "\"";
@@ -51,13 +108,15 @@ class CompareCommand : public Command {
  public:
   int run(int argc, char** argv) override {
     std::string a, b, heatmap;
-    bool json = false;
+    bool json = false, exact = false;
     float heatMax = 10.0f;
     CropRect crop;
     for (int i = 1; i < argc; ++i) {
       std::string arg = argv[i];
       if (arg == "--json") {
         json = true;
+      } else if (arg == "--exact") {
+        exact = true;
       } else if (arg == "--heatmap" && i + 1 < argc) {
         heatmap = argv[++i];
       } else if (arg == "--heatmap-max" && i + 1 < argc) {
@@ -85,6 +144,7 @@ class CompareCommand : public Command {
     }
     if (b.empty()) return usage("two images are needed");
     try {
+      if (exact) return compareExact(a, b);
       Image ia = readImage(a), ib = readImage(b);
       CompareResult r;
       try {

@@ -32,6 +32,7 @@
 #include <tbb/global_control.h>
 
 #include "embedded_scene.h"
+#include "render_driver.h"
 #include "hydra_core/error.h"
 #include "hydra_core/hydra_loader.h"
 #include "hydra_core/spectral_texture.h"
@@ -59,6 +60,9 @@ struct Args {
   std::string in, out, scnDir, integrator;
   std::optional<int> spp, width, height, threads, channels, camId;
   std::optional<uint64_t> seed;
+  std::optional<std::string> sppRange;              // --spp-range A:B
+  std::optional<double> timeLimit, checkpoint;      // seconds
+  std::optional<uint64_t> maxMemory;                // bytes
   std::vector<std::pair<std::string, std::string>> defines;  // -D k=v, in order
   bool spectral = false, quiet = false, help = false, listPlugins = false, strict = false;
   float gamma = 0;  // 0 = sRGB curve for 8-bit outputs
@@ -73,6 +77,14 @@ long long parseInteger(const std::string& flag, const std::string& v, long long 
   if (x < lo || x > hi)
     throw UsageError("option " + flag + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
                      "], got " + v);
+  return x;
+}
+
+double parseSeconds(const std::string& flag, const std::string& v) {
+  char* end = nullptr;
+  double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(x > 0) || !std::isfinite(x))
+    throw UsageError("option " + flag + " expects a positive number of seconds, got '" + v + "'");
   return x;
 }
 
@@ -120,6 +132,21 @@ Args parseArgs(int argc, char** argv) {
     else if (name == "seed") a.seed = uint64_t(parseInteger(flag, val(), 0, (1LL << 62)));
     else if (name == "channels") a.channels = int(parseInteger(flag, val(), 1, 1024));
     else if (name == "cam_id") a.camId = int(parseInteger(flag, val(), 0, 1 << 20));
+    else if (name == "spp-range" || name == "spp_range") {
+      std::string r = val();
+      hf::cli::SampleRange sr;
+      if (!hf::cli::parseSampleRange(r, sr))
+        throw UsageError("option --spp-range expects A:B with 0 <= A < B <= 16777216 (samples A..B-1), got '" + r + "'");
+      a.sppRange = r;
+    } else if (name == "time-limit" || name == "time_limit") a.timeLimit = parseSeconds("--time-limit", val());
+    else if (name == "checkpoint") a.checkpoint = parseSeconds("--checkpoint", val());
+    else if (name == "max-memory" || name == "max_memory") {
+      std::string m = val();
+      uint64_t b = 0;
+      if (!hf::cli::parseBytes(m, b))
+        throw UsageError("option --max-memory expects a size such as 8G, 512M or 1000000 (bytes), got '" + m + "'");
+      a.maxMemory = b;
+    }
     else if (name == "gamma") {
       std::string g = val();
       if (g == "srgb" || g == "sRGB") {
@@ -204,63 +231,24 @@ void printUsage(std::ostream& os) {
      << "  --threads N          worker threads (default: all cores)\n"
      << "  --seed S             random seed (default 0; renders are deterministic per seed)\n"
      << "  --quiet              no progress bar, no summary\n"
+     << "  --spp-range A:B      render only samples A..B-1 of every pixel (a part of a split render;\n"
+     << "                       EXR outputs carry exact sums: `merge` of the parts = the unsplit render)\n"
+     << "  --time-limit SECONDS stop at this time (from the start), write the image, report the spp reached\n"
+     << "  --checkpoint SECONDS write the current image (and coefficient EXR) every SECONDS\n"
+     << "  --max-memory SIZE    refuse a render estimated above SIZE (8G, 512M; default: available memory)\n"
      << "  --strict             a recognised but unimplemented scene feature is an error, not a warning\n"
      << "  --list-plugins       list integrators, materials, lights and commands\n"
      << "  --help               this text\n\n"
      << "Scene integrator: <render_settings><integrator type=\"NAME\"> chooses it (default 'spectral');\n"
      << "its child elements are its parameters, -D overrides them.\n\n"
-     << "Exit status: 0 done, 1 error (no output written), 2 bad command line.\n\n";
+     << "Progressive: passes of increasing spp; SIGINT/SIGTERM writes the image of the passes done (marked\n"
+     << "partial) and exits 3; a second signal exits at once (128+signal) leaving earlier files untouched.\n\n"
+     << "Exit status: 0 done (also when --time-limit stopped it), 1 error (no output written), 2 bad\n"
+     << "command line, 3 interrupted (partial image written), 130/143 interrupted before anything was written.\n\n";
   printRegistry(os, "integrators", hf::IntegratorRegistry::instance());
   os << "\n";
   printRegistry(os, "commands", hf::CommandRegistry::instance());
 }
-
-// ------------------------------------------------------------------------------------------------
-// Progress bar (stderr, only when it is a terminal)
-
-class ProgressBar {
- public:
-  ProgressBar(uint64_t total, bool enabled) : total_(std::max<uint64_t>(total, 1)), enabled_(enabled) {
-    if (enabled_) thread_ = std::thread([this] { loop(); });
-  }
-  ~ProgressBar() { finish(); }
-  void add(uint64_t n) { done_.fetch_add(n, std::memory_order_relaxed); }
-  void finish() {
-    if (!thread_.joinable()) return;
-    {
-      std::lock_guard<std::mutex> l(m_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-    std::fprintf(stderr, "\r%*s\r", 78, "");
-    std::fflush(stderr);
-  }
-
- private:
-  void loop() {
-    auto t0 = std::chrono::steady_clock::now();
-    std::unique_lock<std::mutex> l(m_);
-    while (!cv_.wait_for(l, std::chrono::milliseconds(200), [this] { return stop_; })) {
-      double f = std::min(1.0, double(done_.load(std::memory_order_relaxed)) / double(total_));
-      double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const int W = 40;
-      int fill = int(f * W);
-      std::string bar = std::string(fill, '#') + std::string(W - fill, '.');
-      char eta[32] = "--";
-      if (f > 0.005) std::snprintf(eta, sizeof eta, "%.0f s", el * (1.0 - f) / f);
-      std::fprintf(stderr, "\r[%s] %5.1f%%  %.0f s, ETA %s   ", bar.c_str(), 100.0 * f, el, eta);
-      std::fflush(stderr);
-    }
-  }
-  uint64_t total_;
-  bool enabled_;
-  std::atomic<uint64_t> done_{0};
-  std::thread thread_;
-  std::mutex m_;
-  std::condition_variable cv_;
-  bool stop_ = false;
-};
 
 // ------------------------------------------------------------------------------------------------
 // Rendering
@@ -280,41 +268,6 @@ void checkOutputPath(const std::string& out) {
   std::error_code ec;
   if (!dir.empty() && !fs::is_directory(dir, ec))
     hf::fail("cannot write '" + out + "': folder '" + dir.string() + "' does not exist");
-}
-
-std::string humanCount(double x) {
-  char b[32];
-  if (x >= 1e9) std::snprintf(b, sizeof b, "%.2f G", x / 1e9);
-  else if (x >= 1e6) std::snprintf(b, sizeof b, "%.2f M", x / 1e6);
-  else if (x >= 1e3) std::snprintf(b, sizeof b, "%.2f k", x / 1e3);
-  else std::snprintf(b, sizeof b, "%.0f ", x);
-  return b;
-}
-
-double peakMemoryMiB() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return double(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
-}
-
-// -channels: 1 = luminance (Y of linear sRGB), 3 = RGB, 4 = RGB + alpha 1.
-hf::Image shapeChannels(const hf::Image& rgb, int channels, bool ldr) {
-  if (channels == 3) return rgb;
-  hf::Image out(rgb.width, rgb.height, channels == 1 && ldr ? 3 : channels);
-  out.attributes = rgb.attributes;
-  out.channelNames = channels == 1 ? (ldr ? std::vector<std::string>{"R", "G", "B"} : std::vector<std::string>{"Y"})
-                                   : std::vector<std::string>{"R", "G", "B", "A"};
-  for (size_t p = 0; p < size_t(rgb.width) * rgb.height; ++p) {
-    const float* s = &rgb.data[p * rgb.channels];
-    float* d = &out.data[p * out.channels];
-    if (channels == 1) {
-      float y = 0.2126729f * s[0] + 0.7151522f * s[1] + 0.0721750f * s[2];
-      for (int c = 0; c < out.channels; ++c) d[c] = y;
-    } else {
-      d[0] = s[0], d[1] = s[1], d[2] = s[2], d[3] = 1.0f;
-    }
-  }
-  return out;
 }
 
 // The loader's virtual file system: "<embedded>/..." from the executable, everything else from disk
@@ -407,51 +360,41 @@ int render(const Args& a) {
     if (!a.quiet) std::cerr << kProgram << ": note: " << n << "\n";
 
   if (a.quiet) hf::setTextureMemoryLog(nullptr);  // texture memory lines are part of the log
-  const bool showProgress = !a.quiet && isatty(STDERR_FILENO);
-  ProgressBar bar(uint64_t(opt.width) * opt.height * opt.spp, showProgress);
-  if (showProgress) opt.progress = [&bar](uint64_t n) { bar.add(n); };
 
-  integrator->prepare(*scene, opt);
-  hf::RenderStats st = integrator->render(*scene, opt);
-  bar.finish();
-
-  hf::Image img = integrator->image();
-  if (img.width != opt.width || img.height != opt.height || img.channels < 3)
-    hf::fail("integrator '" + type + "' returned a " + std::to_string(img.width) + "x" + std::to_string(img.height) +
-             "x" + std::to_string(img.channels) + " image for a " + std::to_string(opt.width) + "x" +
-             std::to_string(opt.height) + " render");
-  // Never a NaN/Inf into a file: integrators must not produce them; if one does, report and zero it.
-  size_t bad = 0;
-  for (float& v : img.data)
-    if (!std::isfinite(v)) v = 0, ++bad;
-  if (bad) std::cerr << kProgram << ": warning: integrator '" << type << "' produced " << bad
-                     << " non-finite pixel values (written as 0)\n";
-  const bool ldr = ext != ".exr";
-  img = shapeChannels(img, channels, ldr);
-  img.attributes.emplace_back("hydra_fourier:integrator", integrator->describe());
-  img.attributes.emplace_back("hydra_fourier:scene", scenePath);
-  img.attributes.emplace_back("hydra_fourier:spp", std::to_string(opt.spp));
-  hf::writeImage(out, img, a.gamma);
-  std::vector<std::string> extra = integrator->writeExtraOutputs(out);
-
-  if (!a.quiet) {
-    std::error_code ec;
-    fs::path absOut = fs::absolute(out, ec);
-    std::printf("scene        %s (%d x %d, %d spp)\n", scenePath.c_str(), opt.width, opt.height, opt.spp);
-    std::printf("integrator   %s\n", integrator->describe().c_str());
-    std::printf("time         %.2f s render, %.2f s prepare, %.2f s load\n", st.seconds, st.prepareSeconds,
-                loadSeconds);
-    double secs = std::max(st.seconds, 1e-9);
-    std::printf("samples/s    %ssamples/s (%llu samples)\n", humanCount(double(st.samples) / secs).c_str(),
-                (unsigned long long)st.samples);
-    std::printf("rays/s       %srays/s (%llu rays)\n", humanCount(double(st.rays) / secs).c_str(),
-                (unsigned long long)st.rays);
-    std::printf("peak memory  %.1f MiB\n", peakMemoryMiB());
-    std::printf("output       %s\n", (ec ? fs::path(out) : absOut).string().c_str());
-    for (const auto& e : extra) std::printf("extra output %s\n", e.c_str());
-    std::fflush(stdout);
+  hf::cli::RenderJob job;
+  job.program = kProgram;
+  job.scenePath = scenePath;
+  {
+    std::optional<std::string> text = readVirtual(scenePath);
+    if (!text) {
+      std::ifstream f(scenePath, std::ios::binary);
+      std::stringstream ss;
+      ss << f.rdbuf();
+      text = ss.str();
+    }
+    job.sceneHash = hf::cli::hash64(*text);
   }
-  return 0;
+  job.out = out;
+  job.channels = channels;
+  job.gamma = a.gamma;
+  job.quiet = a.quiet;
+  job.samples = {0, uint32_t(opt.spp)};
+  if (a.sppRange) {
+    hf::cli::parseSampleRange(*a.sppRange, job.samples);
+    if (a.spp && job.samples.end > uint32_t(*a.spp))
+      throw UsageError("--spp-range " + *a.sppRange + " goes beyond -spp " + std::to_string(*a.spp) +
+                       " (the range names samples of the whole render; -spp may be left out)");
+    job.sampleRange = true;
+    if (ext != ".exr" && !a.quiet)
+      std::cerr << kProgram << ": note: --spp-range with a " << ext
+                << " output: only EXR outputs carry the exact sums that `merge` needs\n";
+  }
+  job.timeLimit = a.timeLimit.value_or(0);
+  job.checkpoint = a.checkpoint.value_or(0);
+  job.maxMemory = a.maxMemory.value_or(0);
+  job.start = t0;
+  job.loadSeconds = loadSeconds;
+  return hf::cli::runRender(*scene, *integrator, opt, job);
 }
 
 }  // namespace
@@ -478,6 +421,10 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const hf::Error& e) {
     std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: out of memory (an allocation failed; the memory estimate made before rendering "
+                 "did not foresee it)\n", kProgram);
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: error: %s\n", kProgram, e.what());

@@ -1,0 +1,70 @@
+// Exact, order-independent sums of float samples: every sample is converted to a 128-bit
+// fixed-point integer (2^-64 resolution) and integers are added. Integer addition is associative,
+// so a pixel's sum does not depend on the order its samples are added in: not on the thread count,
+// the tile order, how the samples are cut into progressive passes, nor on whether samples 0..N-1 are
+// rendered in one process or as ranges A..B-1 on several machines whose sums are added afterwards
+// (`hydra-fourier merge`): a split render merges into the unsplit image bit for bit.
+//
+// Range: a sample is exact when |v| >= 2^-40 (its 24-bit mantissa fits above 2^-64); smaller values
+// are truncated toward zero to the 2^-64 grid (an error below 5.4e-20 per sample). |v| is clamped to
+// 2^40 (1.1e12), so that 2^24 samples (the spp limit) cannot overflow the 2^127 range.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace hf {
+
+using FixedSum = __int128;
+
+constexpr int kFixedFractionBits = 64;
+constexpr int kFixedMaxExponent = 40;  // |sample| < 2^40
+
+// The fixed-point value of a finite float (exact, truncated or clamped as described above).
+inline FixedSum toFixed(float v) {
+  uint32_t bits;
+  std::memcpy(&bits, &v, 4);
+  const int e = int((bits >> 23) & 0xFF);  // biased exponent
+  if (e == 0xFF) return 0;                 // NaN/Inf: callers reject those before
+  uint32_t m = bits & 0x7FFFFFu;
+  if (e != 0) m |= 0x800000u;
+  // v = m * 2^(e' - 150) with e' = max(e, 1); fixed = m * 2^(e' - 150 + 64) = m * 2^(e' - 86).
+  const int shift = (e == 0 ? 1 : e) - 86;
+  FixedSum f;
+  if (e >= 127 + kFixedMaxExponent) {
+    f = FixedSum(1) << (kFixedMaxExponent + kFixedFractionBits);
+  } else if (shift >= 0) {
+    f = FixedSum(m) << shift;
+  } else {
+    f = -shift >= 32 ? FixedSum(0) : FixedSum(m >> -shift);
+  }
+  return (bits >> 31) ? -f : f;
+}
+
+// The value of a fixed-point sum, rounded to the nearest double.
+inline double fixedToDouble(FixedSum s) { return std::ldexp(double(s), -kFixedFractionBits); }
+
+// A sum as 6 chunks of 24 bits (two's complement, least significant first), each an integer in
+// [0, 2^24) that a 32-bit float holds exactly: how sums travel in EXR files (float channels).
+constexpr int kFixedChunks = 6;
+inline void fixedToChunks(FixedSum s, float* out) {
+  unsigned __int128 u = (unsigned __int128)s;
+  for (int i = 0; i < kFixedChunks; ++i) {
+    out[i] = float(uint32_t(u & 0xFFFFFFu));
+    u >>= 24;
+  }
+}
+// False when a chunk is not an integer in [0, 2^24) (a damaged file).
+inline bool chunksToFixed(const float* in, FixedSum& s) {
+  unsigned __int128 u = 0;
+  for (int i = kFixedChunks - 1; i >= 0; --i) {
+    const float c = in[i];
+    if (!(c >= 0.0f && c < 16777216.0f) || c != std::floor(c)) return false;
+    if (i == kFixedChunks - 1 && c >= 256.0f) return false;  // 5*24 + 8 = 128 bits
+    u = (u << 24) | (unsigned __int128)uint32_t(c);
+  }
+  s = (FixedSum)u;
+  return true;
+}
+
+}  // namespace hf

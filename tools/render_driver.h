@@ -1,0 +1,44 @@
+// The render driver of the command line: memory check, progressive passes, time limit,
+// checkpoints, interrupts, outputs with their metadata, the summary (docs/CLI.md). main.cpp parses
+// the command line, loads the scene and builds the integrator; everything after is here.
+#pragma once
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "hydra_core/integrator.h"
+#include "hydra_core/scene.h"
+#include "render_output.h"
+
+namespace hf::cli {
+
+struct RenderJob {
+  const char* program = "hydra-fourier";
+  std::string scenePath, sceneHash;
+  std::string out;  // the -out path (checked)
+  int channels = 3;
+  float gamma = 0;
+  bool quiet = false;
+  SampleRange samples;       // samples begin..end-1 of every pixel
+  bool sampleRange = false;  // --spp-range given: a part of a split render (writes the exact-sum layer)
+  double timeLimit = 0;      // seconds from `start`; 0 = none
+  double checkpoint = 0;     // seconds between checkpoints; 0 = none
+  uint64_t maxMemory = 0;    // bytes; 0 = the machine's available memory
+  std::chrono::steady_clock::time_point start;
+  double loadSeconds = 0;
+};
+
+// Exit statuses besides 0 (done), 1 (error) and 2 (usage), see interrupt.h: kExitInterrupted when a
+// signal stopped the render and the partial image was written; 128 + signal when it stopped before
+// anything could be written (or at once, on a second signal).
+int runRender(const Scene& scene, Integrator& integrator, RenderOptions opt, const RenderJob& job);
+
+// Bytes available to this process now: the least of MemAvailable, the cgroup's limit minus its
+// usage, and RLIMIT_AS / RLIMIT_DATA minus what is mapped. `source` names the binding limit.
+uint64_t availableMemory(std::string* source);
+// "1.5 GiB", "320.0 MiB".
+std::string formatBytes(uint64_t bytes);
+// "8G", "512M", "100k", "123456" (bytes); false when malformed.
+bool parseBytes(const std::string& s, uint64_t& bytes);
+
+}  // namespace hf::cli
