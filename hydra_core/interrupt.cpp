@@ -22,8 +22,13 @@ struct Slot {
 };
 Slot gSlots[kSlots];
 
-void say(const char* s) {
-  ssize_t r = ::write(STDERR_FILENO, s, std::strlen(s));
+// One write(2) per message (messages of nested signals do not interleave); async-signal-safe.
+void say(const char* a, const char* b, const char* c) {
+  char buf[512];
+  size_t n = 0;
+  for (const char* s : {a, b, c})
+    for (; *s && n < sizeof buf - 1; ++s) buf[n++] = *s;
+  ssize_t r = ::write(STDERR_FILENO, buf, n);
   (void)r;
 }
 
@@ -32,18 +37,16 @@ void handler(int sig) {
   if (n == 1) {
     int expected = 0;
     gStop.compare_exchange_strong(expected, sig);
-    say("\n");
-    say(gProgram);
-    say(": ");
-    say(sig == SIGTERM ? "SIGTERM" : "interrupted");
-    say(": stopping after the pass in flight and writing what has been rendered (marked partial); "
-        "signal again to quit at once without writing\n");
+    say("\n", gProgram,
+        sig == SIGTERM ? ": SIGTERM: stopping after the pass in flight and writing what has been rendered (marked "
+                         "partial); signal again to quit at once without writing\n"
+                       : ": interrupted: stopping after the pass in flight and writing what has been rendered "
+                         "(marked partial); interrupt again to quit at once without writing\n");
     return;
   }
   for (Slot& s : gSlots)
     if (s.state.load() == 2) ::unlink(s.path);
-  say(gProgram);
-  say(": second signal: quitting at once; nothing written (earlier output files are untouched)\n");
+  say(gProgram, ": second signal: quitting at once; nothing written (earlier output files are untouched)\n", "");
   ::_exit(128 + sig);
 }
 

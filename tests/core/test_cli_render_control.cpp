@@ -1,0 +1,335 @@
+// The command line as a render farm uses it (docs/CLI.md "Interrupting, time limits, checkpoints"
+// and "Split renders and merging"): --spp-range parts merge into the unsplit render bit for bit (RGB
+// and coefficient framebuffers, also with -channels 1 and 4), `merge` refuses what does not belong
+// together and averages renders without exact sums by their sample counts, SIGINT/SIGTERM write a
+// uniform partial image (exit 3), a second signal exits at once leaving the earlier file untouched,
+// --time-limit and --checkpoint, and the memory estimate refuses a render before allocating.
+// Tests never assert time: the signal tests only rely on a render being longer than the wait.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "hydra_core/image.h"
+
+extern char** environ;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kExe = HF_BINARY_DIR "/tools/hydra-fourier";
+const std::string kSrc = HF_SOURCE_DIR;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+const std::string* attribute(const hf::Image& img, const std::string& name) {
+  for (const auto& kv : img.attributes)
+    if (kv.first == name) return &kv.second;
+  return nullptr;
+}
+
+class RenderControlTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kExe)) GTEST_SKIP() << "hydra-fourier is not built (" << kExe << ")";
+    dir_ = fs::temp_directory_path() / ("hf_test_rc_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    if (!dir_.empty()) fs::remove_all(dir_, ec);
+  }
+  Result run(const std::string& args) {
+    Result r;
+    std::string cmd = "cd " + quote(dir_.string()) + " && " + quote(kExe) + " " + args + " >" +
+                      quote((dir_ / "stdout.txt").string()) + " 2>" + quote((dir_ / "stderr.txt").string());
+    int s = std::system(cmd.c_str());
+    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+    r.out = slurp(dir_ / "stdout.txt");
+    r.err = slurp(dir_ / "stderr.txt");
+    return r;
+  }
+  // Starts the renderer in the background (sh -c 'cd dir && exec hydra-fourier args').
+  pid_t start(const std::string& args) {
+    const std::string cmd = "cd " + quote(dir_.string()) + " && exec " + quote(kExe) + " " + args + " >" +
+                            quote((dir_ / "bg_out.txt").string()) + " 2>" + quote((dir_ / "bg_err.txt").string());
+    const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+    pid_t pid = -1;
+    if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) return -1;
+    return pid;
+  }
+  // Waits for a background render; its exit status (128 + signal if a signal killed it).
+  static int finish(pid_t pid) {
+    int s = 0;
+    waitpid(pid, &s, 0);
+    return WIFEXITED(s) ? WEXITSTATUS(s) : 128 + WTERMSIG(s);
+  }
+  Result exact(const std::string& a, const std::string& b) { return run("compare " + a + " " + b + " --exact"); }
+  fs::path dir_;
+};
+
+const std::string kScene2 = quote(kSrc + "/scenes/fourier/scene2_peaks.xml");
+
+}  // namespace
+
+// RGB films (spectral, rgb, fourier with framebuffer=rgb): three parts with other thread counts
+// merge into the unsplit render's pixels bit for bit.
+TEST_F(RenderControlTest, SplitRenderMergesIntoTheUnsplitImageBitForBit) {
+  struct Case {
+    std::string args, tag;
+  };
+  const std::vector<Case> cases = {
+      {"-integrator spectral", "spectral"},
+      {"-integrator rgb -channels 1", "rgb_y"},
+      {"-in " + kScene2 + " -integrator fourier -D framebuffer=rgb -D coefficients=9 -channels 4", "fourier_rgb"},
+  };
+  for (const Case& c : cases) {
+    const std::string common = c.args + " -width 24 -height 16 -spp 11 --seed 3 --quiet";
+    ASSERT_EQ(run(common + " -out full_" + c.tag + ".exr").status, 0) << c.tag;
+    const char* ranges[] = {"0:4", "4:5", "5:11"};
+    std::string parts;
+    for (int i = 0; i < 3; ++i) {
+      const std::string p = "part" + std::to_string(i) + "_" + c.tag + ".exr";
+      Result r = run(common + " --spp-range " + ranges[i] + " --threads " + std::to_string(1 + i % 2) + " -out " + p);
+      ASSERT_EQ(r.status, 0) << c.tag << ": " << r.err;
+      parts += " " + p;
+    }
+    Result m = run("merge" + parts + " -out merged_" + c.tag + ".exr");
+    ASSERT_EQ(m.status, 0) << c.tag << ": " << m.err;
+    EXPECT_NE(m.out.find("exact"), std::string::npos) << m.out;
+    Result e = exact("full_" + c.tag + ".exr", "merged_" + c.tag + ".exr");
+    EXPECT_EQ(e.status, 0) << c.tag << ": " << e.out;
+    // The merged file says what it holds.
+    hf::Image merged = hf::readImage((dir_ / ("merged_" + c.tag + ".exr")).string());
+    ASSERT_NE(attribute(merged, "hydra_fourier:spp"), nullptr);
+    EXPECT_EQ(*attribute(merged, "hydra_fourier:spp"), "11");
+    EXPECT_EQ(*attribute(merged, "hydra_fourier:sppRange"), "0:11");
+    // A part alone is not the full image (the check can fail).
+    EXPECT_NE(exact("full_" + c.tag + ".exr", "part2_" + c.tag + ".exr").status, 0);
+  }
+}
+
+// The coefficient framebuffer: the parts' coefficient EXRs merge into the unsplit coefficient EXR
+// bit for bit, and its conversion is the unsplit render's image by any colour method.
+TEST_F(RenderControlTest, SplitCoefficientRenderMergesBitForBit) {
+  const std::string common = "-in " + kScene2 + " -integrator fourier -D write_coefficients=true -D color=mese "
+                             "-width 20 -height 12 -spp 9 --quiet";
+  ASSERT_EQ(run(common + " -out full.exr").status, 0);
+  std::string parts;
+  for (const char* r : {"0:2", "2:9"}) {
+    const std::string p = std::string("p") + r[0] + ".exr";
+    Result res = run(common + " --spp-range " + r + " -out " + p);
+    ASSERT_EQ(res.status, 0) << res.err;
+    parts += " " + std::string("p") + r[0] + ".coeffs.exr";
+  }
+  Result m = run("merge" + parts + " -out merged.coeffs.exr");
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_EQ(exact("full.coeffs.exr", "merged.coeffs.exr").status, 0) << exact("full.coeffs.exr", "merged.coeffs.exr").out;
+  ASSERT_EQ(run("convert merged.coeffs.exr merged_rgb.exr --color mese").status, 0);
+  EXPECT_EQ(exact("full.exr", "merged_rgb.exr").status, 0) << exact("full.exr", "merged_rgb.exr").out;
+  // The RGB images of coefficient renders carry no exact sums: merged as a weighted mean, with a note.
+  Result rgb = run("merge p0.exr p2.exr -out rgbmean.exr");
+  ASSERT_EQ(rgb.status, 0) << rgb.err;
+  EXPECT_NE(rgb.err.find(".coeffs.exr"), std::string::npos) << rgb.err;
+}
+
+// Renders without exact sums (other seeds) are averaged by their sample counts.
+TEST_F(RenderControlTest, MergeWithoutSumsIsTheSampleWeightedMean) {
+  const std::string common = "-width 8 -height 6 --quiet";
+  ASSERT_EQ(run(common + " -spp 3 --seed 1 -out a.exr").status, 0);
+  ASSERT_EQ(run(common + " -spp 5 --seed 2 -out b.exr").status, 0);
+  Result m = run("merge a.exr b.exr -out m.exr");
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_NE(m.err.find("weighted mean"), std::string::npos) << m.err;
+  hf::Image a = hf::readImage((dir_ / "a.exr").string()), b = hf::readImage((dir_ / "b.exr").string()),
+            c = hf::readImage((dir_ / "m.exr").string());
+  ASSERT_EQ(c.data.size(), a.data.size());
+  for (size_t i = 0; i < a.data.size(); ++i)
+    EXPECT_FLOAT_EQ(c.data[i], float((3.0 * a.data[i] + 5.0 * b.data[i]) / 8.0)) << i;
+  EXPECT_EQ(*attribute(c, "hydra_fourier:spp"), "8");
+}
+
+TEST_F(RenderControlTest, MergeRefusesWhatDoesNotBelongTogether) {
+  const std::string small = " -width 8 -height 6 --quiet";
+  ASSERT_EQ(run("-out a.exr --spp-range 0:2" + small).status, 0);
+  ASSERT_EQ(run("-out b.exr --spp-range 2:4" + small).status, 0);
+  ASSERT_EQ(run("-out overlap.exr --spp-range 1:3" + small).status, 0);
+  ASSERT_EQ(run("-out size.exr --spp-range 2:4 -width 9 -height 6 --quiet").status, 0);
+  ASSERT_EQ(run("-in " + kScene2 + " -out scene.exr --spp-range 2:4" + small).status, 0);
+  ASSERT_EQ(run("-integrator spec32 -out integ.exr --spp-range 2:4" + small).status, 0);
+  ASSERT_EQ(run("-in " + kScene2 + " -integrator fourier -D write_coefficients=true -D coefficients=8 -out f8.exr -spp 2" + small).status, 0);
+  ASSERT_EQ(run("-in " + kScene2 + " -integrator fourier -D write_coefficients=true -D coefficients=9 -out f9.exr -spp 2 --seed 1" + small).status, 0);
+  std::ofstream(dir_ / "notexr.txt") << "x";
+  struct Case {
+    std::string args;
+    std::vector<std::string> say;
+  };
+  const std::vector<Case> cases = {
+      {"a.exr overlap.exr", {"a.exr", "overlap.exr", "samples 1..1", "twice"}},
+      {"a.exr size.exr", {"size", "8x6", "9x6"}},
+      {"a.exr scene.exr", {"different scenes", "scene2_peaks.xml"}},
+      {"a.exr integ.exr", {"rendered differently", "spec32"}},
+      {"f8.coeffs.exr f9.coeffs.exr", {"M+1", "8", "9"}},
+      {"a.exr f8.coeffs.exr", {"coefficient image", "RGB image"}},
+      {"f8.coeffs.exr f8.spectral.exr", {"spectral EXR"}},
+      {"a.exr notexr.txt", {"notexr.txt"}},
+  };
+  for (const Case& c : cases) {
+    Result r = run("merge " + c.args + " -out out.exr");
+    EXPECT_EQ(r.status, 1) << c.args << ": " << r.err;
+    for (const auto& s : c.say) EXPECT_NE(r.err.find(s), std::string::npos) << c.args << ": '" << s << "' in " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out.exr")) << c.args;
+  }
+  // A file without a sample count (not a hydra-fourier render).
+  hf::Image plain(8, 6, 3);
+  plain.channelNames = {"R", "G", "B"};
+  hf::writeImage((dir_ / "plain.exr").string(), plain);
+  Result r = run("merge a.exr plain.exr -out out.exr");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("sample count"), std::string::npos) << r.err;
+  EXPECT_EQ(run("merge a.exr -out out.exr").status, 2);
+  EXPECT_EQ(run("merge a.exr b.exr").status, 2);
+  EXPECT_EQ(run("merge a.exr b.exr -out out.png").status, 2);
+  // What does belong together merges.
+  EXPECT_EQ(run("merge a.exr b.exr -out out.exr").status, 0);
+}
+
+TEST_F(RenderControlTest, BadValuesAreUsageErrors) {
+  for (const char* a : {"--spp-range 5:3", "--spp-range 4", "--spp-range a:b", "--spp-range 0:99999999",
+                        "--time-limit -1", "--time-limit x", "--checkpoint 0", "--max-memory lots", "--max-memory -5G",
+                        "-spp 8 --spp-range 0:16"}) {
+    Result r = run(std::string(a) + " -out x.exr -width 4 -height 4 --quiet");
+    EXPECT_EQ(r.status, 2) << a << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "x.exr")) << a;
+  }
+}
+
+// SIGINT: the passes done are written, marked partial, with a uniform sample count; exit 3.
+TEST_F(RenderControlTest, InterruptWritesTheUniformPartialImage) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    const std::string out = sig == SIGINT ? "int.exr" : "term.exr";
+    pid_t pid = start("-width 24 -height 16 -spp 16000000 --spp-range 0:16000000 --quiet -out " + out);
+    ASSERT_GT(pid, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    kill(pid, sig);
+    const int status = finish(pid);
+    const std::string err = slurp(dir_ / "bg_err.txt");
+    EXPECT_EQ(status, 3) << err;
+    EXPECT_NE(err.find("partial"), std::string::npos) << err;
+    ASSERT_TRUE(fs::exists(dir_ / out)) << err;
+    hf::Image img = hf::readImage((dir_ / out).string());
+    ASSERT_NE(attribute(img, "hydra_fourier:partial"), nullptr);
+    EXPECT_NE(attribute(img, "hydra_fourier:partial")->find(sig == SIGINT ? "SIGINT" : "SIGTERM"), std::string::npos);
+    const long spp = std::atol(attribute(img, "hydra_fourier:spp")->c_str());
+    EXPECT_GT(spp, 0);
+    EXPECT_LT(spp, 16000000);
+    EXPECT_NE(err.find(std::to_string(spp) + " of 16000000"), std::string::npos) << err;
+    // Every pixel has exactly `spp` samples (the sum layer's count channel): a uniform image.
+    int countChannel = -1;
+    for (int c = 0; c < img.channels; ++c)
+      if (img.channelNames[c] == "hf_sum.count") countChannel = c;
+    ASSERT_GE(countChannel, 0);
+    for (size_t p = 0; p < size_t(img.width) * img.height; ++p)
+      ASSERT_EQ(img.data[p * img.channels + countChannel], float(spp)) << "pixel " << p;
+  }
+}
+
+// A second signal exits at once (128 + signal); the previous file stays as it was, no temporary
+// file is left behind.
+TEST_F(RenderControlTest, SecondSignalExitsAtOnceLeavingThePreviousFile) {
+  std::ofstream(dir_ / "keep.exr") << "previous image";
+  // A first pass (1 spp of 2048x2048 on one thread) of seconds: both signals arrive during it.
+  pid_t pid = start("-width 2048 -height 2048 -spp 16000000 --threads 1 --quiet -out keep.exr");
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  kill(pid, SIGINT);
+  // Standard signals do not queue: signal again until the process is gone.
+  int status = -1;
+  for (int i = 0; i < 200 && status < 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    int s = 0;
+    if (waitpid(pid, &s, WNOHANG) == pid) status = WIFEXITED(s) ? WEXITSTATUS(s) : 128 + WTERMSIG(s);
+    else kill(pid, SIGINT);
+  }
+  if (status < 0) status = finish(pid);
+  const std::string err = slurp(dir_ / "bg_err.txt");
+  EXPECT_EQ(status, 128 + SIGINT) << err;
+  EXPECT_NE(err.find("at once"), std::string::npos) << err;
+  EXPECT_TRUE(slurp(dir_ / "keep.exr") == "previous image") << "keep.exr was replaced";
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+TEST_F(RenderControlTest, TimeLimitWritesTheSamplesReached) {
+  Result r = run("-width 16 -height 16 -spp 16000000 --time-limit 1.5 -out t.exr");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("time limit"), std::string::npos) << r.err;
+  hf::Image img = hf::readImage((dir_ / "t.exr").string());
+  const std::string* partial = attribute(img, "hydra_fourier:partial");
+  ASSERT_NE(partial, nullptr);
+  EXPECT_NE(partial->find("time limit"), std::string::npos) << *partial;
+  const long spp = std::atol(attribute(img, "hydra_fourier:spp")->c_str());
+  EXPECT_GT(spp, 0);
+  EXPECT_NE(r.out.find("(16 x 16, " + std::to_string(spp) + " spp)"), std::string::npos) << r.out;
+  // A render that finishes within its limit is complete.
+  r = run("-width 8 -height 8 -spp 4 --time-limit 1000 -out done.exr");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(*attribute(hf::readImage((dir_ / "done.exr").string()), "hydra_fourier:partial"), "no");
+}
+
+// Checkpoints are written between passes (an interval of 1 ms: after every pass) with the
+// coefficient EXR, and the final files are complete.
+TEST_F(RenderControlTest, CheckpointsBetweenPasses) {
+  Result r = run("-in " + kScene2 + " -integrator fourier -D write_coefficients=true -width 16 -height 8 -spp 40 "
+                 "--checkpoint 0.001 -out c.exr");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("checkpoint: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" spp -> c.exr"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("checkpoints  "), std::string::npos) << r.out;
+  EXPECT_EQ(*attribute(hf::readImage((dir_ / "c.exr").string()), "hydra_fourier:partial"), "no");
+  EXPECT_EQ(*attribute(hf::readImage((dir_ / "c.coeffs.exr").string()), "hydra_fourier:spp"), "40");
+}
+
+// The memory estimate refuses before allocating, naming the estimate and what dominates it; no file.
+TEST_F(RenderControlTest, MemoryEstimateRefusesTooLargeRenders) {
+  Result r = run("-integrator fourier -D coefficients=32 -width 4096 -height 4096 --max-memory 256M -out big.exr");
+  EXPECT_EQ(r.status, 1) << r.err;
+  for (const char* s : {"estimated", "256.0 MiB", "--max-memory", "framebuffer 4096x4096 x 32 coefficients", "GiB"})
+    EXPECT_NE(r.err.find(s), std::string::npos) << s << " in " << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "big.exr"));
+  // Under an address-space limit (ulimit -v), without --max-memory.
+  const std::string cmd = "cd " + quote(dir_.string()) + " && ulimit -v 1500000 && " + quote(kExe) +
+                          " -width 16384 -height 16384 -out big.exr 2>err.txt";
+  int s = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(s) && WEXITSTATUS(s) == 1) << slurp(dir_ / "err.txt");
+  EXPECT_NE(slurp(dir_ / "err.txt").find("RLIMIT_AS"), std::string::npos) << slurp(dir_ / "err.txt");
+  EXPECT_FALSE(fs::exists(dir_ / "big.exr"));
+  // What fits renders.
+  EXPECT_EQ(run("-width 16 -height 16 -spp 1 --max-memory 1G --quiet -out ok.exr").status, 0);
+}
