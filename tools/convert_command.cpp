@@ -44,10 +44,15 @@ struct ConvertCommand : Command {
                    color.c_str());
       return 2;
     }
-    fourier::CoeffFramebuffer fb = readCoefficientImage(in);
+    CoefficientImage ci = readCoefficientExr(in);
+    const fourier::CoeffFramebuffer& fb = ci.fb;
     ParamSet none;
     FourierSetup setup(none);
     Image img = setup.framebufferToRGB(fb, parseColorMethod(color), 1.0f);
+    // The render's description (scene, samples, partial state) goes along, with the method used.
+    for (const auto& kv : ci.attributes)
+      if (kv.first.rfind("hydra_fourier:", 0) == 0 && kv.first != "hydra_fourier:film") img.attributes.push_back(kv);
+    img.attributes.emplace_back("hydra_fourier:color", color + " (hydra-fourier convert " + in + ")");
     writeImage(out, img, gamma);
     std::printf("%s: %dx%d, M+1 = %d, colour by %s -> %s\n", in.c_str(), fb.width(), fb.height(), fb.size(),
                 color.c_str(), out.c_str());
