@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "opacity.h"
+
 namespace hf {
 
 static void embreeError(void*, RTCError code, const char* str) {
@@ -41,6 +43,20 @@ Accel::Accel(const Scene& scene) {
     g.material.resize(m.triangleCount());
     for (size_t t = 0; t < m.triangleCount(); ++t)
       g.material[t] = scene.resolveMaterial(inst, t < m.materialIds.size() ? m.materialIds[t] : 0u);
+    for (size_t t = 0; t < m.triangleCount(); ++t) {
+      const int mi = g.material[t];
+      if (mi < 0 || mi >= int(scene.materials.size()) || !scene.materials[mi]) continue;
+      const Material& mat = *scene.materials[mi];
+      const OpacityMask* om = mat.opacity();
+      if (om && !om->alwaysOpaque()) {
+        if (g.opacity.empty()) g.opacity.assign(m.triangleCount(), nullptr);
+        g.opacity[t] = om;
+      }
+      if (mat.normalPerturbation()) {
+        if (g.derivatives.empty()) g.derivatives.assign(m.triangleCount(), false);
+        g.derivatives[t] = true;
+      }
+    }
     g.light = inst.light;
     g.lightTriangleOffset = inst.lightTriangleOffset;
     if (inst.light >= 0) lightHasMesh[inst.light] = true;
@@ -80,6 +96,11 @@ Accel::Accel(const Scene& scene) {
     for (size_t i = 0; i < g.idx.size(); ++i) {
       if (g.idx[i] >= g.P.size()) fail("mesh index out of range while building geometry");
       ib[i] = g.idx[i];
+    }
+    if (!g.opacity.empty()) {
+      rtcSetGeometryUserData(geom, &g);  // geoms_ is not resized after this loop
+      rtcSetGeometryIntersectFilterFunction(geom, &Accel::intersectFilter);
+      rtcSetGeometryOccludedFilterFunction(geom, &Accel::occludedFilter);
     }
     rtcCommitGeometry(geom);
     unsigned id = rtcAttachGeometry(scene_, geom);
@@ -141,10 +162,18 @@ bool Accel::intersect(const Ray& ray, SurfaceHit& hit) const {
     hit.ns = ng;
   }
   hit.ng = ng;
-  if (!g.UV.empty())
-    hit.uv = g.UV[i0] * w + g.UV[i1] * u + g.UV[i2] * v;
-  else
-    hit.uv = {u, v};
+  hit.uv = g.uvAt(prim, u, v);
+  hit.dpdu = hit.dpdv = Vec3(0);
+  if (!g.derivatives.empty() && g.derivatives[prim] && !g.UV.empty()) {
+    const Vec3 e1 = g.P[i1] - g.P[i0], e2 = g.P[i2] - g.P[i0];
+    const Vec2 d1 = g.UV[i1] - g.UV[i0], d2 = g.UV[i2] - g.UV[i0];
+    const float det = d1.x * d2.y - d1.y * d2.x;
+    if (std::abs(det) > 1e-20f && std::isfinite(det)) {
+      const float r = 1.0f / det;
+      hit.dpdu = (e1 * d2.y - e2 * d1.y) * r;
+      hit.dpdv = (e2 * d1.x - e1 * d2.x) * r;
+    }
+  }
   if (!g.T.empty())
     hit.tangent = g.T[i0] * w + g.T[i1] * u + g.T[i2] * v;
   else
@@ -156,6 +185,44 @@ bool Accel::intersect(const Ray& ray, SurfaceHit& hit) const {
   hit.primitive = int(prim);
   return true;
 }
+
+Vec2 Accel::Geom::uvAt(unsigned prim, float u, float v) const {
+  if (UV.empty()) return {u, v};
+  const uint32_t i0 = idx[3 * prim], i1 = idx[3 * prim + 1], i2 = idx[3 * prim + 2];
+  return UV[i0] * (1 - u - v) + UV[i1] * u + UV[i2] * v;
+}
+
+// Opacity filters: a candidate hit that the triangle's mask does not block is rejected (valid = 0)
+// and Embree continues to the next candidate. The uniform number of stochastic masks is a hash of
+// the ray and the candidate (opacity.h).
+namespace {
+template <class GeomT>
+void opacityFilter(const RTCFilterFunctionNArguments* args, bool shadow) {
+  const GeomT* g = static_cast<const GeomT*>(args->geometryUserPtr);
+  const unsigned N = args->N;
+  for (unsigned i = 0; i < N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned prim = RTCHitN_primID(args->hit, N, i);
+    const OpacityMask* m = prim < g->opacity.size() ? g->opacity[prim] : nullptr;
+    if (!m) continue;
+    if (shadow && !m->shadows) {
+      args->valid[i] = 0;
+      continue;
+    }
+    const Vec2 uv = g->uvAt(prim, RTCHitN_u(args->hit, N, i), RTCHitN_v(args->hit, N, i));
+    float r = 0;
+    if (m->mode == OpacityMask::Mode::Stochastic) {
+      const Vec3 o(RTCRayN_org_x(args->ray, N, i), RTCRayN_org_y(args->ray, N, i), RTCRayN_org_z(args->ray, N, i));
+      const Vec3 d(RTCRayN_dir_x(args->ray, N, i), RTCRayN_dir_y(args->ray, N, i), RTCRayN_dir_z(args->ray, N, i));
+      r = opacityHash(o, d, RTCHitN_geomID(args->hit, N, i), prim);
+    }
+    if (!m->blocks(uv, r)) args->valid[i] = 0;
+  }
+}
+}  // namespace
+
+void Accel::intersectFilter(const RTCFilterFunctionNArguments* args) { opacityFilter<Geom>(args, false); }
+void Accel::occludedFilter(const RTCFilterFunctionNArguments* args) { opacityFilter<Geom>(args, true); }
 
 bool Accel::occluded(const Ray& ray) const {
   RTCIntersectContext ctx;

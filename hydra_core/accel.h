@@ -19,6 +19,7 @@ struct SurfaceHit {
   Vec3 p, ng, ns;
   Vec2 uv;
   Vec3 tangent;
+  Vec3 dpdu, dpdv;    // world dp/du, dp/dv; only for materials with a normal perturbation, else 0
   int material = -1;  // index into Scene::materials (-1: none = black)
   int light = -1;     // index into Scene::lights if this surface emits
   int lightTriangle = -1;  // triangle index within that light's triangle list
@@ -47,7 +48,12 @@ class Accel {
     std::vector<int> material;  // per triangle
     int light = -1;
     int lightTriangleOffset = 0;  // first triangle of this instance in the light's triangle list
+    std::vector<const OpacityMask*> opacity;  // per triangle (nullptr: opaque); empty if none has one
+    std::vector<bool> derivatives;            // per triangle: compute dpdu/dpdv; empty if none needs them
+    Vec2 uvAt(unsigned prim, float u, float v) const;
   };
+  static void intersectFilter(const RTCFilterFunctionNArguments* args);
+  static void occludedFilter(const RTCFilterFunctionNArguments* args);
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   std::vector<Geom> geoms_;

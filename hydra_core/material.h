@@ -25,7 +25,13 @@ struct ShadingContext {
   Frame frame;   // shading frame, frame.n = ns
   Vec2 uv;       // texture coordinates
   int triangle = -1;
+  // dp/du, dp/dv of the triangle in world space (the uv tangent frame of bump and normal maps,
+  // shading_normal.h); filled only for surfaces whose material has a normal perturbation, else 0.
+  Vec3 dpdu, dpdv;
 };
+
+struct OpacityMask;          // opacity.h: cut-out opacity evaluated by the ray tracer
+class NormalPerturbation;    // shading_normal.h: bump / normal map applied before shading
 
 enum BSDFFlags : uint32_t {
   kReflection = 1u,
@@ -62,6 +68,12 @@ class Material {
   // Emission defined by the material itself (hydra_material <emission>), or nullptr. The surface's
   // radiance is provided by the area light tied to the mesh; this only exposes the parameter.
   virtual const SpectralParam* emission() const { return nullptr; }
+  // Cut-out opacity (alpha test) honoured by camera, bounce and shadow rays (opacity.h), or nullptr
+  // for an opaque surface. Asked once when the acceleration structure is built.
+  virtual const OpacityMask* opacity() const { return nullptr; }
+  // Shading-normal perturbation (bump / normal map, shading_normal.h) that the path tracer applies
+  // to the ShadingContext before sample/eval/pdf, or nullptr.
+  virtual const NormalPerturbation* normalPerturbation() const { return nullptr; }
 };
 
 class Scene;
@@ -87,6 +99,13 @@ class MaterialInput {
   // <spectrum id type="ref"/> (replaces the value in spectral modes; the value is kept as its
   // RGB stand-in) and optional <texture id type="texref" .../> (multiplies).
   virtual SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) = 0;
+  // The texture of <path><texture .../></path> (or of <path> itself when it is a <texture>), decoded
+  // with `gamma` instead of its input_gamma when gamma > 0; false when there is none. The default
+  // implementation knows no textures.
+  virtual bool getTexture(const std::string& path, TextureRef& out, float gamma = 0.0f) {
+    (void)path, (void)out, (void)gamma;
+    return false;
+  }
   // A reference to another material by id attribute of the child (blend: "bsdf_1").
   virtual const Material* getMaterial(const std::string& path) = 0;
   // A recognised feature that this plugin does not implement: a located warning (at `path`'s
