@@ -156,7 +156,8 @@ class ElementReader {
   std::string readAttr(const std::string& path, const std::string& attr, const std::string& def);
   SpectralParam readSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage);
   std::shared_ptr<const Texture> readTexture(const std::string& path);
-  TextureRef textureRef(pugi::xml_node tex);
+  TextureRef textureRef(pugi::xml_node tex, float gammaOverride = 0.0f);
+  bool readTextureRef(const std::string& path, TextureRef& out, float gammaOverride);
   // Fails on the first element below root that nothing read.
   void finish(const std::string& what) const;
 
@@ -342,12 +343,13 @@ std::string ElementReader::readAttr(const std::string& path, const std::string& 
   return a ? std::string(a.value()) : def;
 }
 
-TextureRef ElementReader::textureRef(pugi::xml_node t) {
+TextureRef ElementReader::textureRef(pugi::xml_node t, float gammaOverride) {
   SourceLoc loc = L_.x.loc(t);
   TextureRef r;
   int id = L_.intAttr(t, "id", " (a texture id of textures_lib)");
   if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = toFloat(g.value(), loc, "input_gamma");
   if (!(r.inputGamma > 0)) fail(loc, "input_gamma must be positive");
+  if (gammaOverride > 0) r.inputGamma = gammaOverride;
   r.texture = L_.texture(id, r.inputGamma, loc);
   r.spectral = L_.textures.at(id).spectral;
   if (pugi::xml_attribute m = t.attribute("matrix")) {
@@ -419,6 +421,18 @@ std::shared_ptr<const Texture> ElementReader::readTexture(const std::string& pat
   return textureRef(t).texture;
 }
 
+bool ElementReader::readTextureRef(const std::string& path, TextureRef& out, float gammaOverride) {
+  read_.push_back(path + "/texture");
+  pugi::xml_node n = find(path);
+  if (!n) return false;
+  markUsed(n);
+  pugi::xml_node t = n.name() == std::string("texture") ? n : n.child("texture");
+  if (!t) return false;
+  markSubtree(t);
+  out = textureRef(t, gammaOverride);
+  return true;
+}
+
 void ElementReader::finish(const std::string& what) const {
   // Depth-first: report the first (outermost) unread element.
   std::vector<std::pair<pugi::xml_node, std::string>> stack;
@@ -462,6 +476,9 @@ class MaterialInputImpl : public MaterialInput, public ElementReader {
   }
   SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) override {
     return readSpectral(path, def, usage);
+  }
+  bool getTexture(const std::string& path, TextureRef& out, float gamma) override {
+    return readTextureRef(path, out, gamma);
   }
   const Material* getMaterial(const std::string& path) override {
     read_.push_back(path + "@id");

@@ -34,6 +34,7 @@
 #include "integrator.h"
 #include "sampler.h"
 #include "scene.h"
+#include "shading_normal.h"
 
 namespace hf {
 
@@ -117,6 +118,8 @@ class PathTracer {
     sc.ns = h.ns;
     sc.uv = h.uv;
     sc.triangle = h.primitive;
+    sc.dpdu = h.dpdu;
+    sc.dpdv = h.dpdv;
     sc.frame = (h.tangent.x != 0 || h.tangent.y != 0 || h.tangent.z != 0) ? Frame::fromNormalTangent(h.ns, h.tangent)
                                                                          : Frame::fromNormal(h.ns);
   }
@@ -194,6 +197,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
     const Material& mat = *scene_.materials[hit.material];
     ShadingContext sc;
     makeContext(hit, sc);
+    applyNormalPerturbation(mat, sc);  // bump / normal map (shading_normal.h)
     const uint32_t mflags = mat.flags();
 
     // Next-event estimation.
