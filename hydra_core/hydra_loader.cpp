@@ -1,7 +1,10 @@
 // Hydra XML scene loader. Structure: parse the XML once (as a fragment: top-level siblings with no
 // root element, or inside a <root> wrapper), index every library by id, then build in dependency
-// order: spectra, textures, meshes, materials (plugins, on demand for references), scene instances,
-// lights (plugins, one per instance_light), camera, render settings.
+// order: spectra, meshes, scene instances, the materials the instances use (plugins; referenced
+// materials on demand), lights (plugins, one per instance_light), camera, render settings.
+// Textures are read when a material or light first references them. Library entries that nothing
+// references (textures, procedural textures, materials) are skipped without loading them; a
+// recognised feature that is not implemented is a located warning (diagnostics.h).
 #include "hydra_loader.h"
 
 #include <pugixml.hpp>
@@ -134,9 +137,13 @@ void parseXml(XmlDoc& x) {
 // ---------------------------------------------------------------------------------------------
 // Loader state
 
+// One textures_lib entry. Nothing is read from disk until a material or light references it
+// (Loader::texture): unused entries are skipped without loading.
 struct TexEntry {
   pugi::xml_node node;
   std::string path;
+  bool procedural = false;  // type="proc": <code file="...c" loc="data/proctex_N.c"/>
+  bool prepared = false;    // spectral detection / spectral_bands loading done
   std::map<float, std::shared_ptr<const Texture>> byGamma;
   std::shared_ptr<const SpectralTexture> spectral;  // spectral EXR / spectral_bands entries
 };
@@ -234,14 +241,19 @@ struct Loader {
                       (spectra.empty() ? std::string(" (no spectra defined)") : ""));
     return it->second;
   }
+  TexEntry& textureEntry(int id, const SourceLoc& where);
+  void prepareTexture(int id, TexEntry& e);
   std::shared_ptr<const Texture> texture(int id, float gamma, const SourceLoc& where);
+  TextureRef proceduralRef(int id, pugi::xml_node texref);
 
   void loadSpectra();
-  void loadTextures();
+  void indexTextures();
   void loadMeshes();
   void loadMaterials();
+  int materialIndex(int id, const SourceLoc& where);
   const Material* material(int id, const SourceLoc& where);
   void buildMaterial(int index);
+  std::set<int> usedMaterialIds;  // after remaps, from the instances' meshes (loadScene)
   void loadScene();
   void loadCamera();
   void loadRender();
@@ -346,6 +358,7 @@ TextureRef ElementReader::textureRef(pugi::xml_node t) {
   SourceLoc loc = L_.x.loc(t);
   TextureRef r;
   int id = L_.intAttr(t, "id", " (a texture id of textures_lib)");
+  if (L_.textureEntry(id, loc).procedural) return L_.proceduralRef(id, t);
   if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = toFloat(g.value(), loc, "input_gamma");
   if (!(r.inputGamma > 0)) fail(loc, "input_gamma must be positive");
   r.texture = L_.texture(id, r.inputGamma, loc);
@@ -575,12 +588,63 @@ void Loader::loadSpectra() {
   }
 }
 
-std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const SourceLoc& where) {
+TexEntry& Loader::textureEntry(int id, const SourceLoc& where) {
   auto it = textures.find(id);
   if (it == textures.end())
     fail(where, "texture id " + std::to_string(id) + " is not in textures_lib" +
                     (textures.empty() ? std::string(" (no textures defined)") : ""));
-  TexEntry& e = it->second;
+  return it->second;
+}
+
+// First reference to an image entry: spectral_bands folders are loaded, a multispectral EXR
+// (S0.<λ>nm channels) is recognised as spectral whether or not type="spectral" says so.
+void Loader::prepareTexture(int id, TexEntry& e) {
+  if (e.prepared) return;
+  e.prepared = true;
+  pugi::xml_node n = e.node;
+  const std::string type = n.attribute("type").value();
+  std::string loc = n.attribute("loc").value();
+  if (isBlank(loc.c_str())) loc = n.attribute("path").value();
+  if (type == "spectral_bands") {
+    // docs/SPECTRAL_TEXTURES.md: loc = a folder of per-band images named by wavelength, or
+    // <band lambda="..." loc="..."/> children (relative to loc when given, else to the scene).
+    const std::string dirPath = isBlank(loc.c_str()) ? std::string() : resolve(loc);
+    std::vector<SpectralBandFile> files;
+    bool anyBand = false;
+    for (auto b : n.children("band")) {
+      anyBand = true;
+      std::string bl = b.attribute("loc").value();
+      if (isBlank(bl.c_str())) fail(x.loc(b), "<band> needs a 'loc' attribute (an image file)");
+      if (!b.attribute("lambda")) fail(x.loc(b), "<band> needs a 'lambda' attribute (nm)");
+      const float l = toFloat(b.attribute("lambda").value(), x.loc(b), "band lambda");
+      fs::path bp(bl);
+      files.push_back({l, bp.is_absolute() || dirPath.empty() ? resolve(bl) : (fs::path(dirPath) / bp).lexically_normal().string()});
+    }
+    if (!anyBand) {
+      if (dirPath.empty()) fail(x.loc(n), "spectral_bands <texture> needs a 'loc' folder or <band lambda loc/> children");
+      files = listSpectralBandFolder(dirPath, x.loc(n));
+    }
+    float gamma = 1.0f;
+    if (pugi::xml_attribute g = n.attribute("input_gamma")) gamma = toFloat(g.value(), x.loc(n), "input_gamma");
+    const std::string name = isBlank(n.attribute("name").value()) ? (dirPath.empty() ? "spectral_bands " + std::to_string(id) : dirPath)
+                                                                  : std::string(n.attribute("name").value());
+    e.path = dirPath;
+    e.spectral = loadSpectralBands(std::move(files), gamma, name, x.loc(n));
+    return;
+  }
+  std::string ext = fs::path(e.path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  const bool onDisk = !inVfs(e.path, nullptr) && existsOnDisk(e.path);
+  if (type == "spectral" || (ext == ".exr" && onDisk && hasSpectralChannels(e.path))) {
+    if (!onDisk) fail(x.loc(n), "spectral texture file '" + e.path + "' not found (spectral textures are read from disk)");
+    e.spectral = loadSpectralEXR(e.path, x.loc(n));
+  }
+}
+
+std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const SourceLoc& where) {
+  TexEntry& e = textureEntry(id, where);
+  if (e.procedural) fail(where, "texture id " + std::to_string(id) + " is a procedural texture (type=\"proc\"); it cannot be used here");
+  prepareTexture(id, e);
   auto g = e.byGamma.find(gamma);
   if (g != e.byGamma.end()) return g->second;
   if (e.spectral) {
@@ -634,55 +698,41 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
   return t;
 }
 
-void Loader::loadTextures() {
+// Procedural textures (type="proc"): the exporter writes its C source beside the scene
+// (<code file="...falloff.c" loc="data/proctex_N.c">). It is never executed.
+TextureRef Loader::proceduralRef(int id, pugi::xml_node texref) {
+  TexEntry& e = textures.at(id);
+  pugi::xml_node code = e.node.child("code");
+  std::string file = code.attribute("file").value();
+  std::string base = fs::path(file).filename().string();
+  if (base.empty()) base = e.node.attribute("name").value();
+  diag.unsupported(x.loc(texref), "procedural texture " + base,
+                   "procedural texture '" + base + "' (textures_lib id " + std::to_string(id) + ", line " +
+                       std::to_string(x.loc(e.node).line) +
+                       ") is not implemented; the parameter is rendered untextured (its own value)");
+  return TextureRef{};
+}
+
+// Indexes textures_lib: structural checks only; files are read on first reference.
+void Loader::indexTextures() {
   for (auto& [id, n] : textureNodes) {
-    std::string loc = n.attribute("loc").value();
-    if (isBlank(loc.c_str())) loc = n.attribute("path").value();
+    TexEntry e;
+    e.node = n;
     const std::string type = n.attribute("type").value();
-    if (type == "spectral_bands") {
-      // docs/SPECTRAL_TEXTURES.md: loc = a folder of per-band images named by wavelength, or
-      // <band lambda="..." loc="..."/> children (relative to loc when given, else to the scene).
-      const std::string dirPath = isBlank(loc.c_str()) ? std::string() : resolve(loc);
-      std::vector<SpectralBandFile> files;
-      bool anyBand = false;
-      for (auto b : n.children("band")) {
-        anyBand = true;
-        std::string bl = b.attribute("loc").value();
-        if (isBlank(bl.c_str())) fail(x.loc(b), "<band> needs a 'loc' attribute (an image file)");
-        if (!b.attribute("lambda")) fail(x.loc(b), "<band> needs a 'lambda' attribute (nm)");
-        const float l = toFloat(b.attribute("lambda").value(), x.loc(b), "band lambda");
-        fs::path bp(bl);
-        files.push_back({l, bp.is_absolute() || dirPath.empty() ? resolve(bl) : (fs::path(dirPath) / bp).lexically_normal().string()});
-      }
-      if (!anyBand) {
-        if (dirPath.empty()) fail(x.loc(n), "spectral_bands <texture> needs a 'loc' folder or <band lambda loc/> children");
-        files = listSpectralBandFolder(dirPath, x.loc(n));
-      }
-      float gamma = 1.0f;
-      if (pugi::xml_attribute g = n.attribute("input_gamma")) gamma = toFloat(g.value(), x.loc(n), "input_gamma");
-      const std::string name = isBlank(n.attribute("name").value()) ? (dirPath.empty() ? "spectral_bands " + std::to_string(id) : dirPath)
-                                                                   : std::string(n.attribute("name").value());
-      TexEntry e{n, dirPath, {}, nullptr};
-      e.spectral = loadSpectralBands(std::move(files), gamma, name, x.loc(n));
+    if (type == "proc") {
+      e.procedural = true;
       textures[id] = std::move(e);
       continue;
     }
-    if (isBlank(loc.c_str())) fail(x.loc(n), "<texture> needs a 'loc' attribute");
-    TexEntry e{n, resolve(loc), {}, nullptr};
-    std::string ext = fs::path(e.path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    // Other type values (none in HydraAPI's image entries) keep the previous behaviour: an image.
-    // A multispectral EXR (S0.<λ>nm channels) is spectral whether or not type="spectral" says so.
-    const bool onDisk = !inVfs(e.path, nullptr) && existsOnDisk(e.path);
-    if (type == "spectral" || (ext == ".exr" && onDisk && hasSpectralChannels(e.path))) {
-      if (!onDisk) fail(x.loc(n), "spectral texture file '" + e.path + "' not found (spectral textures are read from disk)");
-      e.spectral = loadSpectralEXR(e.path, x.loc(n));
+    std::string loc = n.attribute("loc").value();
+    if (isBlank(loc.c_str())) loc = n.attribute("path").value();
+    if (type != "spectral_bands") {
+      // Other type values (none in HydraAPI's image entries) keep the previous behaviour: an image.
+      if (isBlank(loc.c_str())) fail(x.loc(n), "<texture> needs a 'loc' attribute");
+      e.path = resolve(loc);
     }
     textures[id] = std::move(e);
   }
-  // Load every texture once (default gamma 2.2, as TextureRef) so that missing or broken files are
-  // reported even when nothing references them; other gammas are loaded on demand.
-  for (auto& [id, e] : textures) texture(id, TextureRef{}.inputGamma, x.loc(e.node));
 }
 
 void Loader::loadMeshes() {
@@ -706,25 +756,36 @@ void Loader::loadMeshes() {
   }
 }
 
+// Materials that the instances use (after remaps) are built, in id order; materials they reference
+// (blend children) on demand. Unused materials_lib entries are skipped without reading them.
 void Loader::loadMaterials() {
-  int index = 0;
-  for (auto& [id, n] : materialNodes) {
-    scene->materialIndexById[id] = index++;
-    scene->materialNames.push_back(n.attribute("name").value());
-    materialByIndex.push_back(n);
-  }
+  for (int id : usedMaterialIds) materialIndex(id, x.loc(materialNodes.at(id)));
   if (!opt.buildMaterials) return;
-  scene->materials.resize(materialByIndex.size());
-  materialState.assign(materialByIndex.size(), 0);
-  for (int i = 0; i < int(materialByIndex.size()); ++i) buildMaterial(i);
+  for (int i = 0; i < int(materialByIndex.size()); ++i) buildMaterial(i);  // may append referenced ones
+}
+
+// The Scene::materials index of materials_lib id `id`, assigned on first use.
+int Loader::materialIndex(int id, const SourceLoc& where) {
+  auto it = scene->materialIndexById.find(id);
+  if (it != scene->materialIndexById.end()) return it->second;
+  auto n = materialNodes.find(id);
+  if (n == materialNodes.end()) fail(where, "material id " + std::to_string(id) + " is not in materials_lib");
+  const int index = int(materialByIndex.size());
+  scene->materialIndexById[id] = index;
+  scene->materialNames.push_back(n->second.attribute("name").value());
+  materialByIndex.push_back(n->second);
+  if (opt.buildMaterials) {
+    scene->materials.emplace_back();
+    materialState.push_back(0);
+  }
+  return index;
 }
 
 const Material* Loader::material(int id, const SourceLoc& where) {
-  auto it = scene->materialIndexById.find(id);
-  if (it == scene->materialIndexById.end()) fail(where, "material id " + std::to_string(id) + " is not in materials_lib");
-  if (materialState[it->second] == 1) fail(where, "material id " + std::to_string(id) + " references itself (cycle)");
-  buildMaterial(it->second);
-  return scene->materials[it->second].get();
+  const int index = materialIndex(id, where);
+  if (materialState[index] == 1) fail(where, "material id " + std::to_string(id) + " references itself (cycle)");
+  buildMaterial(index);
+  return scene->materials[index].get();
 }
 
 void Loader::buildMaterial(int index) {
@@ -770,7 +831,7 @@ void Loader::loadScene() {
       std::map<int, int> m;
       for (size_t i = 0; i < v.size(); i += 2) {
         int to = int(v[i + 1]);
-        if (!scene->materialIndexById.count(to))
+        if (!materialNodes.count(to))
           fail(x.loc(r), "remap_list " + std::to_string(id) + " maps to material id " + std::to_string(to) + " which is not in materials_lib");
         m[int(v[i])] = to;
       }
@@ -826,10 +887,11 @@ void Loader::loadScene() {
       if (id == 0xFFFFFFFFu) continue;
       auto r = inst.remap.find(int(id));
       int to = r == inst.remap.end() ? int(id) : r->second;
-      if (!scene->materialIndexById.count(to))
+      if (!materialNodes.count(to))
         fail(loc, "mesh '" + scene->meshes[inst.mesh].name + "' (id " + std::to_string(meshId) + ") uses material id " +
                       std::to_string(to) + (r == inst.remap.end() ? "" : " (after remap_list " + std::to_string(rmap) + ")") +
                       " which is not in materials_lib");
+      usedMaterialIds.insert(to);
     }
     scene->instances.push_back(std::move(inst));
   }
@@ -972,10 +1034,10 @@ std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions
   L.indexLib("lights_lib", "light", L.lightNodes);
 
   L.loadSpectra();
-  L.loadTextures();
+  L.indexTextures();
   L.loadMeshes();
-  L.loadMaterials();
   L.loadScene();
+  L.loadMaterials();
   L.buildLights();
   L.loadCamera();
   L.loadRender();

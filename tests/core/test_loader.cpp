@@ -351,8 +351,8 @@ TEST_F(LoaderTest, TexturesImage4ubAndTexref) {
   EXPECT_NEAR(r.texture->texel(0, 0).x, 1.0f, 1e-6f);
   EXPECT_NEAR(r.texture->texel(1, 0).y, 1.0f, 1e-6f);
   EXPECT_NEAR(r.texture->texel(1, 0).w, 128 / 255.0f, 1e-6f);
-  // Loaded once at the default gamma (validation) and once at gamma 1 for the reference.
-  EXPECT_EQ(s->textures.size(), 2u);
+  // Loaded once, at the gamma of its only reference.
+  EXPECT_EQ(s->textures.size(), 1u);
 }
 
 TEST_F(LoaderTest, VisibleLightMeshTiedToLight) {
@@ -482,6 +482,9 @@ TEST_F(LoaderTest, MissingFiles) {
     SceneText t;
     t.textures = R"(<textures_lib>
       <texture id="0" name="x" loc="missing.image4ub" offset="8"/></textures_lib>)";
+    EXPECT_EQ(vfs.error(t.str()), "");  // unused: never read
+    t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat">
+      <reflectance val="1"><texture id="0" type="texref"/></reflectance></material></materials_lib>)";
     expectError(vfs, t.str(), {"missing.image4ub' not found", "missing.image4ub"});
   }
   EXPECT_THROW(loadHydraScene("/definitely/not/here.xml", {}), Error);
@@ -576,6 +579,90 @@ TEST_F(LoaderTest, DuplicateIds) {
   t.materials = R"(<materials_lib><material id="0" name="a" type="loader_test_mat"/>
       <material id="0" name="b" type="loader_test_mat"/></materials_lib>)";
   expectError(vfs, t.str(), {"duplicate material id 0", "name=\"b\""});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Leniency: unused library entries are skipped; recognised-but-unimplemented features warn
+// (errors under strict); malformed input stays an error.
+
+// A procedural texture entry as the 3ds Max exporter writes one (the .c file is never read).
+std::string procTexture(int id, const std::string& cfile) {
+  return "<texture id=\"" + std::to_string(id) + "\" name=\"p\" type=\"proc\">\n"
+         "  <code file=\"c:/[Hydra]/pluginFiles/ProceduralTextures/" + cfile + "\" main=\"main\" loc=\"data/proctex_0000" +
+         std::to_string(id) + ".c\">\n"
+         "    <generated><arg id=\"0\" type=\"float\" name=\"x\" size=\"1\" wsize=\"1\" woffset=\"0\"/><return type=\"float4\"/>"
+         "</generated>\n  </code>\n</texture>\n";
+}
+
+TEST_F(LoaderTest, UnusedLibraryEntriesAreSkippedWithoutWarnings) {
+  SceneText t;
+  t.textures = "<textures_lib>\n" + procTexture(1, "falloff.c") + procTexture(2, "some_unknown_noise.c") +
+               R"(<texture id="3" name="gone" loc="data/not_there.image4ub" offset="8"/></textures_lib>)";
+  t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat"><reflectance val="0.5"/></material>
+      <material id="5" name="unused" type="hydra_material"><reflectivity><no_such_thing val="1"/></reflectivity>
+        <diffuse><color val="1 1 1"><texture id="2" type="texref_proc"/></color></diffuse></material>
+      <material id="6" name="unused2" type="a_type_nobody_registered"/></materials_lib>)";
+  auto s = vfs.load(t.str());
+  EXPECT_TRUE(s->warnings.empty()) << s->warnings.front().str();
+  ASSERT_EQ(s->materials.size(), 1u);
+  EXPECT_EQ(s->materialNames, (std::vector<std::string>{"m0"}));
+  EXPECT_EQ(s->materialIndexById.count(5), 0u);
+  EXPECT_TRUE(s->textures.empty());
+  // Strict changes nothing for unused entries.
+  LoadOptions strict = vfs.options();
+  strict.strict = true;
+  EXPECT_NO_THROW(loadHydraScene("vfs/scene.xml", strict));
+}
+
+TEST_F(LoaderTest, UsedUnsupportedProceduralTextureWarnsOnceAndFailsUnderStrict) {
+  SceneText t;
+  t.textures = "<textures_lib>\n" + procTexture(2, "some_unknown_noise.c") + "</textures_lib>";
+  vfs.files["vfs/quad.vsgf"] = writeVsgf(test::quadMesh(0, 1));
+  t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat"><reflectance val="0.5 0.5 0.5">
+        <texture id="2" type="texref_proc"><arg id="0" name="x" type="float" size="1" val="1"/></texture>
+      </reflectance></material>
+      <material id="1" name="m1" type="loader_test_mat"><reflectance val="0.5">
+        <texture id="2" type="texref_proc"><arg id="0" name="x" type="float" size="1" val="2"/></texture>
+      </reflectance></material></materials_lib>)";
+  const std::string xml = t.str();
+  auto s = vfs.load(xml);
+  ASSERT_EQ(s->warnings.size(), 2u);  // two references, one kind: summarised as one line
+  const Warning& w = s->warnings[0];
+  EXPECT_EQ(w.loc.file, "vfs/scene.xml");
+  EXPECT_EQ(w.loc.line, lineOf(xml, "<texture id=\"2\" type=\"texref_proc\">"));
+  EXPECT_NE(w.message.find("some_unknown_noise.c"), std::string::npos) << w.message;
+  EXPECT_NE(w.message.find("untextured"), std::string::npos) << w.message;  // what is done instead
+  auto lines = summarizeWarnings(s->warnings);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].rfind("vfs/scene.xml:" + std::to_string(w.loc.line) + ": warning: ", 0), 0u) << lines[0];
+  // The parameter keeps its own value (no texture).
+  auto* m = dynamic_cast<const LoaderTestMaterial*>(s->materials[0].get());
+  ASSERT_TRUE(m);
+  EXPECT_FALSE(m->refl.hasTexture());
+  // --strict: the same text as an error.
+  LoadOptions strict = vfs.options();
+  strict.strict = true;
+  try {
+    loadHydraScene("vfs/scene.xml", strict);
+    FAIL() << "no error under strict";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("vfs/scene.xml:" + std::to_string(w.loc.line) + ": ", 0), 0u) << msg;
+    EXPECT_NE(msg.find("some_unknown_noise.c"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("--strict"), std::string::npos) << msg;
+  }
+}
+
+TEST_F(LoaderTest, MisspelledParameterOfAUsedMaterialIsStillAnError) {
+  SceneText t;
+  t.textures = "<textures_lib>\n" + procTexture(1, "falloff.c") + "</textures_lib>";
+  t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat">
+      <reflectanse val="0.5"/></material></materials_lib>)";
+  expectError(vfs, t.str(), {"unknown parameter 'reflectanse' in material 'm0'", "<reflectanse"});
+  // A dangling texture id stays an error, also for a procedural reference.
+  t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat"><reflectance val="0.5">
+      <texture id="9" type="texref_proc"/></reflectance></material></materials_lib>)";
+  expectError(vfs, t.str(), {"texture id 9 is not in textures_lib", "<texture id=\"9\""});
 }
 
 TEST(LoaderDisk, RelativePathsAgainstFileFolderOrSceneDir) {

@@ -106,7 +106,7 @@ TEST(SpectralTexture, ExrAndBandFolderAndListLoad) {
   expectFixture(f, *b);
   // Through the loader: all three textures_lib forms.
   test::Vfs vfs;
-  vfs.files["vfs/quad.vsgf"] = writeVsgf(test::quadMesh());
+  vfs.files["vfs/quad.vsgf"] = writeVsgf(test::quadMesh(0, 1));
   std::string xml = R"(<textures_lib>
   <texture id="0" loc=")" + (f.dir / "tex.exr").string() + R"(" />
   <texture id="1" type="spectral_bands" loc=")" + (f.dir / "bands").string() + R"(/" />
@@ -118,9 +118,15 @@ TEST(SpectralTexture, ExrAndBandFolderAndListLoad) {
 <materials_lib>
   <material id="0" name="m" type="diffuse"><bsdf type="lambert" />
     <reflectance val="1"><texture id="2" type="texref" /></reflectance></material>
+  <material id="1" name="m1" type="diffuse"><bsdf type="lambert" />
+    <reflectance val="1"><texture id="1" type="texref" /></reflectance></material>
+  <material id="2" name="m2" type="diffuse"><bsdf type="lambert" />
+    <reflectance val="1"><texture id="0" type="texref" /></reflectance></material>
 </materials_lib>
 <geometry_lib><mesh id="0" name="q" type="vsgf" loc="quad.vsgf" /></geometry_lib>
-<scenes><scene id="0" name="s"><instance id="0" mesh_id="0" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1" /></scene></scenes>)";
+<scenes><scene id="0" name="s"><remap_lists><remap_list id="0" size="2" val="0 2" /></remap_lists>
+  <instance id="0" mesh_id="0" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1" />
+  <instance id="1" mesh_id="0" rmap_id="0" matrix="1 0 0 0 0 1 0 2 0 0 1 0 0 0 0 1" /></scene></scenes>)";
   QuietLog quiet;
   auto scene = vfs.load(xml);
   ASSERT_EQ(scene->textures.size(), 3u);  // the three sRGB images

@@ -36,6 +36,7 @@ bool skipIfMaterialsMissing(const std::string& path, std::string* why) {
 }
 
 struct Expected {
+  // materials and textures: those the scene uses (unused library entries are skipped)
   size_t meshes, instances, triangles, materials, lights, spectra, textures;
 };
 
@@ -70,7 +71,7 @@ void checkScene(const std::string& rel, const Expected& e, const std::vector<std
 }
 
 TEST(HydraCore3Scenes, SpectralCornellConductor) {  // needs diffuse, rough_conductor, hydra_material
-  checkScene("hydracore3/test_spectral/spectral_cornell_conductor.xml", {3, 3, 10 + 16384 + 2, 6, 1, 7, 1}, {"area"});
+  checkScene("hydracore3/test_spectral/spectral_cornell_conductor.xml", {3, 3, 10 + 16384 + 2, 5, 1, 7, 0}, {"area"});
 }
 
 TEST(HydraCore3Scenes, SpectralCornellLightTiedToMesh) {
@@ -100,15 +101,15 @@ TEST(HydraCore3Scenes, SpectralCornellLightTiedToMesh) {
 }
 
 TEST(HydraCore3Scenes, Test035Textured) {  // needs hydra_material
-  checkScene("hydracore3/test_035/statex_00001.xml", {3, 3, 12 + 10 + 2, 8, 2, 0, 2}, {"sky", "area"});
+  checkScene("hydracore3/test_035/statex_00001.xml", {3, 3, 12 + 10 + 2, 5, 2, 0, 1}, {"sky", "area"});
 }
 
 TEST(HydraCore3Scenes, Test035Motion) {
-  checkScene("hydracore3/test_035/motion_test.xml", {3, 3, 12 + 10 + 2, 7, 1, 0, 2}, {"area"});
+  checkScene("hydracore3/test_035/motion_test.xml", {3, 3, 12 + 10 + 2, 5, 1, 0, 1}, {"area"});
 }
 
 TEST(HydraCore3Scenes, Test228Ies) {  // needs hydra_material
-  checkScene("hydracore3/test_228/statex_00001.xml", {3, 3, 10 + 4096 + 4096, 2, 1, 0, 1}, {"point"});
+  checkScene("hydracore3/test_228/statex_00001.xml", {3, 3, 10 + 4096 + 4096, 1, 1, 0, 0}, {"point"});
   LoadOptions opt;
   opt.buildMaterials = false;
   auto s = loadHydraScene(kScenes + "/hydracore3/test_228/statex_00001.xml", opt);
@@ -153,7 +154,11 @@ TEST(AllScenes, LoadWithCountsFromTheirXml) {
     EXPECT_EQ(s->meshes.size(), doc.select_nodes("//geometry_lib/mesh").size());
     EXPECT_EQ(s->instances.size(), inst);
     EXPECT_EQ(s->triangleCount(), tris);
-    EXPECT_EQ(s->materials.size(), doc.select_nodes("//materials_lib/material").size());
+    // Only the materials the instances use are built (unused ones are skipped), each a library entry.
+    EXPECT_LE(s->materials.size(), doc.select_nodes("//materials_lib/material").size());
+    EXPECT_GT(s->materials.size(), 0u);
+    for (const auto& [id, index] : s->materialIndexById)
+      EXPECT_TRUE(doc.select_node(("//materials_lib/material[@id='" + std::to_string(id) + "']").c_str())) << id;
     EXPECT_EQ(s->lights.size(), doc.select_nodes("//scenes/scene/instance_light").size());
     EXPECT_EQ(s->spectra.size(), doc.select_nodes("//spectra_lib/spectrum").size());
     EXPECT_GT(s->lights.size(), 0u);
