@@ -1,5 +1,6 @@
 // `thin_film` material (HydraCore3): a stack of thin layers on a substrate, with Airy interference.
-//   <bsdf type="ggx"/>, <alpha/> ((0, 1], default 0.1; < 1e-3 is a smooth, delta film),
+//   <bsdf type="ggx"/>, <alpha/> ([0, 1], default 0.1; 0, or anything < 1e-3, is a smooth, delta
+//   film, as HydraCore3 reads it: its documentation's example writes <alpha val="0.0"/>),
 //   <eta/>, <k/> (substrate n + ik; default 1.5, 0), <ext_ior/> (outside, real, default 1),
 //   <transparent val="0|1"/> (the substrate is a dielectric and light is transmitted into it),
 //   <layers><layer><thickness val="nm"/><eta/><k/></layer>...</layers> (top layer first),
@@ -52,8 +53,8 @@ class ThinFilm final : public Material, public CoefficientMaterial {
     std::string bsdf = in.getAttr("bsdf", "type", "ggx");
     if (bsdf != "ggx") fail(in.loc("bsdf"), who + ": unsupported bsdf type '" + bsdf + "'; valid choices are: ggx");
     float a = in.getFloat("alpha", 0.1f);
-    if (!(a > 0.0f && a <= 1.0f))
-      fail(in.loc("alpha"), who + ": alpha = " + std::to_string(a) + " is outside (0, 1] (use 1e-4 for a smooth film)");
+    if (!(a >= 0.0f && a <= 1.0f))
+      fail(in.loc("alpha"), who + ": alpha = " + std::to_string(a) + " is outside [0, 1] (0 is a smooth film)");
     ggx_ = GGX(a, a);
     auto spectral = [&](const std::string& p, float def, bool positive) {
       SpectralParam s = in.getSpectral(p, SpectralParam::constant(def), RGBUsage::Unbounded);

@@ -525,6 +525,35 @@ TEST(Issue4ThinFilm, TransparentConservesEnergy) {
   EXPECT_LT(maxDiff(got, projectedEval(*m, sc, wo, wo, &s, 12)), 1e-5);
 }
 
+TEST(Issue4ThinFilm, AlphaZeroIsASmoothFilm) {
+  // HydraCore3 documents <alpha val="0.0"/>: a smooth film, identical to a tiny alpha.
+  auto film = [](float a) {
+    return make("thin_film", [a](FakeMaterialInput& in) {
+      in.set("alpha", a).set("eta", 1.5f).set("layers/layer[0]/thickness", 300.0f).set("layers/layer[0]/eta", 1.33f);
+    });
+  };
+  auto zero = film(0.0f), tiny = film(1e-4f), rough = film(0.2f);
+  EXPECT_TRUE(zero->flags() & kSpecular);
+  EXPECT_FALSE(rough->flags() & kSpecular);
+  ShadingContext sc = test::makeContext();
+  Vec3 wo = test::dirFrom(sc, 0.7f, 0.4f);
+  BSDFSample s0, s1;
+  ASSERT_TRUE(zero->sample(sc, wo, 0.3f, {0.2f, 0.6f}, 550.0f, s0));
+  ASSERT_TRUE(tiny->sample(sc, wo, 0.3f, {0.2f, 0.6f}, 550.0f, s1));
+  EXPECT_TRUE(s0.flags & kSpecular);
+  // mirror direction: wi = reflect(wo) about the normal
+  EXPECT_NEAR(dot(s0.wi, sc.ns), dot(wo, sc.ns), 1e-5f);
+  EXPECT_NEAR(length(s0.wi - s1.wi), 0.0f, 1e-6f);
+  std::vector<float> l;
+  SpectralQuery q = gridQuery(l);
+  std::vector<float> a(q.n), b(q.n);
+  zero->eval(sc, wo, s0.wi, &s0, q, a.data());
+  tiny->eval(sc, wo, s1.wi, &s1, q, b.data());
+  for (int i = 0; i < q.n; i += 7) EXPECT_FLOAT_EQ(a[i], b[i]) << l[i];
+  // the film's interference makes the reflectance vary with λ
+  EXPECT_GT(*std::max_element(a.begin(), a.end()) - *std::min_element(a.begin(), a.end()), 0.02f);
+}
+
 TEST(Issue4ThinFilm, RoughTableAtNodes) {
   // A rough film: evalCoefficients = table(wo·h) × geometry; at a half-vector angle that is a node
   // the result equals the projection.
@@ -555,7 +584,8 @@ TEST(Issue4Validation, BadParameters) {
   EXPECT_NE(errorOf("thin_film", [](FakeMaterialInput& in) {
               in.set("layers/layer[0]/thickness", -5.0f);
             }).find("negative"), std::string::npos);
-  EXPECT_NE(errorOf("thin_film", [](FakeMaterialInput& in) { in.set("alpha", 0.0f); }).find("alpha"), std::string::npos);
+  EXPECT_NE(errorOf("thin_film", [](FakeMaterialInput& in) { in.set("alpha", -0.1f); }).find("alpha"), std::string::npos);
+  EXPECT_NE(errorOf("thin_film", [](FakeMaterialInput& in) { in.set("alpha", 1.5f); }).find("outside [0, 1]"), std::string::npos);
   EXPECT_NE(errorOf("thin_film", [](FakeMaterialInput& in) { in.set("ext_ior", 0.0f); }).find("ext_ior"), std::string::npos);
   EXPECT_NE(errorOf("thin_film", [](FakeMaterialInput& in) {
               in.set("layers/layer[0]/thickness", 5.0f).set("layers/layer[0]/eta", -1.33f);
@@ -572,15 +602,16 @@ TEST(Issue4Validation, BadParameters) {
 }
 
 // The real loader: repeated <layer> elements, blends with forward references, cycles, missing ids.
-std::string sceneWith(const std::string& materials) {
+// `extra` goes into the <scene> (more instances, remap lists: only used materials are built).
+std::string sceneWith(const std::string& materials, const std::string& extra = "") {
   return std::string("<?xml version=\"1.0\"?>\n") +
          R"(<spectra_lib><spectrum id="0" name="flat" value="400 1.5 700 1.5"/></spectra_lib>)" "\n" + materials + "\n" +
          R"(<geometry_lib><mesh id="0" name="quad" type="vsgf" loc="quad.vsgf"/></geometry_lib>
 <lights_lib><light id="0" name="l" type="point" shape="point" distribution="uniform"><intensity><color val="1 1 1"/><multiplier val="2"/></intensity></light></lights_lib>
 <cam_lib><camera id="0" name="c" type="uvn"><fov>40</fov><nearClipPlane>0.01</nearClipPlane><farClipPlane>100</farClipPlane><position>0 1 5</position><look_at>0 0 0</look_at><up>0 1 0</up></camera></cam_lib>
 <render_lib><render_settings type="HydraModern" id="0"><width>8</width><height>8</height><trace_depth>5</trace_depth><diff_trace_depth>3</diff_trace_depth><maxRaysPerPixel>1</maxRaysPerPixel></render_settings></render_lib>
-<scenes><scene id="0" name="s"><instance id="0" mesh_id="0" rmap_id="-1" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"/><instance_light id="0" light_id="0" matrix="1 0 0 0 0 1 0 3 0 0 1 0 0 0 0 1"/></scene></scenes>
-)";
+<scenes><scene id="0" name="s"><instance id="0" mesh_id="0" rmap_id="-1" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"/><instance_light id="0" light_id="0" matrix="1 0 0 0 0 1 0 3 0 0 1 0 0 0 0 1"/>)" +
+         extra + "</scene></scenes>\n";
 }
 
 struct Issue4Loader : ::testing::Test {
@@ -596,7 +627,9 @@ TEST_F(Issue4Loader, AllFiveTypesLoad) {
   <material id="3" name="g" type="gltf"><color val="0.5 0.5 0.5"/><metalness val="0.2"/><coat val="0.1"/><glossiness val="0.6"/><fresnel_ior val="1.5"/></material>
   <material id="4" name="tf" type="thin_film"><bsdf type="ggx"/><alpha val="0.0001"/><eta val="0.2"/><k val="3"/><ext_ior val="1"/><transparent val="0"/>
     <layers><layer><thickness val="300"/><eta val="1.33"/><k val="0"/></layer><layer><thickness val="80"/><eta val="2.1"/></layer></layers></material>
-  </materials_lib>)"));
+  </materials_lib>)", R"(<remap_lists><remap_list id="0" size="2" val="0 3"/><remap_list id="1" size="2" val="0 4"/></remap_lists>
+  <instance id="1" mesh_id="0" rmap_id="0" matrix="1 0 0 0 0 1 0 1 0 0 1 0 0 0 0 1"/>
+  <instance id="2" mesh_id="0" rmap_id="1" matrix="1 0 0 0 0 1 0 2 0 0 1 0 0 0 0 1"/>)"));
   const char* types[] = {"blend", "dielectric", "plastic", "gltf", "thin_film"};
   for (int id = 0; id < 5; ++id) EXPECT_EQ(scene->materials[scene->materialIndexById.at(id)]->typeName(), types[id]);
   auto* tf = dynamic_cast<CoefficientMaterial*>(scene->materials[scene->materialIndexById.at(4)].get());
