@@ -71,8 +71,9 @@ void writeCoefficientExr(const std::string& path, const fourier::CoeffFramebuffe
                          const Attributes& attributes, const SampleFilm* sums);
 // The coefficient image of a coefficient EXR (weights 1) with its header. Channels are taken by
 // name; the file is refused ("path: what is wrong", naming the channel) when a coefficient channel is
-// missing, appears twice (c7 and c07) or is beyond the header's M+1, when another channel is present,
-// or when the header's M+1, convention or wavelength range disagree with the channels or with P.
+// missing, appears twice (c7 and c07) or is beyond the header's M+1, when another channel is present
+// (but the exact-sum layer hf_sum.*, read into `sums`), when a value is not finite, or when the
+// header's M+1, convention or wavelength range disagree with the channels or with P.
 struct CoefficientImage {
   fourier::CoeffFramebuffer fb;
   Attributes attributes;

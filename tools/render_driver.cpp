@@ -15,12 +15,15 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "hydra_core/error.h"
 #include "hydra_core/film.h"
 #include "hydra_core/interrupt.h"
+#include "hydra_core/spectral_texture.h"
+#include "materials/coefficient_material.h"
 
 namespace fs = std::filesystem;
 
@@ -215,6 +218,21 @@ void checkMemory(const Scene& scene, const Integrator& integ, const RenderOption
     << " %).";
   for (const auto& e : est)
     if (e.bytes) m << "\n  " << formatBytes(e.bytes) << "  " << e.what;
+  // What loading allocated already (inside the process, so outside `limit`): for the picture.
+  uint64_t meshes = 0, textures = 0;
+  for (const Mesh& me : scene.meshes)
+    meshes += me.positions.size() * 12 + me.normals.size() * 12 + me.tangents.size() * 12 + me.texcoords.size() * 8 +
+              me.indices.size() * 4 + me.materialIds.size() * 4;
+  std::set<const void*> seen;
+  for (const auto& t : scene.textures)
+    if (t && seen.insert(t.get()).second) textures += t->memoryBytes();
+  for (const auto& mat : scene.materials)
+    if (auto* cm = dynamic_cast<const CoefficientMaterial*>(mat.get()))
+      for (const SpectralParam& sp : cm->spectralParams())
+        if (sp.hasTexture() && sp.texture().spectral && seen.insert(sp.texture().spectral.get()).second)
+          textures += sp.texture().spectral->memoryBytes();
+  m << "\n  (already loaded, not counted: meshes " << formatBytes(meshes) << ", textures " << formatBytes(textures)
+    << ")";
   m << "\nA smaller image (-width/-height), fewer coefficients (-D coefficients=N) or --max-memory SIZE "
        "(to allow more) changes this.";
   fail(m.str());
@@ -302,6 +320,8 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
   integ.prepare(scene, opt);
   if (interrupt::stopRequested()) return interruptedBeforeRendering();
   const bool progressive = integ.progressive();
+  if (!progressive && begin != 0)
+    fail("integrator '" + integ.typeName() + "' renders in one go (not progressively): --spp-range is not supported");
   if (progressive) integ.startFilm(opt);
 
   const uint64_t P = uint64_t(opt.width) * opt.height;
