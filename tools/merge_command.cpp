@@ -271,7 +271,8 @@ struct MergeCommand : Command {
       SampleFilm film;
       if (exact) {
         film = first.sums;
-        for (size_t i = 1; i < ins.size(); ++i) film.merge(ins[i].sums);
+        for (size_t i = 1; i < ins.size(); ++i)
+          if (!film.merge(ins[i].sums)) fail(first.path + " and " + ins[i].path + ": their exact-sum layers differ in size");
         merged = normalizedFramebuffer(film, exposure);
       } else {
         merged = weightedMean(ins);
@@ -282,7 +283,8 @@ struct MergeCommand : Command {
       SampleFilm film;
       if (exact) {
         film = first.sums;
-        for (size_t i = 1; i < ins.size(); ++i) film.merge(ins[i].sums);
+        for (size_t i = 1; i < ins.size(); ++i)
+          if (!film.merge(ins[i].sums)) fail(first.path + " and " + ins[i].path + ": their exact-sum layers differ in size");
         Image rgb = film.image(exposure);
         rgb.channelNames = {"R", "G", "B"};
         img = cli::shapeChannels(rgb, cli::channelsOf(first.img), false);
