@@ -6,13 +6,11 @@ find_package(TBB REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(Threads REQUIRED)
-find_package(TinyGLTF QUIET)
+find_package(TinyGLTF REQUIRED)  # Debian's libtinygltf-dev: tiny_gltf.h + libtinygltf.so (stb, nlohmann-json inside)
 
 add_library(hf_external INTERFACE)
-target_link_libraries(hf_external INTERFACE embree TBB::tbb OpenImageIO::OpenImageIO pugixml::pugixml Threads::Threads)
-if(TinyGLTF_FOUND)
-  target_compile_definitions(hf_external INTERFACE HF_HAVE_TINYGLTF=1)
-endif()
+target_link_libraries(hf_external INTERFACE embree TBB::tbb OpenImageIO::OpenImageIO pugixml::pugixml Threads::Threads
+  TinyGLTF::TinyGLTF)
 
 if(HF_BUILD_TESTS)
   find_package(GTest REQUIRED)

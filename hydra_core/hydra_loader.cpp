@@ -345,8 +345,7 @@ TextureRef ElementReader::textureRef(pugi::xml_node t) {
   SourceLoc loc = L_.x.loc(t);
   TextureRef r;
   int id = L_.intAttr(t, "id", " (a texture id of textures_lib)");
-  if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = toFloat(g.value(), loc, "input_gamma");
-  if (!(r.inputGamma > 0)) fail(loc, "input_gamma must be positive");
+  if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = parseInputGamma(g.value(), loc);
   r.texture = L_.texture(id, r.inputGamma, loc);
   r.spectral = L_.textures.at(id).spectral;
   if (pugi::xml_attribute m = t.attribute("matrix")) {
@@ -604,7 +603,7 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
     std::vector<Vec4> tex(size_t(w) * h);
     const unsigned char* p = reinterpret_cast<const unsigned char*>(bytes.data()) + offset;
     for (size_t i = 0; i < tex.size(); ++i) {
-      auto dec = [&](unsigned char c) { return std::pow(c / 255.0f, gamma); };
+      auto dec = [&](unsigned char c) { return decodeGamma(c / 255.0f, gamma); };
       tex[i] = {dec(p[4 * i]), dec(p[4 * i + 1]), dec(p[4 * i + 2]), p[4 * i + 3] / 255.0f};
     }
     t = std::make_shared<Texture>(w, h, std::move(tex), e.node.attribute("name").value());

@@ -2,9 +2,11 @@
 // .image4ub / OpenImageIO loaders. See texture.h.
 #include "texture.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 
@@ -33,15 +35,37 @@ namespace {
 struct GammaLut {
   float v[256];
   explicit GammaLut(float gamma) {
-    for (int i = 0; i < 256; ++i) v[i] = gamma == 1.0f ? float(i) / 255.0f : std::pow(float(i) / 255.0f, gamma);
+    for (int i = 0; i < 256; ++i) v[i] = decodeGamma(float(i) / 255.0f, gamma);
   }
 };
 
 void checkGamma(float gamma, const std::string& path, const SourceLoc& loc) {
+  if (gamma == kGammaSRGB) return;
   if (!(gamma > 0.0f) || !std::isfinite(gamma)) fail(loc, path + ": texture gamma must be > 0, got " + std::to_string(gamma));
 }
 
 }  // namespace
+
+float decodeGamma(float v, float gamma) {
+  if (gamma == 1.0f) return v;
+  if (gamma == kGammaSRGB) {
+    v = std::max(0.0f, v);
+    return v <= 0.04045f ? v / 12.92f : float(std::pow((double(v) + 0.055) / 1.055, 2.4));
+  }
+  return std::pow(std::max(0.0f, v), gamma);
+}
+
+float parseInputGamma(const std::string& value, const SourceLoc& loc) {
+  std::string s = value;
+  s.erase(0, s.find_first_not_of(" \t\r\n"));
+  s.erase(s.find_last_not_of(" \t\r\n") + 1);
+  if (s == "srgb" || s == "sRGB") return kGammaSRGB;
+  char* end = nullptr;
+  const float g = std::strtof(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !(g > 0.0f) || !std::isfinite(g))
+    fail(loc, "input_gamma must be a positive number or 'srgb', got '" + value + "'");
+  return g;
+}
 
 // .image4ub: int32 width, int32 height (little endian), then width*height RGBA8 texels, row 0 first.
 std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, const SourceLoc& loc) {
@@ -72,10 +96,30 @@ std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, cons
 
 // PNG/JPEG/EXR/... through OpenImageIO. Integer formats (8/16 bit) are decoded with 'gamma';
 // float/half data is linear and kept as is. 1 channel = grey, 2 = grey + alpha, 3 = RGB, 4+ = RGBA.
+namespace {
+std::shared_ptr<Texture> readOIIO(std::unique_ptr<OIIO::ImageInput> in, const std::string& path, float gamma,
+                                  const SourceLoc& loc);
+}
+
 std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, const SourceLoc& loc) {
   checkGamma(gamma, path, loc);
   auto in = OIIO::ImageInput::open(path);
   if (!in) fail(loc, path + ": cannot open image (" + OIIO::geterror() + ")");
+  return readOIIO(std::move(in), path, gamma, loc);
+}
+
+std::shared_ptr<Texture> loadImageMemory(const std::string& bytes, const std::string& name, float gamma,
+                                         const SourceLoc& loc) {
+  checkGamma(gamma, name, loc);
+  OIIO::Filesystem::IOMemReader mem(bytes.data(), bytes.size());
+  auto in = OIIO::ImageInput::open(name, nullptr, &mem);
+  if (!in) fail(loc, name + ": cannot decode image (" + OIIO::geterror() + ")");
+  return readOIIO(std::move(in), name, gamma, loc);
+}
+
+namespace {
+std::shared_ptr<Texture> readOIIO(std::unique_ptr<OIIO::ImageInput> in, const std::string& path, float gamma,
+                                  const SourceLoc& loc) {
   const OIIO::ImageSpec& spec = in->spec();
   const int w = spec.width, h = spec.height, nc = spec.nchannels;
   if (w <= 0 || h <= 0 || nc <= 0) fail(loc, path + ": image has no pixels");
@@ -87,7 +131,7 @@ std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, con
   auto dec = [&](float v) {
     if (!std::isfinite(v)) return 0.0f;
     if (isFloat || gamma == 1.0f) return v;
-    return std::pow(std::max(0.0f, v), gamma);
+    return decodeGamma(v, gamma);
   };
   std::vector<Vec4> texels(size_t(w) * h);
   for (size_t i = 0; i < texels.size(); ++i) {
@@ -107,5 +151,6 @@ std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, con
   }
   return std::make_shared<Texture>(w, h, std::move(texels), path);
 }
+}  // namespace
 
 }  // namespace hf

@@ -87,8 +87,20 @@ struct TextureRef {
   }
 };
 
+// The `gamma` of the loaders and TextureRef::inputGamma: a power (> 0; 1 = linear as stored), or
+// kGammaSRGB for the exact sRGB transfer curve (glTF colour textures; input_gamma="srgb" in Hydra XML).
+constexpr float kGammaSRGB = -1.0f;
+// Parses an input_gamma attribute value: a positive number or "srgb"; fails at loc otherwise.
+float parseInputGamma(const std::string& value, const SourceLoc& loc);
+// One 8-bit-normalised code value v in [0, 1] decoded with gamma (see kGammaSRGB).
+float decodeGamma(float v, float gamma);
+
 // Loaders (fail with "path: what is wrong").
 std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, const SourceLoc& loc);
 std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, const SourceLoc& loc);
+// The same decoding from bytes in memory (glTF data: URIs and .glb buffers); `name` gives the
+// format by its extension (e.g. "image3.png") and names the image in messages.
+std::shared_ptr<Texture> loadImageMemory(const std::string& bytes, const std::string& name, float gamma,
+                                         const SourceLoc& loc);
 
 }  // namespace hf

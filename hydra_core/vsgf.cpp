@@ -69,7 +69,25 @@ Mesh parseVsgf(const std::string& bytes, const std::string& file, const SourceLo
       n = (std::isfinite(l) && l > 0) ? n / l : Vec3(0.0f);  // repaired below from the faces
     }
   }
-  if (hasTangents) readVec4s(m.tangents, "tangents");
+  if (hasTangents) {
+    // w is the bitangent sign (glTF convention); kept only if some tangent is mirrored.
+    const size_t at = r.pos;
+    readVec4s(m.tangents, "tangents");
+    bool mirrored = false;
+    for (uint32_t i = 0; i < V && !mirrored; ++i) {
+      float w;
+      std::memcpy(&w, bytes.data() + at + size_t(i) * 16 + 12, 4);
+      mirrored = w < 0;
+    }
+    if (mirrored) {
+      m.bitangentSigns.resize(V);
+      for (uint32_t i = 0; i < V; ++i) {
+        float w;
+        std::memcpy(&w, bytes.data() + at + size_t(i) * 16 + 12, 4);
+        m.bitangentSigns[i] = w < 0 ? -1.0f : 1.0f;
+      }
+    }
+  }
   r.need(size_t(V) * 8, "texcoords");
   m.texcoords.resize(V);
   for (uint32_t i = 0; i < V; ++i) {
@@ -132,7 +150,13 @@ std::string writeVsgf(const Mesh& m) {
   };
   put4(m.positions, 1);
   if (!m.normals.empty()) put4(m.normals, 0);
-  if (!m.tangents.empty()) put4(m.tangents, 1);
+  if (!m.tangents.empty()) {
+    for (size_t i = 0; i < m.tangents.size(); ++i) {
+      const Vec3& p = m.tangents[i];
+      float f[4] = {p.x, p.y, p.z, i < m.bitangentSigns.size() && m.bitangentSigns[i] < 0 ? -1.0f : 1.0f};
+      put(f, 16);
+    }
+  }
   for (uint32_t i = 0; i < V; ++i) {
     Vec2 t = i < m.texcoords.size() ? m.texcoords[i] : Vec2{};
     put(&t.x, 4);

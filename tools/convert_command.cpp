@@ -1,10 +1,13 @@
 // hydra-fourier convert IN.coeffs.exr OUT.{exr,png} [--color series|lut|zeroth|mese] [-gamma 2.2]
 // Turns a coefficient image (written by the fourier integrator with write_coefficients=true) into
 // colour by any of the conversion methods, so one render serves every method.
+// hydra-fourier convert scene.gltf|scene.glb OUT_DIR ...: a glTF scene as Hydra XML (gltf_convert.h).
 #include <cstdio>
 #include <cstring>
 #include <string>
 
+#include "gltf_convert.h"
+#include "hydra_core/gltf_loader.h"
 #include "hydra_core/image.h"
 #include "hydra_core/integrator.h"
 #include "integrators/fourier_common.h"
@@ -14,6 +17,11 @@ namespace {
 
 struct ConvertCommand : Command {
   int run(int argc, char** argv) override {
+    for (int i = 1; i < argc; ++i)
+      if (argv[i][0] != '-') {
+        if (isGltfPath(argv[i])) return runGltfConvert(argc, argv);
+        break;
+      }
     std::string in, out, color = "zeroth";
     float gamma = 0;
     for (int i = 1; i < argc; ++i) {
@@ -56,5 +64,5 @@ struct ConvertCommand : Command {
 };
 
 }  // namespace
-HF_REGISTER_COMMAND(ConvertCommand, "convert", "coefficient EXR -> RGB image by any colour method");
+HF_REGISTER_COMMAND(ConvertCommand, "convert", "coefficient EXR -> RGB image by any colour method; glTF -> Hydra XML scene");
 }  // namespace hf

@@ -33,7 +33,9 @@
 
 #include "embedded_scene.h"
 #include "hydra_core/error.h"
+#include "hydra_core/gltf_loader.h"
 #include "hydra_core/hydra_loader.h"
+#include "hydra_core/render_settings_file.h"
 #include "hydra_core/spectral_texture.h"
 #include "hydra_core/image.h"
 #include "hydra_core/integrator.h"
@@ -56,11 +58,11 @@ struct UsageError : std::runtime_error {
 };
 
 struct Args {
-  std::string in, out, scnDir, integrator;
+  std::string in, out, scnDir, integrator, camera, settings;
   std::optional<int> spp, width, height, threads, channels, camId;
   std::optional<uint64_t> seed;
   std::vector<std::pair<std::string, std::string>> defines;  // -D k=v, in order
-  bool spectral = false, quiet = false, help = false, listPlugins = false;
+  bool spectral = false, quiet = false, help = false, listPlugins = false, noDefaultLight = false;
   float gamma = 0;  // 0 = sRGB curve for 8-bit outputs
 };
 
@@ -120,6 +122,8 @@ Args parseArgs(int argc, char** argv) {
     else if (name == "seed") a.seed = uint64_t(parseInteger(flag, val(), 0, (1LL << 62)));
     else if (name == "channels") a.channels = int(parseInteger(flag, val(), 1, 1024));
     else if (name == "cam_id") a.camId = int(parseInteger(flag, val(), 0, 1 << 20));
+    else if (name == "camera") a.camera = val();
+    else if (name == "settings") a.settings = val();
     else if (name == "gamma") {
       std::string g = val();
       if (g == "srgb" || g == "sRGB") {
@@ -134,6 +138,7 @@ Args parseArgs(int argc, char** argv) {
     } else if (hasInline) {
       throw UsageError("option " + arg.substr(0, arg.find('=')) + " takes no value");
     } else if (name == "spectral") a.spectral = true;
+    else if (name == "no-default-light" || name == "no_default_light") a.noDefaultLight = true;
     else if (name == "quiet" || name == "q") a.quiet = true;
     else if (name == "help" || name == "h") a.help = true;
     else if (name == "list-plugins" || name == "list_plugins") a.listPlugins = true;
@@ -184,7 +189,8 @@ void printUsage(std::ostream& os) {
      << " COMMAND --help for its usage)\n"
      << "       " << kProgram << " --list-plugins | --help\n\n"
      << "Render options (one or two leading dashes; HydraCore3 command lines work unchanged):\n"
-     << "  -in FILE             Hydra XML scene (default: the embedded spectral Cornell box,\n"
+     << "  -in FILE             Hydra XML scene, or a glTF 2.0 .gltf/.glb (default: the embedded spectral\n"
+     << "                       Cornell box,\n"
      << "                       " << hf::embedded::kDefaultScene << ")\n"
      << "  -out FILE            output image by extension: .exr (linear float), .png/.jpg/.bmp (8 bit,\n"
      << "                       sRGB, clamped); default: <scene name>.png, or " << kDefaultOutput << "\n"
@@ -199,7 +205,11 @@ void printUsage(std::ostream& os) {
      << "  -scn_dir DIR         base folder of the scene's relative paths (default: the scene's folder)\n"
      << "  -gamma 2.2|srgb      8-bit output curve: pure power 2.2, or the sRGB curve (default)\n"
      << "  -channels N          1: luminance, 3: RGB (default), 4: RGBA (alpha 1)\n"
-     << "  -cam_id K            camera (only 0: the loader reads the first camera)\n"
+     << "  -cam_id K            camera (Hydra XML: only 0; glTF: index into the file's cameras)\n"
+     << "  --camera NAME        glTF: the camera (or camera node) of that name\n"
+     << "  -settings FILE       XML with <render_settings> (width, height, trace_depth, diff_trace_depth,\n"
+     << "                       maxRaysPerPixel, <integrator>), overriding the scene's\n"
+     << "  --no-default-light   glTF without lights: do not add the default white environment\n"
      << "  --threads N          worker threads (default: all cores)\n"
      << "  --seed S             random seed (default 0; renders are deterministic per seed)\n"
      << "  --quiet              no progress bar, no summary\n"
@@ -335,8 +345,11 @@ int render(const Args& a) {
     throw UsageError("-channels " + std::to_string(channels) +
                      ": only 1 (luminance), 3 (RGB) and 4 (RGBA) are supported (HydraCore3's multi-spectral "
                      "channel output is not)");
-  if (a.camId && *a.camId != 0)
+  const bool gltf = !builtin && hf::isGltfPath(scenePath);
+  if (a.camId && *a.camId != 0 && !gltf)
     throw UsageError("-cam_id " + std::to_string(*a.camId) + ": only camera 0 is supported (the scene's first camera)");
+  if (!a.camera.empty() && !gltf) throw UsageError("--camera NAME applies to glTF scenes only");
+  if (a.noDefaultLight && !gltf) throw UsageError("--no-default-light applies to glTF scenes only");
 
   // Integrator selection from the command line, checked before loading the scene.
   const hf::SourceLoc cmdline{"command line", 0};
@@ -359,7 +372,23 @@ int render(const Args& a) {
   lo.sceneDir = a.scnDir;
   if (builtin && lo.sceneDir.empty()) lo.sceneDir = "<embedded>/cornell";
   lo.readFile = readVirtual;
-  std::unique_ptr<hf::Scene> scene = hf::loadHydraScene(scenePath, lo);
+  std::unique_ptr<hf::Scene> scene;
+  if (gltf) {
+    hf::GltfOptions go;
+    if (a.camId) go.cameraIndex = *a.camId;
+    go.camera = a.camera;
+    go.defaultLight = !a.noDefaultLight;
+    hf::SceneDescription desc = hf::describeGltf(scenePath, go);
+    if (!a.quiet)
+      for (const auto& w : desc.warnings) std::cerr << kProgram << ": " << w << "\n";
+    if (!a.quiet)
+      for (const auto& n : desc.notes) std::cerr << kProgram << ": " << n << "\n";
+    std::string dir = fs::path(scenePath).parent_path().string();
+    scene = hf::buildScene(std::move(desc), dir.empty() ? "." : dir);
+  } else {
+    scene = hf::loadHydraScene(scenePath, lo);
+  }
+  if (!a.settings.empty()) hf::applyRenderSettingsFile(a.settings, scene->settings, scene->integrator);
   double loadSeconds = std::chrono::duration<double>(clock::now() - t0).count();
 
   // Resolve the integrator: the scene's <integrator type> and parameters, then the command line.
