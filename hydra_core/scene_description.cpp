@@ -311,6 +311,12 @@ std::unique_ptr<Scene> buildScene(SceneDescription desc, const std::string& dir)
   const SourceLoc fileLoc{desc.path, 0};
 
   scene->meshes = std::move(desc.meshes);
+  // As a .vsgf round trip does (bit identity with converted scenes): normals repaired, and
+  // texture coordinates always present (zeros where the source has none).
+  for (Mesh& m : scene->meshes) {
+    repairNormals(m);
+    if (m.texcoords.empty()) m.texcoords.assign(m.positions.size(), Vec2{});
+  }
   // Materials: ids in order (materialIndexById is a sorted map in the Hydra loader too).
   std::vector<size_t> order(desc.materials.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;

@@ -62,13 +62,7 @@ Mesh parseVsgf(const std::string& bytes, const std::string& file, const SourceLo
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       fail(loc, file + ": .vsgf vertex " + std::to_string(i) + " has a non-finite position");
   }
-  if (hasNormals) {
-    readVec4s(m.normals, "normals");
-    for (auto& n : m.normals) {
-      float l = length(n);
-      n = (std::isfinite(l) && l > 0) ? n / l : Vec3(0.0f);  // repaired below from the faces
-    }
-  }
+  if (hasNormals) readVec4s(m.normals, "normals");
   if (hasTangents) {
     // w is the bitangent sign (glTF convention); kept only if some tangent is mirrored.
     const size_t at = r.pos;
@@ -104,8 +98,21 @@ Mesh parseVsgf(const std::string& bytes, const std::string& file, const SourceLo
     if (m.indices[i] >= V)
       fail(loc, file + ": .vsgf index " + std::to_string(i) + " = " + std::to_string(m.indices[i]) +
                     " is out of range (" + std::to_string(V) + " vertices)");
+  repairNormals(m);
+  r.need(size_t(I / 3) * 4, "material ids");
+  m.materialIds.resize(I / 3);
+  if (I) std::memcpy(m.materialIds.data(), bytes.data() + r.pos, size_t(I / 3) * 4);
+  return m;
+}
+
+void repairNormals(Mesh& m) {
+  const uint32_t V = uint32_t(m.positions.size()), I = uint32_t(m.indices.size());
+  for (auto& n : m.normals) {
+    float l = length(n);
+    n = (std::isfinite(l) && l > 0) ? n / l : Vec3(0.0f);  // repaired below from the faces
+  }
   // Zero or non-finite normals in the file: replace by the area-weighted face normal.
-  if (hasNormals) {
+  if (!m.normals.empty()) {
     std::vector<Vec3> acc;
     for (uint32_t i = 0; i < V; ++i)
       if (dot(m.normals[i], m.normals[i]) == 0) {
@@ -121,10 +128,6 @@ Mesh parseVsgf(const std::string& bytes, const std::string& file, const SourceLo
         m.normals[i] = dot(n, n) > 0 ? n : Vec3(0, 1, 0);
       }
   }
-  r.need(size_t(I / 3) * 4, "material ids");
-  m.materialIds.resize(I / 3);
-  if (I) std::memcpy(m.materialIds.data(), bytes.data() + r.pos, size_t(I / 3) * 4);
-  return m;
 }
 
 std::string writeVsgf(const Mesh& m) {

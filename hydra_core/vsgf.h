@@ -21,6 +21,11 @@ constexpr uint32_t kVsgfNoNormals = 8u;
 // out-of-range indices, non-finite positions or an index count that is not a multiple of 3.
 Mesh parseVsgf(const std::string& bytes, const std::string& file, const SourceLoc& loc = {});
 
+// What parseVsgf does to the normals it reads: each is normalised; zero or non-finite ones become
+// the area-weighted face normal (or +Y). Other loaders apply it too, so that a mesh written with
+// writeVsgf and read back is identical to the mesh they built.
+void repairNormals(Mesh& mesh);
+
 // Writes a .vsgf (for tests and tools): flags follow from which arrays are non-empty.
 std::string writeVsgf(const Mesh& mesh);
 
