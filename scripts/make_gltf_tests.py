@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Writes the project's own small glTF 2.0 test scenes into tests/data/gltf/ (committed).
 
   python3 scripts/make_gltf_tests.py [OUT_DIR]
