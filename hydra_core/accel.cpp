@@ -8,59 +8,6 @@ static void embreeError(void*, RTCError code, const char* str) {
   fail(std::string("Embree error ") + std::to_string(int(code)) + ": " + (str ? str : ""));
 }
 
-namespace {
-inline uint32_t mix32(uint32_t h) {  // murmur3 finaliser
-  h ^= h >> 16;
-  h *= 0x85ebca6bu;
-  h ^= h >> 13;
-  h *= 0xc2b2ae35u;
-  h ^= h >> 16;
-  return h;
-}
-inline uint32_t floatBits(float f) {
-  uint32_t u;
-  std::memcpy(&u, &f, 4);
-  return u;
-}
-}  // namespace
-
-float alphaHash(const float org[3], const float dir[3], unsigned geometry, unsigned primitive) {
-  uint32_t h = 0x9e3779b9u;
-  for (int k = 0; k < 3; ++k) h = mix32(h ^ floatBits(org[k]));
-  for (int k = 0; k < 3; ++k) h = mix32(h ^ floatBits(dir[k]));
-  h = mix32(h ^ geometry);
-  h = mix32(h ^ (primitive * 0x27d4eb2du));
-  return float(h >> 8) * (1.0f / 16777216.0f);
-}
-
-void Accel::alphaFilter(const RTCFilterFunctionNArguments* args) {
-  const Geom& g = *static_cast<const Geom*>(args->geometryUserPtr);
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] != -1) continue;
-    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
-    const int mi = prim < g.material.size() ? g.material[prim] : -1;
-    if (mi < 0) continue;
-    const Material& mat = *g.scene->materials[size_t(mi)];
-    if (!mat.hasAlpha()) continue;
-    Vec2 uv;
-    const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
-    if (!g.UV.empty()) {
-      const uint32_t* t = &g.idx[3 * size_t(prim)];
-      uv = g.UV[t[0]] * (1 - u - v) + g.UV[t[1]] * u + g.UV[t[2]] * v;
-    } else {
-      uv = {u, v};
-    }
-    const float a = mat.alpha(uv);
-    if (a >= 1.0f) continue;
-    const float org[3] = {RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
-                          RTCRayN_org_z(args->ray, args->N, i)};
-    const float dir[3] = {RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
-                          RTCRayN_dir_z(args->ray, args->N, i)};
-    const unsigned gid = RTCHitN_geomID(args->hit, args->N, i);
-    if (!(a > alphaHash(org, dir, gid, prim))) args->valid[i] = 0;  // NaN alpha: absent
-  }
-}
-
 Accel::Accel(const Scene& scene) {
   device_ = rtcNewDevice("threads=0");
   if (!device_) fail("could not create the Embree device");
@@ -87,15 +34,8 @@ Accel::Accel(const Scene& scene) {
     }
     if (!m.normals.empty())
       for (const Vec3& n : m.normals) g.N.push_back(inst.matrix.normal(n));
-    if (!m.tangents.empty()) {
+    if (!m.tangents.empty())
       for (const Vec3& t : m.tangents) g.T.push_back(normalize(inst.matrix.vector(t)));
-      g.S = m.bitangentSigns;
-      // A mirroring instance matrix flips the frame's handedness.
-      if (inst.matrix.det3() < 0) {
-        if (g.S.empty()) g.S.assign(m.tangents.size(), 1.0f);
-        for (float& sg : g.S) sg = -sg;
-      }
-    }
     g.UV = m.texcoords;
     g.idx = m.indices;
     g.material.resize(m.triangleCount());
@@ -103,7 +43,6 @@ Accel::Accel(const Scene& scene) {
       g.material[t] = scene.resolveMaterial(inst, t < m.materialIds.size() ? m.materialIds[t] : 0u);
     g.light = inst.light;
     g.lightTriangleOffset = inst.lightTriangleOffset;
-    g.scene = &scene;
     if (inst.light >= 0) lightHasMesh[inst.light] = true;
     geoms_.push_back(std::move(g));
   }
@@ -141,19 +80,6 @@ Accel::Accel(const Scene& scene) {
     for (size_t i = 0; i < g.idx.size(); ++i) {
       if (g.idx[i] >= g.P.size()) fail("mesh index out of range while building geometry");
       ib[i] = g.idx[i];
-    }
-    bool alpha = false;
-    for (int mi : g.material)
-      if (mi >= 0 && size_t(mi) < scene.materials.size() && scene.materials[size_t(mi)] &&
-          scene.materials[size_t(mi)]->hasAlpha()) {
-        alpha = true;
-        break;
-      }
-    if (alpha) {
-      g.scene = &scene;
-      rtcSetGeometryUserData(geom, &g);
-      rtcSetGeometryIntersectFilterFunction(geom, &Accel::alphaFilter);
-      rtcSetGeometryOccludedFilterFunction(geom, &Accel::alphaFilter);
     }
     rtcCommitGeometry(geom);
     unsigned id = rtcAttachGeometry(scene_, geom);
@@ -223,7 +149,6 @@ bool Accel::intersect(const Ray& ray, SurfaceHit& hit) const {
     hit.tangent = g.T[i0] * w + g.T[i1] * u + g.T[i2] * v;
   else
     hit.tangent = Vec3(0);
-  hit.bitangentSign = g.S.empty() ? 1.0f : (g.S[i0] * w + g.S[i1] * u + g.S[i2] * v < 0 ? -1.0f : 1.0f);
   hit.material = g.material[prim];
   hit.light = g.light;
   hit.lightTriangle = g.light >= 0 ? g.lightTriangleOffset + int(prim) : -1;

@@ -2,9 +2,6 @@
 // geometry per instance; flattening measured faster than two-level instancing for our scene sizes
 // and keeps shading data in world space), plus the emitting triangles of area lights that have no
 // visible mesh instance. Shading data (normals, uvs, material and light index) lives beside it.
-// Alpha (Material::hasAlpha/alpha, material.h): geometries with such a material get Embree
-// intersection and occlusion filters, so camera, bounce and shadow rays all see the cut-outs; a hit
-// is kept iff alpha(uv) > xi, xi = alphaHash(ray, geometry, triangle) in [0, 1).
 #pragma once
 #include <embree3/rtcore.h>
 
@@ -22,16 +19,11 @@ struct SurfaceHit {
   Vec3 p, ng, ns;
   Vec2 uv;
   Vec3 tangent;
-  float bitangentSign = 1;  // -1: mirrored tangent frame (Mesh::bitangentSigns)
   int material = -1;  // index into Scene::materials (-1: none = black)
   int light = -1;     // index into Scene::lights if this surface emits
   int lightTriangle = -1;  // triangle index within that light's triangle list
   int geometry = -1, primitive = -1;
 };
-
-// The uniform number of the alpha test for a ray (origin, direction) and a triangle: a hash of
-// their bits, in [0, 1).
-float alphaHash(const float org[3], const float dir[3], unsigned geometry, unsigned primitive);
 
 class Accel {
  public:
@@ -50,15 +42,12 @@ class Accel {
  private:
   struct Geom {
     std::vector<Vec3> P, N, T;
-    std::vector<float> S;  // bitangent signs (empty = +1)
     std::vector<Vec2> UV;
     std::vector<uint32_t> idx;
     std::vector<int> material;  // per triangle
     int light = -1;
     int lightTriangleOffset = 0;  // first triangle of this instance in the light's triangle list
-    const Scene* scene = nullptr;  // for the alpha filter
   };
-  static void alphaFilter(const RTCFilterFunctionNArguments* args);
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   std::vector<Geom> geoms_;

@@ -647,65 +647,24 @@ struct Gltf {
     } else if (info.uvSet != 0) {
       warn(who + ": its material uses " + uvName + ", which the primitive does not have");
     }
-    // Tangents: given, or generated from the uvs for normal-mapped materials.
+    // Tangents: as given (normal maps use the uv frame of the triangle, shading_normal.h).
     const int tA = attr("TANGENT");
     if (tA >= 0) {
       size_t cnt = 0;
       std::vector<double> T = readAccessor(tA, 4, "TANGENT of " + who, &cnt);
       if (cnt != V) error(accName(tA, "TANGENT of " + who) + ": count " + std::to_string(cnt) + " differs from POSITION's " + std::to_string(V));
       m.tangents.resize(V);
-      bool mirrored = false;
       for (size_t i = 0; i < V; ++i) {
         Vec3 t(float(T[4 * i]), float(T[4 * i + 1]), float(T[4 * i + 2]));
         m.tangents[i] = std::isfinite(length(t)) ? t : Vec3(0.0f);
-        mirrored |= T[4 * i + 3] < 0;
       }
-      if (mirrored) {
-        m.bitangentSigns.resize(V);
-        for (size_t i = 0; i < V; ++i) m.bitangentSigns[i] = T[4 * i + 3] < 0 ? -1.0f : 1.0f;
-      }
-    } else if (info.normalMap && !m.texcoords.empty()) {
-      generateTangents(m);
-    } else if (info.normalMap) {
+    } else if (info.normalMap && m.texcoords.empty()) {
       warn(who + ": a normal map without texture coordinates cannot be applied");
     }
     m.materialIds.assign(m.triangleCount(), uint32_t(matId));
     const int index = int(d.meshes.size());
     d.meshes.push_back(std::move(m));
     return primMesh[key] = index;
-  }
-
-  // Per-vertex tangents from the uv parametrisation (accumulated per-triangle dP/du, with the
-  // handedness of dP/dv), orthogonalised against the normal.
-  static void generateTangents(Mesh& m) {
-    const size_t V = m.positions.size();
-    std::vector<Vec3> tu(V, Vec3(0.0f)), tv(V, Vec3(0.0f));
-    for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
-      const uint32_t a = m.indices[t], b = m.indices[t + 1], c = m.indices[t + 2];
-      Vec3 e1 = m.positions[b] - m.positions[a], e2 = m.positions[c] - m.positions[a];
-      Vec2 d1 = m.texcoords[b] - m.texcoords[a], d2 = m.texcoords[c] - m.texcoords[a];
-      float det = d1.x * d2.y - d2.x * d1.y;
-      if (!(std::abs(det) > 1e-20f)) continue;
-      float r = 1.0f / det;
-      Vec3 su = (e1 * d2.y - e2 * d1.y) * r, sv = (e2 * d1.x - e1 * d2.x) * r;
-      if (!std::isfinite(length(su)) || !std::isfinite(length(sv))) continue;
-      for (uint32_t v : {a, b, c}) tu[v] += su, tv[v] += sv;
-    }
-    m.tangents.resize(V);
-    m.bitangentSigns.assign(V, 1.0f);
-    bool mirrored = false;
-    for (size_t i = 0; i < V; ++i) {
-      const Vec3& n = m.normals[i];
-      Vec3 t = tu[i] - n * dot(n, tu[i]);
-      if (!(length(t) > 1e-12f)) {
-        m.tangents[i] = Vec3(0.0f);
-        continue;
-      }
-      t = normalize(t);
-      m.tangents[i] = t;
-      if (dot(cross(n, t), tv[i]) < 0) m.bitangentSigns[i] = -1.0f, mirrored = true;
-    }
-    if (!mirrored) m.bitangentSigns.clear();
   }
 
   // ------------------------------------------------------------------------------------------

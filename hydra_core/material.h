@@ -62,15 +62,6 @@ class Material {
   // Emission defined by the material itself (hydra_material <emission>), or nullptr. The surface's
   // radiance is provided by the area light tied to the mesh; this only exposes the parameter.
   virtual const SpectralParam* emission() const { return nullptr; }
-  // Cut-outs and stochastic opacity (glTF alphaMode MASK/BLEND; any material may use it): the
-  // surface's presence a(uv) in [0, 1] at a texture coordinate, 1 = opaque. Only materials whose
-  // hasAlpha() is true are asked, and only their geometry pays for the test. The core (accel.h)
-  // honours it for every ray (camera, bounce, shadow): a hit is kept iff a(uv) > xi, with xi in
-  // [0, 1) a hash of the ray and the triangle -- deterministic per ray (0/1 masks are exact cut-outs,
-  // renders stay reproducible per seed), stochastic across samples (a fractional a lets the
-  // fraction 1 - a of the rays through, i.e. unbiased opacity).
-  virtual bool hasAlpha() const { return false; }
-  virtual float alpha(Vec2 uv) const { return 1.0f; }
 };
 
 class Scene;

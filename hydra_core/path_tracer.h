@@ -119,7 +119,6 @@ class PathTracer {
     sc.triangle = h.primitive;
     sc.frame = (h.tangent.x != 0 || h.tangent.y != 0 || h.tangent.z != 0) ? Frame::fromNormalTangent(h.ns, h.tangent)
                                                                          : Frame::fromNormal(h.ns);
-    if (h.bitangentSign < 0) sc.frame.t = -sc.frame.t;  // mirrored tangent space (glTF TANGENT.w)
   }
 
   const Scene& scene_;

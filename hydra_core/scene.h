@@ -19,9 +19,6 @@ struct Mesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;    // empty if the file has none (flat shading)
   std::vector<Vec3> tangents;   // may be empty
-  // Per vertex +1/-1: the bitangent is sign * cross(normal, tangent) (glTF TANGENT.w, .vsgf tangent
-  // w). Empty = all +1.
-  std::vector<float> bitangentSigns;
   std::vector<Vec2> texcoords;  // may be empty
   std::vector<uint32_t> indices;     // 3 per triangle
   std::vector<uint32_t> materialIds; // per triangle: materials_lib ids (before remap)

@@ -63,25 +63,7 @@ Mesh parseVsgf(const std::string& bytes, const std::string& file, const SourceLo
       fail(loc, file + ": .vsgf vertex " + std::to_string(i) + " has a non-finite position");
   }
   if (hasNormals) readVec4s(m.normals, "normals");
-  if (hasTangents) {
-    // w is the bitangent sign (glTF convention); kept only if some tangent is mirrored.
-    const size_t at = r.pos;
-    readVec4s(m.tangents, "tangents");
-    bool mirrored = false;
-    for (uint32_t i = 0; i < V && !mirrored; ++i) {
-      float w;
-      std::memcpy(&w, bytes.data() + at + size_t(i) * 16 + 12, 4);
-      mirrored = w < 0;
-    }
-    if (mirrored) {
-      m.bitangentSigns.resize(V);
-      for (uint32_t i = 0; i < V; ++i) {
-        float w;
-        std::memcpy(&w, bytes.data() + at + size_t(i) * 16 + 12, 4);
-        m.bitangentSigns[i] = w < 0 ? -1.0f : 1.0f;
-      }
-    }
-  }
+  if (hasTangents) readVec4s(m.tangents, "tangents");
   r.need(size_t(V) * 8, "texcoords");
   m.texcoords.resize(V);
   for (uint32_t i = 0; i < V; ++i) {
@@ -153,13 +135,7 @@ std::string writeVsgf(const Mesh& m) {
   };
   put4(m.positions, 1);
   if (!m.normals.empty()) put4(m.normals, 0);
-  if (!m.tangents.empty()) {
-    for (size_t i = 0; i < m.tangents.size(); ++i) {
-      const Vec3& p = m.tangents[i];
-      float f[4] = {p.x, p.y, p.z, i < m.bitangentSigns.size() && m.bitangentSigns[i] < 0 ? -1.0f : 1.0f};
-      put(f, 16);
-    }
-  }
+  if (!m.tangents.empty()) put4(m.tangents, 1);
   for (uint32_t i = 0; i < V; ++i) {
     Vec2 t = i < m.texcoords.size() ? m.texcoords[i] : Vec2{};
     put(&t.x, 4);

@@ -2,8 +2,7 @@
 //   header (24 bytes): u64 fileSize (ignored: writers disagree), u32 vertexCount V,
 //   u32 indexCount I (3 per triangle), u32 materialsNum (ignored), u32 flags
 //   (1 = has tangents, 8 = has no normals);
-//   float4 positions[V]; float4 normals[V] (unless flag 8); float4 tangents[V] (if flag 1; w < 0 =
-//   mirrored bitangent, Mesh::bitangentSigns);
+//   float4 positions[V]; float4 normals[V] (unless flag 8); float4 tangents[V] (if flag 1);
 //   float2 texcoords[V]; u32 indices[I]; u32 materialIds[I/3].
 // The header is authoritative; the XML's per-array offsets are not used.
 #pragma once
