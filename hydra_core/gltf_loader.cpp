@@ -128,9 +128,10 @@ struct Gltf {
   std::set<std::string> warned;
 
   [[noreturn]] void error(const std::string& msg) const { fail(SourceLoc{path, 0}, msg); }
+  // A recognised feature that is not implemented (diagnostics.h): a warning, an error with strict.
   void warn(const std::string& msg) {
-    if (opt.strict) error(msg + " (an error with --strict)");
-    if (warned.insert(msg).second) d.warnings.push_back(path + ": warning: " + msg);
+    if (opt.strict) fail(SourceLoc{path, 0}, msg + " (an error under --strict)");
+    if (warned.insert(msg).second) d.warnings.push_back(Warning{SourceLoc{path, 0}, "gltf: " + msg, msg});
   }
   void note(const std::string& msg) {
     if (warned.insert(msg).second) d.notes.push_back(path + ": note: " + msg);
@@ -979,6 +980,7 @@ SceneDescription describeGltf(const std::string& path, const GltfOptions& opt) {
   g.path = path;
   g.opt = opt;
   g.d.path = path;
+  g.d.strict = opt.strict;
   g.run();
   return std::move(g.d);
 }

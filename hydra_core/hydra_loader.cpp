@@ -156,7 +156,8 @@ class ElementReader {
   std::string readAttr(const std::string& path, const std::string& attr, const std::string& def);
   SpectralParam readSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage);
   std::shared_ptr<const Texture> readTexture(const std::string& path);
-  TextureRef textureRef(pugi::xml_node tex);
+  TextureRef textureRef(pugi::xml_node tex, float gammaOverride = 0.0f);
+  bool readTextureRef(const std::string& path, TextureRef& out, float gammaOverride);
   // Fails on the first element below root that nothing read.
   void finish(const std::string& what) const;
 
@@ -176,6 +177,7 @@ struct Loader {
   LoadOptions opt;
   XmlDoc x;
   Scene* scene = nullptr;
+  Diagnostics diag;
   std::string dir;
 
   std::map<int, pugi::xml_node> spectrumNodes, textureNodes, meshNodes, materialNodes, lightNodes;
@@ -341,11 +343,12 @@ std::string ElementReader::readAttr(const std::string& path, const std::string& 
   return a ? std::string(a.value()) : def;
 }
 
-TextureRef ElementReader::textureRef(pugi::xml_node t) {
+TextureRef ElementReader::textureRef(pugi::xml_node t, float gammaOverride) {
   SourceLoc loc = L_.x.loc(t);
   TextureRef r;
   int id = L_.intAttr(t, "id", " (a texture id of textures_lib)");
   if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = parseInputGamma(g.value(), loc);
+  if (gammaOverride > 0) r.inputGamma = gammaOverride;
   r.texture = L_.texture(id, r.inputGamma, loc);
   r.spectral = L_.textures.at(id).spectral;
   if (pugi::xml_attribute m = t.attribute("matrix")) {
@@ -417,6 +420,18 @@ std::shared_ptr<const Texture> ElementReader::readTexture(const std::string& pat
   return textureRef(t).texture;
 }
 
+bool ElementReader::readTextureRef(const std::string& path, TextureRef& out, float gammaOverride) {
+  read_.push_back(path + "/texture");
+  pugi::xml_node n = find(path);
+  if (!n) return false;
+  markUsed(n);
+  pugi::xml_node t = n.name() == std::string("texture") ? n : n.child("texture");
+  if (!t) return false;
+  markSubtree(t);
+  out = textureRef(t, gammaOverride);
+  return true;
+}
+
 void ElementReader::finish(const std::string& what) const {
   // Depth-first: report the first (outermost) unread element.
   std::vector<std::pair<pugi::xml_node, std::string>> stack;
@@ -461,12 +476,18 @@ class MaterialInputImpl : public MaterialInput, public ElementReader {
   SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) override {
     return readSpectral(path, def, usage);
   }
+  bool getTexture(const std::string& path, TextureRef& out, float gamma) override {
+    return readTextureRef(path, out, gamma);
+  }
   const Material* getMaterial(const std::string& path) override {
     read_.push_back(path + "@id");
     pugi::xml_node n = find(path);
     if (!n) fail(loc(), "material '" + name_ + "' needs <" + path + " id=.../>");
     markSubtree(n);
     return L_.material(L_.intAttr(n, "id", " (a material id)"), L_.x.loc(n));
+  }
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    L_.diag.unsupported(locOf(path), kind, what);
   }
 
  private:
@@ -496,6 +517,9 @@ class LightInputImpl : public LightInput, public ElementReader {
   std::string resolvePath(const std::string& loc) const override { return L_.resolve(loc); }
   std::string readFile(const std::string& loc) const override {
     return L_.read(L_.resolve(loc), L_.x.loc(root_));
+  }
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    L_.diag.unsupported(locOf(path), kind, what);
   }
 
  private:
@@ -947,6 +971,7 @@ std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions
   auto scene = std::make_unique<Scene>();
   Loader L;
   L.opt = opt;
+  L.diag = Diagnostics(opt.strict);
   L.scene = scene.get();
   L.x.file = path;
   L.x.bytes = readFileBytes(path, opt, SourceLoc{});
@@ -988,6 +1013,7 @@ std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions
     radius = std::max(1e-3f, length(hi - lo) * 0.5f);
   }
   for (auto& l : scene->lights) l->preprocess(center, radius);
+  scene->warnings = L.diag.warnings();
   return scene;
 }
 

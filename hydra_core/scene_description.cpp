@@ -138,7 +138,15 @@ class NodeReader {
     const std::string* a = n->attr(attr);
     return a ? *a : def;
   }
-  TextureRef textureRef(const ParamNode& t) const;
+  TextureRef textureRef(const ParamNode& t, float gammaOverride = 0.0f) const;
+  bool readTextureRef(const std::string& path, TextureRef& out, float gammaOverride) const {
+    const ParamNode* n = root_.find(path);
+    if (!n) return false;
+    const ParamNode* t = n->name == "texture" ? n : n->child("texture");
+    if (!t) return false;
+    out = textureRef(*t, gammaOverride);
+    return true;
+  }
   SpectralParam readSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) const {
     const ParamNode* n = root_.find(path);
     if (!n) return def;
@@ -168,6 +176,7 @@ class NodeReader {
 struct Builder {
   SceneDescription& d;
   Scene& scene;
+  Diagnostics diag;
   std::map<std::pair<int, float>, std::shared_ptr<const Texture>> textures;
 
   std::shared_ptr<const Texture> texture(int id, float gamma, const SourceLoc& loc) {
@@ -185,11 +194,12 @@ struct Builder {
   }
 };
 
-TextureRef NodeReader::textureRef(const ParamNode& t) const {
+TextureRef NodeReader::textureRef(const ParamNode& t, float gammaOverride) const {
   TextureRef r;
   const std::string* id = t.attr("id");
   if (!id) fail(loc_, "<texture> needs attribute 'id'");
   if (const std::string* g = t.attr("input_gamma")) r.inputGamma = parseInputGamma(*g, loc_);
+  if (gammaOverride > 0) r.inputGamma = gammaOverride;
   r.texture = B_.texture(std::atoi(id->c_str()), r.inputGamma, loc_);
   if (const std::string* m = t.attr("matrix")) {
     auto v = parseFloats(*m, loc_, "texture matrix");
@@ -232,8 +242,12 @@ class NodeMaterialInput : public MaterialInput, public NodeReader {
   SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) override {
     return readSpectral(path, def, usage);
   }
+  bool getTexture(const std::string& path, TextureRef& out, float gamma) override { return readTextureRef(path, out, gamma); }
   const Material* getMaterial(const std::string& path) override {
     fail(loc_, "material '" + m_.name + "': references to other materials (" + path + ") are not supported here");
+  }
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    B_.diag.unsupported(loc_, kind, what);
   }
 
  private:
@@ -267,6 +281,9 @@ class NodeLightInput : public LightInput, public NodeReader {
   std::string resolvePath(const std::string& loc) const override { return loc; }
   std::string readFile(const std::string& loc) const override {
     fail(loc_, "light '" + l_.name + "': file references (" + loc + ") are not supported here");
+  }
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    B_.diag.unsupported(loc_, kind, what);
   }
 
  private:
@@ -307,7 +324,7 @@ std::unique_ptr<Scene> buildScene(SceneDescription desc, const std::string& dir)
   auto scene = std::make_unique<Scene>();
   scene->path = desc.path;
   scene->dir = dir;
-  Builder B{desc, *scene, {}};
+  Builder B{desc, *scene, Diagnostics(desc.strict), {}};
   const SourceLoc fileLoc{desc.path, 0};
 
   scene->meshes = std::move(desc.meshes);
@@ -357,6 +374,8 @@ std::unique_ptr<Scene> buildScene(SceneDescription desc, const std::string& dir)
     scene->lights.push_back(std::move(light));
   }
 
+  scene->warnings = desc.warnings;
+  for (const Warning& w : B.diag.warnings()) scene->warnings.push_back(w);
   scene->camera = desc.camera;
   scene->camera.lensRadius = 0;
   scene->camera.focalDistance = length(scene->camera.lookAt - scene->camera.position);

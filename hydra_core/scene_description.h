@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "diagnostics.h"
 #include "scene.h"
 
 namespace hf {
@@ -68,8 +69,9 @@ struct SceneDescription {
   bool hasCamera = true;
   RenderSettings settings;
   IntegratorSpec integrator;
-  std::vector<std::string> warnings;  // located, recognised-but-unsupported features
-  std::vector<std::string> notes;     // informational (e.g. ignored occlusion textures)
+  std::vector<Warning> warnings;   // recognised-but-unsupported features (diagnostics.h); become Scene::warnings
+  std::vector<std::string> notes;  // informational (e.g. ignored occlusion textures), "file: note: ..."
+  bool strict = false;             // plugins' unsupported() warnings are errors (--strict)
 };
 
 // Builds materials (plugins), lights (plugins), textures (decoded per input_gamma) and the rest.

@@ -7,10 +7,11 @@
 //   <metallic_roughness><texture input_gamma="1"/></metallic_roughness>: glTF's packed texture, texel
 //     G multiplies the roughness, B the metalness; <normal_map><texture input_gamma="1"/></normal_map>
 //     and <normal_scale val/>: a tangent-space normal map (n = 2 texel − 1, x and y times the scale,
-//     in the frame (tangent, bitangent sign · n × tangent, n)); <alpha_mode val="opaque|mask|blend"/>,
+//     in the triangle's uv frame); <alpha_mode val="opaque|mask|blend"/>,
 //     <alpha val><texture/></alpha> (factor × texel alpha), <alpha_cutoff val/> (mask, default 0.5):
-//     the cut-out / opacity of Material::alpha (mask: 1 if alpha >= cutoff else 0; blend: alpha);
-//     <transmission val><texture input_gamma="1"/></transmission> (factor × texel R, [0, 1]): a
+//     the cut-out (mask: kept where alpha >= cutoff) or stochastic opacity (blend);
+//     (the normal map is a NormalPerturbation and alpha an OpacityMask, the core's hooks:
+//     shading_normal.h, opacity.h); <transmission val><texture input_gamma="1"/></transmission> (factor × texel R, [0, 1]): a
 //     fraction t of the diffuse part becomes a smooth dielectric transmission (refraction with
 //     η = fresnel_ior through the shading normal, tinted by C(λ)), see below.
 //
@@ -36,6 +37,8 @@
 
 #include "hydra_core/error.h"
 #include "hydra_core/material.h"
+#include "hydra_core/opacity.h"
+#include "hydra_core/shading_normal.h"
 #include "materials/coefficient_material.h"
 #include "materials/fresnel.h"
 #include "materials/microfacet.h"
@@ -109,18 +112,26 @@ class Gltf final : public Material, public CoefficientMaterial {
       if (t.hasTexture()) transTex_ = t.texture(), hasTransTex_ = true;
     }
     ior_ = ior;
+    // glTF alpha through the core's opacity hook (opacity.h): MASK = cut-off test, BLEND =
+    // stochastic opacity; the value is alpha x the base colour texture's alpha channel.
+    mask_.mode = alphaMode_ == AlphaBlend ? OpacityMask::Mode::Stochastic : OpacityMask::Mode::Cutoff;
+    mask_.channel = OpacityMask::Channel::Alpha;
+    mask_.factor = alphaValue_;
+    mask_.cutoff = alphaCutoff_;
+    if (hasAlphaTex_) mask_.setTexture(alphaTex_);
+    // The normal map through the core's shading-normal hook (shading_normal.h), applied by the
+    // path tracer before this material is sampled or evaluated.
+    if (hasNormalMap_) {
+      normalPert_ = NormalPerturbation::normalMap(normalMap_);
+      normalPert_.scale = normalScale_;
+    }
   }
   std::string typeName() const override { return "gltf"; }
   uint32_t flags() const override {
     return kReflection | kDiffuse | kGlossy | (trans_ > 0 ? (kTransmission | kSpecular) : 0u);
   }
-  bool hasAlpha() const override { return alphaMode_ != AlphaOpaque; }
-  float alpha(Vec2 uv) const override {
-    float a = alphaValue_;
-    if (hasAlphaTex_) a *= alphaTex_.sample(uv).w;
-    if (alphaMode_ == AlphaMask) return a >= alphaCutoff_ ? 1.0f : 0.0f;
-    return a;
-  }
+  const OpacityMask* opacity() const override { return alphaMode_ != AlphaOpaque ? &mask_ : nullptr; }
+  const NormalPerturbation* normalPerturbation() const override { return hasNormalMap_ ? &normalPert_ : nullptr; }
 
   struct Point {
     float metal, coat;
@@ -149,25 +160,8 @@ class Gltf final : public Material, public CoefficientMaterial {
     return P;
   }
 
-  // The shading context with the normal map applied (sc itself without one).
-  ShadingContext mapped(const ShadingContext& sc) const {
-    if (!hasNormalMap_) return sc;
-    Vec4 t = normalMap_.sample(sc.uv);
-    Vec3 tn((2 * t.x - 1) * normalScale_, (2 * t.y - 1) * normalScale_, 2 * t.z - 1);
-    Vec3 n = sc.frame.s * tn.x + sc.frame.t * tn.y + sc.frame.n * tn.z;
-    float l = length(n);
-    if (!(l > 1e-6f) || !std::isfinite(l)) return sc;
-    n = n / l;
-    ShadingContext out = sc;
-    out.ns = n;
-    out.frame = Frame::fromNormalTangent(n, sc.frame.s);
-    if (dot(out.frame.t, sc.frame.t) < 0) out.frame.t = -out.frame.t;  // keep the bitangent's side
-    return out;
-  }
-
-  bool sample(const ShadingContext& sc0, const Vec3& wo, float uc, Vec2 u, float heroLambda,
+  bool sample(const ShadingContext& sc, const Vec3& wo, float uc, Vec2 u, float heroLambda,
               BSDFSample& s) const override {
-    const ShadingContext sc = mapped(sc0);
     Frame f;
     if (!twoSidedFrame(sc, wo, f)) return false;
     Vec3 lo = f.toLocal(wo);
@@ -197,8 +191,7 @@ class Gltf final : public Material, public CoefficientMaterial {
     return s.pdf > 0 && std::isfinite(s.pdf);
   }
 
-  float pdf(const ShadingContext& sc0, const Vec3& wo, const Vec3& wi) const override {
-    const ShadingContext sc = mapped(sc0);
+  float pdf(const ShadingContext& sc, const Vec3& wo, const Vec3& wi) const override {
     Frame f;
     if (!twoSidedFrame(sc, wo, f)) return 0.0f;
     Vec3 lo = f.toLocal(wo);
@@ -264,9 +257,8 @@ class Gltf final : public Material, public CoefficientMaterial {
     return true;
   }
 
-  void eval(const ShadingContext& sc0, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
+  void eval(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
             const SpectralQuery& q, float* out) const override {
-    const ShadingContext sc = mapped(sc0);
     int n = channelCount(q);
     fillChannels(out, n, 0.0f);
     if (s && s->lobe == kLobeTransmit) {
@@ -295,9 +287,8 @@ class Gltf final : public Material, public CoefficientMaterial {
     n_ = n;
     coefC_ = CoeffParam(color_, n);
   }
-  bool evalCoefficients(const ShadingContext& sc0, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
+  bool evalCoefficients(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
                         fourier::Coeffs& out) const override {
-    const ShadingContext sc = mapped(sc0);
     if (s && s->lobe == kLobeTransmit) {
       coefC_.eval(sc.uv, out);
       out = out * transmissionWeight(sc, wo, *s);
@@ -352,6 +343,8 @@ class Gltf final : public Material, public CoefficientMaterial {
   bool hasMR_ = false, hasNormalMap_ = false, hasAlphaTex_ = false, hasTransTex_ = false;
   float normalScale_ = 1, alphaValue_ = 1, alphaCutoff_ = 0.5f, trans_ = 0;
   AlphaMode alphaMode_ = AlphaOpaque;
+  OpacityMask mask_;
+  NormalPerturbation normalPert_;
   int n_ = 0;
   CoeffParam coefC_;
 };

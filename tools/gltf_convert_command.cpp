@@ -1,5 +1,5 @@
 // hydra-fourier convert scene.gltf|scene.glb OUT_DIR [-cam_id K] [--camera NAME] [--no-default-light]
-//                                                    [-settings FILE] [--quiet]
+//                                                    [-settings FILE] [--strict] [--quiet]
 // Writes the Hydra XML equivalent of a glTF scene: OUT_DIR/scene.xml, OUT_DIR/meshes/<i>.vsgf,
 // OUT_DIR/textures/<i>_<name> (the images as they are in the glTF: PNG/JPEG bytes, sRGB colour
 // textures referenced with input_gamma="srgb"). Rendering OUT_DIR/scene.xml gives the same image,
@@ -18,7 +18,7 @@ namespace hf {
 int runGltfConvert(int argc, char** argv) {
   const char* usage =
       "usage: hydra-fourier convert scene.gltf|scene.glb OUT_DIR [-cam_id K] [--camera NAME] [--no-default-light]\n"
-      "                             [-settings FILE] [--quiet]\n";
+      "                             [-settings FILE] [--strict] [--quiet]\n";
   std::string in, out, settings;
   GltfOptions opt;
   bool quiet = false;
@@ -46,6 +46,8 @@ int runGltfConvert(int argc, char** argv) {
       opt.defaultLight = false;
     } else if (a == "-settings" || a == "--settings") {
       settings = value();
+    } else if (a == "--strict" || a == "-strict") {
+      opt.strict = true;
     } else if (a == "--quiet" || a == "-quiet" || a == "-q") {
       quiet = true;
     } else if (a == "--help" || a == "-h") {
@@ -71,7 +73,7 @@ int runGltfConvert(int argc, char** argv) {
     SceneDescription d = describeGltf(in, opt);
     if (!settings.empty()) applyRenderSettingsFile(settings, d.settings, d.integrator);
     if (!quiet) {
-      for (const auto& w : d.warnings) std::fprintf(stderr, "hydra-fourier: %s\n", w.c_str());
+      for (const auto& w : summarizeWarnings(d.warnings)) std::fprintf(stderr, "hydra-fourier: %s\n", w.c_str());
       for (const auto& n : d.notes) std::fprintf(stderr, "hydra-fourier: %s\n", n.c_str());
     }
     std::string xml = writeHydraScene(d, out);

@@ -62,7 +62,7 @@ struct Args {
   std::optional<int> spp, width, height, threads, channels, camId;
   std::optional<uint64_t> seed;
   std::vector<std::pair<std::string, std::string>> defines;  // -D k=v, in order
-  bool spectral = false, quiet = false, help = false, listPlugins = false, noDefaultLight = false;
+  bool spectral = false, quiet = false, help = false, listPlugins = false, strict = false, noDefaultLight = false;
   float gamma = 0;  // 0 = sRGB curve for 8-bit outputs
 };
 
@@ -140,6 +140,7 @@ Args parseArgs(int argc, char** argv) {
     } else if (name == "spectral") a.spectral = true;
     else if (name == "no-default-light" || name == "no_default_light") a.noDefaultLight = true;
     else if (name == "quiet" || name == "q") a.quiet = true;
+    else if (name == "strict") a.strict = true;
     else if (name == "help" || name == "h") a.help = true;
     else if (name == "list-plugins" || name == "list_plugins") a.listPlugins = true;
     else throw UsageError("unknown option '" + arg + "'");
@@ -213,6 +214,7 @@ void printUsage(std::ostream& os) {
      << "  --threads N          worker threads (default: all cores)\n"
      << "  --seed S             random seed (default 0; renders are deterministic per seed)\n"
      << "  --quiet              no progress bar, no summary\n"
+     << "  --strict             a recognised but unimplemented scene feature is an error, not a warning\n"
      << "  --list-plugins       list integrators, materials, lights and commands\n"
      << "  --help               this text\n\n"
      << "Scene integrator: <render_settings><integrator type=\"NAME\"> chooses it (default 'spectral');\n"
@@ -372,15 +374,15 @@ int render(const Args& a) {
   lo.sceneDir = a.scnDir;
   if (builtin && lo.sceneDir.empty()) lo.sceneDir = "<embedded>/cornell";
   lo.readFile = readVirtual;
+  lo.strict = a.strict;
   std::unique_ptr<hf::Scene> scene;
   if (gltf) {
     hf::GltfOptions go;
     if (a.camId) go.cameraIndex = *a.camId;
     go.camera = a.camera;
     go.defaultLight = !a.noDefaultLight;
+    go.strict = a.strict;
     hf::SceneDescription desc = hf::describeGltf(scenePath, go);
-    if (!a.quiet)
-      for (const auto& w : desc.warnings) std::cerr << kProgram << ": " << w << "\n";
     if (!a.quiet)
       for (const auto& n : desc.notes) std::cerr << kProgram << ": " << n << "\n";
     std::string dir = fs::path(scenePath).parent_path().string();
@@ -389,6 +391,8 @@ int render(const Args& a) {
     scene = hf::loadHydraScene(scenePath, lo);
   }
   if (!a.settings.empty()) hf::applyRenderSettingsFile(a.settings, scene->settings, scene->integrator);
+  // Warnings are part of the result, printed even with --quiet.
+  for (const std::string& w : hf::summarizeWarnings(scene->warnings)) std::cerr << kProgram << ": " << w << "\n";
   double loadSeconds = std::chrono::duration<double>(clock::now() - t0).count();
 
   // Resolve the integrator: the scene's <integrator type> and parameters, then the command line.

@@ -14,6 +14,7 @@
 #include "hydra_core/gltf_loader.h"
 #include "hydra_core/hydra_loader.h"
 #include "hydra_core/integrator.h"
+#include "hydra_core/opacity.h"
 #include "hydra_core/scene_description.h"
 
 namespace fs = std::filesystem;
@@ -176,10 +177,13 @@ TEST(Gltf, GlbWithEmbeddedBuffersImagesAlphaAndNormalMap) {
   ASSERT_EQ(s->meshes.size(), 2u);
   EXPECT_EQ(s->meshes[0].tangents.size(), 24u);
   ASSERT_EQ(s->materials.size(), 2u);
-  EXPECT_FALSE(s->materials[0]->hasAlpha());
-  ASSERT_TRUE(s->materials[1]->hasAlpha());
-  EXPECT_EQ(s->materials[1]->alpha(hf::Vec2(0.5f, 0.5f)), 1.0f);    // inside the disc
-  EXPECT_EQ(s->materials[1]->alpha(hf::Vec2(0.02f, 0.02f)), 0.0f);  // corner: cut out
+  EXPECT_EQ(s->materials[0]->opacity(), nullptr);
+  EXPECT_NE(s->materials[0]->normalPerturbation(), nullptr);  // the normal map
+  const hf::OpacityMask* m = s->materials[1]->opacity();
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->mode, hf::OpacityMask::Mode::Cutoff);
+  EXPECT_TRUE(m->blocks(hf::Vec2(0.5f, 0.5f), 0.5f));     // inside the disc
+  EXPECT_FALSE(m->blocks(hf::Vec2(0.02f, 0.02f), 0.5f));  // corner: cut out
 }
 
 TEST(Gltf, AlphaCutOutHonouredByIntersectAndOcclusion) {
@@ -318,7 +322,8 @@ TEST(Gltf, MalformedFilesAreLocatedErrors) {
   // optional extensions: a warning (an error with strict)
   auto d = hf::describeGltf(data("malformed/optional_extension.gltf"));
   ASSERT_FALSE(d.warnings.empty());
-  EXPECT_NE(d.warnings[0].find("EXT_optional_thing"), std::string::npos);
+  EXPECT_NE(d.warnings[0].message.find("EXT_optional_thing"), std::string::npos);
+  EXPECT_NE(d.warnings[0].str().find("optional_extension.gltf: warning: "), std::string::npos) << d.warnings[0].str();
   hf::GltfOptions strict;
   strict.strict = true;
   EXPECT_THROW(hf::describeGltf(data("malformed/optional_extension.gltf"), strict), hf::Error);
