@@ -77,10 +77,29 @@ const char* typeName(int n) {
   }
 }
 
-// Image bytes are kept encoded; OpenImageIO decodes them (TextureSource).
-bool keepImageBytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
-                    const unsigned char* bytes, int size, void*) {
-  image->image.assign(bytes, bytes + std::max(0, size));
+// Image bytes are kept encoded; OpenImageIO decodes them (TextureSource). For an image in a
+// bufferView, tinygltf hands over &buffer.data[byteOffset] and byteLength without checking them
+// against the buffer: they are checked here (user = the model being loaded, whose buffers and
+// bufferViews are already parsed) before a byte is read.
+bool keepImageBytes(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+                    const unsigned char* bytes, int size, void* user) {
+  const auto* model = static_cast<const tinygltf::Model*>(user);
+  if (image->bufferView >= 0 && model) {
+    const tinygltf::BufferView& v = model->bufferViews[size_t(image->bufferView)];  // index checked by tinygltf
+    const tinygltf::Buffer& b = model->buffers[size_t(v.buffer)];                   // likewise
+    if (v.byteOffset > b.data.size() || v.byteLength > b.data.size() - v.byteOffset) {
+      if (err)
+        *err += "image " + std::to_string(index) + ": bufferView " + std::to_string(image->bufferView) + " (byteOffset " +
+                std::to_string(v.byteOffset) + ", byteLength " + std::to_string(v.byteLength) + ") exceeds buffer " +
+                std::to_string(v.buffer) + " of " + std::to_string(b.data.size()) + " bytes\n";
+      return false;
+    }
+  }
+  if (size < 0) {
+    if (err) *err += "image " + std::to_string(index) + ": negative byte length\n";
+    return false;
+  }
+  image->image.assign(bytes, bytes + size);
   image->as_is = true;
   return true;
 }
@@ -193,18 +212,25 @@ struct Gltf {
     const int n = componentCount(acc.type), cs = componentSize(acc.componentType);
     if (n != ncomp) error(who + ": type must be " + typeName(ncomp) + ", got " + (n ? typeName(n) : "an unknown type"));
     if (cs == 0) error(who + ": unknown componentType " + std::to_string(acc.componentType));
-    if (acc.count > (size_t(1) << 31)) error(who + ": count " + std::to_string(acc.count) + " is too large");
-    std::vector<double> out(acc.count * size_t(n), 0.0);
     const size_t elem = size_t(n) * cs;
+    // Extents are checked before anything is allocated: the data must lie in the file. An accessor
+    // without a bufferView (zeros, optionally sparse) is limited to 2^26 elements.
+    const unsigned char* p = nullptr;
+    size_t stride = elem;
     if (acc.bufferView >= 0) {
-      size_t stride = elem;
       if (size_t(acc.bufferView) < model.bufferViews.size() && model.bufferViews[acc.bufferView].byteStride) {
         stride = model.bufferViews[acc.bufferView].byteStride;
         if (stride < elem)
           error(who + ": bufferView " + std::to_string(acc.bufferView) + " byteStride " + std::to_string(stride) +
                 " is smaller than the element size " + std::to_string(elem));
       }
-      const unsigned char* p = viewData(acc.bufferView, acc.byteOffset, acc.count, elem, stride, who);
+      if (acc.count > (size_t(1) << 40)) error(who + ": count " + std::to_string(acc.count) + " is too large");
+      p = viewData(acc.bufferView, acc.byteOffset, acc.count, elem, stride, who);
+    } else if (acc.count > (size_t(1) << 26)) {
+      error(who + ": count " + std::to_string(acc.count) + " without a bufferView is too large (at most 2^26)");
+    }
+    std::vector<double> out(acc.count * size_t(n), 0.0);
+    if (p) {
       for (size_t i = 0; i < acc.count; ++i)
         for (int k = 0; k < n; ++k) out[i * n + k] = decode(p + i * stride + size_t(k) * cs, acc.componentType, acc.normalized);
     }
@@ -903,7 +929,7 @@ struct Gltf {
     f.read(magic, 4);
     f.close();
     tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(&keepImageBytes, nullptr);
+    loader.SetImageLoader(&keepImageBytes, &model);
     std::string err, warnText;
     bool ok = std::memcmp(magic, "glTF", 4) == 0 ? loader.LoadBinaryFromFile(&model, &err, &warnText, path)
                                                   : loader.LoadASCIIFromFile(&model, &err, &warnText, path);

@@ -373,6 +373,16 @@ def malformed(out):
     b.views[0]["buffer"] = 3
     finish(g, b, d, "bad_buffer_index.gltf")
 
+    g, b = base()
+    png = png_bytes(2, 2, lambda x, y: (255, 0, 0, 255))
+    iv = b.view(png)
+    b.views[iv]["byteLength"] = 100000  # far past the end of the buffer
+    g["images"] = [{"bufferView": iv, "mimeType": "image/png"}]
+    g["textures"] = [{"source": 0}]
+    g["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+    g["meshes"][0]["primitives"][0]["material"] = 0
+    finish(g, b, d, "image_view_out_of_range.gltf")
+
     with open(os.path.join(d, "not_json.gltf"), "w") as f:
         f.write("{ this is not json\n")
 

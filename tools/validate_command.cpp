@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "hydra_core/diagnostics.h"
+#include "hydra_core/gltf_loader.h"
 #include "hydra_core/hydra_loader.h"
 #include "hydra_core/integrator.h"
 #include "embedded_scene.h"
@@ -32,7 +33,7 @@ struct ValidateCommand : Command {
       } else if (a == "-in" && i + 1 < argc) {
         scenePath = argv[++i];
       } else if (a == "-h" || a == "--help") {
-        std::printf("usage: hydra-fourier validate scene.xml [-scn_dir DIR] [--strict]\n"
+        std::printf("usage: hydra-fourier validate scene.xml|scene.gltf|scene.glb [-scn_dir DIR] [--strict]\n"
                     "Loads the scene, builds every material and light, renders nothing; prints the\n"
                     "warnings (recognised features that are not implemented, and what is done instead).\n"
                     "--strict makes every such warning an error.\n");
@@ -52,7 +53,14 @@ struct ValidateCommand : Command {
       return 1;
     }
     try {
-      auto s = loadHydraScene(scenePath, opt);
+      std::unique_ptr<Scene> s;
+      if (isGltfPath(scenePath)) {  // a glTF 2.0 file (docs/GLTF.md)
+        GltfOptions go;
+        go.strict = opt.strict;
+        s = loadGltfScene(scenePath, go);
+      } else {
+        s = loadHydraScene(scenePath, opt);
+      }
       size_t meshTris = 0;
       for (const auto& m : s->meshes) meshTris += m.triangleCount();
       std::printf("scene:       %s (paths relative to %s)\n", scenePath.c_str(), s->dir.c_str());

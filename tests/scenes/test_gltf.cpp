@@ -318,6 +318,7 @@ TEST(Gltf, MalformedFilesAreLocatedErrors) {
   EXPECT_TRUE(has(loadError("malformed/node_cycle.gltf"), {"node 0", "cycle"}));
   EXPECT_TRUE(has(loadError("malformed/bad_buffer_index.gltf"), {"bufferView 0", "buffer 3", "does not exist"}));
   EXPECT_TRUE(has(loadError("malformed/not_json.gltf"), {"not_json.gltf", "cannot load glTF"}));
+  EXPECT_TRUE(has(loadError("malformed/image_view_out_of_range.gltf"), {"image 0", "bufferView 2", "exceeds buffer 0"}));
   EXPECT_TRUE(has(loadError("malformed/does_not_exist.gltf"), {"does_not_exist.gltf"}));
   // optional extensions: a warning (an error with strict)
   auto d = hf::describeGltf(data("malformed/optional_extension.gltf"));
