@@ -13,6 +13,7 @@ Scenes (all in metres, +Y up, the glTF front +Z):
   embedded.glb             binary glTF: buffer and PNG images in the GLB chunk; alpha MASK cut-out,
                            a normal map with TANGENTs, KHR_texture_transform, sampler clamp
   furnace_sphere.gltf      a white gltf-material sphere and no light (default environment): furnace
+  furnace_glass.gltf       the same with a clear transmissive glass sphere (transmission 1, ior 1.5)
   transmission.gltf        KHR_materials_transmission + KHR_materials_ior sphere in front of a wall
   cameras.gltf             two cameras (perspective "Persp", orthographic "Ortho"), no light
   malformed/*.gltf         one defect each (missing buffer, accessor out of range, bad index, NaN
@@ -292,6 +293,20 @@ def furnace_sphere(out):
     finish(g, b, out, "furnace_sphere.gltf")
 
 
+def furnace_glass(out):
+    b = Builder()
+    P, N, UV, idx = sphere(1.0, 48, 24)
+    prim = {"attributes": {"POSITION": b.floats(P, "VEC3", True), "NORMAL": b.floats(N, "VEC3")}, "indices": b.indices(idx), "material": 0}
+    g = {"scenes": [{"nodes": [0, 1]}], "extensionsUsed": ["KHR_materials_transmission", "KHR_materials_ior"],
+         "nodes": [{"mesh": 0}, {"camera": 0, "translation": [0, 0, 4]}],
+         "cameras": [{"type": "perspective", "perspective": {"yfov": 0.9, "znear": 0.01}}],
+         "meshes": [{"primitives": [prim]}],
+         "materials": [{"name": "clear_glass", "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1.0},
+                                                               "KHR_materials_ior": {"ior": 1.5}},
+                        "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0.0, "roughnessFactor": 0.0}}]}
+    finish(g, b, out, "furnace_glass.gltf")
+
+
 def transmission(out):
     b = Builder()
     P, N, UV, idx = sphere(0.6, 32, 16)
@@ -390,7 +405,8 @@ def malformed(out):
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "data", "gltf")
     os.makedirs(out, exist_ok=True)
-    for fn in (textured_box, multi_primitive, hierarchy, emissive_quad, embedded_glb, furnace_sphere, transmission, cameras, malformed):
+    for fn in (textured_box, multi_primitive, hierarchy, emissive_quad, embedded_glb, furnace_sphere, furnace_glass, transmission,
+               cameras, malformed):
         fn(out)
     print("wrote", os.path.normpath(out))
 

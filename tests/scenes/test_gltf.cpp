@@ -278,6 +278,26 @@ TEST(Gltf, FurnaceOfTheGltfMaterialFromAGltfFile) {
   }
 }
 
+// The same for a clear glass sphere (KHR_materials_transmission 1, ior 1.5, white): reflection
+// plus refraction in and out conserve the environment's radiance up to the energy that the depth
+// limit cuts off inside the sphere.
+TEST(Gltf, FurnaceOfTransmissionFromAGltfFile) {
+  auto s = hf::loadGltfScene(data("furnace_glass.gltf"));
+  s->settings.traceDepth = 12;
+  for (const auto& integ : kIntegrators) {
+    hf::Image img = renderScene(*s, integ, 32, 32, 64, {{"max_depth", "12"}});
+    ASSERT_TRUE(finiteImage(img));
+    double sphere = 0;
+    int n = 0;
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 32; ++x)
+        if ((x - 15.5) * (x - 15.5) + (y - 15.5) * (y - 15.5) < 9 * 9) sphere += meanChannel(img, x, y, x + 1, y + 1), ++n;
+    sphere /= n;
+    EXPECT_GT(sphere, 0.9) << integ;
+    EXPECT_LT(sphere, 1.03) << integ;
+  }
+}
+
 // Direct glTF render == render of `convert`'s Hydra XML, bit for bit, in two integrators.
 TEST(Gltf, ConvertedHydraSceneRendersBitIdentical) {
   const fs::path dir = fs::temp_directory_path() / ("hf_test_gltf_convert_" + std::to_string(getpid()));
