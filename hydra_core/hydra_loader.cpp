@@ -350,6 +350,7 @@ TextureRef ElementReader::textureRef(pugi::xml_node t, float gammaOverride) {
   if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = toFloat(g.value(), loc, "input_gamma");
   if (!(r.inputGamma > 0)) fail(loc, "input_gamma must be positive");
   if (gammaOverride > 0) r.inputGamma = gammaOverride;
+  if (gammaOverride < 0 && !t.attribute("input_gamma")) r.inputGamma = 1.0f;  // data maps: linear by default
   r.texture = L_.texture(id, r.inputGamma, loc);
   r.spectral = L_.textures.at(id).spectral;
   if (pugi::xml_attribute m = t.attribute("matrix")) {

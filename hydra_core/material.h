@@ -28,6 +28,8 @@ struct ShadingContext {
   // dp/du, dp/dv of the triangle in world space (the uv tangent frame of bump and normal maps,
   // shading_normal.h); filled only for surfaces whose material has a normal perturbation, else 0.
   Vec3 dpdu, dpdv;
+  // Length of the ray segment that arrived at p (volume absorption inside closed objects); 0 if unknown.
+  float rayDistance = 0;
 };
 
 struct OpacityMask;          // opacity.h: cut-out opacity evaluated by the ray tracer
@@ -100,8 +102,9 @@ class MaterialInput {
   // RGB stand-in) and optional <texture id type="texref" .../> (multiplies).
   virtual SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) = 0;
   // The texture of <path><texture .../></path> (or of <path> itself when it is a <texture>), decoded
-  // with `gamma` instead of its input_gamma when gamma > 0; false when there is none. The default
-  // implementation knows no textures.
+  // with `gamma` instead of its input_gamma when gamma > 0, with its input_gamma or else 1 (data
+  // maps such as normal maps) when gamma < 0, with input_gamma or 2.2 when gamma = 0; false when
+  // there is none. The default implementation knows no textures.
   virtual bool getTexture(const std::string& path, TextureRef& out, float gamma = 0.0f) {
     (void)path, (void)out, (void)gamma;
     return false;

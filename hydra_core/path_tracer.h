@@ -120,6 +120,7 @@ class PathTracer {
     sc.triangle = h.primitive;
     sc.dpdu = h.dpdu;
     sc.dpdv = h.dpdv;
+    sc.rayDistance = h.t;
     sc.frame = (h.tangent.x != 0 || h.tangent.y != 0 || h.tangent.z != 0) ? Frame::fromNormalTangent(h.ns, h.tangent)
                                                                          : Frame::fromNormal(h.ns);
   }

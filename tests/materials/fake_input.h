@@ -31,6 +31,12 @@ class FakeMaterialInput : public MaterialInput {
     return *this;
   }
   FakeMaterialInput& addElement(const std::string& path) { elements_.insert(path); return *this; }
+  // <path><texture/></path>: what getTexture(path) returns.
+  FakeMaterialInput& setTexture(const std::string& path, const TextureRef& t) {
+    textures_[path] = t;
+    elements_.insert(path);
+    return *this;
+  }
   FakeMaterialInput& setMaterial(const std::string& path, const Material* m) { materials_[path] = m; return *this; }
 
   int id() const override { return id_; }
@@ -71,6 +77,13 @@ class FakeMaterialInput : public MaterialInput {
     if (v.size() == 3) return SpectralParam::rgb(Vec3(v[0], v[1], v[2]), usage);
     return SpectralParam::constant(v[0]);
   }
+  bool getTexture(const std::string& path, TextureRef& out, float) override {
+    used_.insert(path + "/texture");
+    auto it = textures_.find(path);
+    if (it == textures_.end()) return false;
+    out = it->second;
+    return true;
+  }
   const Material* getMaterial(const std::string& path) override {
     used_.insert(path);
     auto it = materials_.find(path);
@@ -106,6 +119,7 @@ class FakeMaterialInput : public MaterialInput {
   std::map<std::string, SpectralParam> spectral_;
   std::map<std::string, std::string> attrs_;
   std::map<std::string, const Material*> materials_;
+  std::map<std::string, TextureRef> textures_;
   std::set<std::string> elements_;
   std::set<std::string> used_;
 };

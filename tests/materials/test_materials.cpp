@@ -27,6 +27,9 @@ struct Config {
   std::string label, type;
   std::function<void(FakeMaterialInput&)> setup;
   bool hasDelta = false;
+  // hydra_material's lobe weights depend on wo only (HydraCore2's Fresnel blend): not reciprocal.
+  // Its lobes are tested for reciprocity one by one (test_legacy_lobes.cpp).
+  bool reciprocal = true;
 };
 
 std::vector<Config> configs() {
@@ -50,11 +53,11 @@ std::vector<Config> configs() {
       {"hydra_coat", "hydra_material", [](FakeMaterialInput& in) {
          in.set("diffuse/color", 0.7f).set("reflectivity/color", 0.8f).set("reflectivity/glossiness", 0.5f)
              .set("reflectivity/fresnel", 1.0f).set("reflectivity/fresnel_ior", 1.5f);
-       }},
+       }, false, false},
       {"hydra_mirror_coat", "hydra_material", [](FakeMaterialInput& in) {
          in.set("diffuse/color", 0.5f).set("reflectivity/color", 1.0f).set("reflectivity/glossiness", 1.0f)
-             .set("reflectivity/fresnel_ior", 2.0f);
-       }, true},
+             .set("reflectivity/fresnel", 1.0f).set("reflectivity/fresnel_ior", 2.0f);
+       }, true, false},
       {"hydra_simple", "hydra_material", [](FakeMaterialInput& in) {
          in.setAttr("bsdf", "type", "lambert").set("reflectance", 0.5f);
        }},
@@ -184,6 +187,7 @@ TEST(Materials, Reciprocity) {
   SpectralQuery rgb{SpectralQuery::RGB, nullptr, 3};
   test::Rng rng(99);
   for (const auto& c : configs()) {
+    if (!c.reciprocal) continue;
     auto m = build(c);
     int checked = 0;
     for (int k = 0; k < 2000; ++k) {
@@ -333,22 +337,35 @@ TEST(Materials, BadParametersAreErrors) {
   EXPECT_NE(e.find("oren_nayar"), std::string::npos) << e;
   e = errorOf([] {
     FakeMaterialInput in;
-    in.set("diffuse/color", 0.5f).set("transparency/color", 0.8f);
+    in.setAttr("diffuse", "brdf_type", "minnaert").set("diffuse/color", 0.5f);
     make("hydra_material", in);
   });
-  EXPECT_NE(e.find("transparency is not supported"), std::string::npos) << e;
+  EXPECT_NE(e.find("orennayar"), std::string::npos) << e;
   e = errorOf([] {
     FakeMaterialInput in;
-    in.setAttr("diffuse", "brdf_type", "orennayar").set("diffuse/color", 0.5f);
-    make("hydra_material", in);
-  });
-  EXPECT_NE(e.find("lambert"), std::string::npos) << e;
-  e = errorOf([] {
-    FakeMaterialInput in;
-    in.set("reflectivity/color", 0.5f).set("reflectivity/glossiness", 1.5f);
+    in.set("reflectivity/color", 0.5f).set("reflectivity/glossiness", -0.5f);
     make("hydra_material", in);
   });
   EXPECT_NE(e.find("glossiness"), std::string::npos) << e;
+  e = errorOf([] {
+    FakeMaterialInput in;
+    in.set("reflectivity/color", 0.5f).setAttr("reflectivity", "brdf_type", "cook_torrance");
+    make("hydra_material", in);
+  });
+  EXPECT_NE(e.find("torranse_sparrow"), std::string::npos) << e;
+  EXPECT_NE(e.find("trggx"), std::string::npos) << e;
+  e = errorOf([] {
+    FakeMaterialInput in;
+    in.set("transparency/color", 1.0f).set("transparency/ior", -1.0f);
+    make("hydra_material", in);
+  });
+  EXPECT_NE(e.find("ior"), std::string::npos) << e;
+  e = errorOf([] {
+    FakeMaterialInput in;
+    in.set("reflectivity/color", 1.0f).setAttr("reflectivity/extrusion", "val", "brightest");
+    make("hydra_material", in);
+  });
+  EXPECT_NE(e.find("luminance"), std::string::npos) << e;
   e = errorOf([] {
     FakeMaterialInput in;
     make("no_such_material", in);
@@ -396,7 +413,7 @@ TEST(Materials, HydraMaterialForms) {
     EXPECT_NEAR(oa[0], 0.5f * dot(wi, sc.frame.n) / kPi, 1e-6f);
     EXPECT_EQ(oa[0], ob[0]);
   }
-  {  // fresnel off: the coat is a constant-weight GGX lobe, diffuse scaled by (1 - rho_s)^2
+  {  // fresnel off: the coat has weight 1, the diffuse weight 1 - max(rho_s) (HydraCore2)
     FakeMaterialInput in;
     in.set("diffuse/color", 1.0f).set("reflectivity/color", 0.25f).set("reflectivity/glossiness", 0.3f)
         .set("reflectivity/fresnel", 0.0f);
