@@ -494,6 +494,11 @@ class MaterialInputImpl : public MaterialInput, public ElementReader {
   bool getTexture(const std::string& path, TextureRef& out, float gamma) override {
     return readTextureRef(path, out, gamma);
   }
+  const Material* getMaterialAttr(const std::string& path, const std::string& attr) override {
+    const std::string v = readAttr(path, attr, "");
+    if (v.empty()) return nullptr;
+    return L_.material(int(toInt(v, locOf(path), "attribute '" + attr + "'")), locOf(path));
+  }
   const Material* getMaterial(const std::string& path) override {
     read_.push_back(path + "@id");
     pugi::xml_node n = find(path);

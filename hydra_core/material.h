@@ -109,6 +109,12 @@ class MaterialInput {
     (void)path, (void)out, (void)gamma;
     return false;
   }
+  // A material whose id is the attribute `attr` of the element `path` ("" = the <material> itself),
+  // e.g. hydra_blend's node_top="3"; nullptr when the attribute is absent. The default knows none.
+  virtual const Material* getMaterialAttr(const std::string& path, const std::string& attr) {
+    (void)path, (void)attr;
+    return nullptr;
+  }
   // A reference to another material by id attribute of the child (blend: "bsdf_1").
   virtual const Material* getMaterial(const std::string& path) = 0;
   // A recognised feature that this plugin does not implement: a located warning (at `path`'s

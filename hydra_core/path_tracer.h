@@ -6,6 +6,8 @@
 //   void startPath(Sampler&, Path&) const;
 //   void setOne(Spec&, const Path&) const;  void setZero(Spec&, const Path&) const;
 //   void emission(int lightIndex, const Light&, Vec2 uv, float w, const Path&, Spec& out) const;
+//   void surfaceEmission(int matIndex, const SpectralParam&, Vec2 uv, const Path&, Spec& out) const;
+//        (an emissive material on a surface that no light represents: seen by rays, never sampled)
 //   bool bsdf(int matIndex, const Material&, const ShadingContext&, Vec3 wo, Vec3 wi,
 //             const BSDFSample*, const Path&, Spec& out) const;   // false = black
 //   void mulScale(Spec& a, const Spec& b, float s, Path&) const;    // a = a*b*s (spectral product)
@@ -199,6 +201,13 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
         }
       }
     }
+    // Emission of a material that no light represents (a Hydra <emission> without light_id): two-sided,
+    // only found by rays (weight 1: it is never light-sampled).
+    if (hit.light < 0 && hit.material >= 0 && (bounce == 0 || specularBounce || useHits))
+      if (const SpectralParam* e = scene_.materials[hit.material]->emission()) {
+        rep_.surfaceEmission(hit.material, *e, hit.uv, path, tmp);
+        rep_.addProduct(L, beta, tmp, 1.0f, path);
+      }
     if (bounce >= cfg_.maxDepth || hit.material < 0) break;
     const Material& mat = *scene_.materials[hit.material];
     ShadingContext sc;

@@ -79,6 +79,9 @@ struct SampledRep {
     light.emission().eval(uv, query(p), out.v);
     for (int j = 0; j < C; ++j) out.v[j] *= w;
   }
+  void surfaceEmission(int, const SpectralParam& e, Vec2 uv, const Path& p, Spec& out) const {
+    e.eval(uv, query(p), out.v);
+  }
   bool bsdf(int, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
             const Path& p, Spec& out) const {
     m.eval(sc, wo, wi, bs, query(p), out.v);
@@ -158,6 +161,9 @@ struct RGBRep {
   void emission(int, const Light& light, Vec2 uv, float w, const Path&, Spec& out) const {
     light.emission().eval(uv, kQuery, out.v);
     for (float& x : out.v) x *= w;
+  }
+  void surfaceEmission(int, const SpectralParam& e, Vec2 uv, const Path&, Spec& out) const {
+    e.eval(uv, kQuery, out.v);
   }
   bool bsdf(int, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
             const Path&, Spec& out) const {

@@ -144,6 +144,9 @@ void FourierSetup::prepareScene(const Scene& scene, FourierRep& rep) {
   }
   rep.emitters.clear();
   for (const auto& l : scene.lights) rep.emitters.emplace_back(l->emission(), rep.n);
+  rep.surfaceEmitters.assign(scene.materials.size(), CoeffParam());
+  for (size_t m = 0; m < scene.materials.size(); ++m)
+    if (const SpectralParam* e = scene.materials[m]->emission()) rep.surfaceEmitters[m] = CoeffParam(*e, rep.n);
   rep.color.method = method;
   rep.color.cm = &cieMatcher();
   if (method == fourier::ColorMethod::Lut) {

@@ -49,6 +49,7 @@ struct FourierRep {
   int n = 12;
   std::vector<const CoefficientMaterial*> materials;  // by material index
   std::vector<CoeffParam> emitters;                   // by light index
+  std::vector<CoeffParam> surfaceEmitters;            // by material index (emissive materials without a light)
   // Output: either a coefficient framebuffer (colour once at the end) or an RGB film fed with
   // per-sample colour.
   mutable SampleFilm* coeffFilm = nullptr;  // n channels: exact sums of the coefficients
@@ -71,6 +72,19 @@ struct FourierRep {
     }
     emitters[li].eval(uv, out);
     for (int k = 0; k < fourier::paddedSize(n); ++k) out.c[k] *= w;
+  }
+  void surfaceEmission(int mi, const SpectralParam& e, Vec2 uv, const Path& p, Spec& out) const {
+    if (p.collapsed) {
+      float v = 0;
+      e.eval(uv, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
+      out = Spec::constant(n, v);
+      return;
+    }
+    if (mi >= int(surfaceEmitters.size()) || surfaceEmitters[mi].size() == 0) {
+      out = Spec::constant(n, 0.0f);  // not prepared (prepare builds one per emissive material)
+      return;
+    }
+    surfaceEmitters[mi].eval(uv, out);
   }
   bool bsdf(int mi, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
             const Path& p, Spec& out) const {

@@ -2,6 +2,8 @@
 // file), and the core creates plugins by name with a clear error for an unknown one.
 #include <gtest/gtest.h>
 
+#include "materials/glossy_lobe.h"
+
 #include <algorithm>
 
 #include "hydra_core/integrator.h"
@@ -24,12 +26,18 @@ TEST(Registry, ListsRegisteredIntegrators) {
 
 TEST(Registry, ListsRegisteredMaterialsLightsCommands) {
   auto mats = MaterialRegistry::instance().names();
-  for (const char* n : {"diffuse", "rough_conductor", "hydra_material"}) EXPECT_TRUE(contains(mats, n)) << n;
+  for (const char* n : {"diffuse", "rough_conductor", "hydra_material", "hydra_blend"}) EXPECT_TRUE(contains(mats, n)) << n;
   auto lights = LightRegistry::instance().names();
   for (const char* n : {"area", "point", "directional", "sky"}) EXPECT_TRUE(contains(lights, n)) << n;
   auto cmds = CommandRegistry::instance().names();
   (void)cmds;  // commands live in the executable, not in the test binaries
   std::cout << "materials: " << joinNames(mats) << "\nlights: " << joinNames(lights) << "\n";
+}
+
+TEST(Registry, ListsTheLegacyGlossyLobes) {
+  auto lobes = GlossyLobeRegistry::instance().names();
+  for (const char* n : {"phong", "torranse_sparrow", "beckmann", "ggx", "trggx"}) EXPECT_TRUE(contains(lobes, n)) << n;
+  EXPECT_EQ(lobes.size(), 5u);
 }
 
 TEST(Registry, UnknownNameNamesTheValidChoices) {

@@ -84,6 +84,11 @@ class FakeMaterialInput : public MaterialInput {
     out = it->second;
     return true;
   }
+  const Material* getMaterialAttr(const std::string& path, const std::string& attr) override {
+    used_.insert(path + "@" + attr);
+    auto it = materials_.find(path + "@" + attr);
+    return it == materials_.end() ? nullptr : it->second;
+  }
   const Material* getMaterial(const std::string& path) override {
     used_.insert(path);
     auto it = materials_.find(path);
