@@ -176,4 +176,22 @@ bool Accel::occluded(const Ray& ray) const {
   return r.tfar < 0;  // Embree sets tfar = -inf on a hit
 }
 
+bool Accel::occludedBy(const Vec3& o, const Vec3& d, float tmax, int onlyGeometry) const {
+  Ray r;
+  r.o = o;
+  r.d = d;
+  r.tmin = 0;
+  r.tmax = tmax;
+  if (onlyGeometry < 0) return occluded(r);
+  // Only hits on one geometry count: step through the others (bounded).
+  for (int i = 0; i < 64; ++i) {
+    SurfaceHit h;
+    if (!intersect(r, h)) return false;
+    if (h.geometry == onlyGeometry) return true;
+    r.tmin = h.t * (1.0f + 1e-5f) + 1e-7f;
+    if (!(r.tmin < r.tmax)) return false;
+  }
+  return false;
+}
+
 }  // namespace hf

@@ -25,7 +25,7 @@ struct SurfaceHit {
   int geometry = -1, primitive = -1;
 };
 
-class Accel {
+class Accel : public RayQuery {
  public:
   explicit Accel(const Scene& scene);
   ~Accel();
@@ -34,6 +34,8 @@ class Accel {
 
   bool intersect(const Ray& ray, SurfaceHit& hit) const;
   bool occluded(const Ray& ray) const;
+  // RayQuery (texture.h), for textures that trace rays at the hit (AmbOcc).
+  bool occludedBy(const Vec3& o, const Vec3& d, float tmax, int onlyGeometry) const override;
   Vec3 boundsCenter() const { return center_; }
   float boundsRadius() const { return radius_; }
   size_t triangleCount() const { return triangles_; }

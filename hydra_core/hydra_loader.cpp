@@ -21,8 +21,9 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "vsgf.h"
+#include "procedural_texture.h"
 #include "spectral_texture.h"
+#include "vsgf.h"
 
 namespace hf {
 
@@ -698,19 +699,99 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
   return t;
 }
 
+// One <texture type="texref_proc"> reference: its <arg id name type size val/> children and other
+// elements (<ao …/>), as a ProceduralInput (procedural_texture.h).
+class ProceduralInputImpl : public ProceduralInput {
+ public:
+  ProceduralInputImpl(Loader& L, pugi::xml_node ref, std::string file) : L_(L), ref_(ref), file_(std::move(file)) {
+    for (auto a : ref.children("arg")) {
+      std::string nm = a.attribute("name").value();
+      if (nm.empty()) fail(L_.x.loc(a), "procedural texture argument <arg> needs a 'name' attribute");
+      if (!args_.emplace(nm, a).second) fail(L_.x.loc(a), "procedural texture argument '" + nm + "' given twice");
+    }
+  }
+  const std::string& file() const override { return file_; }
+  SourceLoc loc() const override { return L_.x.loc(ref_); }
+  bool has(const std::string& arg) const override { return args_.count(arg) != 0; }
+  std::vector<float> getFloats(const std::string& arg, const std::vector<float>& def) override {
+    auto it = args_.find(arg);
+    if (it == args_.end()) return def;
+    read_.insert(arg);
+    auto v = toFloats(it->second.attribute("val").value(), L_.x.loc(it->second), "argument '" + arg + "'");
+    if (v.size() != def.size())
+      fail(L_.x.loc(it->second), file_ + ": argument '" + arg + "' must be " + std::to_string(def.size()) +
+                                     " number(s), got " + std::to_string(v.size()));
+    return v;
+  }
+  TextureRef getTexture(const std::string& arg) override {
+    TextureRef r;
+    auto it = args_.find(arg);
+    if (it == args_.end()) return r;
+    read_.insert(arg);
+    const SourceLoc where = L_.x.loc(it->second);
+    const int id = int(toInt(it->second.attribute("val").value(), where, "argument '" + arg + "' (a texture id)"));
+    if (id < 0) return r;  // none: reads as white
+    r.texture = L_.texture(id, r.inputGamma, where);
+    return r;
+  }
+  bool hasElement(const std::string& elem) const override { return bool(ref_.first_element_by_path(elem.c_str())); }
+  std::string getAttr(const std::string& elem, const std::string& attr, const std::string& def) override {
+    pugi::xml_node n = ref_.first_element_by_path(elem.c_str());
+    readElems_.insert(elem.substr(0, elem.find('/')));
+    if (!n) return def;
+    pugi::xml_attribute a = n.attribute(attr.c_str());
+    return a ? std::string(a.value()) : def;
+  }
+  void unsupported(const std::string& kind, const std::string& what) override { L_.diag.unsupported(loc(), kind, what); }
+  // Unread arguments: a warning (another version of the exporter's file); unknown elements: errors.
+  void finish() {
+    for (auto& [nm, a] : args_)
+      if (!read_.count(nm))
+        L_.diag.unsupported(L_.x.loc(a), "procedural texture " + file_ + " argument",
+                            "argument '" + nm + "' of procedural texture '" + file_ +
+                                "' is not known to the native implementation; it is ignored");
+    for (auto c : ref_.children()) {
+      if (c.type() != pugi::node_element) continue;
+      std::string nm = c.name();
+      if (nm != "arg" && !readElems_.count(nm))
+        fail(L_.x.loc(c), "unknown element <" + nm + "> in a reference to procedural texture '" + file_ + "'");
+    }
+  }
+
+ private:
+  Loader& L_;
+  pugi::xml_node ref_;
+  std::string file_;
+  std::map<std::string, pugi::xml_node> args_;
+  std::set<std::string> read_, readElems_;
+};
+
 // Procedural textures (type="proc"): the exporter writes its C source beside the scene
-// (<code file="...falloff.c" loc="data/proctex_N.c">). It is never executed.
+// (<code file="...falloff.c" loc="data/proctex_N.c">). It is never executed: a native plugin
+// registered under the file's base name computes it (procedural_texture.h), or, with none, a
+// located warning and the parameter is rendered untextured.
 TextureRef Loader::proceduralRef(int id, pugi::xml_node texref) {
   TexEntry& e = textures.at(id);
   pugi::xml_node code = e.node.child("code");
+  // Windows paths as the exporter writes them ("c:/[Hydra]/…/falloff.c" or with backslashes).
   std::string file = code.attribute("file").value();
+  std::replace(file.begin(), file.end(), '\\', '/');
   std::string base = fs::path(file).filename().string();
   if (base.empty()) base = e.node.attribute("name").value();
-  diag.unsupported(x.loc(texref), "procedural texture " + base,
-                   "procedural texture '" + base + "' (textures_lib id " + std::to_string(id) + ", line " +
-                       std::to_string(x.loc(e.node).line) +
-                       ") is not implemented; the parameter is rendered untextured (its own value)");
-  return TextureRef{};
+  const std::string stem = fs::path(base).stem().string();
+  const auto& reg = ProceduralRegistry::instance();
+  if (!reg.has(stem)) {
+    diag.unsupported(x.loc(texref), "procedural texture " + base,
+                     "procedural texture '" + base + "' (textures_lib id " + std::to_string(id) + ", line " +
+                         std::to_string(x.loc(e.node).line) + ") is not implemented (implemented: " +
+                         joinNames(reg.names()) + "); the parameter is rendered untextured (its own value)");
+    return TextureRef{};
+  }
+  ProceduralInputImpl in(*this, texref, base);
+  TextureRef r;
+  r.procedural = std::shared_ptr<const ProceduralTexture>(reg.create("procedural texture", stem, x.loc(texref), in));
+  in.finish();
+  return r;
 }
 
 // Indexes textures_lib: structural checks only; files are read on first reference.

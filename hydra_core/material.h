@@ -18,12 +18,11 @@
 
 namespace hf {
 
-struct ShadingContext {
-  Vec3 p;        // world position
-  Vec3 ng;       // geometric normal (unit, facing the incoming ray's side is NOT enforced)
-  Vec3 ns;       // shading normal (unit)
+// The hit being shaded. Its TexturePoint part (texture.h) is where textures are evaluated:
+//   p (world position), ng (geometric normal, unit; facing the incoming ray's side is NOT
+//   enforced), ns (shading normal, unit), uv, wo, geometry, rays (ray queries), seed.
+struct ShadingContext : TexturePoint {
   Frame frame;   // shading frame, frame.n = ns
-  Vec2 uv;       // texture coordinates
   int triangle = -1;
 };
 

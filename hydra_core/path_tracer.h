@@ -67,6 +67,18 @@ struct PathTracerConfig {
   int rrStart = 3;
 };
 
+// A 32-bit hash of (seed, pixel, sample, bounce): the per-hit seed of procedural textures, so that
+// every lookup at one hit agrees and no sampler dimension is consumed.
+inline uint32_t hashSeed(uint64_t seed, size_t pixel, uint32_t s, uint32_t bounce) {
+  uint64_t h = seed * 0x9E3779B97F4A7C15ull ^ (uint64_t(pixel) * 0xC2B2AE3D27D4EB4Full) ^ (uint64_t(s) << 20) ^ bounce;
+  h ^= h >> 33;
+  h *= 0xFF51AFD7ED558CCDull;
+  h ^= h >> 33;
+  h *= 0xC4CEB9FE1A85EC53ull;
+  h ^= h >> 33;
+  return uint32_t(h);
+}
+
 inline Vec3 offsetRayOrigin(const Vec3& p, const Vec3& ng, const Vec3& dir) {
   float scale = std::max(1.0f, std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))));
   float eps = 2e-4f * scale;
@@ -111,11 +123,16 @@ class PathTracer {
   uint64_t rejectedSamples() const { return rejectedSamples_; }
 
  private:
-  void makeContext(const SurfaceHit& h, ShadingContext& sc) const {
+  // wo: towards the viewer; seed: a per-hit random number for procedural textures (texture.h).
+  void makeContext(const SurfaceHit& h, const Vec3& wo, uint32_t seed, ShadingContext& sc) const {
     sc.p = h.p;
     sc.ng = h.ng;
     sc.ns = h.ns;
     sc.uv = h.uv;
+    sc.wo = wo;
+    sc.geometry = h.geometry;
+    sc.rays = &accel_;
+    sc.seed = seed;
     sc.triangle = h.primitive;
     sc.frame = (h.tangent.x != 0 || h.tangent.y != 0 || h.tangent.z != 0) ? Frame::fromNormalTangent(h.ns, h.tangent)
                                                                          : Frame::fromNormal(h.ns);
@@ -193,7 +210,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
     if (bounce >= cfg_.maxDepth || hit.material < 0) break;
     const Material& mat = *scene_.materials[hit.material];
     ShadingContext sc;
-    makeContext(hit, sc);
+    makeContext(hit, wo, hashSeed(seed, pixel, s, uint32_t(bounce)), sc);
     const uint32_t mflags = mat.flags();
 
     // Next-event estimation.

@@ -10,7 +10,8 @@
 //    ∫ D65 ȳ, so a constant-1 reflectance is (1,1,1)), Illuminant as spectrumToXYZ(f) -> sRGB.
 //    Negative sRGB components (out-of-gamut spectra) are clamped to 0.
 //  * Texture: the RGB domain multiplies by the texel rgb, the Wavelengths domain by
-//    rgbToSpectrum(texel rgb, Albedo).eval(λ).
+//    rgbToSpectrum(texel rgb, Albedo).eval(λ). A procedural texture's value (evaluated at the
+//    TexturePoint) is used like a texel.
 //  * Spectral texture (TextureRef::spectral): the Wavelengths domain multiplies by the texel
 //    spectrum (bilinear in space, linear in λ between bands); the RGB domain by the precomputed
 //    linear-sRGB image (TextureRef::texture). docs/SPECTRAL_TEXTURES.md.
@@ -85,9 +86,12 @@ void SpectralParam::setScale(float s) {
 
 void SpectralParam::setTexture(const TextureRef& t) {
   texture_ = t;
-  hasTexture_ = t.texture != nullptr;
+  hasTexture_ = t.valid();
   texAverage_ = Vec3(1.0f);
-  if (hasTexture_ && !t.texture->texels().empty()) {
+  if (t.procedural) {
+    Vec4 a = t.procedural->average();
+    texAverage_ = Vec3(a.x, a.y, a.z);
+  } else if (hasTexture_ && !t.texture->texels().empty()) {
     double s[3] = {0, 0, 0};
     for (const Vec4& v : t.texture->texels()) {
       s[0] += v.x;
@@ -148,11 +152,12 @@ float SpectralParam::evalBase(float lambda) const {
   return 0.0f;
 }
 
-void SpectralParam::eval(Vec2 uv, const SpectralQuery& q, float* out) const {
+void SpectralParam::eval(const TexturePoint& tp, const SpectralQuery& q, float* out) const {
+  const Vec2 uv = tp.uv;
   if (q.domain == SpectralQuery::RGB) {
     Vec3 c = baseRGB_;
     if (hasTexture_) {
-      Vec4 t = texture_.sample(uv);
+      Vec4 t = texture_.sample(tp);
       c = c * Vec3(t.x, t.y, t.z);
     }
     for (int i = 0; i < q.n && i < 3; ++i) out[i] = c[i];
@@ -184,7 +189,7 @@ void SpectralParam::eval(Vec2 uv, const SpectralQuery& q, float* out) const {
     return;
   }
   if (hasTexture_) {
-    Vec4 t = texture_.sample(uv);
+    Vec4 t = texture_.sample(tp);
     RGBSpectrum ts = rgbToSpectrum(Vec3(t.x, t.y, t.z), RGBUsage::Albedo);
     for (int i = 0; i < q.n; ++i) out[i] *= ts.eval(q.lambda[i]);
   }

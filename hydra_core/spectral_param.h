@@ -55,8 +55,11 @@ class SpectralParam {
   float evalBase(float lambda) const;
   // Untextured base value in linear sRGB (spectra converted with spectrumToXYZ).
   Vec3 baseRGB() const { return baseRGB_; }
-  // Full evaluation at a surface point: n channels into out.
-  void eval(Vec2 uv, const SpectralQuery& q, float* out) const;
+  // Full evaluation at a surface point: n channels into out. The TexturePoint form is what
+  // materials use (procedural textures read the whole point); the uv form is for lights and
+  // uv-only lookups.
+  void eval(const TexturePoint& tp, const SpectralQuery& q, float* out) const;
+  void eval(Vec2 uv, const SpectralQuery& q, float* out) const { eval(TexturePoint(uv), q, out); }
   // Scalar average (for light power estimates and Russian roulette heuristics).
   float average() const;
 

@@ -1,5 +1,11 @@
 // Textures: RGBA float texels (linear), bilinear lookup with wrap/clamp addressing.
 // .image4ub (8-byte header: int32 width, height; then RGBA8) and, through OpenImageIO, PNG/JPEG/EXR.
+//
+// The common interface of every texture a parameter can carry (TextureRef): an image looked up at
+// the hit's uv, or a procedural texture (ProceduralTexture, hydra_core/textures/*.cpp: the 3ds Max
+// exporter's falloff, hexaplanar, AmbOcc) evaluated at the hit (TexturePoint: position, normals,
+// uv, view direction, and ray queries for textures that trace rays). Materials and lights
+// evaluate both through TextureRef::sample(const TexturePoint&) (SpectralParam::eval, CoeffParam).
 #pragma once
 #include <memory>
 #include <string>
@@ -13,6 +19,56 @@ namespace hf {
 enum class AddressMode { Wrap, Clamp, Mirror };
 
 class SpectralTexture;  // spectral_texture.h: per-texel band spectra
+
+// Visibility queries a texture may make at the hit (AmbOcc). The renderer's acceleration
+// structure implements it (hydra_core/accel.h).
+class RayQuery {
+ public:
+  virtual ~RayQuery() = default;
+  // Whether the segment o + t d, 0 < t < tmax, hits anything; onlyGeometry >= 0: only hits on that
+  // geometry (one instance) count.
+  virtual bool occludedBy(const Vec3& o, const Vec3& d, float tmax, int onlyGeometry) const = 0;
+};
+
+// Where a texture is evaluated: the surface point of a hit. ShadingContext (material.h) is one.
+// Outside a render (a uv-only lookup) only uv is meaningful and rays is null.
+struct TexturePoint {
+  Vec3 p;        // world position
+  Vec3 ng;       // geometric normal (unit)
+  Vec3 ns;       // shading normal (unit)
+  Vec2 uv;       // texture coordinates
+  Vec3 wo;       // towards the viewer (-ray direction); 0 when unknown
+  int geometry = -1;               // the hit's geometry (one instance), for "local" queries
+  const RayQuery* rays = nullptr;  // null: no ray queries (the texture uses its documented fallback)
+  uint32_t seed = 0;               // per-hit random seed (same for every lookup at this hit)
+  // Per-hit memo of expensive procedural values (AmbOcc's occlusion), keyed by the texture: two
+  // slots (HydraCore2 has at most two AO textures per material: a blend and its child).
+  mutable const void* memoKey[2] = {nullptr, nullptr};
+  mutable float memoValue[2] = {0, 0};
+  bool recall(const void* key, float* v) const {
+    for (int i = 0; i < 2; ++i)
+      if (memoKey[i] == key) return *v = memoValue[i], true;
+    return false;
+  }
+  void remember(const void* key, float v) const {
+    int i = memoKey[0] == nullptr ? 0 : 1;
+    if (i == 1 && memoKey[1] != nullptr) memoKey[0] = memoKey[1], memoValue[0] = memoValue[1];  // keep the newest two
+    memoKey[i] = key;
+    memoValue[i] = v;
+  }
+  TexturePoint() = default;
+  explicit TexturePoint(Vec2 uv_) : uv(uv_) {}
+};
+
+// A texture computed at the hit instead of looked up in an image. Returns linear RGBA.
+class ProceduralTexture {
+ public:
+  virtual ~ProceduralTexture() = default;
+  virtual std::string typeName() const = 0;  // "falloff", "hexaplanar", "AmbOcc"
+  virtual Vec4 eval(const TexturePoint& tp) const = 0;
+  // A representative mean (light power estimates, Russian roulette heuristics).
+  virtual Vec4 average() const = 0;
+};
 
 class Texture {
  public:
@@ -78,13 +134,21 @@ struct TextureRef {
   // Set for spectral textures (textures_lib entries with S0.<λ>nm channels or type="spectral_bands"):
   // the wavelength and coefficient domains read it; `texture` is then its linear-sRGB image.
   std::shared_ptr<const SpectralTexture> spectral;
+  // Set for procedural textures (textures_lib type="proc"); `texture` is then null and the matrix,
+  // addressing and gamma fields do not apply.
+  std::shared_ptr<const ProceduralTexture> procedural;
+  bool valid() const { return texture != nullptr || procedural != nullptr; }
   Vec2 transform(Vec2 uv) const {
     return {matrix[0] * uv.x + matrix[1] * uv.y + matrix[2], matrix[3] * uv.x + matrix[4] * uv.y + matrix[5]};
   }
+  // Image lookup at uv (procedural textures: evaluated with nothing but uv known).
   Vec4 sample(Vec2 uv) const {
+    if (procedural) return procedural->eval(TexturePoint(uv));
     Vec2 t{matrix[0] * uv.x + matrix[1] * uv.y + matrix[2], matrix[3] * uv.x + matrix[4] * uv.y + matrix[5]};
     return texture->sample(t, modeU, modeV);
   }
+  // At a hit: images at tp.uv, procedural textures from the whole point.
+  Vec4 sample(const TexturePoint& tp) const { return procedural ? procedural->eval(tp) : sample(tp.uv); }
 };
 
 // Loaders (fail with "path: what is wrong").

@@ -53,7 +53,7 @@ class Blend final : public Material, public CoefficientMaterial {
     if (weight_.kind() == SpectralParam::Kind::Constant && !weight_.hasTexture())
       return std::clamp(weight_.constantValue(), 0.0f, 1.0f);
     float rgb[3];
-    weight_.eval(sc.uv, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, rgb);
+    weight_.eval(sc, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, rgb);
     float w = (rgb[0] + rgb[1] + rgb[2]) / 3.0f;
     return std::isfinite(w) ? std::clamp(w, 0.0f, 1.0f) : 0.0f;
   }

@@ -45,7 +45,7 @@ class DiffuseMaterial final : public Material, public CoefficientMaterial {
     if (!twoSidedFrame(sc, wo, f)) return false;
     float c = LambertLobe::pdfLocal(f.toLocal(wo), f.toLocal(wi));
     if (!(c > 0)) return false;
-    coeffR_.eval(sc.uv, out);
+    coeffR_.eval(sc, out);
     for (int k = 0; k < out.n; ++k) out[k] *= c;
     return true;
   }

@@ -73,7 +73,7 @@ class Gltf final : public Material, public CoefficientMaterial {
     float g = gloss_, m = metal_, c = coat_;
     if (hasPacked_) {
       float t[3];
-      packed_.eval(sc.uv, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, t);
+      packed_.eval(sc, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, t);
       g = std::clamp(g * t[0], 0.0f, 1.0f);
       m = std::clamp(m * t[1], 0.0f, 1.0f);
       c = std::clamp(c * t[2], 0.0f, 1.0f);
@@ -150,7 +150,7 @@ class Gltf final : public Material, public CoefficientMaterial {
     Terms t;
     if (!terms(sc, wo, wi, t)) return;
     ChannelBuffer c(n);
-    evalParam(color_, sc.uv, q, c.data());
+    evalParam(color_, sc, q, c.data());
     for (int i = 0; i < n; ++i) {
       float C = std::clamp(c[i], 0.0f, 1.0f);
       float F0 = (1.0f - t.metal) * f0d_ + t.metal * C;
@@ -170,7 +170,7 @@ class Gltf final : public Material, public CoefficientMaterial {
     Terms t;
     if (!terms(sc, wo, wi, t)) return false;
     fourier::Coeffs C;
-    coefC_.eval(sc.uv, C);
+    coefC_.eval(sc, C);
     // F0 = m C + (1 − m) F0_d;  F = (1 − w5) F0 + w5;  out = spec F + diff C + coatSpec
     fourier::Coeffs F0 = C * t.metal;
     F0.c[0] += (1.0f - t.metal) * f0d_;

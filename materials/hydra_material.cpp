@@ -141,7 +141,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     if (!(lo.z > 0) || !(li.z > 0)) return;
     ChannelBuffer rs(n);
     if (hasCoat_) {
-      evalParam(coat_, sc.uv, q, rs.data());
+      evalParam(coat_, sc, q, rs.data());
       for (int i = 0; i < n; ++i) rs[i] = std::clamp(rs[i], 0.0f, 1.0f);
     } else {
       fillChannels(rs.data(), n, 0.0f);
@@ -186,7 +186,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     const int n = cd_.size();
     out.resize(n);
     fourier::Coeffs rs;
-    if (hasCoat_) cs_.eval(sc.uv, rs);
+    if (hasCoat_) cs_.eval(sc, rs);
     float fo = coatFresnel(lo.z);
     if (hasCoat_ && ggx_.effectivelySmooth()) {
       if (s && (s->flags & kSpecular)) {
@@ -199,7 +199,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     }
     if (hasDiffuse_) {
       fourier::Coeffs rd;
-      cd_.eval(sc.uv, rd);
+      cd_.eval(sc, rd);
       float c = li.z * kInvPi;
       if (hasCoat_) {
         float fi = coatFresnel(li.z);

@@ -37,7 +37,7 @@ struct LambertLobe {
   // Writes R(uv) clamped to [0,1] into out (n channels).
   void albedo(const ShadingContext& sc, const SpectralQuery& q, float* out) const {
     int n = channelCount(q);
-    evalParam(reflectance, sc.uv, q, out);
+    evalParam(reflectance, sc, q, out);
     for (int i = 0; i < n; ++i) out[i] = std::clamp(out[i], 0.0f, 1.0f);
     sanitizeChannels(out, n);
   }

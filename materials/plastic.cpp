@@ -130,7 +130,7 @@ class Plastic final : public Material, public CoefficientMaterial {
     if (!weights(sc, wo, wi, s, coat, base)) return;
     ChannelBuffer r(n);
     if (base > 0) {
-      evalParam(reflectance_, sc.uv, q, r.data());
+      evalParam(reflectance_, sc, q, r.data());
       for (int i = 0; i < n; ++i) r[i] = effective(std::clamp(r[i], 0.0f, 1.0f));
     }
     for (int i = 0; i < n; ++i) out[i] = coat + (base > 0 ? base * r[i] : 0.0f);
@@ -158,7 +158,7 @@ class Plastic final : public Material, public CoefficientMaterial {
     if (base > 0) {
       if (nonlinear_) out = reffBase_;
       else {
-        reff_.eval(sc.uv, out);
+        reff_.eval(sc, out);
         out = out * (1.0f / (1.0f - fAvgInt_));
       }
       out = out * base;

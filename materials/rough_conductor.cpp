@@ -179,13 +179,13 @@ class RoughConductor final : public Material, public CoefficientMaterial {
       }
     } else {
       ChannelBuffer eta(n), k(n);
-      evalParam(eta_, sc.uv, q, eta.data());
-      evalParam(k_, sc.uv, q, k.data());
+      evalParam(eta_, sc, q, eta.data());
+      evalParam(k_, sc, q, k.data());
       for (int i = 0; i < n; ++i) out[i] = geom * fresnelOf(fresnel_, cosF, eta[i], k[i]);
     }
     if (hasTint_) {
       ChannelBuffer t(n);
-      evalParam(tint_, sc.uv, q, t.data());
+      evalParam(tint_, sc, q, t.data());
       for (int i = 0; i < n; ++i) out[i] *= std::clamp(t[i], 0.0f, 1.0f);
     }
     sanitizeChannels(out, n);
@@ -229,7 +229,7 @@ class RoughConductor final : public Material, public CoefficientMaterial {
     }
     if (texturedTint_) {
       fourier::Coeffs t;
-      coeffTint_.eval(sc.uv, t);
+      coeffTint_.eval(sc, t);
       out = fourier::product(out, t);
     }
     for (int k = 0; k < out.n; ++k) out[k] *= geom;

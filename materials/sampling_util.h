@@ -39,12 +39,13 @@ class ChannelBuffer {
 
 // SpectralParam::eval with the query normalised: an RGB query always asks for 3 channels (some
 // callers leave q.n at 0 in the RGB domain).
-inline void evalParam(const SpectralParam& p, Vec2 uv, const SpectralQuery& q, float* out) {
+// tp is the hit (a ShadingContext; procedural textures read all of it).
+inline void evalParam(const SpectralParam& p, const TexturePoint& tp, const SpectralQuery& q, float* out) {
   if (q.domain == SpectralQuery::RGB && q.n != 3) {
     SpectralQuery q3{SpectralQuery::RGB, nullptr, 3};
-    p.eval(uv, q3, out);
+    p.eval(tp, q3, out);
   } else {
-    p.eval(uv, q, out);
+    p.eval(tp, q, out);
   }
 }
 

@@ -1,5 +1,7 @@
 #include "materials/spectral_coeffs.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <unordered_map>
 
@@ -40,6 +42,10 @@ CoeffParam::CoeffParam(const SpectralParam& p, int n) : n_(n) {
   if (!p.hasTexture()) return;
   textured_ = true;
   tex_ = p.texture();
+  if (tex_.procedural) {
+    projectProceduralLattice(p, n);
+    return;
+  }
   const Texture& t = *tex_.texture;
   w_ = t.width();
   h_ = t.height();
@@ -134,6 +140,53 @@ void CoeffParam::evalTexture(Vec2 uv, fourier::Coeffs& out) const {
   float w00 = (1 - b.fx) * (1 - b.fy), w10 = b.fx * (1 - b.fy), w01 = (1 - b.fx) * b.fy, w11 = b.fx * b.fy;
   out.resize(n_);
   for (int k = 0; k < n_; ++k) out.c[k] = w00 * c00[k] + w10 * c10[k] + w01 * c01[k] + w11 * c11[k];
+}
+
+// Procedural texture: lattice node (i, j, k) holds the coefficients of base(λ) × upsampled
+// RGB (u_i², u_j², u_k²), u = node / (G − 1); planes_ is node-major like a texture's texels.
+void CoeffParam::projectProceduralLattice(const SpectralParam& p, int n) {
+  constexpr int G = kProcLattice;
+  planes_.assign(size_t(G) * G * G * n, 0.0f);
+  double baseGrid[fourier::kGridCount];
+  for (int i = 0; i < fourier::kGridCount; ++i) baseGrid[i] = p.evalBase(float(fourier::kLambdaMin + i));
+  for (int b = 0; b < G; ++b)
+    for (int g = 0; g < G; ++g)
+      for (int r = 0; r < G; ++r) {
+        auto node = [](int i) {
+          float u = float(i) / float(G - 1);
+          return u * u;
+        };
+        RGBSpectrum up = rgbToSpectrum(Vec3(node(r), node(g), node(b)), RGBUsage::Albedo);
+        double v[fourier::kGridCount];
+        for (int i = 0; i < fourier::kGridCount; ++i) v[i] = baseGrid[i] * up.eval(float(fourier::kLambdaMin + i));
+        fourier::CoeffsD cd = fourier::projectGrid(v, n);
+        float* dst = &planes_[((size_t(b) * G + g) * G + r) * n];
+        for (int k = 0; k < n; ++k) dst[k] = float(cd[k]);
+      }
+}
+
+void CoeffParam::evalProcedural(const TexturePoint& tp, fourier::Coeffs& out) const {
+  constexpr int G = kProcLattice;
+  const Vec4 c = tex_.procedural->eval(tp);
+  int i0[3];
+  float f[3];
+  const float rgb[3] = {c.x, c.y, c.z};
+  for (int a = 0; a < 3; ++a) {
+    float v = std::isfinite(rgb[a]) ? clampv(rgb[a], 0.0f, 1.0f) : 0.0f;
+    float u = std::sqrt(v) * float(G - 1);
+    int i = std::min(int(u), G - 2);
+    i0[a] = i;
+    f[a] = u - float(i);
+  }
+  out.resize(n_);
+  for (int k = 0; k < n_; ++k) out.c[k] = 0.0f;
+  for (int corner = 0; corner < 8; ++corner) {
+    const int dr = corner & 1, dg = (corner >> 1) & 1, db = corner >> 2;
+    const float w = (dr ? f[0] : 1 - f[0]) * (dg ? f[1] : 1 - f[1]) * (db ? f[2] : 1 - f[2]);
+    if (w == 0.0f) continue;
+    const float* src = &planes_[((size_t(i0[2] + db) * G + (i0[1] + dg)) * G + (i0[0] + dr)) * n_];
+    for (int k = 0; k < n_; ++k) out.c[k] += w * src[k];
+  }
 }
 
 }  // namespace hf

@@ -9,6 +9,10 @@
 //   spectral texture     -> each texel's band spectrum projected once (constant base:
 //                           projectTabulated × constant, exact; otherwise projectGrid of
 //                           base(λ)·texel(λ) on the 1 nm grid). docs/SPECTRAL_TEXTURES.md.
+//   procedural texture   -> evaluated at the hit (RGB); the coefficients of base × upsampled RGB
+//                           come from a lattice of kProcLattice³ RGB nodes (spaced evenly in
+//                           √rgb, denser in the darks) projected once, interpolated trilinearly
+//                           (an approximation of the per-lookup projection; exact at the nodes).
 // Construction reports each texture's memory once (setTextureMemoryLog, spectral_texture.h).
 // Wavelength-domain lookups of a textured parameter interpolate RGB before upsampling, the
 // coefficient domain interpolates spectra: the two differ only inside texels of differing colour.
@@ -30,17 +34,25 @@ class CoeffParam {
   bool textured() const { return textured_; }
   int size() const { return n_; }
   const fourier::Coeffs& base() const { return base_; }
-  void eval(Vec2 uv, fourier::Coeffs& out) const {
+  void eval(Vec2 uv, fourier::Coeffs& out) const { eval(TexturePoint(uv), out); }
+  // At a hit (a ShadingContext): procedural textures read the whole point.
+  void eval(const TexturePoint& tp, fourier::Coeffs& out) const {
     if (!textured_) {
       out = base_;
       return;
     }
-    evalTexture(uv, out);
+    if (tex_.procedural)
+      evalProcedural(tp, out);
+    else
+      evalTexture(tp.uv, out);
   }
+  static constexpr int kProcLattice = 17;
   size_t memoryBytes() const { return planes_.size() * sizeof(float); }
 
  private:
   void evalTexture(Vec2 uv, fourier::Coeffs& out) const;
+  void evalProcedural(const TexturePoint& tp, fourier::Coeffs& out) const;
+  void projectProceduralLattice(const SpectralParam& p, int n);  // TextureRef::procedural set
   void projectSpectralTexture(const SpectralParam& p, int n);  // TextureRef::spectral set
   int n_ = 0;
   fourier::Coeffs base_;

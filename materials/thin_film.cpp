@@ -168,7 +168,7 @@ class ThinFilm final : public Material, public CoefficientMaterial {
     if (layers_.empty()) return 0;
     if (!hasMap_) return layers_[0].thickness;
     float rgb[3];
-    map_.eval(sc.uv, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, rgb);
+    map_.eval(sc, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, rgb);
     float tt = (rgb[0] + rgb[1] + rgb[2]) / 3.0f;
     tt = std::isfinite(tt) ? std::clamp(tt, 0.0f, 1.0f) : 0.0f;
     return tMin_ + tt * (tMax_ - tMin_);

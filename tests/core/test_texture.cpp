@@ -125,9 +125,9 @@ TEST(SpectralParam, ConstantAndRGB) {
   SpectralQuery wq{SpectralQuery::Wavelengths, lam, 4}, rq{SpectralQuery::RGB, nullptr, 3};
   float out[4];
   SpectralParam c = SpectralParam::constant(0.3f);
-  c.eval({}, wq, out);
+  c.eval(Vec2{}, wq, out);
   for (float v : out) EXPECT_FLOAT_EQ(v, 0.3f);
-  c.eval({}, rq, out);
+  c.eval(Vec2{}, rq, out);
   for (int i = 0; i < 3; ++i) EXPECT_FLOAT_EQ(out[i], 0.3f);
   EXPECT_FALSE(c.isBlack());
   EXPECT_TRUE(SpectralParam().isBlack());
@@ -136,11 +136,11 @@ TEST(SpectralParam, ConstantAndRGB) {
   EXPECT_FLOAT_EQ(c.baseRGB().x, 0.6f);
 
   SpectralParam a = SpectralParam::rgb({1.5f, 0.2f, -0.1f}, RGBUsage::Albedo);
-  a.eval({}, rq, out);
+  a.eval(Vec2{}, rq, out);
   EXPECT_FLOAT_EQ(out[0], 1.0f);
   EXPECT_FLOAT_EQ(out[1], 0.2f);
   EXPECT_FLOAT_EQ(out[2], 0.0f);
-  a.eval({}, wq, out);
+  a.eval(Vec2{}, wq, out);
   for (int i = 0; i < 4; ++i) {
     EXPECT_FLOAT_EQ(out[i], a.rgbSpectrum().eval(lam[i]));
     EXPECT_GE(out[i], 0.0f);
@@ -148,7 +148,7 @@ TEST(SpectralParam, ConstantAndRGB) {
   }
   EXPECT_GT(out[3], out[0]);  // reddish
   SpectralParam e = SpectralParam::rgb({4, 4, 4}, RGBUsage::Illuminant);
-  e.eval({}, rq, out);
+  e.eval(Vec2{}, rq, out);
   EXPECT_FLOAT_EQ(out[1], 4.0f);
   EXPECT_TRUE(SpectralParam::rgb({0, 0, 0}, RGBUsage::Albedo).isBlack());
 }
@@ -160,7 +160,7 @@ TEST(SpectralParam, SpectrumBaseRGB) {
   SpectralParam half = SpectralParam::spectrum(one, 0.5f);
   EXPECT_NEAR(half.baseRGB().y, 0.5f, 1e-3);
   float l = 550, out;
-  half.eval({}, SpectralQuery{SpectralQuery::Wavelengths, &l, 1}, &out);
+  half.eval(Vec2{}, SpectralQuery{SpectralQuery::Wavelengths, &l, 1}, &out);
   EXPECT_FLOAT_EQ(out, 0.5f);
   // Illuminant: a D65-shaped emission normalised to Y = 1 is sRGB white.
   std::vector<float> lam, val;
