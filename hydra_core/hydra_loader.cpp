@@ -1019,17 +1019,26 @@ void Loader::buildLights() {
   }
 }
 
+// The first camera of cam_lib. type="uvn" (HydraAPI's default) or "two_matrices" (<mWorldView>,
+// <mProj>: position and orientation from the rigid world-view matrix, fov = 2 atan(1 / mProj[1][1])
+// as HydraCore2 reads it). Elements HydraAPI documents that are not implemented warn; others warn
+// as unknown (ignored).
 void Loader::loadCamera() {
   pugi::xml_node cam;
   for (auto c : x.top.children("cam_lib"))
     if ((cam = c.child("camera"))) break;
   if (!cam) return;  // defaults
   Camera& c = scene->camera;
+  std::set<std::string> read;
   auto nums = [&](const char* e, size_t count, float* out) {
+    read.insert(e);
     pugi::xml_node n = cam.child(e);
     if (!n) return false;
     auto v = toFloats(n.attribute("val") ? n.attribute("val").value() : n.child_value(), x.loc(n), std::string("<") + e + ">");
-    if (v.size() != count) fail(x.loc(n), std::string("<") + e + "> must be " + (count == 1 ? "one number" : "three numbers"));
+    if (v.size() != count)
+      fail(x.loc(n), std::string("<") + e + "> must be " +
+                         (count == 1 ? std::string("one number") : std::to_string(count) + " numbers") + ", got " +
+                         std::to_string(v.size()));
     std::copy(v.begin(), v.end(), out);
     return true;
   };
@@ -1037,19 +1046,50 @@ void Loader::loadCamera() {
     float f[3];
     if (nums(e, 3, f)) out = {f[0], f[1], f[2]};
   };
+  const std::string type = cam.attribute("type").as_string("uvn");
+  std::string lower = type;
+  std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
   nums("fov", 1, &c.fovY);
   nums("nearClipPlane", 1, &c.nearClip);
   nums("farClipPlane", 1, &c.farClip);
-  vec("position", c.position);
-  vec("look_at", c.lookAt);
-  vec("up", c.up);
+  if (lower == "two_matrices") {
+    float wv[16], pr[16];
+    if (!nums("mWorldView", 16, wv)) fail(x.loc(cam), "a two_matrices camera needs <mWorldView> (16 numbers, row-major)");
+    if (!nums("mProj", 16, pr)) fail(x.loc(cam), "a two_matrices camera needs <mProj> (16 numbers, row-major)");
+    const Vec3 r0(wv[0], wv[1], wv[2]), r1(wv[4], wv[5], wv[6]), r2(wv[8], wv[9], wv[10]), t(wv[3], wv[7], wv[11]);
+    c.position = -(r0 * t.x + r1 * t.y + r2 * t.z);
+    c.lookAt = c.position - normalize(r2);
+    c.up = normalize(r1);
+    if (!(pr[5] != 0.0f)) fail(x.loc(cam.child("mProj")), "<mProj> element [1][1] must not be 0");
+    c.fovY = 2.0f * std::atan(1.0f / std::abs(pr[5])) * 180.0f / kPi;
+  } else if (lower == "uvn") {
+    vec("position", c.position);
+    vec("look_at", c.lookAt);
+    vec("up", c.up);
+  } else {
+    fail(x.loc(cam), "camera type must be uvn or two_matrices, got '" + type + "'");
+  }
   nums("exposure_mult", 1, &c.exposure);
   float dof = 0;
   nums("enable_dof", 1, &dof);
   float radius = 0;
   nums("dof_lens_radius", 1, &radius);
-  c.lensRadius = dof != 0 ? radius : 0.0f;
+  c.lensRadius = dof > 0 ? radius : 0.0f;
+  if (!(c.lensRadius >= 0)) fail(x.loc(cam.child("dof_lens_radius")), "dof_lens_radius must not be negative");
   c.focalDistance = length(c.lookAt - c.position);  // Hydra focuses on the look_at point
+  nums("tiltRotX", 1, &c.tiltRotX);
+  nums("tiltRotY", 1, &c.tiltRotY);
+  for (const char* shift : {"tiltShiftX", "tiltShiftY"}) {
+    float v = 0;
+    if (nums(shift, 1, &v) && v != 0.0f)
+      diag.unsupported(x.loc(cam.child(shift)), "camera/tiltShift",
+                       std::string("camera <") + shift + "> (sensor shift) is not implemented (HydraCore2 does not read it either); the sensor is not shifted");
+  }
+  for (auto ch : cam.children()) {
+    if (ch.type() != pugi::node_element || read.count(ch.name())) continue;
+    diag.unsupported(x.loc(ch), std::string("camera/") + ch.name(),
+                     std::string("camera element <") + ch.name() + "> is not read by hydra-fourier; it is ignored");
+  }
   if (!(c.fovY > 0 && c.fovY < 180)) fail(x.loc(cam.child("fov")), "camera fov must be in (0, 180) degrees");
   if (!(length(c.lookAt - c.position) > 0)) fail(x.loc(cam), "camera position and look_at coincide");
 }

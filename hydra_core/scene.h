@@ -42,6 +42,9 @@ struct Camera {
   float nearClip = 0.01f, farClip = 100.0f;
   float exposure = 1;
   float lensRadius = 0, focalDistance = 0;  // depth of field (0 = pinhole)
+  // HydraCore2's tilt correction (<tiltRotX>, <tiltRotY>, radians): the sensor plane is rotated
+  // about the camera's up axis by −tiltRotX, then about its right axis by −tiltRotY (camera.cpp).
+  float tiltRotX = 0, tiltRotY = 0;
 };
 
 struct RenderSettings {
