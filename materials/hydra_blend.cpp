@@ -56,7 +56,7 @@ class HydraBlend final : public MaterialMix {
 
   float weightAt(const ShadingContext& sc, const Vec3& wo) const override {
     float rgb[3];
-    mask_.eval(sc.uv, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, rgb);
+    mask_.eval(sc, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, rgb);
     for (float& v : rgb) v = std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f;
     float a = luminance_ ? 0.2126f * rgb[0] + 0.7152f * rgb[1] + 0.0722f * rgb[2]
                          : std::max(rgb[0], std::max(rgb[1], rgb[2]));

@@ -73,16 +73,16 @@ Vec3 clamp01(const Vec3& c) {
 struct ColourSlot {
   SpectralParam p = SpectralParam::constant(0.0f);
   bool present = false;
-  Vec3 rgb(Vec2 uv) const {
+  Vec3 rgb(const TexturePoint& tp) const {
     if (!p.hasTexture()) return clamp01(p.baseRGB());
     float v[3];
-    p.eval(uv, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, v);
+    p.eval(tp, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, v);
     return clamp01(Vec3(v[0], v[1], v[2]));
   }
   // Clamped to [0, 1] per channel (HydraCore2 clamps colour × texel).
-  void eval(Vec2 uv, const SpectralQuery& q, float* out) const {
+  void eval(const TexturePoint& tp, const SpectralQuery& q, float* out) const {
     const int n = channelCount(q);
-    evalParam(p, uv, q, out);
+    evalParam(p, tp, q, out);
     for (int i = 0; i < n; ++i) out[i] = std::isfinite(out[i]) ? std::clamp(out[i], 0.0f, 1.0f) : 0.0f;
   }
 };
@@ -92,9 +92,9 @@ struct ScalarSlot {
   float value = 0;
   bool textured = false;
   TextureRef tex;
-  float at(Vec2 uv) const {
+  float at(const TexturePoint& tp) const {
     if (!textured) return value;
-    Vec4 t = tex.sample(uv);
+    Vec4 t = tex.sample(tp);
     return value * std::max(t.x, std::max(t.y, t.z));
   }
 };
@@ -140,7 +140,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     if (!orientedFrame(sc, P.fT)) return false;
     P.loT = P.fT.toLocal(wo);
     P.inside = dot(wo, sc.ng) < 0;
-    const Vec2 uv = sc.uv;
+    const TexturePoint& uv = sc;  // where the textures are evaluated
     // S frame and parameters
     if (hasS_) {
       P.fS = P.f2;
@@ -375,13 +375,13 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     if (s && (s->flags & kSpecular)) {
       const int k = s->lobe & 15;
       if (k == kS && P.sMirror) {
-        reflColour_.eval(sc.uv, q, out);
+        reflColour_.eval(sc, q, out);
         for (int i = 0; i < n; ++i) out[i] *= P.w[kS];
       } else if (k == kT && P.tSmooth) {
         const bool refracted = (s->lobe & 16) != 0;
         const float wgt = P.w[kT] * (refracted && !P.tThin ? 1.0f / (s->eta * s->eta) : 1.0f);
         if (refracted) {
-          transColour_.eval(sc.uv, q, out);
+          transColour_.eval(sc, q, out);
           for (int i = 0; i < n; ++i) out[i] *= wgt;
         } else {
           fillChannels(out, n, wgt);
@@ -395,16 +395,16 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     lobeValues(P, wi, v, false);
     auto add = [&](const ColourSlot& slot, float scalar) {
       if (!(scalar > 0)) return;
-      slot.eval(sc.uv, q, c.data());
+      slot.eval(sc, q, c.data());
       for (int i = 0; i < n; ++i) out[i] += scalar * c[i];
     };
     add(diffColour_, P.w[kD] * v.f[kD]);
     if (P.w[kTr] > 0 && v.f[kTr] > 0) {
-      translColour_.eval(sc.uv, q, c.data());
+      translColour_.eval(sc, q, c.data());
       for (int i = 0; i < n; ++i) out[i] += P.w[kTr] * v.f[kTr] * 0.5f * c[i];
     }
     if (P.w[kS] * v.f[kS] > 0) {
-      reflColour_.eval(sc.uv, q, c.data());
+      reflColour_.eval(sc, q, c.data());
       const float a = P.w[kS] * v.f[kS];
       for (int i = 0; i < n; ++i) out[i] += a * c[i] * (1.0f + c[i] * P.ms);
     }
@@ -441,13 +441,13 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     if (s && (s->flags & kSpecular)) {
       const int k = s->lobe & 15;
       if (k == kS && P.sMirror) {
-        cS_.eval(sc.uv, c);
+        cS_.eval(sc, c);
         fourier::addScaled(out, c, P.w[kS]);
       } else if (k == kT && P.tSmooth) {
         const bool refracted = (s->lobe & 16) != 0;
         const float wgt = P.w[kT] * (refracted && !P.tThin ? 1.0f / (s->eta * s->eta) : 1.0f);
         if (refracted) {
-          cT_.eval(sc.uv, c);
+          cT_.eval(sc, c);
           fourier::addScaled(out, c, wgt);
         } else {
           out = fourier::Coeffs::constant(n_, wgt);
@@ -463,7 +463,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     bool any = false;
     auto add = [&](const CoeffParam& cp, float scalar) {
       if (!(scalar > 0)) return;
-      cp.eval(sc.uv, c);
+      cp.eval(sc, c);
       fourier::addScaled(out, c, scalar);
       any = true;
     };
@@ -471,7 +471,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     add(cTr_, P.w[kTr] * v.f[kTr] * 0.5f);
     const float a = P.w[kS] * v.f[kS];
     if (a > 0) {
-      cS_.eval(sc.uv, c);
+      cS_.eval(sc, c);
       fourier::addScaled(out, c, a);
       if (P.ms > 0) {
         fourier::Coeffs c2 = reflColour_.p.hasTexture() ? fourier::product(c, c) : cS2_;
