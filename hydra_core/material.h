@@ -18,16 +18,17 @@
 
 namespace hf {
 
-struct ShadingContext {
-  Vec3 p;        // world position
-  Vec3 ng;       // geometric normal (unit, facing the incoming ray's side is NOT enforced)
-  Vec3 ns;       // shading normal (unit)
+// The hit being shaded. Its TexturePoint part (texture.h) is where textures are evaluated:
+//   p (world position), ng (geometric normal, unit; facing the incoming ray's side is NOT
+//   enforced), ns (shading normal, unit), uv, wo, geometry, rays (ray queries), seed.
+struct ShadingContext : TexturePoint {
   Frame frame;   // shading frame, frame.n = ns
-  Vec2 uv;       // texture coordinates
   int triangle = -1;
   // dp/du, dp/dv of the triangle in world space (the uv tangent frame of bump and normal maps,
   // shading_normal.h); filled only for surfaces whose material has a normal perturbation, else 0.
   Vec3 dpdu, dpdv;
+  // Length of the ray segment that arrived at p (volume absorption inside closed objects); 0 if unknown.
+  float rayDistance = 0;
 };
 
 struct OpacityMask;          // opacity.h: cut-out opacity evaluated by the ray tracer
@@ -100,11 +101,18 @@ class MaterialInput {
   // RGB stand-in) and optional <texture id type="texref" .../> (multiplies).
   virtual SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) = 0;
   // The texture of <path><texture .../></path> (or of <path> itself when it is a <texture>), decoded
-  // with `gamma` instead of its input_gamma when gamma > 0; false when there is none. The default
-  // implementation knows no textures.
+  // with `gamma` instead of its input_gamma when gamma > 0, with its input_gamma or else 1 (data
+  // maps such as normal maps) when gamma < 0, with input_gamma or 2.2 when gamma = 0; false when
+  // there is none. The default implementation knows no textures.
   virtual bool getTexture(const std::string& path, TextureRef& out, float gamma = 0.0f) {
     (void)path, (void)out, (void)gamma;
     return false;
+  }
+  // A material whose id is the attribute `attr` of the element `path` ("" = the <material> itself),
+  // e.g. hydra_blend's node_top="3"; nullptr when the attribute is absent. The default knows none.
+  virtual const Material* getMaterialAttr(const std::string& path, const std::string& attr) {
+    (void)path, (void)attr;
+    return nullptr;
   }
   // A reference to another material by id attribute of the child (blend: "bsdf_1").
   virtual const Material* getMaterial(const std::string& path) = 0;
