@@ -20,7 +20,7 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
 
 TEST(Registry, ListsRegisteredIntegrators) {
   auto names = IntegratorRegistry::instance().names();
-  for (const char* n : {"rgb", "spectral", "spec32"}) EXPECT_TRUE(contains(names, n)) << n;
+  for (const char* n : {"rgb", "spectral", "spec32", "spectral_cv"}) EXPECT_TRUE(contains(names, n)) << n;
   std::cout << "integrators: " << joinNames(names) << "\n";
 }
 
