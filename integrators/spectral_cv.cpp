@@ -9,6 +9,12 @@
 //   wavelength_count   = C, 1..32                      (default 8: the paper's 8 wavelengths + 4 coefficients)
 //   coefficients       = M+1, 1..64, 0 = automatic as in "fourier"   (default 4)
 //   target_de, max_coefficients: the automatic choice, as in "fourier"
+//   cv_emission        = exact | projected   (default exact). exact: the coefficients carry only the
+//                        throughput; each untextured emission spectrum E enters the control variate
+//                        exactly, G̃ = (1/C) Σ_j b̃(λ_j) E(λ_j) x̄/p and G = ∫ b̃ E x̄ (cv::EmitterWeights),
+//                        so that a lamp's peaks are in G̃ as they are in F. projected: the paper's form,
+//                        E projected to M+1 coefficients like every other spectrum (its peaks are lost
+//                        and G̃ barely correlates with F under line spectra: docs/SPECTRAL_CV.md).
 //   alpha              = fixed α (default 1; 0 = plain wavelength sampling)
 //   alpha_estimate     = none | tile   (default none). tile: α* = Cov(F, G̃−G)/Var(G̃−G) per XYZ channel,
 //                        pooled over alpha_tile × alpha_tile pixels, clamped to [alpha_min, alpha_max],
@@ -43,6 +49,7 @@ namespace hf {
 namespace {
 
 constexpr int kLanes = cv::kMaxWavelengths + 1;
+constexpr int kMaxClasses = 8;  // emitter classes with exact colour weights (+ class 0: projected)
 
 struct CVRep {
   struct Spec {
@@ -55,6 +62,12 @@ struct CVRep {
     float frac[kLanes];
     bool collapsed = false;      // after a dispersive event: only lane C lives
     FourierRep::Path fourier;    // never collapsed by FourierRep (the collapse is handled here)
+    // Exact emission: the emitter class of the last emission() (the path tracer always adds an
+    // emission right after evaluating it) and the radiance coefficients per class (throughput
+    // only; the class's spectrum enters G exactly through its colour weights).
+    mutable int emitterClass = 0;
+    uint32_t used = 0;
+    fourier::Coeffs Lk[kMaxClasses];
   };
 
   int C = 8;
@@ -67,6 +80,10 @@ struct CVRep {
   Vec3 alphaFixed{1, 1, 1};
   int width = 0, tile = 16, tilesX = 1;
   mutable cv::AlphaStats* stats = nullptr;
+  // Emitter classes (cv_emission=exact): class k >= 1 is one untextured emission spectrum.
+  std::vector<int> lightClass, surfaceClass;            // by light / material index, 0 = projected
+  std::vector<const SpectralParam*> classSpectrum;      // by class (entry 0 unused)
+  std::vector<cv::EmitterWeights> classWeights;
 
   int first(const Path& p) const { return p.collapsed ? C : 0; }
   int count(const Path& p) const { return p.collapsed ? 1 : C + 1; }
@@ -77,6 +94,8 @@ struct CVRep {
 
   void startPath(Sampler& s, Path& p) const {
     p.collapsed = false;
+    p.used = 0;
+    p.emitterClass = 0;
     cv::sampleWavelengths(set, C, s, p.lambda);
     p.lambda[C] = kLambdaMin + std::min(s.next1D(), 0x1.fffffep-1f) * kLambdaRange;
     for (int j = 0; j <= C; ++j) cv::gridCell(p.lambda[j], p.cell[j], p.frac[j]);
@@ -95,11 +114,31 @@ struct CVRep {
     const int f = first(p), n = count(p);
     light.emission().eval(uv, query(p), out.v + f);
     for (int j = f; j < f + n; ++j) out.v[j] *= w;
-    if (!p.collapsed) four.emission(li, light, uv, w, p.fourier, out.c);
+    if (p.collapsed) return;
+    p.emitterClass = li < int(lightClass.size()) ? lightClass[li] : 0;
+    if (p.emitterClass > 0)
+      out.c = fourier::Coeffs::constant(four.n, w);
+    else
+      four.emission(li, light, uv, w, p.fourier, out.c);
   }
   void surfaceEmission(int mi, const SpectralParam& e, Vec2 uv, const Path& p, Spec& out) const {
     e.eval(uv, query(p), out.v + first(p));
-    if (!p.collapsed) four.surfaceEmission(mi, e, uv, p.fourier, out.c);
+    if (p.collapsed) return;
+    p.emitterClass = mi < int(surfaceClass.size()) ? surfaceClass[mi] : 0;
+    if (p.emitterClass > 0)
+      out.c = fourier::Coeffs::constant(four.n, 1.0f);
+    else
+      four.surfaceEmission(mi, e, uv, p.fourier, out.c);
+  }
+  // The coefficient accumulator of the emitter just evaluated.
+  fourier::Coeffs& target(Spec& acc, Path& p) const {
+    const int k = p.emitterClass;
+    if (k == 0) return acc.c;
+    if (!(p.used & (1u << k))) {
+      p.Lk[k].resize(four.n);
+      p.used |= 1u << k;
+    }
+    return p.Lk[k];
   }
   // Black only when the coefficients AND every lane are black: the decision must not depend on the
   // estimation wavelengths alone (when the coefficients are black, L̃ gains nothing further anyway).
@@ -129,7 +168,7 @@ struct CVRep {
       return;
     }
     for (int j = 0; j < C; ++j) acc.v[j] += a.v[j] * b.v[j] * s;
-    four.addProduct(acc.c, a.c, b.c, s, p.fourier);
+    four.addProduct(target(acc, p), a.c, b.c, s, p.fourier);
   }
   void addProduct3(Spec& acc, const Spec& a, const Spec& b, const Spec& c, float s, Path& p) const {
     if (p.collapsed) {
@@ -137,7 +176,7 @@ struct CVRep {
       return;
     }
     for (int j = 0; j < C; ++j) acc.v[j] += a.v[j] * b.v[j] * c.v[j] * s;
-    four.addProduct3(acc.c, a.c, b.c, c.c, s, p.fourier);
+    four.addProduct3(target(acc, p), a.c, b.c, c.c, s, p.fourier);
   }
   // Russian roulette from the direction lane and the Fourier mean (independent of the λ_j), with a
   // floor so that a path is never ended with certainty while an estimation lane may carry light.
@@ -165,6 +204,12 @@ struct CVRep {
       t.F = t.F + post;
     }
     cv::fourierTerms(L.c, *cm, C, p.lambda, p.cell, p.frac, t.Gt, t.G);
+    for (int k = 1; k < int(classSpectrum.size()); ++k) {
+      if (!(p.used & (1u << k))) continue;
+      float Ev[kLanes];
+      classSpectrum[k]->eval(Vec2(0, 0), SpectralQuery{SpectralQuery::Wavelengths, p.lambda, C, p.cell, p.frac}, Ev);
+      cv::emitterTerms(p.Lk[k], classWeights[k], Ev, C, p.lambda, p.cell, p.frac, t.Gt, t.G);
+    }
     return t;
   }
   void splat(size_t pixel, const Spec& L, const Path& p, RenderCounters& ctr) const {
@@ -198,6 +243,7 @@ class SpectralCVIntegrator : public PathIntegratorBase {
     if (rep_.C < 1 || rep_.C > cv::kMaxWavelengths)
       fail(p.where("wavelength_count"), "wavelength_count must be in 1.." + std::to_string(cv::kMaxWavelengths) +
                                             ", got " + std::to_string(rep_.C));
+    exactEmission_ = p.getEnum("cv_emission", {"exact", "projected"}, "exact") == "exact";
     alpha_ = p.getFloat("alpha", 1.0f);
     if (!std::isfinite(alpha_)) fail(p.where("alpha"), "alpha must be a finite number");
     estimate_ = p.getEnum("alpha_estimate", {"none", "tile"}, "none") == "tile";
@@ -215,8 +261,8 @@ class SpectralCVIntegrator : public PathIntegratorBase {
                                     ".." + fmt(alphaMax_) + ")"
                               : "alpha " + fmt(alpha_);
     return "spectral_cv: " + std::to_string(rep_.C) + " " + cv::setName(rep_.set) + " wavelengths + M+1 = " +
-           std::to_string(rep_.four.n) + " coefficients" + (setup_.autoChosen ? " (auto)" : "") + ", " + a + ", " +
-           pathModeName(config_.mode);
+           std::to_string(rep_.four.n) + " coefficients" + (setup_.autoChosen ? " (auto)" : "") + ", emission " +
+           (exactEmission_ ? "exact" : "projected") + ", " + a + ", " + pathModeName(config_.mode);
   }
 
   void prepare(const Scene& scene, const RenderOptions& opt) override {
@@ -228,6 +274,7 @@ class SpectralCVIntegrator : public PathIntegratorBase {
     rep_.width = opt.width;
     rep_.tile = tile_;
     rep_.alphaFixed = Vec3(alpha_, alpha_, alpha_);
+    buildEmitterClasses(scene);
     prepareSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
@@ -300,6 +347,28 @@ class SpectralCVIntegrator : public PathIntegratorBase {
           p.has("coefficients") ? p.where("coefficients") : SourceLoc{"spectral_cv default", 0});
     return q;
   }
+  // One class per distinct untextured emission spectrum (lights and emissive materials), up to
+  // kMaxClasses - 1; the others (textured emitters, environment maps, overflow) are projected.
+  void buildEmitterClasses(const Scene& scene) {
+    rep_.lightClass.assign(scene.lights.size(), 0);
+    rep_.surfaceClass.assign(scene.materials.size(), 0);
+    rep_.classSpectrum.assign(1, nullptr);
+    rep_.classWeights.assign(1, cv::EmitterWeights{});
+    if (!exactEmission_) return;
+    auto classOf = [&](const SpectralParam& e) {
+      if (e.hasTexture()) return 0;
+      for (size_t k = 1; k < rep_.classSpectrum.size(); ++k)
+        if (rep_.classSpectrum[k] == &e) return int(k);
+      if (int(rep_.classSpectrum.size()) >= kMaxClasses) return 0;
+      rep_.classSpectrum.push_back(&e);
+      rep_.classWeights.emplace_back();
+      rep_.classWeights.back().build([&](float l) { return e.evalBase(l); });
+      return int(rep_.classSpectrum.size()) - 1;
+    };
+    for (size_t l = 0; l < scene.lights.size(); ++l) rep_.lightClass[l] = classOf(scene.lights[l]->emission());
+    for (size_t m = 0; m < scene.materials.size(); ++m)
+      if (const SpectralParam* e = scene.materials[m]->emission()) rep_.surfaceClass[m] = classOf(*e);
+  }
   static uint32_t blockStart(uint32_t s) {
     if (s == 0) return 0;
     uint32_t b = 1;
@@ -329,7 +398,7 @@ class SpectralCVIntegrator : public PathIntegratorBase {
   CVRep rep_;
   RGBFilm film_;
   float alpha_ = 1, alphaMin_ = 0, alphaMax_ = 2;
-  bool estimate_ = false;
+  bool estimate_ = false, exactEmission_ = true;
   int tile_ = 16, tilesY_ = 1, height_ = 0;
   uint32_t alphaBlock_ = 0;
   std::vector<cv::AlphaStats> stats_;

@@ -109,6 +109,61 @@ inline void fourierTerms(const fourier::Coeffs& c, const fourier::ColorMatcher& 
   G = {g.x, g.y, g.z};
 }
 
+// Exact colour weights of an emitter spectrum E for a coefficient vector b of the path throughput:
+//   XYZ_c = Σ_k W[c][k] b_k = ∫ b̃(λ) E(λ) cmf_c(λ) dλ / ∫ȳ,   W[c][k] = ω_k ∫ cos(kφ) E cmf_c dλ / ∫ȳ
+// (ω₀ = 1, ω_k = 2; b̃ the series of b). The integral is composite Simpson on 1/4 nm panels of E times
+// the linearly interpolated 1 nm CMFs: exact to ~1e-9 relative for tables with knots on whole
+// nanometres (the integrand is smooth inside every panel). With it the control variate keeps the
+// lamp's peaks EXACTLY (only the throughput is a truncated series): G̃ = (1/C) Σ_j b̃(λ_j) E(λ_j) x̄/p
+// has the same peaks as F, which is what makes it correlate under line spectra.
+struct EmitterWeights {
+  alignas(32) float w[3][fourier::kMaxCoeffs + 4] = {};
+  template <class Fn>
+  void build(const Fn& E) {
+    constexpr int kPerNm = 4;
+    const int panels = int(kLambdaRange) * kPerNm;  // even
+    const double h = 1.0 / kPerNm;
+    double acc[3][fourier::kMaxCoeffs] = {};
+    for (int i = 0; i <= panels; ++i) {
+      const double l = kLambdaMin + i * h;
+      const double sw = (i == 0 || i == panels) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+      int cell;
+      float frac;
+      gridCell(float(l), cell, frac);
+      const Vec3 cmf = cmfAt(cell, frac);
+      const double e = double(E(float(l))) * sw * h / 3.0;
+      const double x = fourier::cosPhase(l);
+      double t0 = 1, t1 = x;  // Chebyshev T_k(cos φ) = cos kφ
+      for (int k = 0; k < fourier::kMaxCoeffs; ++k) {
+        const double t = k == 0 ? 1.0 : (k == 1 ? x : 2 * x * t1 - t0);
+        if (k >= 2) t0 = t1, t1 = t;
+        acc[0][k] += e * cmf.x * t;
+        acc[1][k] += e * cmf.y * t;
+        acc[2][k] += e * cmf.z * t;
+      }
+    }
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < fourier::kMaxCoeffs; ++k) w[c][k] = float((k == 0 ? 1.0 : 2.0) * acc[c][k] / kCieYIntegral);
+  }
+  Vec3 xyz(const fourier::Coeffs& b) const {
+    double s[3] = {0, 0, 0};
+    for (int k = 0; k < b.n; ++k)
+      for (int c = 0; c < 3; ++c) s[c] += double(w[c][k]) * b.c[k];
+    return {float(s[0]), float(s[1]), float(s[2])};
+  }
+};
+
+// Adds the G̃ and G of throughput coefficients b lit by an emitter E (weights W, E's values at the
+// C wavelengths in Eval) to Gt and G.
+inline void emitterTerms(const fourier::Coeffs& b, const EmitterWeights& W, const float* Eval, int C, const float* lambda,
+                         const int* cell, const float* frac, Vec3& Gt, Vec3& G) {
+  XYZAccumulator a;
+  for (int j = 0; j < C; ++j)
+    a.add(cmfAt(cell[j], frac[j]), double(fourier::evalSeries(b, lambda[j])) * double(Eval[j]));
+  Gt = Gt + a.result(C);
+  G = G + W.xyz(b);
+}
+
 // α* = Cov(F, D) / Var(D) with D = G̃ − G, from sums over earlier samples, per XYZ channel.
 // Sums of several pixels are pooled by adding their centred moments (within-pixel covariances), so
 // that differing pixel means do not enter. Clamped to [lo, hi]; `fallback` when Var(D) is ~0.
