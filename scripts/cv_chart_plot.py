@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots and tables of the control-variate ColorChecker experiment (hydra-fourier cv-chart).
 
 usage: scripts/cv_chart_plot.py [CSV] [--out DIR] [--markdown]
@@ -22,7 +22,10 @@ STYLE = {
     "fourier": ("black", "--"),
     "cv_uniform": ("tab:blue", ":"), "cv_stratified": ("tab:orange", ":"), "cv_hero": ("tab:green", ":"),
     "cv_uniform_est": ("tab:blue", "-."), "cv_stratified_est": ("tab:orange", "-."), "cv_hero_est": ("tab:green", "-."),
+    "cvp_uniform": ("tab:purple", ":"), "cvp_stratified": ("tab:red", ":"), "cvp_hero": ("tab:brown", ":"),
 }
+TABLE = ["uniform", "stratified", "hero", "fourier", "cv_uniform", "cv_stratified", "cv_hero", "cv_stratified_est",
+         "cvp_uniform", "cvp_stratified", "cvp_hero"]
 ORDER = list(STYLE)
 
 
@@ -56,14 +59,14 @@ def main():
         for n in (1, 16):
             print(f"\nMean ΔE76 over the 24 patches, n = {n} sample(s), budget 12 "
                   "(wavelength methods 12 λ, fourier 12 coefficients, cv 8 λ + 4 coefficients)\n")
-            methods = [m for m in ORDER if any(k[1] == m for k in by)]
+            methods = [m for m in TABLE if any(k[1] == m for k in by)]
             print("| lamp | " + " | ".join(methods) + " |")
             print("|---" * (len(methods) + 1) + "|")
             for lamp in lamps:
                 cells = []
                 for m in methods:
                     rs = [r for r in by[(lamp, m, 12)] if r["spp"] == n]
-                    cells.append(f"{rs[0]['mean_de']:.3g}" if rs else "")
+                    cells.append((f"{rs[0]['mean_de']:.3g}" if rs[0]["mean_de"] < 1000 else f"{rs[0]['mean_de']:.0f}") if rs else "")
                 print(f"| {lamp} | " + " | ".join(cells) + " |")
 
     import matplotlib

@@ -24,7 +24,7 @@ for lamp in cie_fl11 nist_mercury; do
       $BIN -in $scene -integrator $integ "$@" -spp $SPP -width $W -height $H -out "$OUT/${lamp}_${name}.$ext" --quiet
     done
     local de
-    de=$($BIN compare "$OUT/${lamp}_reference.exr" "$OUT/${lamp}_${name}.exr" --json | python3 -c 'import json,sys; d=json.load(sys.stdin); print(d["mean_delta_e"])')
+    de=$($BIN compare "$OUT/${lamp}_reference.exr" "$OUT/${lamp}_${name}.exr" --json | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); print(d["mean_delta_e"])')
     echo "$lamp $name $de" | tee -a "$OUT/de.txt"
   }
   run uniform12 spectral_cv -D wavelength_sampler=uniform -D wavelength_count=12 -D alpha=0
@@ -35,7 +35,7 @@ for lamp in cie_fl11 nist_mercury; do
   run cv_stratified8+4 spectral_cv -D wavelength_sampler=stratified -D wavelength_count=8 -D coefficients=4
   run cv_hero8+4 spectral_cv -D wavelength_sampler=hero -D wavelength_count=8 -D coefficients=4
 done
-python3 - "$OUT" <<'PY'
+/usr/bin/python3 - "$OUT" <<'PY'
 import sys, os, subprocess
 out = sys.argv[1]
 import matplotlib; matplotlib.use("Agg")

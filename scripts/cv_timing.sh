@@ -30,12 +30,12 @@ for scene in scenes/textures/spectral_chart_cie_fl11.xml scenes/cornell/cornell.
       line=$($BIN -in $scene -integrator $args -spp $SPP -width 128 -height 128 -out /tmp/cv_timing_$$.exr | grep -E "^time|^samples/s")
       t=$(echo "$line" | awk '/^time/{print $2}')
       n=$(echo "$line" | sed -n 's/.*(\([0-9]*\) samples).*/\1/p')
-      echo "$scene,$name,$r,$t,$n,$(python3 -c "print(round($t*1e9/$n,1))")" >> $CSV
+      echo "$scene,$name,$r,$t,$n,$(/usr/bin/python3 -c "print(round($t*1e9/$n,1))")" >> $CSV
     done
   done
 done
 rm -f /tmp/cv_timing_$$.exr
-python3 - $CSV <<'PY'
+/usr/bin/python3 - $CSV <<'PY'
 import csv, sys, statistics
 from collections import defaultdict
 d = defaultdict(list)

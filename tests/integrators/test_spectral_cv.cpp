@@ -126,6 +126,7 @@ TEST(SpectralCV, MeanMatchesSpec32OnPeakedChart) {
       {"hero 8 + 4, alpha 1", {{"wavelength_sampler", "hero"}}},
       {"stratified 4 + 6, alpha 0.5", {{"wavelength_count", "4"}, {"coefficients", "6"}, {"alpha", "0.5"}}},
       {"stratified 8 + 4, alpha per tile", {{"alpha_estimate", "tile"}, {"alpha_tile", "8"}}},
+      {"stratified 8 + 4, lamp projected", {{"cv_emission", "projected"}}},
   };
   for (const Run& r : runs) {
     Estimate cv = estimate(*scene, "spectral_cv", r.p, W, H, spp, kSeeds, 1, 6, 4);
