@@ -578,6 +578,8 @@ struct Gltf {
     if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN)
       error(who + ": unknown primitive mode " + std::to_string(mode));
     if (!p.targets.empty()) warn(who + ": morph targets are not supported; the base shape is rendered");
+    if (p.attributes.count("COLOR_0"))
+      warn(who + ": vertex colours (COLOR_0) are not supported; the material's base colour is used alone");
     if (p.extensions.count("KHR_draco_mesh_compression"))
       error(who + ": KHR_draco_mesh_compression is not supported");
     auto attr = [&](const char* name) {
@@ -981,7 +983,9 @@ struct Gltf {
     for (const auto& p : lights) punctualLight(p);
     if (d.instances.empty()) warn("the scene has no triangles");
     if (d.materials.empty()) material(-1);  // at least one material (Hydra scenes always have one)
-    if (d.lights.empty() && opt.defaultLight) {
+    // Emissive surfaces alone (display panels, labels, accents) rarely light a glTF asset: like glTF
+    // viewers, the default environment is added whenever the file has no punctual light.
+    if (lights.empty() && opt.defaultLight) {
       LightDef L;
       L.name = "default environment";
       L.type = "sky";
@@ -991,7 +995,8 @@ struct Gltf {
       in.add("color").setVal(Vec3(1.0f));
       in.add("multiplier").setVal(opt.defaultLightRadiance);
       d.lights.push_back(std::move(L));
-      note("the file has no light: a uniform white environment of radiance " + formatFloat(opt.defaultLightRadiance) +
+      note(std::string(d.lights.empty() ? "the file has no light" : "the file has no punctual light (only emissive surfaces)") +
+           ": a uniform white environment of radiance " + formatFloat(opt.defaultLightRadiance) +
            " is added (--no-default-light turns it off)");
     }
     chooseCamera();

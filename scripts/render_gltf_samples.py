@@ -101,7 +101,10 @@ def main():
     ap.add_argument("--exe", default=os.path.join(root, os.environ.get("HF_BUILD_DIR", "build"), "tools", "hydra-fourier"))
     ap.add_argument("--list", default=",".join(DEFAULT_LIST))
     a = ap.parse_args()
-    dirs = a.models + [os.path.join(root, "scenes", "gltf_samples")]
+    dirs = []
+    for d in a.models + [os.path.join(root, "scenes", "gltf_samples")]:
+        if os.path.realpath(d) not in [os.path.realpath(x) for x in dirs]:
+            dirs.append(d)
     os.makedirs(a.out, exist_ok=True)
     rows = []
     for name in [s for s in a.list.split(",") if s]:

@@ -151,7 +151,11 @@ TEST(Gltf, HierarchyInstancingCameraAndPunctualLights) {
 }
 
 TEST(Gltf, EmissiveQuadIsAnAreaLight) {
-  auto s = hf::loadGltfScene(data("emissive_quad.gltf"));
+  // the emissive quad is a light; with no punctual light the default environment is added too
+  EXPECT_EQ(hf::loadGltfScene(data("emissive_quad.gltf"))->lights.size(), 2u);
+  hf::GltfOptions noDefault;
+  noDefault.defaultLight = false;
+  auto s = hf::loadGltfScene(data("emissive_quad.gltf"), noDefault);
   ASSERT_EQ(s->lights.size(), 1u);
   EXPECT_EQ(s->lights[0]->typeName(), "area");
   int tied = 0;
