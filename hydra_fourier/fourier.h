@@ -6,3 +6,4 @@
 #include "color.h"       // ColorMatcher (W matrix, series), CosineLut, Lab / ΔE76
 #include "mese.h"        // Mese, BoundedMese, Levinson with biasing
 #include "framebuffer.h" // CoeffFramebuffer (planar)
+#include "series_max.h"  // SeriesMaxProbe (max of a series over fixed wavelengths: Russian roulette)

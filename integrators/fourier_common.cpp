@@ -143,6 +143,7 @@ void FourierSetup::prepareScene(const Scene& scene, FourierRep& rep) {
   }
   rep.emitters.clear();
   for (const auto& l : scene.lights) rep.emitters.emplace_back(l->emission(), rep.n);
+  rep.rrProbe = fourier::SeriesMaxProbe(rep.n);
   rep.color.method = method;
   rep.color.cm = &cieMatcher();
   if (method == fourier::ColorMethod::Lut) {

@@ -113,8 +113,15 @@ struct FourierRep {
     fourier::productInto(r, c, q);
     fourier::addScaled(acc, q, s);
   }
-  // The mean of the throughput spectrum drives Russian roulette.
-  float rrValue(const Spec& beta, const Path&) const { return std::max(0.0f, beta.c[0]); }
+  // Russian roulette is driven by the MAXIMUM of the throughput spectrum (over the 32 stratum
+  // centres of SeriesMaxProbe), as spec32/spectral (max over their wavelengths), pbrt-v4 and
+  // Mitsuba do. Driving it by the mean c₀ terminated coloured paths too often: unbiased, but
+  // +11% mean ΔE on ColorChecker scenes (docs/INTEGRATORS.md, "Russian roulette").
+  fourier::SeriesMaxProbe rrProbe;  // built for n in prepareScene
+  float rrValue(const Spec& beta, const Path& p) const {
+    if (p.collapsed || rrProbe.size() != beta.n) return std::max(0.0f, beta.c[0]);
+    return std::max(0.0f, rrProbe.max(beta));
+  }
   float heroLambda(const Path& p) const { return p.lambda; }
   void terminateSecondary(Path& p, Spec& beta) const {
     if (p.collapsed) return;

@@ -11,6 +11,14 @@
   scenes/fourier/furnace.xml            a reflectance-1 diffuse sphere in a constant sky of radiance 1
   scenes/fourier/point_in_sphere.xml    an omni point light at the centre of a diffuse sphere, the camera
                                         inside (closed form, see the comment in the file)
+  scenes/fourier/lines_lamp.xml         the Cornell box lit by a lamp of three narrow Gaussian emission lines
+                                        (sigma 1.5 nm at 450, 545, 611 nm): MESE on line spectra
+  scenes/fourier/a_colorchecker.xml     ColorChecker box (as scene 2) under CIE illuminant A (smooth lamp)
+  scenes/fourier/led_colorchecker.xml   the same under CIE LED-B3 (phosphor LED, smooth)
+  scenes/fourier/chart_texture.xml      a diffuse quad textured with a saturated 4x4 colour-chart PNG under a
+                                        white (D65-shaped RGB) sky: automatic M with textures
+  scenes/fourier/dispersive_caustics.xml  an SF11 flint-glass sphere on a white floor under a small lamp:
+                                        dispersive caustics (hero-wavelength collapse)
 
 Only "diffuse" materials, "area"/"rect", "sky" and "point" lights are used, so the scenes render as soon
 as the core does. Light spectra are written to <scene>/spd/*.spd with a comment naming the source file
@@ -148,6 +156,7 @@ class SceneXML:
         self.comment = comment
         self.spectra, self.materials, self.meshes, self.lights = [], [], [], []
         self.instances, self.light_instances = [], []
+        self.textures = []
 
     def spectrum(self, name, loc):
         self.spectra.append(f'  <spectrum id="{len(self.spectra)}" name="{name}" loc="{loc}" />')
@@ -210,7 +219,7 @@ class SceneXML:
         pos, look, fov = camera
         out = ['<?xml version="1.0"?>', f"<!-- {self.comment} -->",
                "<!-- Written by scripts/make_scenes.py; edit that script, not this file. -->",
-               "<textures_lib>", "</textures_lib>",
+               "<textures_lib>", *self.textures, "</textures_lib>",
                "<spectra_lib>", *self.spectra, "</spectra_lib>",
                "<materials_lib>", *self.materials, "</materials_lib>",
                "<geometry_lib>", *self.meshes, "</geometry_lib>",
@@ -350,6 +359,140 @@ def make_fourier():
              trace_depth=32, diff_depth=32)
 
 
+def gaussian_lines_spd(path, lines, sigma):
+    """A lamp of narrow Gaussian emission lines (centre nm, relative power), sampled every 0.25 nm
+    within 6 sigma of a line and every 5 nm elsewhere, scaled to luminance 1."""
+    lam = set(np.arange(360.0, 830.01, 5.0))
+    for c, _ in lines:
+        lam.update(np.round(np.arange(c - 6 * sigma, c + 6 * sigma + 1e-9, 0.25), 4))
+    lam = np.array(sorted(l for l in lam if 360.0 <= l <= 830.0))
+    val = np.zeros_like(lam)
+    for c, w in lines:
+        val += w * np.exp(-0.5 * ((lam - c) / sigma) ** 2)
+    y = luminance(lam, val)
+    desc = ", ".join(f"{c:g} nm x {w:g}" for c, w in lines)
+    write_spd(path, lam, val / y, [f"three Gaussian emission lines, sigma {sigma:g} nm: {desc}",
+                                   f"scaled by 1/{y:.6g} to luminance 1 (sum S*ybar / sum ybar, CIE 1931 2 deg, 360-830 nm)"])
+
+
+def write_png_rgb8(path, rows):
+    """Minimal 8-bit RGB PNG writer (zlib + struct; no imaging library needed). rows: list of lists
+    of (r, g, b) tuples, 0..255."""
+    import struct
+    import zlib
+    h, w = len(rows), len(rows[0])
+    raw = b"".join(b"\x00" + bytes(v for px in r for v in px) for r in rows)
+
+    def chunk(tag, data):
+        return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
+    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+    png += chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b"")
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "wb") as f:
+        f.write(png)
+
+
+# Saturated 4x4 colour chart (sRGB 8-bit, row-major from the top-left); the patch order is fixed
+# (tests/integrators/test_fourier_auto_m.cpp reads patches by index).
+CHART_COLOURS = [(255, 0, 0), (0, 255, 0), (0, 0, 255), (255, 0, 255),
+                 (0, 255, 255), (255, 255, 0), (255, 128, 0), (128, 0, 255),
+                 (0, 128, 0), (128, 0, 0), (0, 0, 128), (255, 0, 128),
+                 (255, 255, 255), (128, 128, 128), (0, 255, 128), (128, 255, 0)]
+
+
+def make_fourier_color():
+    """Scenes for the colour-conversion, automatic-M and dispersion measurements
+    (docs/INTEGRATORS.md, docs/FOURIER_LIBRARY.md)."""
+    d = os.path.join(ROOT, "scenes", "fourier")
+    spd = os.path.join(d, "spd")
+    gaussian_lines_spd(os.path.join(spd, "lines_3gauss.spd"), [(450.0, 1.0), (545.0, 1.0), (611.0, 1.2)], 1.5)
+    room, boxes = room_mesh(), boxes_mesh()
+
+    sc = SceneXML("Line lamp: the Cornell box lit by a lamp of three Gaussian emission lines (sigma 1.5 nm; 450, "
+                  "545, 611 nm), as in metal-halide and LED-phosphor lamps; luminance 1 x multiplier")
+    cornell_materials(sc, "spd")
+    s = sc.spectrum("lines_3gauss", "spd/lines_3gauss.spd")
+    sc.mesh("room", "meshes/room.vsgf", room, d)
+    sc.mesh("boxes", "meshes/boxes.vsgf", boxes, d)
+    sc.rect_light("lamp_lines", s, 16.0, (0, 3.95, 0), 1.0)
+    sc.write(os.path.join(d, "lines_lamp.xml"), CORNELL_CAMERA, 128, 128, spp=64)
+
+    cc = {FLOOR: "white_9_5", CEILING: "white_9_5", BACK: "neutral_8", LEFT: "red", RIGHT: "green",
+          SHORT_BOX: "yellow", TALL_BOX: "blue", SPHERE: "magenta"}
+    for lamp, title in (("cie_a", "CIE illuminant A (incandescent, smooth)"),
+                        ("cie_led_b3", "CIE LED-B3 (phosphor-converted LED, smooth)")):
+        sc = SceneXML(f"Smooth lamp: ColorChecker reflectances (Ohta 1997) on every surface and a sphere (as "
+                      f"scene2_peaks) under {title}")
+        ids = {}
+        for mid, col in cc.items():
+            if col not in ids:
+                ids[col] = sc.spectrum("colorchecker_" + col, f"spd/colorchecker_{col}.spd")
+            sc.diffuse(mid, SURFACES[mid], ids[col])
+        sl = sc.spectrum(lamp, f"spd/{lamp}.spd")
+        sc.mesh("room", "meshes/room.vsgf", room, d)
+        sc.mesh("boxes_sphere", "meshes/boxes_sphere.vsgf", boxes_mesh(with_sphere=True), d)
+        sc.rect_light("lamp", sl, 16.0, (0, 3.95, 0), 1.0)
+        name = "a_colorchecker.xml" if lamp == "cie_a" else "led_colorchecker.xml"
+        sc.write(os.path.join(d, name), CORNELL_CAMERA, 128, 128, spp=64)
+
+    # Colour-chart texture: 4x4 patches of 16x16 texels, nearest-neighbour at the patch borders is
+    # irrelevant (the camera sees 16x16 pixels per patch, patches read from their centres).
+    rows = []
+    for py in range(4):
+        for _ in range(16):
+            rows.append([CHART_COLOURS[4 * py + px] for px in range(4) for _ in range(16)])
+    write_png_rgb8(os.path.join(d, "textures", "chart_saturated_4x4.png"), rows)
+    sc = SceneXML("Colour-chart texture: a diffuse quad with a saturated 4x4 sRGB colour chart "
+                  "(textures/chart_saturated_4x4.png; colours listed in scripts/make_scenes.py) under a white sky "
+                  "(RGB 1 1 1, i.e. D65-shaped); the camera looks straight at it, each patch 16x16 pixels")
+    sc.textures = ['  <texture id="0" name="chart_saturated_4x4" loc="textures/chart_saturated_4x4.png" />']
+    sc.materials.append('  <material id="0" name="chart" type="diffuse">\n'
+                        '    <bsdf type="lambert" />\n'
+                        '    <reflectance val="1">\n'
+                        '      <texture id="0" type="texref" addressing_mode_u="clamp" addressing_mode_v="clamp" />\n'
+                        '    </reflectance>\n'
+                        '  </material>')
+    m = MeshBuilder()
+    # uv (0,0) at p0: the quad spans x, y in [-1, 1] at z = 0, facing +z; texture row 0 at v = 0.
+    m.add_quad((-1, 1, 0), (-1, -1, 0), (1, -1, 0), (1, 1, 0), (0, 0, 1), 0)
+    sc.mesh("chart", "meshes/chart_quad.vsgf", m, d)
+    sc.lights.append('  <light id="0" name="sky" type="sky" shape="point" distribution="uniform" visible="1">\n'
+                     '    <intensity>\n      <color val="1 1 1" />\n      <multiplier val="1" />\n    </intensity>\n'
+                     '  </light>')
+    sc.light_instances.append(f'    <instance_light id="0" light_id="0" matrix="{fmt_matrix(np.eye(4))}" lgroup_id="-1" />')
+    # fov 2*atan(1/4) for the quad to fill the frame from z = 4.
+    sc.write(os.path.join(d, "chart_texture.xml"), ((0, 0, 4), (0, 0, 0), float(np.degrees(2 * np.arctan(1 / 4)))),
+             64, 64, spp=64, trace_depth=2, diff_depth=2)
+
+    # Dispersive caustics: a dense-flint sphere on a white floor under a small bright lamp.
+    lam, val = read_csv_column("ior/glass_SF11_n.csv", "n")
+    write_spd(os.path.join(spd, "glass_sf11_n.spd"), lam, val, ["source: data/spectra/ior/glass_SF11_n.csv, column 'n' "
+                                                                 "(Schott SF11 refractive index, unscaled)"])
+    lamp_spd(os.path.join(spd, "cie_d65.spd"), "illuminants/cie_std_illum_D65_1nm.csv", "D65")
+    sc = SceneXML("Dispersive caustics: a Schott SF11 glass sphere (r = 1, spectral IOR 1.87-1.76) over a white "
+                  "diffuse floor, floating 0.6 above it, lit (ColorChecker white 9.5) under a small CIE D65 rect lamp, plus a dim D65 sky")
+    white = sc.spectrum("colorchecker_white_9_5", "spd/colorchecker_white_9_5.spd")
+    sf11 = sc.spectrum("glass_sf11_n", "spd/glass_sf11_n.spd")
+    d65 = sc.spectrum("cie_d65", "spd/cie_d65.spd")
+    sc.diffuse(0, "floor", white)
+    sc.materials.append('  <material id="1" name="sf11" type="dielectric">\n'
+                        f'    <int_ior val="1.78">\n      <spectrum id="{sf11}" type="ref" />\n    </int_ior>\n'
+                        '    <ext_ior val="1" />\n'
+                        '  </material>')
+    m = MeshBuilder()
+    a = 5.0
+    m.add_quad((-a, 0, -a), (a, 0, -a), (a, 0, a), (-a, 0, a), (0, 1, 0), 0)
+    sc.mesh("floor", "meshes/caustic_floor.vsgf", m, d)
+    m = MeshBuilder()
+    m.add_uv_sphere((0, 1.6, 0), 1.0, 128, 64, material=1)
+    sc.mesh("sphere", "meshes/caustic_sphere.vsgf", m, d)
+    sc.rect_light("lamp", d65, 400.0, (0.0, 7.0, -2.5), 0.15)
+    sc.sky_light("sky", d65, 0.05)
+    sc.write(os.path.join(d, "dispersive_caustics.xml"), ((0, 5.0, 5.0), (0, 0.4, 0), 40), 64, 64, spp=256,
+             trace_depth=8, diff_depth=3)
+
+
 if __name__ == "__main__":
     make_cornell()
     make_fourier()
+    make_fourier_color()
