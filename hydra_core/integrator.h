@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "image.h"
 #include "params.h"
@@ -45,6 +46,12 @@ class Integrator {
   virtual std::vector<std::string> writeExtraOutputs(const std::string& outPath) const { return {}; }
   // One line for the log ("spectral: 4 wavelengths, hero rotation, mispt").
   virtual std::string describe() const { return typeName(); }
+  // Warnings about the chosen parameters, known once constructed (e.g. a biased combination);
+  // the CLI prints them even with --quiet ("hydra-fourier: warning: ...").
+  virtual std::vector<std::string> warnings() const { return {}; }
+  // Extra lines for the render summary after render(), each "label        text" (e.g. how the
+  // MESE colour conversion went per pixel).
+  virtual std::vector<std::string> summary() const { return {}; }
 };
 
 // Integrators are constructed from their parameters (the scene's <integrator> children plus

@@ -42,6 +42,27 @@ void ColorMatcher::init(double yn) {
       w_[c][k] = kLambdaRange * (k == 0 ? 1.0 : 2.0) * cmfCoeffs_[c].c[k] / yn_;
       wf_[c][k] = float(w_[c][k]);
     }
+  // Rows of W up to kMeseHarmonics (xyzMese): trapezoid below 64 (= w_), exact piecewise-linear
+  // moments of the tabulated CMFs above (the trapezoid rule aliases at high k).
+  for (int c = 0; c < 3; ++c) {
+    wExt_[c].assign(kMeseHarmonics, 0.0);
+    for (int k = 0; k < kMeseHarmonics; ++k) {
+      if (k < kMaxCoeffs) {
+        wExt_[c][k] = w_[c][k];
+        continue;
+      }
+      double s = 0;
+      auto F = [k](double a, double b, double p) {  // ∫ (a φ + b) cos kφ dφ
+        return (a * p + b) * std::sin(k * p) / k + a * std::cos(k * p) / (double(k) * k);
+      };
+      for (int i = 0; i + 1 < kGridCount; ++i) {
+        const double p0 = phaseOf(kLambdaMin + i), p1 = phaseOf(kLambdaMin + i + 1);
+        const double a = (cmf_[c][i + 1] - cmf_[c][i]) / (p1 - p0), b = cmf_[c][i] - a * p0;
+        s += F(a, b, p1) - F(a, b, p0);
+      }
+      wExt_[c][k] = kLambdaRange * 2.0 * (s / kPi) / yn_;
+    }
+  }
   xgrid_.resize(kGridCount);
   for (int i = 0; i < kGridCount; ++i) xgrid_[i] = std::cos(phaseOf(kLambdaMin + i));
   xgridF_.assign(kGridPadded, 0.0f);
@@ -106,11 +127,22 @@ XYZf ColorMatcher::xyzSeries(const Coeffs& c) const {
   return {(ox[0] + ox[1]) + (ox[2] + ox[3]), (oy[0] + oy[1]) + (oy[2] + oy[3]), (oz[0] + oz[1]) + (oz[2] + oz[3])};
 }
 
-XYZ ColorMatcher::xyzMese(const CoeffsD& c) const {
+XYZ ColorMatcher::xyzMese(const CoeffsD& c, MeseOutcome* outcome, double* shrink) const {
   Mese m(c);
-  double v[kGridCount];
-  for (int i = 0; i < kGridCount; ++i) v[i] = m.evalAtCos(xgrid_[i]);
-  return xyzOfGrid(v);
+  if (outcome) *outcome = m.outcome();
+  if (shrink) *shrink = m.shrink();
+  if (m.outcome() == MeseOutcome::Fallback) {
+    if (!c.allFinite()) return {};
+    return xyzZeroth(c);
+  }
+  double ext[kMeseHarmonics];
+  m.extendMoments(ext, kMeseHarmonics);
+  double s[3] = {};
+  for (int ch = 0; ch < 3; ++ch) {
+    for (int k = 0; k < c.n; ++k) s[ch] += w_[ch][k] * c.c[k];  // the measured moments
+    for (int k = c.n; k < kMeseHarmonics; ++k) s[ch] += wExt_[ch][k] * ext[k];
+  }
+  return {s[0], s[1], s[2]};
 }
 
 CosineLut::CosineLut(const ColorMatcher& cm, int n) : cm_(&cm), n_(n), stride_(paddedSize(n)) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "coeffs.h"
+#include "mese.h"
 #include "projection.h"
 
 namespace hf::fourier {
@@ -82,8 +83,16 @@ class ColorMatcher {
   XYZf xyzSeries(const Coeffs& c) const;
   // XYZ of any sampled spectrum on the 1 nm grid (trapezoid): the reference for all methods.
   XYZ xyzOfGrid(const double* values471) const;
-  // Unbounded MESE reconstruction (positive; emission) on the 1 nm grid + trapezoid.
-  XYZ xyzMese(const CoeffsD& c) const;
+  // Colour of the unbounded MESE density (positive; emission), in closed form: the measured
+  // moments' colour W·c plus the maximum-entropy (autoregressive) extension of the moments from
+  // k = n to kMeseHarmonics − 1 weighted by the CMF coefficients of those harmonics (rows k < 64:
+  // the trapezoid coefficients of W; k ≥ 64: exact moments of the piecewise-linear CMFs). For
+  // valid moments this equals ∫ g_MESE · cmf, without a quadrature grid, so line spectra (peaks
+  // narrower than 1 nm) keep their colour. Shrunk moments (Mese) extend from the shrunk model; the
+  // fallback (Mese outcome Fallback: c₀ ≤ 0, non-finite, too invalid) is the zeroth colour W·c.
+  // The outcome and the shrinkage β are returned through `outcome` / `shrink` if given.
+  XYZ xyzMese(const CoeffsD& c, MeseOutcome* outcome = nullptr, double* shrink = nullptr) const;
+  static constexpr int kMeseHarmonics = 128;
 
  private:
   void init(double yn);
@@ -91,6 +100,7 @@ class ColorMatcher {
   std::array<CoeffsD, 3> cmfCoeffs_;
   alignas(32) double w_[3][kMaxCoeffs];
   alignas(32) float wf_[3][kMaxCoeffs];
+  std::vector<double> wExt_[3];  // kMeseHarmonics rows of W (see xyzMese)
   double yn_ = 1;
   std::vector<double> xgrid_;  // cos φ(λ_i)
   // Float copies for the per-sample series path, padded to a multiple of 8 grid points (the

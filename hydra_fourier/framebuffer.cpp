@@ -33,16 +33,17 @@ CoeffsD CoeffFramebuffer::pixelD(int x, int y) const {
 
 Coeffs CoeffFramebuffer::pixel(int x, int y) const { return pixelD(x, y).cast<float>(); }
 
-std::vector<float> CoeffFramebuffer::toXYZ(const ColorMatcher& cm, ColorMethod method) const {
+std::vector<float> CoeffFramebuffer::toXYZ(const ColorMatcher& cm, ColorMethod method, MeseCounts* mese) const {
   std::vector<float> out(3 * pixelCount(), 0.0f);
   std::unique_ptr<CosineLut> lut;
   if (method == ColorMethod::Lut) lut = std::make_unique<CosineLut>(cm, n_);
-  toXYZRows(cm, method, lut.get(), 0, h_, out.data());
+  toXYZRows(cm, method, lut.get(), 0, h_, out.data(), mese);
   return out;
 }
 
 void CoeffFramebuffer::toXYZRows(const ColorMatcher& cm, ColorMethod method, const CosineLut* lut, int y0, int y1,
-                                 float* out) const {
+                                 float* out, MeseCounts* mese) const {
+  const size_t stride = pixelCount();
   for (int y = y0; y < y1; ++y)
     for (int x = 0; x < w_; ++x) {
       const CoeffsD c = pixelD(x, y);
@@ -51,7 +52,18 @@ void CoeffFramebuffer::toXYZRows(const ColorMatcher& cm, ColorMethod method, con
         case ColorMethod::Series: v = cm.xyzSeries(c); break;
         case ColorMethod::Lut: v = lut->xyz(c); break;
         case ColorMethod::Zeroth: v = cm.xyzZeroth(c); break;
-        case ColorMethod::Mese: v = cm.xyzMese(c); break;
+        case ColorMethod::Mese: {
+          MeseOutcome o;
+          double beta = 0;
+          v = cm.xyzMese(c, &o, &beta);
+          if (mese && data_[n_ * stride + size_t(y) * w_ + x] > 0) {
+            bool any = false;
+            for (int k = 0; k < c.n; ++k) any = any || c.c[k] != 0;
+            if (any) mese->add(o, beta);
+            else ++mese->empty;
+          }
+          break;
+        }
       }
       float* o = out + 3 * (size_t(y) * w_ + x);
       o[0] = std::isfinite(v.x) ? float(v.x) : 0.0f;

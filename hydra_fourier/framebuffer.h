@@ -7,13 +7,33 @@
 // NaN/Inf never enter the buffer: accumulate() rejects non-finite samples (returns false; the
 // caller counts them).
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
 #include "coeffs.h"
 #include "color.h"
+#include "mese.h"
 
 namespace hf::fourier {
+
+// How the MESE conversion went, per pixel (or per sample): counts of each MeseOutcome and the
+// largest shrinkage β used (below 1). Pixels with weight 0 are not counted; pixels whose
+// coefficients are all zero (no energy: black either way) are counted as `empty`.
+struct MeseCounts {
+  uint64_t exact = 0, shrunk = 0, fallback = 0, empty = 0;
+  double maxShrink = 0;
+  void add(MeseOutcome o, double beta) {
+    if (o == MeseOutcome::Exact) ++exact;
+    else if (o == MeseOutcome::Shrunk) ++shrunk, maxShrink = std::max(maxShrink, beta);
+    else ++fallback;
+  }
+  void merge(const MeseCounts& o) {
+    exact += o.exact, shrunk += o.shrunk, fallback += o.fallback, empty += o.empty;
+    maxShrink = std::max(maxShrink, o.maxShrink);
+  }
+  uint64_t total() const { return exact + shrunk + fallback + empty; }
+};
 
 class CoeffFramebuffer {
  public:
@@ -47,12 +67,14 @@ class CoeffFramebuffer {
   CoeffsD pixelD(int x, int y) const;
 
   // XYZ per pixel (3 floats per pixel, interleaved, row-major), coefficients divided by the
-  // weight; pixels with weight 0 are black. Mese = unbounded MESE reconstruct + integrate.
+  // weight; pixels with weight 0 are black. Mese = ColorMatcher::xyzMese (closed-form colour of the
+  // unbounded MESE density; shrunk or linear-fallback pixels counted in *mese if given).
   // Results are finite (non-finite conversions are written as 0).
-  std::vector<float> toXYZ(const ColorMatcher& cm, ColorMethod method) const;
+  std::vector<float> toXYZ(const ColorMatcher& cm, ColorMethod method, MeseCounts* mese = nullptr) const;
   // The same for rows [y0, y1) into out (3 floats per pixel of the whole image); lets a caller
   // convert rows in parallel. lut is required for ColorMethod::Lut (size() coefficients).
-  void toXYZRows(const ColorMatcher& cm, ColorMethod method, const CosineLut* lut, int y0, int y1, float* out) const;
+  void toXYZRows(const ColorMatcher& cm, ColorMethod method, const CosineLut* lut, int y0, int y1, float* out,
+                 MeseCounts* mese = nullptr) const;
 
  private:
   int w_ = 0, h_ = 0, n_ = 0;

@@ -52,15 +52,41 @@ class FourierIntegrator : public PathIntegratorBase {
       rep_.rgbFilm = &rgbFilm_;
       rep_.coeffFilm = nullptr;
     }
+    const bool mese = setup_.method == fourier::ColorMethod::Mese;
+    meseTally_.shrunk = 0;
+    meseTally_.fallback = 0;
+    meseTally_.empty = 0;
+    meseTally_.maxShrink = 0;
+    rep_.color.meseTally = mese ? &meseTally_ : nullptr;
+    meseCounts_ = {};
     PathTracer<FourierRep> pt(scene, *accel_, *lights_, rep_, config_);
     RenderStats st = pt.render(*camera_, opt);
+    if (mese && !setup_.coefficientBuffer) {
+      meseCounts_.shrunk = meseTally_.shrunk;
+      meseCounts_.fallback = meseTally_.fallback;
+      meseCounts_.maxShrink = meseTally_.maxShrink;
+      meseCounts_.empty = meseTally_.empty;
+      meseCounts_.exact = st.samples - meseCounts_.shrunk - meseCounts_.fallback - meseCounts_.empty;
+    }
     // Colour conversion of the coefficient framebuffer is part of the render time.
     auto t0 = std::chrono::steady_clock::now();
-    if (setup_.coefficientBuffer) final_ = setup_.framebufferToRGB(coeffFilm_, setup_.method, exposure_);
+    if (setup_.coefficientBuffer)
+      final_ = setup_.framebufferToRGB(coeffFilm_, setup_.method, exposure_, mese ? &meseCounts_ : nullptr);
     st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     st.prepareSeconds = prepareSeconds_;
     return st;
   }
+
+  std::vector<std::string> warnings() const override { return setup_.warnings(); }
+  std::vector<std::string> summary() const override {
+    std::vector<std::string> r;
+    if (setup_.autoChosen) r.push_back(setup_.autoSummaryLine());
+    if (setup_.method == fourier::ColorMethod::Mese)
+      r.push_back(meseSummaryLine(meseCounts_, setup_.coefficientBuffer ? "pixels" : "samples"));
+    return r;
+  }
+  // How the last render's MESE conversion went (per pixel, or per sample with framebuffer=rgb).
+  const fourier::MeseCounts& meseCounts() const { return meseCounts_; }
 
   Image image() const override { return setup_.coefficientBuffer ? final_ : rgbFilm_.image(exposure_); }
 
@@ -77,6 +103,8 @@ class FourierIntegrator : public PathIntegratorBase {
   fourier::CoeffFramebuffer coeffFilm_;
   RGBFilm rgbFilm_;
   Image final_;
+  MeseSampleTally meseTally_;
+  fourier::MeseCounts meseCounts_;
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -37,84 +38,7 @@ FourierSetup::FourierSetup(const ParamSet& p) {
   coefficientBuffer = p.getEnum("framebuffer", {"coefficients", "rgb"}, "coefficients") == "coefficients";
   writeCoefficients = p.getBool("write_coefficients", false);
   loc = p.where("write_coefficients");
-}
-
-namespace {
-void gridOf(const SpectralParam& sp, double* v) {
-  for (int i = 0; i < fourier::kGridCount; ++i) v[i] = sp.evalBase(float(fourier::kLambdaMin + i));
-}
-double deltaERelative(const fourier::XYZ& a, const fourier::XYZ& b, const fourier::XYZ& white) {
-  return fourier::deltaE76(fourier::xyzToLab(a, white), fourier::xyzToLab(b, white));
-}
-}  // namespace
-
-int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* reason) const {
-  const auto& cm = cieMatcher();
-  struct Light {
-    std::string name;
-    std::vector<double> grid;
-    fourier::XYZ white;
-  };
-  std::vector<Light> lights;
-  for (size_t i = 0; i < scene.lights.size(); ++i) {
-    Light l;
-    l.name = scene.lights[i]->typeName() + " #" + std::to_string(i);
-    l.grid.resize(fourier::kGridCount);
-    gridOf(scene.lights[i]->emission(), l.grid.data());
-    fourier::XYZ x = cm.xyzOfGrid(l.grid.data());
-    if (!(x.y > 0)) continue;  // black light: no colour to preserve
-    l.white = {x.x / x.y, 1.0, x.z / x.y};
-    for (double& v : l.grid) v /= x.y;
-    lights.push_back(std::move(l));
-  }
-  struct Refl {
-    std::string name;
-    std::vector<double> grid;
-  };
-  std::vector<Refl> refl;
-  for (size_t m = 0; m < scene.materials.size(); ++m) {
-    auto* cmat = dynamic_cast<const CoefficientMaterial*>(scene.materials[m].get());
-    if (!cmat) continue;
-    for (const SpectralParam& sp : cmat->spectralParams()) {
-      Refl r;
-      r.name = m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m);
-      r.grid.resize(fourier::kGridCount);
-      gridOf(sp, r.grid.data());
-      refl.push_back(std::move(r));
-    }
-  }
-  int chosen = maxCoefficients;
-  double chosenWorst = 0;
-  std::string chosenWhy;
-  for (int n = 2; n <= maxCoefficients; ++n) {
-    double worst = 0;
-    std::string why;
-    for (const Light& l : lights) {
-      fourier::CoeffsD cl = fourier::projectGrid(l.grid.data(), n);
-      double e = deltaERelative(cm.xyzZeroth(cl), l.white, l.white);
-      if (e > worst) worst = e, why = l.name;
-      for (const Refl& r : refl) {
-        double prod[fourier::kGridCount];
-        for (int i = 0; i < fourier::kGridCount; ++i) prod[i] = l.grid[i] * r.grid[i];
-        fourier::XYZ exact = cm.xyzOfGrid(prod);
-        fourier::CoeffsD cr = fourier::projectGrid(r.grid.data(), n);
-        fourier::XYZ approx = cm.xyzZeroth(fourier::product(cl, cr));
-        double er = deltaERelative(approx, exact, l.white);
-        if (er > worst) worst = er, why = l.name + " x '" + r.name + "'";
-      }
-    }
-    if (worst < targetDE) {
-      chosen = n;
-      chosenWorst = worst;
-      chosenWhy = why;
-      break;
-    }
-    chosenWorst = worst;
-    chosenWhy = why;
-  }
-  *worstDE = chosenWorst;
-  *reason = chosenWhy;
-  return chosen;
+  colorLoc = p.where("color");
 }
 
 void FourierSetup::prepareScene(const Scene& scene, FourierRep& rep) {
@@ -152,8 +76,61 @@ void FourierSetup::prepareScene(const Scene& scene, FourierRep& rep) {
   }
 }
 
+fourier::XYZf meseSampleXYZ(const fourier::ColorMatcher& cm, const fourier::Coeffs& c, MeseSampleTally* tally) {
+  fourier::MeseOutcome o;
+  double beta = 0;
+  const fourier::XYZ x = cm.xyzMese(c.cast<double>(), &o, &beta);
+  if (tally && o == fourier::MeseOutcome::Fallback) {
+    bool any = false;
+    for (int k = 0; k < c.n; ++k) any = any || c.c[k] != 0;
+    if (!any) {
+      ++tally->empty;
+      return {};
+    }
+  }
+  if (tally && o != fourier::MeseOutcome::Exact) {
+    if (o == fourier::MeseOutcome::Shrunk) {
+      ++tally->shrunk;
+      double cur = tally->maxShrink.load(std::memory_order_relaxed);
+      while (beta > cur && !tally->maxShrink.compare_exchange_weak(cur, beta, std::memory_order_relaxed)) {
+      }
+    } else {
+      ++tally->fallback;
+    }
+  }
+  return {float(x.x), float(x.y), float(x.z)};
+}
+
+std::string meseSummaryLine(const fourier::MeseCounts& c, const char* what) {
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "mese         %llu %s: %llu exact, %llu with moments shrunk toward the uniform spectrum (largest "
+                "beta %.1e), %llu linear (zeroth) fallback, %llu without energy",
+                (unsigned long long)c.total(), what, (unsigned long long)c.exact, (unsigned long long)c.shrunk,
+                c.maxShrink, (unsigned long long)c.fallback, (unsigned long long)c.empty);
+  return b;
+}
+
+std::string FourierSetup::autoSummaryLine() const {
+  if (!autoChosen) return {};
+  char b[160];
+  std::snprintf(b, sizeof b, "auto M       worst dE76 %.3f (target_de %g%s) over %zu light and %zu reflectance spectra "
+                "(textures: every distinct texel), at ", chosenWorstDE, double(targetDE),
+                chosenWorstDE < targetDE ? "" : " NOT reached within max_coefficients", lightSpectraChecked,
+                spectraChecked);
+  return b + chosenReason;
+}
+
+std::vector<std::string> FourierSetup::warnings() const {
+  if (method != fourier::ColorMethod::Mese || coefficientBuffer) return {};
+  return {(colorLoc.file.empty() ? std::string() : colorLoc.str() + ": ") +
+          "color=mese with framebuffer=rgb applies MESE (a non-linear map) to every one-sample coefficient "
+          "vector: the image is biased (measured in docs/INTEGRATORS.md, 'Per-sample MESE'); use "
+          "framebuffer=coefficients (the default) to apply MESE once per pixel"};
+}
+
 Image FourierSetup::framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourier::ColorMethod m,
-                                     float exposure) const {
+                                     float exposure, fourier::MeseCounts* mese) const {
   // Rows in parallel (the library itself is single-threaded).
   std::vector<float> xyz(3 * fb.pixelCount(), 0.0f);
   std::unique_ptr<fourier::CosineLut> ownLut;
@@ -166,8 +143,14 @@ Image FourierSetup::framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourie
       l = ownLut.get();
     }
   }
+  std::mutex countsMutex;
   tbb::parallel_for(tbb::blocked_range<int>(0, fb.height(), 4), [&](const tbb::blocked_range<int>& r) {
-    fb.toXYZRows(cieMatcher(), m, l, r.begin(), r.end(), xyz.data());
+    fourier::MeseCounts local;
+    fb.toXYZRows(cieMatcher(), m, l, r.begin(), r.end(), xyz.data(), mese ? &local : nullptr);
+    if (mese) {
+      std::lock_guard<std::mutex> g(countsMutex);
+      mese->merge(local);
+    }
   });
   Image img(fb.width(), fb.height(), 3);
   img.channelNames = {"R", "G", "B"};

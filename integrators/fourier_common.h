@@ -29,16 +29,28 @@ struct FourierSetup {
   double chosenWorstDE = 0;
   std::string chosenReason;
   SourceLoc loc;
+  SourceLoc colorLoc;
   std::unique_ptr<fourier::CosineLut> lut;
 
   // Chooses n, prepares the materials' coefficient forms and the emitters into rep.
   void prepareScene(const Scene& scene, FourierRep& rep);
   // Smallest n (2..maxN) for which every light spectrum and every light × reflectance product
   // (truncated product of the projections, as the first bounce computes it) is within targetDE of
-  // its exact colour (CIELAB relative to the light's own white).
+  // its exact colour (CIELAB relative to the light's own white). Textured parameters contribute
+  // every distinct texel spectrum (integrators/fourier_choose_m.cpp).
   int chooseSize(const Scene& scene, double* worstDE, std::string* reason) const;
-  Image framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourier::ColorMethod m, float exposure) const;
+  mutable size_t spectraChecked = 0, lightSpectraChecked = 0;  // of the last chooseSize
+  // "auto M        ..." for the render summary (empty unless chosen automatically).
+  std::string autoSummaryLine() const;
+  // mese (optional): per-pixel outcomes of the MESE conversion (m == Mese).
+  Image framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourier::ColorMethod m, float exposure,
+                         fourier::MeseCounts* mese = nullptr) const;
+  // The warning for a biased parameter combination (per-sample MESE), empty if none.
+  std::vector<std::string> warnings() const;
 };
+
+// "mese         N pixels: a exact, b shrunk ..., c linear fallback" (what = "pixels" or "samples").
+std::string meseSummaryLine(const fourier::MeseCounts& c, const char* what);
 
 // Writes <stem>.coeffs.exr (channels c0..cM, convention in the header) and <stem>.spectral.exr
 // (bands S0.<λ>nm every 5 nm, series reconstruction); returns the paths.

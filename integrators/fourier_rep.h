@@ -3,6 +3,7 @@
 // spectral product is the truncated product, emitters and reflectances are projected once.
 // Used by the "fourier" integrator (integrators/fourier.cpp) and the control-variate integrator.
 #pragma once
+#include <atomic>
 #include <memory>
 #include <vector>
 
@@ -14,19 +15,25 @@
 
 namespace hf {
 
+// Per-sample MESE (framebuffer=rgb, color=mese): how many samples needed shrinkage or the linear
+// fallback (thread-safe; the summary prints it). Defined in fourier_common.cpp.
+struct MeseSampleTally {
+  std::atomic<uint64_t> shrunk{0}, fallback{0}, empty{0};
+  std::atomic<double> maxShrink{0};
+};
+fourier::XYZf meseSampleXYZ(const fourier::ColorMatcher& cm, const fourier::Coeffs& c, MeseSampleTally* tally);
+
 // How a coefficient vector becomes colour.
 struct FourierColor {
   fourier::ColorMethod method = fourier::ColorMethod::Zeroth;
   const fourier::ColorMatcher* cm = nullptr;
   const fourier::CosineLut* lut = nullptr;  // for Lut
+  MeseSampleTally* meseTally = nullptr;     // for Mese
   fourier::XYZf toXYZ(const fourier::Coeffs& c) const {
     switch (method) {
       case fourier::ColorMethod::Series: return cm->xyzSeries(c);
       case fourier::ColorMethod::Lut: return lut->xyz(c);
-      case fourier::ColorMethod::Mese: {
-        fourier::XYZ x = cm->xyzMese(c.cast<double>());
-        return {float(x.x), float(x.y), float(x.z)};
-      }
+      case fourier::ColorMethod::Mese: return meseSampleXYZ(*cm, c, meseTally);
       default: return cm->xyzZeroth(c);
     }
   }

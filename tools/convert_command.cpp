@@ -47,10 +47,12 @@ struct ConvertCommand : Command {
     fourier::CoeffFramebuffer fb = readCoefficientImage(in);
     ParamSet none;
     FourierSetup setup(none);
-    Image img = setup.framebufferToRGB(fb, parseColorMethod(color), 1.0f);
+    fourier::MeseCounts mese;
+    Image img = setup.framebufferToRGB(fb, parseColorMethod(color), 1.0f, &mese);
     writeImage(out, img, gamma);
     std::printf("%s: %dx%d, M+1 = %d, colour by %s -> %s\n", in.c_str(), fb.width(), fb.height(), fb.size(),
                 color.c_str(), out.c_str());
+    if (color == "mese") std::printf("%s\n", meseSummaryLine(mese, "pixels").c_str());
     return 0;
   }
 };

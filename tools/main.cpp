@@ -388,6 +388,7 @@ int render(const Args& a) {
 
   std::unique_ptr<hf::Integrator> integrator = integrators.create("integrator", type, typeLoc, params);
   params.checkUnused("integrator '" + type + "'");
+  for (const std::string& w : integrator->warnings()) std::cerr << kProgram << ": warning: " << w << "\n";
 
   // Resolution and samples: the scene's settings unless overridden.
   if (a.width) scene->settings.width = *a.width;
@@ -439,6 +440,7 @@ int render(const Args& a) {
     fs::path absOut = fs::absolute(out, ec);
     std::printf("scene        %s (%d x %d, %d spp)\n", scenePath.c_str(), opt.width, opt.height, opt.spp);
     std::printf("integrator   %s\n", integrator->describe().c_str());
+    for (const std::string& l : integrator->summary()) std::printf("%s\n", l.c_str());
     std::printf("time         %.2f s render, %.2f s prepare, %.2f s load\n", st.seconds, st.prepareSeconds,
                 loadSeconds);
     double secs = std::max(st.seconds, 1e-9);

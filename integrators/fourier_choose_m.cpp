@@ -1,0 +1,208 @@
+// The automatic number of coefficients (fourier `coefficients = 0`): FourierSetup::chooseSize.
+//
+// Every spectrum the scene can put on a first bounce is checked: each light's emission (textured
+// emission: every distinct texel spectrum) and, for each light, its product with every
+// reflectance-like spectrum of every material (CoefficientMaterial::spectralParams), where a
+// textured parameter contributes the spectrum of every distinct texel: base(λ) × the upsampled
+// texel RGB (as CoeffParam projects it), or base(λ) × the texel's band spectrum for spectral
+// textures. The smallest n in 2..max_coefficients for which all of them are within target_de
+// (CIE76, CIELAB relative to the light's own white; products as the first bounce computes them:
+// truncated product of the projections) is chosen.
+//
+// Efficiency: each texture's distinct texels are collected once (cache by texture; RGB texels
+// quantised to 1/64 per channel, spectral texels by their exact bands) and capped at
+// kMaxTexelSpectra per texture (a uniform subsample of the distinct ones beyond that). Every
+// candidate is projected once at max_coefficients (the first n coefficients are its projection at
+// n), its exact colour is computed once, and for each n the pairs are tried hardest-first (the
+// pair that failed last is moved to the front) so that a failing n costs a few products.
+#include <algorithm>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <unordered_map>
+
+#include "hydra_core/color.h"
+#include "hydra_core/spectral_texture.h"
+#include "integrators/fourier_common.h"
+
+namespace hf {
+
+namespace {
+
+constexpr size_t kMaxTexelSpectra = 4096;
+
+struct Candidate {
+  std::string name;
+  std::vector<double> grid;  // 471 values
+};
+
+double deltaERelative(const fourier::XYZ& a, const fourier::XYZ& b, const fourier::XYZ& white) {
+  return fourier::deltaE76(fourier::xyzToLab(a, white), fourier::xyzToLab(b, white));
+}
+
+// Distinct texels of an RGB texture (quantised to 1/64; the first texel of each cell represents it).
+const std::vector<Vec3>& distinctTexels(const Texture* t) {
+  static std::mutex m;
+  static std::map<const Texture*, std::vector<Vec3>> cache;
+  std::lock_guard<std::mutex> g(m);
+  auto it = cache.find(t);
+  if (it != cache.end()) return it->second;
+  std::unordered_map<uint32_t, Vec3> cells;
+  auto q = [](float v) { return uint32_t(std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f) * 64.0f + 0.5f); };
+  for (const Vec4& v : t->texels()) cells.emplace((q(v.x) << 16) | (q(v.y) << 8) | q(v.z), Vec3(v.x, v.y, v.z));
+  std::vector<std::pair<uint32_t, Vec3>> sorted(cells.begin(), cells.end());
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Vec3> out;
+  const size_t step = std::max<size_t>(1, (sorted.size() + kMaxTexelSpectra - 1) / kMaxTexelSpectra);
+  for (size_t i = 0; i < sorted.size(); i += step) out.push_back(sorted[i].second);
+  return cache.emplace(t, std::move(out)).first->second;
+}
+
+// Distinct texels of a spectral texture: (x, y) of one texel per distinct band spectrum.
+const std::vector<std::pair<int, int>>& distinctTexels(const SpectralTexture* t) {
+  static std::mutex m;
+  static std::map<const SpectralTexture*, std::vector<std::pair<int, int>>> cache;
+  std::lock_guard<std::mutex> g(m);
+  auto it = cache.find(t);
+  if (it != cache.end()) return it->second;
+  std::unordered_map<std::string, std::pair<int, int>> seen;
+  std::vector<std::pair<int, int>> all;
+  for (int y = 0; y < t->height(); ++y)
+    for (int x = 0; x < t->width(); ++x) {
+      std::string key(reinterpret_cast<const char*>(t->texelBands(x, y)), sizeof(float) * t->bands());
+      if (seen.emplace(std::move(key), std::make_pair(x, y)).second) all.emplace_back(x, y);
+    }
+  std::vector<std::pair<int, int>> out;
+  const size_t step = std::max<size_t>(1, (all.size() + kMaxTexelSpectra - 1) / kMaxTexelSpectra);
+  for (size_t i = 0; i < all.size(); i += step) out.push_back(all[i]);
+  return cache.emplace(t, std::move(out)).first->second;
+}
+
+// Every spectrum a SpectralParam can produce (its base, or base × each distinct texel).
+void spectraOf(const SpectralParam& sp, const std::string& name, std::vector<Candidate>& out) {
+  std::vector<double> base(fourier::kGridCount);
+  for (int i = 0; i < fourier::kGridCount; ++i) base[i] = sp.evalBase(float(fourier::kLambdaMin + i));
+  if (!sp.hasTexture()) {
+    out.push_back({name, std::move(base)});
+    return;
+  }
+  const TextureRef& tr = sp.texture();
+  if (tr.spectral) {
+    const SpectralTexture& st = *tr.spectral;
+    for (auto [x, y] : distinctTexels(&st)) {
+      Candidate c{name + " (spectral texture '" + st.name() + "' texel " + std::to_string(x) + "," +
+                      std::to_string(y) + ")",
+                  base};
+      for (int i = 0; i < fourier::kGridCount; ++i) c.grid[i] *= st.texelValue(x, y, float(fourier::kLambdaMin + i));
+      out.push_back(std::move(c));
+    }
+    return;
+  }
+  for (const Vec3& rgb : distinctTexels(tr.texture.get())) {
+    RGBSpectrum up = rgbToSpectrum(rgb, RGBUsage::Albedo);
+    char b[96];
+    std::snprintf(b, sizeof b, " (texture '%s' texel rgb %.3g %.3g %.3g)", tr.texture->name().c_str(), rgb.x, rgb.y,
+                  rgb.z);
+    Candidate c{name + b, base};
+    for (int i = 0; i < fourier::kGridCount; ++i) c.grid[i] *= up.eval(float(fourier::kLambdaMin + i));
+    out.push_back(std::move(c));
+  }
+}
+
+fourier::CoeffsD firstN(const fourier::CoeffsD& c, int n) {
+  fourier::CoeffsD r(n);
+  for (int k = 0; k < n; ++k) r.c[k] = c.c[k];
+  return r;
+}
+
+}  // namespace
+
+int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* reason) const {
+  const auto& cm = cieMatcher();
+  const int maxN = maxCoefficients;
+  // Lights: each emission spectrum normalised to Y = 1, with its white.
+  struct LightC {
+    Candidate c;
+    fourier::XYZ white;
+    fourier::CoeffsD coeffs;  // maxN
+  };
+  std::vector<LightC> lights;
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    std::vector<Candidate> cs;
+    spectraOf(scene.lights[i]->emission(), scene.lights[i]->typeName() + " light #" + std::to_string(i), cs);
+    for (Candidate& c : cs) {
+      fourier::XYZ x = cm.xyzOfGrid(c.grid.data());
+      if (!(x.y > 0)) continue;  // black: no colour to preserve
+      for (double& v : c.grid) v /= x.y;
+      LightC l{std::move(c), {x.x / x.y, 1.0, x.z / x.y}, {}};
+      l.coeffs = fourier::projectGrid(l.c.grid.data(), maxN);
+      lights.push_back(std::move(l));
+    }
+  }
+  // Reflectance-like spectra of the materials (textures: every distinct texel).
+  std::vector<Candidate> refl;
+  for (size_t m = 0; m < scene.materials.size(); ++m) {
+    auto* cmat = dynamic_cast<const CoefficientMaterial*>(scene.materials[m].get());
+    if (!cmat) continue;
+    const std::string name = "'" + (m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m)) + "'";
+    for (const SpectralParam& sp : cmat->spectralParams()) spectraOf(sp, name, refl);
+  }
+  std::vector<fourier::CoeffsD> reflC;
+  reflC.reserve(refl.size());
+  for (const Candidate& r : refl) reflC.push_back(fourier::projectGrid(r.grid.data(), maxN));
+  // Pairs (light, reflectance) with their exact colour.
+  struct Pair {
+    int l, r;
+    fourier::XYZ exact;
+  };
+  std::vector<Pair> pairs;
+  pairs.reserve(lights.size() * refl.size());
+  double prod[fourier::kGridCount];
+  for (int l = 0; l < int(lights.size()); ++l)
+    for (int r = 0; r < int(refl.size()); ++r) {
+      for (int i = 0; i < fourier::kGridCount; ++i) prod[i] = lights[l].c.grid[i] * refl[r].grid[i];
+      pairs.push_back({l, r, cm.xyzOfGrid(prod)});
+    }
+  spectraChecked = refl.size();
+  lightSpectraChecked = lights.size();
+
+  auto pairError = [&](const Pair& p, int n, const fourier::CoeffsD& cl) {
+    const fourier::XYZ approx = cm.xyzZeroth(fourier::product(cl, firstN(reflC[p.r], n)));
+    return deltaERelative(approx, p.exact, lights[p.l].white);
+  };
+  int chosen = maxN;
+  double chosenWorst = 0;
+  std::string chosenWhy;
+  for (int n = 2; n <= maxN; ++n) {
+    double worst = 0;
+    std::string why;
+    bool fails = false;
+    std::vector<fourier::CoeffsD> cl(lights.size());
+    for (size_t l = 0; l < lights.size(); ++l) {
+      cl[l] = firstN(lights[l].coeffs, n);
+      double e = deltaERelative(cm.xyzZeroth(cl[l]), lights[l].white, lights[l].white);
+      if (e > worst) worst = e, why = lights[l].c.name;
+    }
+    fails = worst >= targetDE;
+    // Fail fast below max_coefficients; at max_coefficients every pair is evaluated (the report).
+    for (size_t i = 0; i < pairs.size() && !(fails && n < maxN); ++i) {
+      const double e = pairError(pairs[i], n, cl[pairs[i].l]);
+      if (e > worst) worst = e, why = lights[pairs[i].l].c.name + " x " + refl[pairs[i].r].name;
+      if (e >= targetDE && !fails) {
+        fails = true;
+        std::rotate(pairs.begin(), pairs.begin() + i, pairs.begin() + i + 1);  // hardest first next time
+      }
+    }
+    chosenWorst = worst;
+    chosenWhy = why;
+    if (!fails) {
+      chosen = n;
+      break;
+    }
+  }
+  *worstDE = chosenWorst;
+  *reason = chosenWhy;
+  return chosen;
+}
+
+}  // namespace hf
