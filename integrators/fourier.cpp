@@ -54,15 +54,48 @@ class FourierIntegrator : public PathIntegratorBase {
       rep_.coeffFilm = nullptr;
     }
     dirty_ = true;
+    const bool mese = setup_.method == fourier::ColorMethod::Mese;
+    meseTally_.shrunk = 0;
+    meseTally_.fallback = 0;
+    meseTally_.empty = 0;
+    meseTally_.maxShrink = 0;
+    meseSamples_ = 0;
+    rep_.color.meseTally = mese && !setup_.coefficientBuffer ? &meseTally_ : nullptr;
+    meseCounts_ = {};
   }
   RenderStats addSamples(const Scene& scene, const RenderOptions& opt, uint32_t s0, uint32_t s1) override {
     PathTracer<FourierRep> pt(scene, *accel_, *lights_, rep_, config_);
     RenderStats st = pt.render(*camera_, opt, s0, s1);
+    meseSamples_ += st.samples;
     st.prepareSeconds = prepareSeconds_;
     dirty_ = true;
     return st;
   }
   void finishFilm() override { update(); }
+
+  std::vector<std::string> warnings() const override { return setup_.warnings(); }
+  std::vector<std::string> summary() const override {
+    std::vector<std::string> r;
+    if (setup_.autoChosen) r.push_back(setup_.autoSummaryLine());
+    if (setup_.method == fourier::ColorMethod::Mese)
+      r.push_back(meseSummaryLine(meseCounts(), setup_.coefficientBuffer ? "pixels" : "samples"));
+    return r;
+  }
+  // How the MESE conversion of the film so far went: per pixel (coefficient framebuffer, of the
+  // colour conversion image() makes) or per sample (framebuffer=rgb, every addSamples pass summed).
+  fourier::MeseCounts meseCounts() const {
+    if (setup_.coefficientBuffer) {
+      update();
+      return meseCounts_;
+    }
+    fourier::MeseCounts c;
+    c.shrunk = meseTally_.shrunk;
+    c.fallback = meseTally_.fallback;
+    c.empty = meseTally_.empty;
+    c.maxShrink = meseTally_.maxShrink;
+    c.exact = meseSamples_ - c.shrunk - c.fallback - c.empty;
+    return c;
+  }
 
   Image image() const override {
     if (!setup_.coefficientBuffer) return rgbFilm_.image(exposure_);
@@ -136,7 +169,9 @@ class FourierIntegrator : public PathIntegratorBase {
     // The colour is converted from the normalised coefficients exactly as the coefficient EXR holds
     // them, so that `convert` of that file reproduces this image bit for bit.
     normalized_ = normalizedFramebuffer(coeffFilm_, exposure_);
-    final_ = setup_.framebufferToRGB(normalized_, setup_.method, 1.0f);
+    meseCounts_ = {};
+    final_ = setup_.framebufferToRGB(normalized_, setup_.method, 1.0f,
+                                     setup_.method == fourier::ColorMethod::Mese ? &meseCounts_ : nullptr);
     dirty_ = false;
   }
 
@@ -147,6 +182,9 @@ class FourierIntegrator : public PathIntegratorBase {
   RGBFilm rgbFilm_;
   mutable Image final_;
   mutable bool dirty_ = true;
+  MeseSampleTally meseTally_;                // per-sample MESE (framebuffer=rgb), since startFilm
+  uint64_t meseSamples_ = 0;                 // samples added since startFilm
+  mutable fourier::MeseCounts meseCounts_;  // per-pixel MESE of the last conversion (coefficient framebuffer)
 };
 
 }  // namespace
