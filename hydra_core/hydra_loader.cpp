@@ -502,6 +502,8 @@ class MaterialInputImpl : public MaterialInput, public ElementReader {
   void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
     L_.diag.unsupported(locOf(path), kind, what);
   }
+  std::string resolvePath(const std::string& loc) const override { return L_.resolve(loc); }
+  std::string readFile(const std::string& loc) const override { return L_.read(L_.resolve(loc), L_.x.loc(root_)); }
 
  private:
   int id_;

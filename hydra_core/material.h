@@ -112,6 +112,14 @@ class MaterialInput {
   // element) saying what is done instead; under --strict an error. `kind` groups repeats
   // (e.g. "hydra_material/translucency"). See diagnostics.h.
   virtual void unsupported(const std::string& path, const std::string& kind, const std::string& whatIsDoneInstead) = 0;
+  // A file named by a loc attribute (e.g. <fresnel type="neural" loc="film.hfnn"/>): its path
+  // resolved like the loader's other files (relative to the scene's folder / -scn_dir), and its
+  // bytes (through the loader's virtual file system, LoadOptions::readFile). Inputs without files
+  // (glTF, code) fail "file references are not supported here".
+  virtual std::string resolvePath(const std::string& loc) const { return loc; }
+  virtual std::string readFile(const std::string& loc) const {
+    fail(this->loc(), "material '" + name() + "': file references (" + loc + ") are not supported here");
+  }
 };
 
 using MaterialRegistry = Registry<Material, MaterialInput&>;

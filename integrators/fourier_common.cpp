@@ -84,10 +84,15 @@ int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* r
       refl.push_back(std::move(r));
     }
   }
-  int chosen = maxCoefficients;
+  // A material whose coefficient form has a fixed size (a neural Fresnel network's M+1) caps the choice.
+  int limit = maxCoefficients;
+  for (const auto& m : scene.materials)
+    if (auto* cmat = dynamic_cast<const CoefficientMaterial*>(m.get()))
+      if (cmat->coefficientLimit() > 0) limit = std::min(limit, cmat->coefficientLimit());
+  int chosen = limit;
   double chosenWorst = 0;
   std::string chosenWhy;
-  for (int n = 2; n <= maxCoefficients; ++n) {
+  for (int n = 2; n <= limit; ++n) {
     double worst = 0;
     std::string why;
     for (const Light& l : lights) {

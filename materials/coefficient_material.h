@@ -34,6 +34,9 @@ class CoefficientMaterial {
   // The reflectance-like spectra of this material, used to choose M for a scene (the Fourier
   // integrator checks the colour error of each light × each of these at a candidate M).
   virtual std::vector<SpectralParam> spectralParams() const { return {}; }
+  // The most coefficients (M+1) this form can give, 0 = any: a neural Fresnel network's output size.
+  // The automatic choice of M stays within it; a larger explicit request fails in prepareCoefficients.
+  virtual int coefficientLimit() const { return 0; }
 };
 
 }  // namespace hf

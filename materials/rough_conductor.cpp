@@ -6,6 +6,10 @@
 //           by blendConstant, exact, no table
 //   belcour the 4-term Belcour–Bati–Barla decomposition with the project's basis (materials/belcour.h,
 //           MATH §8.2); coefficients Σ b_i(cos)·coef[c_i], exact, no table
+//   neural  <fresnel type="neural" loc="metal.hfnn"/>: a sine-activated MLP trained on the exact F
+//           for this η/k (materials/neural_fresnel.h, docs/NEURAL_FRESNEL.md) outputs the M+1
+//           coefficients; the wavelength domain evaluates that series at the path's wavelengths;
+//           a tint multiplies (a truncated product in the coefficient domain)
 // The same model is used in both domains, so a Fourier render converges to the spectral render of
 // the same choice.
 //   f(wo, wi) cos(theta_i) = tint * F(wo.m; eta + i k) * D(m) G2(wo, wi) / (4 cos(theta_o))
@@ -25,6 +29,7 @@
 #include "materials/fresnel.h"
 #include "materials/fresnel_coeffs.h"
 #include "materials/microfacet.h"
+#include "materials/neural_fresnel.h"
 #include "materials/spectral_coeffs.h"
 #include "materials/sampling_util.h"
 
@@ -40,15 +45,16 @@ float readAlpha(MaterialInput& in, const std::string& path, float def) {
   return a;
 }
 
-enum class FresnelType { Exact, Schlick, Belcour };
+enum class FresnelType { Exact, Schlick, Belcour, Neural };
 
 FresnelType readFresnelType(MaterialInput& in) {
   std::string t = in.getAttr("fresnel", "type", "exact");
   if (t == "exact") return FresnelType::Exact;
   if (t == "schlick") return FresnelType::Schlick;
   if (t == "belcour") return FresnelType::Belcour;
+  if (t == "neural") return FresnelType::Neural;
   fail(in.loc("fresnel"), "rough_conductor '" + in.name() + "': unknown fresnel type '" + t +
-                              "'; valid choices are: exact, schlick, belcour");
+                              "'; valid choices are: exact, schlick, belcour, neural");
 }
 
 // Wavelength-domain Fresnel of one channel for the chosen model.
@@ -64,7 +70,7 @@ inline float fresnelOf(FresnelType t, float cosF, float n, float k) {
   }
 }
 
-class RoughConductor final : public Material, public CoefficientMaterial {
+class RoughConductor final : public Material, public CoefficientMaterial, public NeuralFresnelSource {
  public:
   explicit RoughConductor(MaterialInput& in) {
     std::string bsdf = in.getAttr("bsdf", "type", "ggx");
@@ -91,6 +97,13 @@ class RoughConductor final : public Material, public CoefficientMaterial {
     if (hasTint_) tint_ = in.getSpectral("reflectance", SpectralParam::constant(1.0f), RGBUsage::Albedo);
     loc_ = in.loc();
     name_ = in.name();
+    if (fresnel_ == FresnelType::Neural) {
+      const std::string who = "rough_conductor '" + name_ + "'";
+      if (eta_.hasTexture() || k_.hasTexture())
+        fail(in.loc("fresnel"), who + ": a neural Fresnel network is trained for one eta/k; they cannot be textured");
+      neural_ = loadNeuralFresnel(in, who, neuralFresnelStack());
+      neuralFile_ = in.resolvePath(in.getAttr("fresnel", "loc", ""));
+    }
     if (fresnel_ == FresnelType::Belcour && !eta_.hasTexture() && !k_.hasTexture()) {
       // Wavelength domain: c_0..c_3 once on the 1 nm grid (the same values the coefficient form
       // projects), lerped per wavelength; saves the 3 exact Fresnel evaluations per channel.
@@ -104,6 +117,20 @@ class RoughConductor final : public Material, public CoefficientMaterial {
     }
   }
   std::string typeName() const override { return "rough_conductor"; }
+  NeuralFresnelStack neuralFresnelStack() const override {
+    NeuralFresnelStack s;
+    s.kind = NeuralFresnelStack::Kind::Conductor;
+    s.media.resize(2);
+    for (auto& m : s.media) m.eta.resize(fourier::kGridCount), m.k.resize(fourier::kGridCount);
+    for (int i = 0; i < fourier::kGridCount; ++i) {
+      const float l = float(fourier::kLambdaMin + i);
+      s.media[0].eta[i] = 1.0;
+      s.media[0].k[i] = 0.0;
+      s.media[1].eta[i] = eta_.evalBase(l);
+      s.media[1].k[i] = k_.evalBase(l);
+    }
+    return s;
+  }
   uint32_t flags() const override { return kReflection | (ggx_.effectivelySmooth() ? kSpecular : kGlossy); }
 
   bool sample(const ShadingContext& sc, const Vec3& wo, float uc, Vec2 u, float heroLambda,
@@ -158,7 +185,11 @@ class RoughConductor final : public Material, public CoefficientMaterial {
       if (!(geom > 0)) return;
       cosF = dot(lo, halfVector(lo, li));
     }
-    if (!belcourGrid_.empty() && q.domain == SpectralQuery::Wavelengths) {
+    if (neural_) {
+      static constexpr float kRgbLambda[3] = {645.0f, 526.0f, 444.0f};
+      neuralFresnelChannels(*neural_, 0, &cosF, q.domain == SpectralQuery::RGB ? kRgbLambda : q.lambda, n, 1.0f, out);
+      for (int i = 0; i < n; ++i) out[i] *= geom;
+    } else if (!belcourGrid_.empty() && q.domain == SpectralQuery::Wavelengths) {
       float b[4];
       belcour::basis(cosF, b);
       for (int i = 0; i < n; ++i) {
@@ -198,7 +229,9 @@ class RoughConductor final : public Material, public CoefficientMaterial {
   void prepareCoefficients(int n) override {
     if (eta_.hasTexture() || k_.hasTexture())
       fail(loc_, "rough_conductor '" + name_ + "': textured eta/k have no coefficient (Fourier) form");
-    bool bake = hasTint_ && !tint_.hasTexture();
+    coeffN_ = n;
+    if (neural_) checkNeuralCoefficients(*neural_, n, loc_, "rough_conductor '" + name_ + "'", neuralFile_);
+    bool bake = hasTint_ && !tint_.hasTexture() && !neural_;  // the network is F alone: a tint multiplies
     const SpectralParam* t = bake ? &tint_ : nullptr;
     if (fresnel_ == FresnelType::Exact) table_.build(eta_, k_, t, n);
     if (fresnel_ == FresnelType::Schlick) schlick_.build(eta_, k_, t, n);
@@ -225,6 +258,7 @@ class RoughConductor final : public Material, public CoefficientMaterial {
     switch (fresnel_) {
       case FresnelType::Schlick: schlick_.eval(cosF, out); break;
       case FresnelType::Belcour: belcour_.eval(cosF, out); break;
+      case FresnelType::Neural: neuralFresnelCoeffs(*neural_, 0, &cosF, coeffN_, out); break;
       default: table_.eval(cosF, out);
     }
     if (texturedTint_) {
@@ -238,9 +272,12 @@ class RoughConductor final : public Material, public CoefficientMaterial {
   // Per-material coefficient data (the belcour basis table, belcour::kTableBytes, is shared by
   // all materials and not counted here).
   size_t coefficientMemoryBytes() const override {
-    return table_.memoryBytes() + schlick_.memoryBytes() + belcour_.memoryBytes() + coeffTint_.memoryBytes();
+    return table_.memoryBytes() + schlick_.memoryBytes() + belcour_.memoryBytes() + coeffTint_.memoryBytes() +
+           (neural_ ? neural_->memoryBytes() : 0);
   }
+  int coefficientLimit() const override { return neural_ ? neural_->coefficients : 0; }
   std::string coefficientDescription() const override {
+    if (neural_) return "neural Fresnel network '" + neuralFile_ + "': " + neural_->describe();
     if (fresnel_ == FresnelType::Schlick)
       return "Schlick Fresnel (blendConstant), " + std::to_string(schlick_.size()) + " coefficients";
     if (fresnel_ == FresnelType::Belcour)
@@ -273,6 +310,9 @@ class RoughConductor final : public Material, public CoefficientMaterial {
   BelcourFresnelCoeffs belcour_;
   CoeffParam coeffTint_;
   bool texturedTint_ = false;
+  std::shared_ptr<const NeuralFresnelNetwork> neural_;  // <fresnel type="neural"/>
+  std::string neuralFile_;
+  int coeffN_ = 0;
 };
 
 }  // namespace

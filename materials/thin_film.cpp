@@ -17,6 +17,11 @@
 //     convention of `dielectric`); from the substrate side the stack is reversed. A spectral
 //     substrate/outside index makes the refraction dispersive (wavelengthDependentDirection).
 //   transparent + rough is not supported (error).
+// <fresnel type="exact|neural" loc="net.hfnn"/> (default exact; docs/NEURAL_FRESNEL.md): neural
+// replaces the Airy evaluation of R and T (not the hero-wavelength lobe choice of sample()) by a
+// sine-activated MLP over (cos θ, top-layer thickness, top-layer η) that outputs the M+1
+// coefficients (materials/neural_fresnel.h); the wavelength domain evaluates that series at the
+// path's wavelengths. The network is checked against this stack and its reachable inputs at load.
 // Coefficient domain: tables (materials/airy.h AngleThicknessTable) of 180 angles × K thickness
 // samples × (M+1) coefficients of R (outside) and, when transparent, T (outside) and R, T (from the
 // substrate), built only in prepareCoefficients for this material's stack. K = 1 without a
@@ -30,6 +35,7 @@
 #include "materials/airy.h"
 #include "materials/coefficient_material.h"
 #include "materials/microfacet.h"
+#include "materials/neural_fresnel.h"
 #include "materials/sampling_util.h"
 
 namespace hf {
@@ -46,7 +52,7 @@ struct Layer {
 };
 
 
-class ThinFilm final : public Material, public CoefficientMaterial {
+class ThinFilm final : public Material, public CoefficientMaterial, public NeuralFresnelSource {
  public:
   explicit ThinFilm(MaterialInput& in) {
     const std::string who = "thin_film '" + in.name() + "'";
@@ -117,6 +123,48 @@ class ThinFilm final : public Material, public CoefficientMaterial {
     }
     dispersive_ = transparent_ && hi - lo > 1e-6f * hi;
     loc_ = in.loc();
+    who_ = who;
+    const std::string fresnel = in.getAttr("fresnel", "type", "exact");
+    if (fresnel == "neural") {
+      neural_ = loadNeuralFresnel(in, who, neuralFresnelStack());
+      neuralFile_ = in.resolvePath(in.getAttr("fresnel", "loc", ""));
+      filmEta_ = layers_[0].eta.evalBase(550.0f);
+    } else if (fresnel != "exact") {
+      fail(in.loc("fresnel"), who + ": unknown fresnel type '" + fresnel + "'; valid choices are: exact, neural");
+    }
+  }
+
+  NeuralFresnelStack neuralFresnelStack() const override {
+    NeuralFresnelStack s;
+    s.kind = NeuralFresnelStack::Kind::ThinFilm;
+    s.transparent = transparent_;
+    const int L = int(layers_.size());
+    s.media.resize(L + 2);
+    for (auto& m : s.media) m.eta.resize(fourier::kGridCount), m.k.resize(fourier::kGridCount);
+    for (int i = 0; i < fourier::kGridCount; ++i) {
+      const float l = float(fourier::kLambdaMin + i);
+      s.media[0].eta[i] = ext_;
+      s.media[0].k[i] = 0;
+      for (int j = 0; j < L; ++j) {
+        s.media[1 + j].eta[i] = layers_[j].eta.evalBase(l);
+        s.media[1 + j].k[i] = layers_[j].k.evalBase(l);
+      }
+      s.media[L + 1].eta[i] = subEta_.evalBase(l);
+      s.media[L + 1].k[i] = subK_.evalBase(l);
+    }
+    for (int j = 0; j < L; ++j) s.media[1 + j].thickness = layers_[j].thickness;
+    if (L > 0) {
+      s.dMin = hasMap_ ? tMin_ : layers_[0].thickness;
+      s.dMax = hasMap_ ? tMax_ : layers_[0].thickness;
+      s.eta = layers_[0].eta.evalBase(550.0f);
+      for (double v : s.media[1].eta) s.etaConstant = s.etaConstant && std::abs(v - s.eta) <= 1e-6 * s.eta;
+    }
+    return s;
+  }
+  // The network's output block of a lobe: R_ext, T_ext, R_int, T_int.
+  int neuralBlock(int lobe, bool outside) const {
+    if (!transparent_) return 0;
+    return (outside ? 0 : 2) + (lobe == kLobeReflect ? 0 : 1);
   }
 
   std::string typeName() const override { return "thin_film"; }
@@ -270,6 +318,15 @@ class ThinFilm final : public Material, public CoefficientMaterial {
     float cosF, geom;
     if (!geometry(sc, wo, wi, s, lobe, outside, cosF, geom)) return;
     const double d0 = topThickness(sc);
+    if (neural_) {
+      const int block = neuralBlock(lobe, outside);
+      const float x[3] = {cosF, float(d0), filmEta_};
+      neuralFresnelChannels(*neural_, block, x, q.domain == SpectralQuery::RGB ? kRgbLambda : q.lambda, n,
+                            block % 2 == 0 ? 1.0f : -1.0f, out);
+      for (int i = 0; i < n; ++i) out[i] *= geom;
+      sanitizeChannels(out, n);
+      return;
+    }
     for (int i = 0; i < n; ++i) {
       float l = q.domain == SpectralQuery::RGB ? kRgbLambda[i] : q.lambda[i];
       AiryResult r = airy(l, cosF, d0, outside);
@@ -281,6 +338,10 @@ class ThinFilm final : public Material, public CoefficientMaterial {
   // ---- coefficient form
   void prepareCoefficients(int n) override {
     n_ = n;
+    if (neural_) {
+      checkNeuralCoefficients(*neural_, n, loc_, who_, neuralFile_);
+      return;
+    }
     int K = 1;
     double dMin = layers_.empty() ? 0 : layers_[0].thickness, dMax = dMin;
     if (hasMap_) {
@@ -322,6 +383,12 @@ class ThinFilm final : public Material, public CoefficientMaterial {
     bool outside;
     float cosF, geom;
     if (!geometry(sc, wo, wi, s, lobe, outside, cosF, geom)) return false;
+    if (neural_) {
+      const float x[3] = {cosF, float(topThickness(sc)), filmEta_};
+      neuralFresnelCoeffs(*neural_, neuralBlock(lobe, outside), x, n_, out);
+      if (geom != 1.0f) out = out * geom;
+      return out.allFinite();
+    }
     const AngleThicknessTable& t = !transparent_ ? rExt_
                                    : lobe == kLobeReflect ? (outside ? rExt_ : rInt_)
                                                           : (outside ? tExt_ : tInt_);
@@ -330,9 +397,12 @@ class ThinFilm final : public Material, public CoefficientMaterial {
     return out.allFinite();
   }
   size_t coefficientMemoryBytes() const override {
-    return rExt_.memoryBytes() + tExt_.memoryBytes() + rInt_.memoryBytes() + tInt_.memoryBytes();
+    return rExt_.memoryBytes() + tExt_.memoryBytes() + rInt_.memoryBytes() + tInt_.memoryBytes() +
+           (neural_ ? neural_->memoryBytes() : 0);
   }
+  int coefficientLimit() const override { return neural_ ? neural_->coefficients : 0; }
   std::string coefficientDescription() const override {
+    if (neural_) return "neural Fresnel network '" + neuralFile_ + "': " + neural_->describe();
     int blocks = transparent_ ? 4 : 1;
     return "Airy thin film (" + std::to_string(layers_.size()) + " layer(s)) tables " + std::to_string(blocks) + " x " +
            std::to_string(AngleThicknessTable::kAngles) + " angles x " + std::to_string(rExt_.thicknessSamples()) +
@@ -358,8 +428,12 @@ class ThinFilm final : public Material, public CoefficientMaterial {
   double tMin_ = 0, tMax_ = 0;
   std::vector<Layer> layers_;
   SourceLoc loc_;
+  std::string who_;
   int n_ = 0;
   AngleThicknessTable rExt_, tExt_, rInt_, tInt_;
+  std::shared_ptr<const NeuralFresnelNetwork> neural_;  // <fresnel type="neural"/>
+  std::string neuralFile_;
+  float filmEta_ = 0;
 };
 
 }  // namespace
