@@ -6,6 +6,8 @@
 //   void startPath(Sampler&, Path&) const;
 //   void setOne(Spec&, const Path&) const;  void setZero(Spec&, const Path&) const;
 //   void emission(int lightIndex, const Light&, Vec2 uv, float w, const Path&, Spec& out) const;
+//   void surfaceEmission(int matIndex, const SpectralParam&, Vec2 uv, const Path&, Spec& out) const;
+//        (an emissive material on a surface that no light represents: seen by rays, never sampled)
 //   bool bsdf(int matIndex, const Material&, const ShadingContext&, Vec3 wo, Vec3 wi,
 //             const BSDFSample*, const Path&, Spec& out) const;   // false = black
 //   void mulScale(Spec& a, const Spec& b, float s, Path&) const;    // a = a*b*s (spectral product)
@@ -68,6 +70,18 @@ struct PathTracerConfig {
   int rrStart = 3;
 };
 
+// A 32-bit hash of (seed, pixel, sample, bounce): the per-hit seed of procedural textures, so that
+// every lookup at one hit agrees and no sampler dimension is consumed.
+inline uint32_t hashSeed(uint64_t seed, size_t pixel, uint32_t s, uint32_t bounce) {
+  uint64_t h = seed * 0x9E3779B97F4A7C15ull ^ (uint64_t(pixel) * 0xC2B2AE3D27D4EB4Full) ^ (uint64_t(s) << 20) ^ bounce;
+  h ^= h >> 33;
+  h *= 0xFF51AFD7ED558CCDull;
+  h ^= h >> 33;
+  h *= 0xC4CEB9FE1A85EC53ull;
+  h ^= h >> 33;
+  return uint32_t(h);
+}
+
 inline Vec3 offsetRayOrigin(const Vec3& p, const Vec3& ng, const Vec3& dir) {
   float scale = std::max(1.0f, std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))));
   float eps = 2e-4f * scale;
@@ -117,14 +131,20 @@ class PathTracer {
   uint64_t rejectedSamples() const { return rejectedSamples_; }
 
  private:
-  void makeContext(const SurfaceHit& h, ShadingContext& sc) const {
+  // wo: towards the viewer; seed: a per-hit random number for procedural textures (texture.h).
+  void makeContext(const SurfaceHit& h, const Vec3& wo, uint32_t seed, ShadingContext& sc) const {
     sc.p = h.p;
     sc.ng = h.ng;
     sc.ns = h.ns;
     sc.uv = h.uv;
+    sc.wo = wo;
+    sc.geometry = h.geometry;
+    sc.rays = &accel_;
+    sc.seed = seed;
     sc.triangle = h.primitive;
     sc.dpdu = h.dpdu;
     sc.dpdv = h.dpdv;
+    sc.rayDistance = h.t;
     sc.frame = (h.tangent.x != 0 || h.tangent.y != 0 || h.tangent.z != 0) ? Frame::fromNormalTangent(h.ns, h.tangent)
                                                                          : Frame::fromNormal(h.ns);
   }
@@ -198,10 +218,17 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
         }
       }
     }
+    // Emission of a material that no light represents (a Hydra <emission> without light_id): two-sided,
+    // only found by rays (weight 1: it is never light-sampled).
+    if (hit.light < 0 && hit.material >= 0 && (bounce == 0 || specularBounce || useHits))
+      if (const SpectralParam* e = scene_.materials[hit.material]->emission()) {
+        rep_.surfaceEmission(hit.material, *e, hit.uv, path, tmp);
+        rep_.addProduct(L, beta, tmp, 1.0f, path);
+      }
     if (bounce >= cfg_.maxDepth || hit.material < 0) break;
     const Material& mat = *scene_.materials[hit.material];
     ShadingContext sc;
-    makeContext(hit, sc);
+    makeContext(hit, wo, hashSeed(seed, pixel, s, uint32_t(bounce)), sc);
     applyNormalPerturbation(mat, sc);  // bump / normal map (shading_normal.h)
     const uint32_t mflags = mat.flags();
 
