@@ -215,7 +215,7 @@ NeuralFresnelTrainResult trainNeuralFresnel(const NeuralFresnelStack& s, const N
     NeuralFresnelLossPoint p;
     p.step = step;
     p.lr = lr;
-    p.trainRms = lossCount ? std::sqrt(lossSum / lossCount) : 0.0;
+    p.trainRms = lossCount ? std::sqrt(lossSum / lossCount) : e.rms;  // step 0: no training loss yet
     p.heldOutRms = e.rms;
     p.heldOutMax = e.max;
     p.seconds = std::chrono::duration<double>(Clock::now() - t1).count();
@@ -225,6 +225,7 @@ NeuralFresnelTrainResult trainNeuralFresnel(const NeuralFresnelStack& s, const N
     lossCount = 0;
   };
 
+  heldOutPoint(0, o.lr);  // the initialised network: the start of the curve
   for (int step = 1; step <= o.steps; ++step) {
     const double f = o.steps > 1 ? double(step - 1) / double(o.steps - 1) : 0.0;
     const double lr = o.lr * std::pow(o.lrEnd / o.lr, f);

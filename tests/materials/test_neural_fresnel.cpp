@@ -1,0 +1,297 @@
+// Neural Fresnel networks (materials/neural_fresnel.h, hydra_fourier/sine_mlp.h): the vectorised
+// forward pass against the scalar reference, the shipped network's held-out error against the exact
+// Airy model, deterministic training, the weights file's errors, and the load-time checks of
+// <fresnel type="neural"/>.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "hydra_core/error.h"
+#include "hydra_core/hydra_loader.h"
+#include "hydra_fourier/projection.h"
+#include "materials/neural_fresnel.h"
+#include "materials/neural_fresnel_train.h"
+
+namespace hf {
+namespace {
+
+namespace fo = hf::fourier;
+
+const std::string kSceneDir = std::string(HF_SOURCE_DIR) + "/scenes/materials";
+const std::string kScene = kSceneDir + "/neural_thin_film.xml";
+const std::string kSoapNet = kSceneDir + "/neural/soap_film.hfnn";
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// air | film (eta, one layer) | air, transparent or not.
+NeuralFresnelStack soapStack(double eta, bool transparent) {
+  NeuralFresnelStack s;
+  s.kind = NeuralFresnelStack::Kind::ThinFilm;
+  s.transparent = transparent;
+  s.media.resize(3);
+  for (auto& m : s.media) m.eta.assign(fo::kGridCount, 1.0), m.k.assign(fo::kGridCount, 0.0);
+  s.media[1].eta.assign(fo::kGridCount, eta);
+  s.media[1].thickness = 300;
+  s.dMin = 100, s.dMax = 600, s.eta = eta;
+  return s;
+}
+
+NeuralFresnelTrainOptions tinyOptions(uint64_t seed) {
+  NeuralFresnelTrainOptions o;
+  o.coefficients = 6;
+  o.hidden = {8, 8};
+  o.dMin = 100, o.dMax = 600, o.etaMin = 1.3, o.etaMax = 1.4;
+  o.samples = 256, o.heldOut = 64, o.steps = 60, o.batch = 40, o.logEvery = 20;
+  o.seed = seed;
+  o.command = "test";
+  return o;
+}
+
+// ---- forward pass
+
+TEST(SineMlp, VectorisedForwardPassMatchesScalarReference) {
+  // Widths that exercise the padding (not multiples of 8) and several output groups.
+  for (const auto& hidden : {std::vector<int>{16, 16}, std::vector<int>{13, 21}, std::vector<int>{32, 32, 7}}) {
+    fo::SineMlp net(3, hidden, 3 * 10);
+    net.initSiren(7, 8.0, 30.0);
+    for (int i = 0; i < 3; ++i) net.inOffset[i] = 0.3 * i, net.inScale[i] = 1.0 / (1 + i);
+    for (int k = 0; k < net.outputs(); ++k) net.outOffset[k] = 0.01 * k, net.outScale[k] = 0.1 + 0.01 * k;
+    for (double& p : net.parameters()) p = double(float(p));  // the evaluator holds floats
+    fo::SineMlpEvaluator ev;
+    ev.build(net, 10);
+    ASSERT_EQ(ev.groups(), 3);
+    std::vector<double> ref(net.outputs());
+    alignas(32) float out[16];
+    double worst = 0;
+    for (int s = 0; s < 200; ++s) {
+      const float x[3] = {float(-1 + 0.01 * s), float(0.5 - 0.007 * s), float(std::sin(0.1 * s))};
+      const double xd[3] = {x[0], x[1], x[2]};
+      net.forwardReference(xd, ref.data());
+      for (int g = 0; g < 3; ++g) {
+        ev.eval(x, g, out);
+        for (int k = 0; k < 10; ++k) worst = std::max(worst, std::abs(double(out[k]) - ref[g * 10 + k]));
+        for (int k = 10; k < ev.paddedGroupSize(); ++k) EXPECT_EQ(out[k], 0.0f);
+      }
+    }
+    EXPECT_LT(worst, 1e-5) << "hidden " << hidden[0] << "," << hidden[1];
+  }
+}
+
+TEST(SineMlp, VectorisedSineIsAccurate) {
+  std::vector<float> x(4096), y(4096);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = -200.0f + 400.0f * float(i) / float(x.size());
+  fo::sineMlpSin(x.data(), y.data(), int(x.size()));
+  double worst = 0;
+  for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(double(y[i]) - std::sin(double(x[i]))));
+  EXPECT_LT(worst, 2e-5);  // |x| up to 200: the float argument's own rounding dominates
+  for (size_t i = 0; i < x.size(); ++i) x[i] = -3.2f + 6.4f * float(i) / float(x.size());
+  fo::sineMlpSin(x.data(), y.data(), int(x.size()));
+  worst = 0;
+  for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(double(y[i]) - std::sin(double(x[i]))));
+  EXPECT_LT(worst, 3e-7);
+}
+
+TEST(SineMlp, GradientMatchesFiniteDifferences) {
+  fo::SineMlp net(2, {5, 4}, 3);
+  net.initSiren(3, 4.0, 10.0);
+  fo::SineMlp::Workspace ws;
+  net.makeWorkspace(ws);
+  const double xn[2] = {0.3, -0.6}, tn[3] = {0.1, -0.2, 0.5}, wt[3] = {1.0, 2.0, 0.5};
+  std::vector<double> g(net.parameterCount(), 0.0), dummy(net.parameterCount(), 0.0);
+  net.accumulateGradient(xn, tn, wt, 1.0, g.data(), ws);
+  for (size_t p = 0; p < net.parameterCount(); p += 3) {
+    const double h = 1e-6, v = net.parameters()[p];
+    net.parameters()[p] = v + h;
+    const double lp = net.accumulateGradient(xn, tn, wt, 0.0, dummy.data(), ws);
+    net.parameters()[p] = v - h;
+    const double lm = net.accumulateGradient(xn, tn, wt, 0.0, dummy.data(), ws);
+    net.parameters()[p] = v;
+    EXPECT_NEAR(g[p], (lp - lm) / (2 * h), 1e-5 * std::max(1.0, std::abs(g[p]))) << "parameter " << p;
+  }
+}
+
+TEST(NeuralFresnel, NetworkEvalMatchesReferenceOfShippedWeights) {
+  const NeuralFresnelNetwork net = NeuralFresnelNetwork::fromBytes(slurp(kSoapNet));
+  std::vector<double> ref(size_t(net.blocks) * net.coefficients);
+  alignas(32) float out[fo::kMaxCoeffs + 4];
+  double worst = 0;
+  for (int s = 0; s < 300; ++s) {
+    const float x[3] = {float((s % 17 + 0.5) / 17.0), float(100 + 500 * ((s * 7) % 31) / 30.0), 1.33f};
+    const double xd[3] = {x[0], x[1], x[2]};
+    net.evalReference(xd, ref.data());
+    for (int b = 0; b < net.blocks; ++b) {
+      net.eval(b, x, out);
+      for (int k = 0; k < net.coefficients; ++k)
+        worst = std::max(worst, std::abs(double(out[k]) - ref[size_t(b) * net.coefficients + k]));
+    }
+  }
+  EXPECT_LT(worst, 1e-5);
+}
+
+// ---- the shipped network against the exact model
+
+// Held-out set: points on a grid offset from the training Halton points' structure and from the
+// trainer's own held-out stream (another seed), compared with the exact Airy spectra projected.
+TEST(NeuralFresnel, ShippedNetworkHeldOutErrorIsBounded) {
+  const NeuralFresnelNetwork net = NeuralFresnelNetwork::fromBytes(slurp(kSoapNet));
+  ASSERT_EQ(net.kind, NeuralFresnelStack::Kind::ThinFilm);
+  ASSERT_TRUE(net.transparent);
+  const NeuralFresnelStack stack = soapStack(1.33, true);
+  EXPECT_EQ(net.mismatch(stack), "");
+  NeuralFresnelTrainOptions o;
+  o.coefficients = net.coefficients;
+  o.dMin = 100, o.dMax = 600, o.etaMin = o.etaMax = 1.33;
+  o.seed = 987654321;  // not the training seed
+  const NeuralFresnelDataset held = makeNeuralFresnelDataset(stack, o, 1500, 1);
+  const NeuralFresnelErrors e = evaluateNeuralFresnel(net, held);
+  // The bound stated in docs/NEURAL_FRESNEL.md for the shipped 3 -> 16 -> 16 network: spectral RMS
+  // error of the coefficients (Parseval: the RMS over 360-830 nm of the M-term series) < 0.025 over
+  // the set, < 0.16 at every held-out point (measured 0.022 / 0.138; the coefficient table's own
+  // truncation error against the exact 1 nm Airy spectra is 0.016 RMS).
+  EXPECT_LT(e.rms, 0.025);
+  EXPECT_LT(e.max, 0.16);
+  // The float forward pass (what renders use) is as good.
+  double s2 = 0;
+  alignas(32) float out[fo::kMaxCoeffs + 4];
+  for (size_t i = 0; i < held.size(); ++i) {
+    const float x[3] = {float(held.x[i * 3]), float(held.x[i * 3 + 1]), float(held.x[i * 3 + 2])};
+    net.eval(0, x, out);
+    std::vector<double> o0(out, out + net.coefficients);
+    const double err = spectralRmsError(o0.data(), &held.y[i * held.outputs], 1, net.coefficients);
+    s2 += err * err;
+  }
+  EXPECT_LT(std::sqrt(s2 / double(held.size())), 0.025);
+}
+
+// ---- training
+
+TEST(NeuralFresnelTrain, DeterministicForASeedAndThreadCount) {
+  const NeuralFresnelStack s = soapStack(1.33, false);
+  std::string a, b, c;
+  {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
+    a = trainNeuralFresnel(s, tinyOptions(5)).network.toBytes();
+  }
+  {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 4);
+    b = trainNeuralFresnel(s, tinyOptions(5)).network.toBytes();
+  }
+  c = trainNeuralFresnel(s, tinyOptions(6)).network.toBytes();
+  EXPECT_EQ(a, b) << "same seed, different thread count: the files differ";
+  EXPECT_NE(a, c) << "a different seed gives the same file";
+}
+
+TEST(NeuralFresnelTrain, LossDecreases) {
+  NeuralFresnelTrainOptions o = tinyOptions(2);
+  o.steps = 600, o.logEvery = 100, o.samples = 2048, o.batch = 64, o.hidden = {12, 12};
+  const auto r = trainNeuralFresnel(soapStack(1.33, false), o);
+  ASSERT_GE(r.curve.size(), 2u);
+  EXPECT_EQ(r.curve.front().step, 0);  // the initialised network
+  EXPECT_LT(r.curve.back().heldOutRms, 0.5 * r.curve.front().heldOutRms);
+  EXPECT_GT(r.network.heldOutRms, 0.0);
+}
+
+// ---- the weights file
+
+class WeightsFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    NeuralFresnelTrainOptions o = tinyOptions(3);
+    o.steps = 5;
+    net_ = trainNeuralFresnel(soapStack(1.33, true), o).network;
+    bytes_ = net_.toBytes();
+  }
+  std::string error(const std::string& b) {
+    try {
+      NeuralFresnelNetwork::fromBytes(b);
+    } catch (const NeuralFresnelFormatError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  static void restamp(std::string& b) {  // a valid checksum for edited bytes
+    const uint32_t c = crc32(b.data(), b.size() - 4);
+    for (int i = 0; i < 4; ++i) b[b.size() - 4 + i] = char(uint8_t(c >> (8 * i)));
+  }
+  NeuralFresnelNetwork net_;
+  std::string bytes_;
+};
+
+TEST_F(WeightsFile, RoundTrips) {
+  const NeuralFresnelNetwork r = NeuralFresnelNetwork::fromBytes(bytes_);
+  EXPECT_EQ(r.toBytes(), bytes_);
+  EXPECT_EQ(r.coefficients, 6);
+  EXPECT_EQ(r.blocks, 4);
+  EXPECT_EQ(r.net.hidden(), (std::vector<int>{8, 8}));
+  EXPECT_EQ(r.command, "test");
+  EXPECT_EQ(r.net.parameters(), net_.net.parameters());
+}
+
+TEST_F(WeightsFile, CorruptTruncatedWrongVersionAreClearErrors) {
+  std::string b = bytes_;
+  b[bytes_.size() / 2] ^= 0x10;
+  EXPECT_NE(error(b).find("checksum mismatch"), std::string::npos) << error(b);
+  EXPECT_NE(error(bytes_.substr(0, bytes_.size() - 7)).find("truncated"), std::string::npos);
+  EXPECT_NE(error(bytes_.substr(0, 10)).find("truncated"), std::string::npos) << error(bytes_.substr(0, 10));
+  EXPECT_NE(error(bytes_ + "xx").find("trailing"), std::string::npos);
+  b = bytes_;
+  b[8] = 2;  // version 2
+  restamp(b);
+  EXPECT_NE(error(b).find("format version 2"), std::string::npos) << error(b);
+  b = bytes_;
+  b[0] = 'X';
+  EXPECT_NE(error(b).find("not a neural Fresnel network"), std::string::npos);
+  EXPECT_NE(error("").find("not a neural Fresnel network"), std::string::npos);
+  b = bytes_;
+  b[16] = 'N';  // convention
+  restamp(b);
+  EXPECT_NE(error(b).find("convention"), std::string::npos) << error(b);
+  // Every truncation is an error (never a crash or a silent success).
+  for (size_t n = 0; n < bytes_.size(); n += 13) EXPECT_NE(error(bytes_.substr(0, n)), "") << n;
+}
+
+// ---- the material side
+
+std::string sceneError(const std::string& from, const std::string& to, const std::string& file = kScene) {
+  std::string text = slurp(kScene);
+  const size_t p = text.find(from);
+  if (p == std::string::npos) return "pattern not found: " + from;
+  text.replace(p, from.size(), to);
+  LoadOptions o;
+  o.readFile = [&](const std::string& path) -> std::optional<std::string> {
+    if (path == file) return text;
+    return std::nullopt;
+  };
+  try {
+    loadHydraScene(kScene, o);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(NeuralFresnelMaterial, ShippedSceneLoadsAndReachableRangesAreChecked) {
+  EXPECT_EQ(sceneError("<eta val=\"1.33\" />", "<eta val=\"1.33\" />"), "");
+  const std::string e1 = sceneError("max=\"600\"", "max=\"700\"");
+  EXPECT_NE(e1.find("trained for 100..600 nm"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("neural_thin_film.xml:"), std::string::npos) << e1;
+  const std::string e2 = sceneError("<eta val=\"1.33\" />", "<eta val=\"1.5\" />");
+  EXPECT_NE(e2.find("trained for"), std::string::npos) << e2;
+  const std::string e3 = sceneError("loc=\"neural/soap_film.hfnn\"", "loc=\"neural/missing.hfnn\"");
+  EXPECT_NE(e3.find("cannot open"), std::string::npos) << e3;
+  const std::string e4 = sceneError("loc=\"neural/soap_film.hfnn\"", "loc=\"neural/gold.hfnn\"");
+  EXPECT_NE(e4.find("conductor"), std::string::npos) << e4;
+  const std::string e5 = sceneError("<ext_ior val=\"1\" />", "<ext_ior val=\"1.1\" />");
+  EXPECT_NE(e5.find("the outside medium (ext_ior)"), std::string::npos) << e5;
+}
+
+}  // namespace
+}  // namespace hf
