@@ -197,21 +197,19 @@ HF_MLP_INLINE void store4(float* p, v4f v) { std::memcpy(p, &v, sizeof v); }
 HF_MLP_INLINE v4f splat(float x) { return v4f{x, x, x, x}; }
 
 // sin x: k = round(x/π) (the 1.5·2^23 trick: exact for |x/π| < 2^22), r = x − kπ with π split
-// in three floats (Cody–Waite; k·PA is exact for |k| < 2^16), sin x = (−1)^k p(r), p the odd
-// degree-11 least-squares fit of sin on [−π/2, π/2] (|p − sin| < 3e-11 in exact arithmetic,
-// < 1.3e-7 evaluated in float).
+// in two floats (Cody–Waite; k·PA is exact for |k| < 2^16, the dropped tail of π is 1.2e-11·k),
+// sin x = (−1)^k p(r), p the odd degree-9 near-minimax fit of sin on [−π/2, π/2] (|p − sin| <
+// 5e-9 in exact arithmetic, < 1.2e-7 evaluated in float).
 HF_MLP_INLINE v4f vsin(v4f x) {
   const v4f magic = splat(12582912.0f);
   const v4f kf = (x * splat(0.318309873f) + magic) - magic;
   v4f r = x - kf * splat(3.140625f);
-  r = r - kf * splat(9.67653585e-4f);
-  r = r - kf * splat(5.12656584e-12f);
+  r = r - kf * splat(9.67653589793e-4f);
   const v4f r2 = r * r;
-  v4f p = splat(-2.390678722e-08f);
-  p = p * r2 + splat(2.752646087e-06f);
-  p = p * r2 + splat(-1.984089053e-04f);
-  p = p * r2 + splat(8.33333129e-03f);
-  p = p * r2 + splat(-1.666666663e-01f);
+  v4f p = splat(2.600054586e-06f);
+  p = p * r2 + splat(-1.980661473e-04f);
+  p = p * r2 + splat(8.333017118e-03f);
+  p = p * r2 + splat(-1.666665673e-01f);
   p = r + r * r2 * p;
   const v4i k = __builtin_convertvector(kf, v4i);
   const v4i sign = (k & 1) << 31;

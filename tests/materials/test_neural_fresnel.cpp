@@ -11,6 +11,9 @@
 
 #include "hydra_core/error.h"
 #include "hydra_core/hydra_loader.h"
+#include "hydra_core/image_metrics.h"
+#include "hydra_core/integrator.h"
+#include <regex>
 #include "hydra_fourier/projection.h"
 #include "materials/neural_fresnel.h"
 #include "materials/neural_fresnel_train.h"
@@ -291,6 +294,37 @@ TEST(NeuralFresnelMaterial, ShippedSceneLoadsAndReachableRangesAreChecked) {
   EXPECT_NE(e4.find("conductor"), std::string::npos) << e4;
   const std::string e5 = sceneError("<ext_ior val=\"1\" />", "<ext_ior val=\"1.1\" />");
   EXPECT_NE(e5.find("the outside medium (ext_ior)"), std::string::npos) << e5;
+}
+
+// The shipped scene, rendered small with type="neural" and with type="exact" (same integrator and
+// seed, so the same paths: the difference is the model's bias), in both domains.
+Image renderScene(bool neural, const std::string& integrator) {
+  std::string text = slurp(kScene);
+  if (!neural) text = std::regex_replace(text, std::regex(R"(<fresnel type="neural" loc="[^"]*" />)"), "<fresnel type=\"exact\" />");
+  LoadOptions lo;
+  lo.readFile = [&](const std::string& path) -> std::optional<std::string> {
+    if (path == kScene) return text;
+    return std::nullopt;
+  };
+  auto scene = loadHydraScene(kScene, lo);
+  ParamSet ps;
+  if (integrator == "fourier") ps.set("coefficients", "12", SourceLoc{"test", 0});
+  auto integ = IntegratorRegistry::instance().create("integrator", integrator, SourceLoc{"test", 0}, ps);
+  RenderOptions opt;
+  opt.width = 48, opt.height = 36, opt.spp = 8, opt.seed = 3;
+  integ->prepare(*scene, opt);
+  integ->render(*scene, opt);
+  return integ->image();
+}
+
+TEST(NeuralFresnelMaterial, SceneRendersCloseToExactInBothDomains) {
+  for (const char* integ : {"spec32", "fourier"}) {
+    const Image a = renderScene(true, integ), b = renderScene(false, integ);
+    const CompareResult r = compareImages(a, b, CropRect{});
+    EXPECT_LT(r.meanDeltaE, 0.6) << integ;   // measured ~0.17 at 128x96
+    EXPECT_GT(r.meanDeltaE, 1e-4) << integ;  // the network is really used
+    for (float v : a.data) ASSERT_TRUE(std::isfinite(v));
+  }
 }
 
 }  // namespace
