@@ -12,6 +12,7 @@ Markdown (also out/neural/summary.md).
 
 Usage: /usr/bin/python3 scripts/measure_neural_fresnel.py [--build build] [--out out/neural]
          [--lock] [--spp 64] [--ref-spp 1024] [--thickness 400] [--no-renders] [--nets a.hfnn,b.hfnn]
+         [--plot-only]
 """
 import argparse
 import csv
@@ -59,7 +60,8 @@ def figure(out):
     vmax = max(ex.max(), tb.max(), nn.max())
     fig, axes = plt.subplots(1, 5, figsize=(17, 3.6), dpi=110)
     for ax, img, row in zip(axes[:3], [ex, tb, nn], summary):
-        im = ax.imshow(img, extent=extent, aspect="auto", vmin=0, vmax=vmax, cmap="magma")
+        im = ax.imshow(img, extent=extent, aspect="auto", cmap="magma",
+                       norm=matplotlib.colors.PowerNorm(0.4, vmin=0, vmax=vmax))  # shows the fringes beside grazing R -> 1
         ax.set_title(f"{row['what']}\n{int(row['values']):,} values, {human(row['bytes'])}", fontsize=9)
         ax.set_xlabel("wavelength (nm)")
     axes[0].set_ylabel("angle (deg)")
@@ -106,9 +108,13 @@ def main():
     ap.add_argument("--thickness", type=float, default=400)
     ap.add_argument("--no-renders", action="store_true")
     ap.add_argument("--nets", default="", help="more .hfnn files for the microbenchmark")
+    ap.add_argument("--plot-only", action="store_true", help="redraw the figures from the CSVs of a previous run")
     a = ap.parse_args()
     out = os.path.join(ROOT, a.out)
     os.makedirs(out, exist_ok=True)
+    if a.plot_only:
+        figure(out)
+        return
     cmd = [os.path.join(a.build, "bench", "bench_neural_fresnel_figure"), "--out", out, "--thickness", str(a.thickness),
            "--spp", str(a.spp), "--ref-spp", str(a.ref_spp)]
     if a.no_renders:
