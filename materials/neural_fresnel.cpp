@@ -259,8 +259,10 @@ std::string NeuralFresnelNetwork::toBytes() const {
 }
 
 NeuralFresnelNetwork NeuralFresnelNetwork::fromBytes(const std::string& bytes) {
-  if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
     throw NeuralFresnelFormatError("not a neural Fresnel network (the file does not start with \"HFNFRESN\")");
+  if (bytes.size() < 16)
+    throw NeuralFresnelFormatError("truncated: " + std::to_string(bytes.size()) + " bytes, the header alone needs 16");
   Reader hdr(bytes, bytes.size());
   hdr.bytes(8, "the magic");
   const uint32_t version = hdr.u32("the version");
