@@ -119,7 +119,11 @@ fourier::CoeffsD firstN(const fourier::CoeffsD& c, int n) {
 
 int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* reason) const {
   const auto& cm = cieMatcher();
-  const int maxN = maxCoefficients;
+  // A material whose coefficient form has a fixed size (a neural Fresnel network's M+1) caps the choice.
+  int maxN = maxCoefficients;
+  for (const auto& m : scene.materials)
+    if (auto* cmat = dynamic_cast<const CoefficientMaterial*>(m.get()))
+      if (cmat->coefficientLimit() > 0) maxN = std::min(maxN, cmat->coefficientLimit());
   // Lights: each emission spectrum normalised to Y = 1, with its white.
   struct LightC {
     Candidate c;
