@@ -149,14 +149,14 @@ class Gltf final : public Material, public CoefficientMaterial {
     }
     float r = 1.0f - g;
     if (hasMR_) {
-      Vec4 t = mr_.sample(sc.uv);
+      Vec4 t = mr_.sample(sc);
       r = std::clamp(r * t.y, 0.0f, 1.0f);
       m = std::clamp(m * t.z, 0.0f, 1.0f);
     }
     float a = std::max(r * r, kDeltaAlpha);
     Point P{m, c, GGX(a, a)};
     P.trans = trans_;
-    if (hasTransTex_ && trans_ > 0) P.trans = std::clamp(trans_ * transTex_.sample(sc.uv).x, 0.0f, 1.0f);
+    if (hasTransTex_ && trans_ > 0) P.trans = std::clamp(trans_ * transTex_.sample(sc).x, 0.0f, 1.0f);
     return P;
   }
 
@@ -264,7 +264,7 @@ class Gltf final : public Material, public CoefficientMaterial {
     if (s && s->lobe == kLobeTransmit) {
       const float w = transmissionWeight(sc, wo, *s);
       ChannelBuffer c(n);
-      evalParam(color_, sc.uv, q, c.data());
+      evalParam(color_, sc, q, c.data());
       for (int i = 0; i < n; ++i) out[i] = w * std::clamp(c[i], 0.0f, 1.0f);
       sanitizeChannels(out, n);
       return;
@@ -290,7 +290,7 @@ class Gltf final : public Material, public CoefficientMaterial {
   bool evalCoefficients(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
                         fourier::Coeffs& out) const override {
     if (s && s->lobe == kLobeTransmit) {
-      coefC_.eval(sc.uv, out);
+      coefC_.eval(sc, out);
       out = out * transmissionWeight(sc, wo, *s);
       return out.allFinite();
     }
