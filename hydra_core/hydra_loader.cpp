@@ -429,7 +429,11 @@ std::shared_ptr<const Texture> ElementReader::readTexture(const std::string& pat
   pugi::xml_node n = find(path);
   if (!n) return nullptr;
   markUsed(n);
-  pugi::xml_node t = n.name() == std::string("texture") ? n : n.child("texture");
+  // <texture .../> itself, an element that is itself a texref (HydraCore2's
+  // <anisotropy><texture_rot id type="texref"/>), or the <texture> child of a parameter.
+  const bool isRef = n.name() == std::string("texture") ||
+                     (n.attribute("id") && std::string(n.attribute("type").value()).rfind("texref", 0) == 0);
+  pugi::xml_node t = isRef ? n : n.child("texture");
   if (!t) return nullptr;
   markSubtree(t);
   return textureRef(t).texture;
@@ -440,7 +444,11 @@ bool ElementReader::readTextureRef(const std::string& path, TextureRef& out, flo
   pugi::xml_node n = find(path);
   if (!n) return false;
   markUsed(n);
-  pugi::xml_node t = n.name() == std::string("texture") ? n : n.child("texture");
+  // <texture .../> itself, an element that is itself a texref (HydraCore2's
+  // <anisotropy><texture_rot id type="texref"/>), or the <texture> child of a parameter.
+  const bool isRef = n.name() == std::string("texture") ||
+                     (n.attribute("id") && std::string(n.attribute("type").value()).rfind("texref", 0) == 0);
+  pugi::xml_node t = isRef ? n : n.child("texture");
   if (!t) return false;
   markSubtree(t);
   out = textureRef(t, gammaOverride);
