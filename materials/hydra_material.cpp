@@ -565,8 +565,12 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     emission_ = readColour(in, "emission/color", SpectralParam::constant(0.0f), RGBUsage::Illuminant);
     const float mult = in.getFloat("emission/multiplier", 1.0f);
     emission_.setScale(emission_.scale() * mult);
-    in.getFloat("emission/cast_gi", 1.0f);  // emitters are seen by every ray; see docs/MATERIALS.md
+    const bool castGI = in.getFloat("emission/cast_gi", 1.0f) != 0.0f;
     hasEmission_ = !emission_.isBlack();
+    if (!castGI && hasEmission_)
+      in.unsupported("emission/cast_gi", "hydra_material/emission cast_gi=0",
+                     "cast_gi 0 (no light after a diffuse bounce) is not implemented; the surface lights its "
+                     "surroundings like any emitter");
   }
 
   void readBase(MaterialInput& in) {

@@ -644,6 +644,15 @@ TEST(LegacyScenes, LeniencyWithHydraMaterial) {
       EXPECT_EQ(std::string(e.what()).rfind("vfs/scene.xml:" + std::to_string(line) + ": ", 0), 0u) << e.what();
     }
   }
+  {  // emission cast_gi 0 is recognised, not applied: one located warning
+    GenScene g;
+    g.objects.push_back({quadXY(-1, -1, 1, 1, 0),
+                         withId(mat("<emission><color val=\"1 1 1\"/>\n<cast_gi val=\"0\"/></emission>"), 0)});
+    auto s = g.load();
+    ASSERT_EQ(s->warnings.size(), 1u);
+    EXPECT_NE(s->warnings[0].message.find("cast_gi"), std::string::npos) << s->warnings[0].message;
+    EXPECT_THROW(g.load(true), Error);
+  }
   {
     GenScene g;
     g.objects.push_back({quadXY(-1, -1, 1, 1, 0),
