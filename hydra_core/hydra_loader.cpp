@@ -662,7 +662,11 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
   if (!vfs && !existsOnDisk(e.path)) fail(loc, "texture file '" + e.path + "' not found");
   std::shared_ptr<const Texture> t;
   const int offset = intAttrOr(e.node, "offset", 8);
-  if (ext == ".image4ub" && !vfs && offset == 8) {
+  if (ext == ".image4f") {
+    // HDR texels are linear: input_gamma does not apply (as HydraCore2 reads HDR textures).
+    if (!vfs) bytes = read(e.path, loc);
+    t = parseImage4f(bytes, e.path, loc);
+  } else if (ext == ".image4ub" && !vfs && offset == 8) {
     t = loadImage4ub(e.path, gamma, loc);
   } else if (ext == ".image4ub") {
     if (!vfs) bytes = read(e.path, loc);
@@ -990,10 +994,27 @@ void Loader::buildLights() {
       fail(loc, "unsupported light type '" + type + "' (light '" + name + "'); registered light types: " +
                     (reg.names().empty() ? std::string("(none)") : joinNames(reg.names())));
     std::vector<Triangle> tris;
-    for (Instance& inst : scene->instances) {
-      if (inst.light != int(li)) continue;
-      inst.lightTriangleOffset = int(tris.size());
-      const Mesh& m = scene->meshes[inst.mesh];
+    // The emitting triangles: the visible mesh instances tied to this light; without one, a mesh
+    // light's <mesh id/> (geometry_lib) under the instance_light matrix.
+    struct Source {
+      const Mesh* mesh;
+      Mat4 matrix;
+      Instance* inst;
+    };
+    std::vector<Source> sources;
+    for (Instance& inst : scene->instances)
+      if (inst.light == int(li)) sources.push_back({&scene->meshes[inst.mesh], inst.matrix, &inst});
+    if (sources.empty())
+      if (pugi::xml_node mn = n.child("mesh"); mn && std::string(n.attribute("shape").value()) == "mesh") {
+        const int mid = intAttr(mn, "id", " (a geometry_lib mesh id)");
+        auto mi = meshIndex.find(mid);
+        if (mi == meshIndex.end()) fail(x.loc(mn), "mesh light mesh id " + std::to_string(mid) + " is not in geometry_lib");
+        sources.push_back({&scene->meshes[mi->second], L.matrix, nullptr});
+      }
+    for (const Source& src : sources) {
+      if (src.inst) src.inst->lightTriangleOffset = int(tris.size());
+      const Mesh& m = *src.mesh;
+      const Mat4& M = src.matrix;
       for (size_t t = 0; t < m.triangleCount(); ++t) {
         Triangle tr;
         Vec3* P[3] = {&tr.p0, &tr.p1, &tr.p2};
@@ -1003,8 +1024,8 @@ void Loader::buildLights() {
                         m.positions[m.indices[3 * t + 2]] - m.positions[m.indices[3 * t]]);
         for (int k = 0; k < 3; ++k) {
           uint32_t v = m.indices[3 * t + k];
-          *P[k] = inst.matrix.point(m.positions[v]);
-          *N[k] = inst.matrix.normal(m.normals.empty() ? ng : m.normals[v]);
+          *P[k] = M.point(m.positions[v]);
+          *N[k] = M.normal(m.normals.empty() ? ng : m.normals[v]);
           *U[k] = m.texcoords.empty() ? Vec2{} : m.texcoords[v];
         }
         tris.push_back(tr);

@@ -28,6 +28,41 @@ struct CompareResult {
 // Fails (hf::Error) on a size mismatch, fewer than 3 channels, or a crop outside the image.
 CompareResult compareImages(const Image& a, const Image& b, const CropRect& crop);
 
+// Block comparison (for renders against reference images of another renderer, where per-pixel
+// noise and sub-pixel placement should not count): both images, each pixel's first 3 channels
+// clamped to [0,1] (NaN -> 0), averaged over block x block pixel tiles (partial tiles at the right
+// and bottom edges included, weighted by their pixel count), ΔE76 per tile (as above), mean over
+// the tiles weighted by pixels; plus the per-channel ratio of the image means a / b (clamped
+// values; 0/0 = 1, x/0 = inf).
+struct BlockCompareResult {
+  int block = 0, tilesX = 0, tilesY = 0;
+  double meanBlockDeltaE = 0, maxBlockDeltaE = 0;
+  double meanA[3] = {0, 0, 0}, meanB[3] = {0, 0, 0}, ratio[3] = {1, 1, 1};
+};
+BlockCompareResult blockCompare(const Image& a, const Image& b, int block);
+
+// White-furnace uniformity: the background B = the mean luminance Y (linear sRGB, clamped to
+// [0,1]) of the four block x block corner tiles; the result is the signed relative deviation
+// mean(tile) / B − 1 of the tile (block x block, full tiles only) that deviates most. A scene whose
+// object conserves energy against a uniform background gives ≈ 0 (up to noise).
+struct FurnaceResult {
+  double background = 0;
+  double worst = 0;  // signed
+  int worstX = 0, worstY = 0;  // the tile's top-left pixel
+};
+FurnaceResult furnaceDeviation(const Image& img, int block);
+
+// Box-filters img by an integer factor in both directions (width and height must be multiples
+// of it); every channel averaged.
+Image boxDownsample(const Image& img, int factor);
+
+// Re-decodes an image that readImage decoded as sRGB with a pure power curve instead:
+// v -> srgbEncode(v)^gamma on the first 3 channels (for 8-bit images written with gamma 2.2).
+void redecodeGamma(Image& img, float gamma);
+
+// [a | gap | b] side by side (first 3 channels; heights may differ, the shorter is padded black).
+Image sideBySide(const Image& a, const Image& b, int gap = 4);
+
 // ΔE map -> colour ramp (black 0, blue, cyan, green, yellow, red at >= maxDeltaE), 3 channels,
 // linear values chosen so that the sRGB-encoded PNG shows the ramp colours exactly.
 Image deltaEHeatmap(const Image& deltaE, float maxDeltaE);

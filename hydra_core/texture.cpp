@@ -70,6 +70,31 @@ std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, cons
   return std::make_shared<Texture>(int(w), int(h), std::move(texels), path);
 }
 
+// .image4f (HydraAPI's HDR textures): int32 width, int32 height, then width*height RGBA float32
+// texels, row 0 first; linear (no gamma). Non-finite texels read as 0.
+std::shared_ptr<Texture> parseImage4f(const std::string& bytes, const std::string& path, const SourceLoc& loc) {
+  if (bytes.size() < 8) fail(loc, path + ": .image4f file is too short for its 8-byte header (" + std::to_string(bytes.size()) + " bytes)");
+  int32_t wh[2];
+  std::memcpy(wh, bytes.data(), 8);
+  const int64_t w = wh[0], h = wh[1];
+  if (w <= 0 || h <= 0 || w > 65536 || h > 65536)
+    fail(loc, path + ": .image4f has an invalid size " + std::to_string(w) + "x" + std::to_string(h));
+  const uint64_t expect = 8 + uint64_t(w) * uint64_t(h) * 16;
+  if (bytes.size() != expect)
+    fail(loc, path + ": .image4f of " + std::to_string(w) + "x" + std::to_string(h) + " needs " + std::to_string(expect) +
+                  " bytes, the file has " + std::to_string(bytes.size()));
+  std::vector<Vec4> texels(size_t(w * h));
+  const char* p = bytes.data() + 8;
+  for (size_t i = 0; i < texels.size(); ++i) {
+    float f[4];
+    std::memcpy(f, p + 16 * i, 16);
+    for (float& v : f)
+      if (!std::isfinite(v)) v = 0.0f;
+    texels[i] = {f[0], f[1], f[2], f[3]};
+  }
+  return std::make_shared<Texture>(int(w), int(h), std::move(texels), path);
+}
+
 // PNG/JPEG/EXR/... through OpenImageIO. Integer formats (8/16 bit) are decoded with 'gamma';
 // float/half data is linear and kept as is. 1 channel = grey, 2 = grey + alpha, 3 = RGB, 4+ = RGBA.
 std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, const SourceLoc& loc) {

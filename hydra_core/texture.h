@@ -154,5 +154,7 @@ struct TextureRef {
 // Loaders (fail with "path: what is wrong").
 std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, const SourceLoc& loc);
 std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, const SourceLoc& loc);
+// .image4f bytes (8-byte header int32 width, height; then RGBA float32), linear.
+std::shared_ptr<Texture> parseImage4f(const std::string& bytes, const std::string& path, const SourceLoc& loc);
 
 }  // namespace hf

@@ -2,6 +2,7 @@
 // Colour difference of two renders (metrics defined in hydra_core/image_metrics.h and
 // docs/COLOR.md). Exit code 0 on success, 1 on an error (unreadable file, size mismatch, ...),
 // 2 on a usage error.
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,10 +18,24 @@ namespace {
 
 const char* kUsage =
     "usage: hydra-fourier compare A.exr B.exr [--json] [--heatmap out.png] [--heatmap-max DE]\n"
-    "                             [--crop x0 y0 x1 y1]\n"
+    "                             [--crop x0 y0 x1 y1] [--fit] [--block N] [--gamma-a G] [--gamma-b G]\n"
+    "                             [--side-by-side out.png]\n"
     "  Per pixel: linear sRGB clamped to [0,1] -> XYZ -> CIELAB (D65); reports mean/max CIE76 dE,\n"
     "  RMSE and PSNR (MSE over pixels and 3 channels, MAX = 1). --crop compares the pixel rectangle\n"
-    "  [x0,x1) x [y0,y1). --heatmap writes dE as a colour ramp (black 0 .. red >= DE, default 10).\n";
+    "  [x0,x1) x [y0,y1). --heatmap writes dE as a colour ramp (black 0 .. red >= DE, default 10).\n"
+    "  --fit: when one image is an integer multiple of the other's size, it is box-filtered down first.\n"
+    "  --block N: also the mean dE76 of N x N pixel block averages and the per-channel ratio of the\n"
+    "  image means (A / B), both of the clamped values. --gamma-a/-b G: an 8-bit A/B (png, jpg, bmp)\n"
+    "  was written with the power curve 1/G (e.g. HydraCore2's tmGamma 2.2), not the sRGB curve.\n"
+    "  --furnace N: also the white-furnace deviation of each image: the N x N tile whose mean\n"
+    "  luminance deviates most from the corner tiles' (the background), as a signed fraction.\n"
+    "  --side-by-side writes [A | B] as compared after --fit (the whole images, --crop aside).\n";
+
+bool eightBit(const std::string& path) {
+  std::string e = path.size() > 4 ? path.substr(path.size() - 4) : path;
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e == ".png" || e == ".jpg" || e == "jpeg" || e == ".bmp";
+}
 
 std::string jsonString(const std::string& s) {
   std::string o = "\"";
@@ -50,9 +65,10 @@ bool parseInt(const char* s, int& out) {
 class CompareCommand : public Command {
  public:
   int run(int argc, char** argv) override {
-    std::string a, b, heatmap;
-    bool json = false;
-    float heatMax = 10.0f;
+    std::string a, b, heatmap, sideBySidePath;
+    bool json = false, fit = false;
+    float heatMax = 10.0f, gammaA = 0, gammaB = 0;
+    int block = 0, furnace = 0;
     CropRect crop;
     for (int i = 1; i < argc; ++i) {
       std::string arg = argv[i];
@@ -70,6 +86,19 @@ class CompareCommand : public Command {
             !parseInt(argv[i + 4], crop.y1))
           return usage("--crop needs four integers x0 y0 x1 y1");
         i += 4;
+      } else if (arg == "--fit") {
+        fit = true;
+      } else if (arg == "--block" && i + 1 < argc) {
+        if (!parseInt(argv[++i], block) || block < 1) return usage("--block needs a positive integer");
+      } else if ((arg == "--gamma-a" || arg == "--gamma-b") && i + 1 < argc) {
+        char* end = nullptr;
+        float g = std::strtof(argv[++i], &end);
+        if (!end || *end || !(g > 0)) return usage(arg + " needs a positive number");
+        (arg == "--gamma-a" ? gammaA : gammaB) = g;
+      } else if (arg == "--furnace" && i + 1 < argc) {
+        if (!parseInt(argv[++i], furnace) || furnace < 1) return usage("--furnace needs a positive integer");
+      } else if (arg == "--side-by-side" && i + 1 < argc) {
+        sideBySidePath = argv[++i];
       } else if (arg == "-h" || arg == "--help") {
         std::fputs(kUsage, stdout);
         return 0;
@@ -86,6 +115,18 @@ class CompareCommand : public Command {
     if (b.empty()) return usage("two images are needed");
     try {
       Image ia = readImage(a), ib = readImage(b);
+      if (gammaA > 0 && eightBit(a)) redecodeGamma(ia, gammaA);
+      if (gammaB > 0 && eightBit(b)) redecodeGamma(ib, gammaB);
+      if (fit && (ia.width != ib.width || ia.height != ib.height)) {
+        Image& big = ia.width > ib.width ? ia : ib;
+        const Image& small = ia.width > ib.width ? ib : ia;
+        if (small.width > 0 && big.width % small.width == 0 && big.width / small.width * small.height == big.height)
+          big = boxDownsample(big, big.width / small.width);
+        else
+          fail(a + " vs " + b + ": sizes " + std::to_string(ia.width) + "x" + std::to_string(ia.height) + " and " +
+               std::to_string(ib.width) + "x" + std::to_string(ib.height) + " are not integer multiples (--fit)");
+      }
+      if (!sideBySidePath.empty()) writeImage(sideBySidePath, sideBySide(ia, ib));
       CompareResult r;
       try {
         r = compareImages(ia, ib, crop);
@@ -93,6 +134,27 @@ class CompareCommand : public Command {
         fail(a + " vs " + b + ": " + e.what());
       }
       if (!heatmap.empty()) writeImage(heatmap, deltaEHeatmap(r.deltaE, heatMax));
+      BlockCompareResult br;
+      if (block > 0) {
+        Image ca = ia, cb = ib;
+        if (crop.enabled) {
+          auto cut = [&](const Image& src) {
+            Image o(crop.x1 - crop.x0, crop.y1 - crop.y0, src.channels);
+            for (int y = 0; y < o.height; ++y)
+              for (int x = 0; x < o.width; ++x)
+                for (int c = 0; c < src.channels; ++c) o.at(x, y)[c] = src.at(crop.x0 + x, crop.y0 + y)[c];
+            return o;
+          };
+          ca = cut(ia);
+          cb = cut(ib);
+        }
+        br = blockCompare(ca, cb, block);
+      }
+      FurnaceResult fa, fb;
+      if (furnace > 0) {
+        fa = furnaceDeviation(ia, furnace);
+        fb = furnaceDeviation(ib, furnace);
+      }
       if (json) {
         std::printf("{\"a\": %s, \"b\": %s, \"width\": %d, \"height\": %d, \"pixels\": %zu, ", jsonString(a).c_str(),
                     jsonString(b).c_str(), r.width, r.height, r.pixels);
@@ -104,6 +166,22 @@ class CompareCommand : public Command {
         else
           std::printf("\"psnr\": null");
         if (!heatmap.empty()) std::printf(", \"heatmap\": %s", jsonString(heatmap).c_str());
+        if (block > 0) {
+          std::printf(", \"block\": %d, \"block_delta_e\": %.6g, \"block_delta_e_max\": %.6g, \"mean_ratio\": [", block,
+                      br.meanBlockDeltaE, br.maxBlockDeltaE);
+          for (int c = 0; c < 3; ++c) {
+            if (std::isfinite(br.ratio[c]))
+              std::printf("%s%.6g", c ? ", " : "", br.ratio[c]);
+            else
+              std::printf("%snull", c ? ", " : "");
+          }
+          std::printf("], \"mean_a\": [%.6g, %.6g, %.6g], \"mean_b\": [%.6g, %.6g, %.6g]", br.meanA[0], br.meanA[1],
+                      br.meanA[2], br.meanB[0], br.meanB[1], br.meanB[2]);
+        }
+        if (furnace > 0)
+          std::printf(", \"furnace_block\": %d, \"furnace_a\": %.6g, \"furnace_b\": %.6g, \"furnace_background_a\": %.6g, "
+                      "\"furnace_background_b\": %.6g",
+                      furnace, fa.worst, fb.worst, fa.background, fb.background);
         std::printf("}\n");
       } else {
         std::printf("%s vs %s: %dx%d pixels", a.c_str(), b.c_str(), r.width, r.height);
@@ -115,6 +193,13 @@ class CompareCommand : public Command {
         else
           std::printf("  PSNR       inf (identical)\n");
         if (!heatmap.empty()) std::printf("  heat map   %s (red >= %g dE)\n", heatmap.c_str(), heatMax);
+        if (block > 0)
+          std::printf("  block dE76 %.4f (mean of %dx%d blocks; max %.4f)\n  mean ratio %.4f %.4f %.4f (A / B per channel)\n",
+                      br.meanBlockDeltaE, block, block, br.maxBlockDeltaE, br.ratio[0], br.ratio[1], br.ratio[2]);
+        if (furnace > 0)
+          std::printf("  furnace    A %+.4f at (%d, %d), B %+.4f at (%d, %d) (worst %dx%d tile / corner background - 1)\n",
+                      fa.worst, fa.worstX, fa.worstY, fb.worst, fb.worstX, fb.worstY, furnace, furnace);
+        if (!sideBySidePath.empty()) std::printf("  side by side %s\n", sideBySidePath.c_str());
       }
       return 0;
     } catch (const Error& e) {
@@ -132,6 +217,6 @@ class CompareCommand : public Command {
 
 }  // namespace
 
-HF_REGISTER_COMMAND(CompareCommand, "compare", "colour difference of two images (mean/max dE76, PSNR, RMSE, heat map)");
+HF_REGISTER_COMMAND(CompareCommand, "compare", "colour difference of two images (mean/max dE76, block dE, PSNR, RMSE, heat map)");
 
 }  // namespace hf

@@ -4,10 +4,15 @@
 // HydraCore3's area_light.vsgf:
 //   rect:   <size half_length half_width/>, the XZ rectangle |x| <= half_length, |z| <= half_width;
 //   disk:   <size radius/>, the XZ disk (64-gon);
-//   sphere: <size radius/>, emitting outwards (32 × 16 UV sphere).
+//   sphere: <size radius/>, emitting outwards (32 × 16 UV sphere);
+//   mesh:   <mesh id/> (HydraAPI mesh lights): the triangles of that geometry_lib mesh under the
+//           instance_light matrix, or of the visible mesh instance tied to the light.
+// The 3ds Max exporter writes radius, half_length and half_width for every shape: the shape's own
+// are used, the others are read and ignored.
 // If a visible mesh instance is tied to the light (instance light_id/linst_id), its triangles are
 // the emitter instead (one-sided along their vertex normals). Sampling: uniform in area, converted
-// to a solid-angle pdf.
+// to a solid-angle pdf. A textured colour (<color><texture/></color>) is evaluated at the emitting
+// triangles' texture coordinates (mesh lights; a rect's uv spans its corners 0..1).
 #include <cmath>
 
 #include "light_common.h"
@@ -35,7 +40,13 @@ class AreaLight : public Light {
       local.push_back(t);
     };
     const Vec3 down(0, -1, 0);
+    // Size attributes that do not belong to the shape (the exporter writes all of them).
+    auto ignoreSize = [&](std::initializer_list<const char*> attrs) {
+      if (in.has("size"))
+        for (const char* a : attrs) lights::attrFloat(in, "size", a, 0.0f);
+    };
     if (shape_ == "rect") {
+      ignoreSize({"radius"});
       float hl = lights::attrFloat(in, "size", "half_length", 0.5f);
       float hw = lights::attrFloat(in, "size", "half_width", 0.5f);
       check(in, hl > 0 && hw > 0, "rect area light needs positive size half_length and half_width");
@@ -43,6 +54,7 @@ class AreaLight : public Light {
       add(p00, p10, p11, down, down, down, {0, 0}, {1, 0}, {1, 1});
       add(p00, p11, p01, down, down, down, {0, 0}, {1, 1}, {0, 1});
     } else if (shape_ == "disk") {
+      ignoreSize({"half_length", "half_width"});
       float r = lights::attrFloat(in, "size", "radius", 0.5f);
       check(in, r > 0, "disk area light needs a positive size radius");
       const int N = 64;
@@ -54,6 +66,7 @@ class AreaLight : public Light {
             {0.5f + 0.5f * std::cos(a1), 0.5f + 0.5f * std::sin(a1)});
       }
     } else if (shape_ == "sphere") {
+      ignoreSize({"half_length", "half_width"});
       float r = lights::attrFloat(in, "size", "radius", 0.5f);
       check(in, r > 0, "sphere area light needs a positive size radius");
       const int NU = 32, NV = 16;
@@ -69,8 +82,14 @@ class AreaLight : public Light {
           if (j > 0) add(a * r, c * r, b * r, a, c, b, ua, uc, ub);
           if (j < NV - 1) add(a * r, d * r, c * r, a, d, c, ua, ud, uc);
         }
+    } else if (shape_ == "mesh") {
+      // The loader provides the triangles (tied visible instance, else <mesh id> under the matrix).
+      in.getAttr("mesh", "id", "");
+      ignoreSize({"radius", "half_length", "half_width"});
+      if (mesh.empty())
+        fail(in.loc(), "mesh area light '" + in.name() + "' needs <mesh id=\"...\"/> (a geometry_lib mesh) or a mesh instance tied to it");
     } else {
-      fail(in.loc(), "area light shape must be rect, disk or sphere, got '" + shape_ + "'");
+      fail(in.loc(), "area light shape must be rect, disk, sphere or mesh, got '" + shape_ + "'");
     }
     set_.build(mesh.empty() ? std::move(local) : std::move(mesh));
     if (!(set_.area() > 0)) fail(in.loc(), "area light '" + in.name() + "' has zero area");
@@ -125,6 +144,6 @@ class AreaLight : public Light {
 
 }  // namespace
 
-HF_REGISTER_LIGHT(AreaLight, "area", "one-sided Lambertian area emitter: rect, disk, sphere or its visible mesh");
+HF_REGISTER_LIGHT(AreaLight, "area", "one-sided Lambertian area emitter: rect, disk, sphere, mesh or its visible mesh");
 
 }  // namespace hf

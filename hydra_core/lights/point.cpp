@@ -25,6 +25,10 @@ class PointLight : public Light {
     lights::Emission e = lights::readEmission(in);
     setEmission(e.color);
     mult_ = e.multiplier;
+    // The 3ds Max exporter writes <size radius half_length half_width/> for point lights too; a
+    // point light has no size (HydraCore2 and HydraCore3 do not read it): read and ignored.
+    if (in.has("size"))
+      for (const char* a : {"radius", "half_length", "half_width"}) lights::attrFloat(in, "size", a, 0.0f);
     const Mat4& M = in.matrix();
     pos_ = M.point(Vec3(0.0f));
     Mat4 frame = M;

@@ -250,11 +250,116 @@ TEST_F(LightTest, OmniAndDirectional) {
   EXPECT_TRUE(L.isDelta());
   EXPECT_EQ(L.typeName(), "directional");
   LightSample ls;
+  // HydraCore2's beam: at 7.07 from the axis (between inner 0 and outer 10) the irradiance is
+  // multiplier · smoothstep: t = (7.07 − 10) / (0 − 10), t² (3 − 2t).
   ASSERT_TRUE(L.sample({5, 0, 5}, {0.3f, 0.3f}, ls));
   EXPECT_NEAR(ls.wi.y, 1.0f, 1e-6f);
   EXPECT_TRUE(std::isinf(ls.dist));
+  const float t = (std::sqrt(50.0f) - 10.0f) / (0.0f - 10.0f);
+  EXPECT_NEAR(ls.weight, 3.0f * t * t * (3 - 2 * t), 1e-5f);
+  ASSERT_TRUE(L.sample({0, -4, 0}, {0.3f, 0.3f}, ls));  // on the axis
   EXPECT_FLOAT_EQ(ls.weight, 3.0f);
+  EXPECT_FALSE(L.sample({10.5f, 0, 0}, {0.3f, 0.3f}, ls));  // outside the outer radius
+  EXPECT_FALSE(L.sample({0, 11, 0}, {0.3f, 0.3f}, ls));     // behind the light
   EXPECT_GT(L.power(), 0.0f);
+}
+
+TEST_F(LightTest, DirectionalSoftShadowCone) {
+  // <angle_radius> (degrees) spreads the direction uniformly over a cone around the axis; without
+  // it, 0.25 · shadow_softness (HydraCore2); the irradiance is unchanged.
+  for (auto [xml, deg] : {std::pair{std::string("<shadow_softness val=\"1\"/><angle_radius val=\"2\"/>"), 2.0f},
+                          std::pair{std::string("<shadow_softness val=\"4\"/>"), 1.0f}}) {
+    auto d = load(sceneWithLight(R"(<light id="0" name="sun" type="directional" shape="point" distribution="directional">
+      <intensity><color val="1"/><multiplier val="2"/></intensity>)" + xml + "</light>",
+                                 "1 0 0 0 0 1 0 10 0 0 1 0 0 0 0 1"));
+    const Light& L = *d->lights[0];
+    const float cosA = std::cos(deg * kPi / 180.0f);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> U(0, 1);
+    Vec3 mean(0.0f);
+    double gap = 0;  // mean of 1 − cos θ, in double (1 − cos is ~1e-4: a float sum of cos θ loses it)
+    float minCos = 1;
+    const int n = 4000;
+    for (int i = 0; i < n; ++i) {
+      LightSample ls;
+      ASSERT_TRUE(L.sample({1, 0, 2}, {U(rng), U(rng)}, ls));
+      EXPECT_FLOAT_EQ(ls.weight, 2.0f);
+      EXPECT_TRUE(ls.delta);
+      minCos = std::min(minCos, ls.wi.y);
+      mean += ls.wi;
+      gap += 1.0 - double(ls.wi.y);
+    }
+    EXPECT_GE(minCos, cosA - 1e-6f) << deg;
+    EXPECT_LT(minCos, 1.0f - 0.8f * (1.0f - cosA)) << deg;  // the cone is filled out to its edge
+    mean = mean / float(n);
+    EXPECT_NEAR(mean.x, 0.0f, 0.01f * (1 - cosA) + 2e-3f);
+    // uniform in cos θ on [cos α, 1]: E[1 − cos θ] = (1 − cos α) / 2, σ of the mean (1 − cos α) / √(12 n)
+    EXPECT_NEAR(gap / n, 0.5 * (1.0 - cosA), 0.025 * (1.0 - cosA)) << deg;
+  }
+}
+
+TEST_F(LightTest, ExporterSizeAttributesAndMeshLights) {
+  // The 3ds Max exporter writes radius, half_length and half_width for rect and point lights.
+  auto r = load(sceneWithLight(R"(<light id="0" name="rect" type="area" shape="rect" distribution="diffuse">
+      <size radius="0.05" half_length="0.5" half_width="0.25"/><intensity><color val="1"/><multiplier val="1"/></intensity></light>)"));
+  float area = 0;
+  for (const auto& tr : *r->lights[0]->triangles()) area += 0.5f * length(cross(tr.p1 - tr.p0, tr.p2 - tr.p0));
+  EXPECT_NEAR(area, 1.0f * 0.5f, 1e-5f);
+  auto p = load(sceneWithLight(R"(<light id="0" name="pt" type="point" shape="point" distribution="uniform">
+      <size radius="1" half_length="1" half_width="1"/><intensity><color val="1"/><multiplier val="1"/></intensity></light>)"));
+  EXPECT_TRUE(p->lights[0]->isDelta());
+  // A misspelled size attribute is still an error.
+  EXPECT_NE(vfs.error(sceneWithLight(R"(<light id="0" name="rect" type="area" shape="rect">
+      <size radius="0.05" half_lenght="0.5" half_width="0.25"/><intensity><color val="1"/></intensity></light>)")).find("half_lenght"),
+            std::string::npos);
+  // shape="mesh" with <mesh id/> and no visible instance tied to it: that mesh under the
+  // instance_light matrix emits (the 2x2 quad scaled by 2 in x and z, at y = 2: area 16).
+  auto m = load(sceneWithLight(R"(<light id="0" name="ml" type="area" shape="mesh" distribution="diffuse">
+      <mesh id="0"/><intensity><color val="1 0.5 0.25"/><multiplier val="3"/></intensity></light>)",
+                               "2 0 0 0 0 1 0 2 0 0 2 0 0 0 0 1"));
+  const Light& ML = *m->lights[0];
+  ASSERT_TRUE(ML.triangles());
+  area = 0;
+  for (const auto& tr : *ML.triangles()) {
+    area += 0.5f * length(cross(tr.p1 - tr.p0, tr.p2 - tr.p0));
+    EXPECT_NEAR(tr.p0.y, 2.0f, 1e-6f);
+  }
+  EXPECT_NEAR(area, 16.0f, 1e-4f);
+  EXPECT_NEAR(ML.power(), 3.0f * ML.emission().average() * 16.0f * kPi, 1e-2f);
+  checkAreaPdf(ML, {0.3f, 0.0f, -0.2f}, 50000);  // quad normals −y: it lights the floor below
+  EXPECT_NE(vfs.error(sceneWithLight(R"(<light id="0" name="ml" type="area" shape="mesh"><mesh id="7"/>
+      <intensity><color val="1"/></intensity></light>)")).find("mesh light mesh id 7 is not in geometry_lib"),
+            std::string::npos);
+}
+
+TEST_F(LightTest, MeshLightTextureAtTheTrianglesUv) {
+  // A textured mesh light: emission at a hit is the texture at the emitting triangle's uv.
+  std::string img(8 + 2 * 1 * 4, '\0');
+  int32_t wh[2] = {2, 1};
+  std::memcpy(&img[0], wh, 8);
+  const unsigned char px[8] = {255, 0, 0, 255, 0, 0, 255, 255};
+  std::memcpy(&img[8], px, 8);
+  vfs.files["vfs/rb.image4ub"] = img;
+  auto m = load(sceneWithLight(R"(<light id="0" name="ml" type="area" shape="mesh" distribution="diffuse"><mesh id="0"/>
+      <intensity><color val="1 1 1" tex_apply_mode="multiply"><texture id="3" type="texref" input_gamma="1"/></color>
+      <multiplier val="1"/></intensity></light>)",
+                               "1 0 0 0 0 1 0 2 0 0 1 0 0 0 0 1", R"(<texture id="3" name="rb" loc="rb.image4ub" offset="8"/>)"));
+  const Light& L = *m->lights[0];
+  ASSERT_TRUE(L.emission().hasTexture());
+  // The quad's uv (0,0)..(1,1) spans x = −1..1: x = −0.5 has u = 0.25 (the red texel), x = 0.5 blue.
+  for (auto [x, red] : {std::pair{-0.5f, true}, std::pair{0.5f, false}}) {
+    const Vec3 q(x, 2.0f, 0.1f), p(x, 0.0f, 0.1f);
+    Vec3 hit;
+    const int tri = intersect(*L.triangles(), p, {0, 1, 0}, hit);
+    ASSERT_GE(tri, 0);
+    Vec2 uv;
+    float pdf;
+    EXPECT_GT(L.evalHit(p, {0, 1, 0}, q, {0, -1, 0}, tri, &uv, &pdf), 0.0f);
+    float rgb[3];
+    L.emission().eval(uv, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, rgb);
+    EXPECT_NEAR(rgb[0], red ? 1.0f : 0.0f, 1e-4f) << x;
+    EXPECT_NEAR(rgb[2], red ? 0.0f : 1.0f, 1e-4f) << x;
+  }
 }
 
 TEST_F(LightTest, SkyConstantAndTextured) {
