@@ -164,7 +164,8 @@ class ElementReader {
   std::string readAttr(const std::string& path, const std::string& attr, const std::string& def);
   SpectralParam readSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage);
   std::shared_ptr<const Texture> readTexture(const std::string& path);
-  TextureRef textureRef(pugi::xml_node tex);
+  TextureRef textureRef(pugi::xml_node tex, float gammaOverride = 0.0f);
+  bool readTextureRef(const std::string& path, TextureRef& out, float gammaOverride);
   // Fails on the first element below root that nothing read.
   void finish(const std::string& what) const;
 
@@ -355,13 +356,14 @@ std::string ElementReader::readAttr(const std::string& path, const std::string& 
   return a ? std::string(a.value()) : def;
 }
 
-TextureRef ElementReader::textureRef(pugi::xml_node t) {
+TextureRef ElementReader::textureRef(pugi::xml_node t, float gammaOverride) {
   SourceLoc loc = L_.x.loc(t);
   TextureRef r;
   int id = L_.intAttr(t, "id", " (a texture id of textures_lib)");
   if (L_.textureEntry(id, loc).procedural) return L_.proceduralRef(id, t);
-  if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = toFloat(g.value(), loc, "input_gamma");
-  if (!(r.inputGamma > 0)) fail(loc, "input_gamma must be positive");
+  if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = parseInputGamma(g.value(), loc);
+  if (gammaOverride > 0) r.inputGamma = gammaOverride;
+  if (gammaOverride < 0 && !t.attribute("input_gamma")) r.inputGamma = 1.0f;  // data maps: linear by default
   r.texture = L_.texture(id, r.inputGamma, loc);
   r.spectral = L_.textures.at(id).spectral;
   if (pugi::xml_attribute m = t.attribute("matrix")) {
@@ -433,6 +435,18 @@ std::shared_ptr<const Texture> ElementReader::readTexture(const std::string& pat
   return textureRef(t).texture;
 }
 
+bool ElementReader::readTextureRef(const std::string& path, TextureRef& out, float gammaOverride) {
+  read_.push_back(path + "/texture");
+  pugi::xml_node n = find(path);
+  if (!n) return false;
+  markUsed(n);
+  pugi::xml_node t = n.name() == std::string("texture") ? n : n.child("texture");
+  if (!t) return false;
+  markSubtree(t);
+  out = textureRef(t, gammaOverride);
+  return true;
+}
+
 void ElementReader::finish(const std::string& what) const {
   // Depth-first: report the first (outermost) unread element.
   std::vector<std::pair<pugi::xml_node, std::string>> stack;
@@ -476,6 +490,14 @@ class MaterialInputImpl : public MaterialInput, public ElementReader {
   }
   SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) override {
     return readSpectral(path, def, usage);
+  }
+  bool getTexture(const std::string& path, TextureRef& out, float gamma) override {
+    return readTextureRef(path, out, gamma);
+  }
+  const Material* getMaterialAttr(const std::string& path, const std::string& attr) override {
+    const std::string v = readAttr(path, attr, "");
+    if (v.empty()) return nullptr;
+    return L_.material(int(toInt(v, locOf(path), "attribute '" + attr + "'")), locOf(path));
   }
   const Material* getMaterial(const std::string& path) override {
     read_.push_back(path + "@id");
@@ -680,7 +702,7 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
     std::vector<Vec4> tex(size_t(w) * h);
     const unsigned char* p = reinterpret_cast<const unsigned char*>(bytes.data()) + offset;
     for (size_t i = 0; i < tex.size(); ++i) {
-      auto dec = [&](unsigned char c) { return std::pow(c / 255.0f, gamma); };
+      auto dec = [&](unsigned char c) { return decodeGamma(c / 255.0f, gamma); };
       tex[i] = {dec(p[4 * i]), dec(p[4 * i + 1]), dec(p[4 * i + 2]), p[4 * i + 3] / 255.0f};
     }
     t = std::make_shared<Texture>(w, h, std::move(tex), e.node.attribute("name").value());
