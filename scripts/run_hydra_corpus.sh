@@ -3,11 +3,12 @@
 # exported by the Hydra 3ds Max plugin, with HydraCore2's images in Reference/) in every
 # integrator and compares each render with its reference image.
 #
-#   scripts/run_hydra_corpus.sh DIR [--full] [--spp N] [--integrators "spectral spec32 fourier"]
+#   scripts/run_hydra_corpus.sh DIR [--full | --div N] [--spp N] [--integrators "spectral spec32 fourier"]
 #                               [--only "004 328 ..."] [--out out/corpus] [--reuse] [--bin PATH]
 #
 # DIR: a checkout of HydraAPI-tests, or its 3dsMaxTests folder (nothing of it is copied).
 #   --full          render at the reference's size (default: half of it in each direction)
+#   --div N         render at the reference's size / N (a quick look: --div 4 --spp 16)
 #   --spp N         samples per pixel (default 256)
 #   --integrators   which integrators (default "spectral spec32 fourier")
 #   --only          scene name prefixes to run (default: every scene)
@@ -15,8 +16,8 @@
 #                   contact sheets sheets/<scene>.png (reference | spec32 render) and report.md
 #   --reuse         keep renders that exist already (assemble a report from pieces)
 #   --bin           the hydra-fourier executable (default build/tools/hydra-fourier)
-# Environment: HF_LOCK, when set, prefixes every render and validation (one scene x integrator per
-# command), e.g. HF_LOCK=/work/bin/hf-lock on a shared machine.
+# Environment: HF_LOCK, when set, prefixes the work of each scene (validation, renders, comparisons:
+# one command per scene), e.g. HF_LOCK=/work/bin/hf-lock on a shared machine.
 #
 # Comparison (hydra-fourier compare, docs/CORPUS.md): the reference PNG is decoded with the
 # scene's <tmGamma> (HydraCore2 writes its 8-bit images with that power curve; sRGB when absent)
@@ -29,10 +30,50 @@
 # scripts/hydra_corpus_notes.tsv (scene prefix <TAB> sentence) where one is written.
 set -euo pipefail
 
-usage() { sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+# One scene: validation, the renders, the comparisons (run under $LOCK as one command).
+run_scene() {
+  local scene=$1 xml=$2 ref=$3 sd=$4 w=$5 h=$6
+  local gamma gammaopt=() integ exr sheet furnace
+  gamma=$(grep -o '<tmGamma>[^<]*' "$xml" | head -1 | sed 's/<tmGamma>//' || true)
+  [ -n "$gamma" ] && gammaopt=(--gamma-a "$gamma")
+  if ! "$BIN" validate "$xml" >"$sd/validate.out" 2>"$sd/validate.err"; then
+    echo "   does not load: $(tail -1 "$sd/validate.err")" >&2
+    return 0
+  fi
+  for integ in $INTEGRATORS; do
+    exr="$sd/$integ.exr"
+    if [ "$REUSE" = 0 ] || [ ! -f "$exr" ]; then
+      if ! "$BIN" -in "$xml" -out "$exr" -width "$w" -height "$h" -spp "$SPP" -integrator "$integ" \
+          >"$sd/$integ.log" 2>&1; then
+        echo "   $integ failed: $(tail -1 "$sd/$integ.log")" >&2
+        rm -f "$exr"
+        continue
+      fi
+    fi
+    sheet=()
+    [ "$integ" = spec32 ] && sheet=(--side-by-side "$OUT/sheets/$scene.png")
+    furnace=()
+    case "$scene" in *Furnance*) furnace=(--furnace 16) ;; esac
+    "$BIN" compare "$ref" "$exr" --fit --block 8 "${gammaopt[@]}" "${furnace[@]}" "${sheet[@]}" --json \
+      >"$sd/$integ.json" 2>"$sd/$integ.compare.err" || echo "   compare $integ failed: $(cat "$sd/$integ.compare.err")" >&2
+  done
+  if [ -f "$sd/fourier.exr" ] && [ -f "$sd/spec32.exr" ]; then
+    "$BIN" compare "$sd/spec32.exr" "$sd/fourier.exr" --block 8 --json >"$sd/fourier_vs_spec32.json" 2>/dev/null || true
+  fi
+}
+
+# Re-entry for one scene under the lock.
+if [ "${HF_CORPUS_SCENE_WORKER:-}" = 1 ]; then
+  run_scene "$@"
+  exit 0
+fi
+
+
+usage() { sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 1 ] || usage
 DIR=""
 FULL=0
+DIV=2
 SPP=256
 INTEGRATORS="spectral spec32 fourier"
 ONLY=""
@@ -42,7 +83,9 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN="$ROOT/build/tools/hydra-fourier"
 while [ $# -gt 0 ]; do
   case "$1" in
-    --full) FULL=1 ;;
+    --full) FULL=1; DIV=1 ;;
+    --div) DIV=$2; shift; [ "$DIV" -ge 1 ] 2>/dev/null || { echo "run_hydra_corpus.sh: --div needs a positive integer" >&2; exit 2; }
+           [ "$DIV" = 1 ] && FULL=1 ;;
     --spp) SPP=$2; shift ;;
     --integrators) INTEGRATORS=$2; shift ;;
     --only) ONLY=$2; shift ;;
@@ -80,40 +123,28 @@ for scenedir in "$DIR"/*/; do
   sd="$OUT/$scene"
   mkdir -p "$sd"
   read -r rw rh < <(png_size "$ref")
-  if [ $FULL = 1 ]; then w=$rw; h=$rh; else w=$((rw / 2)); h=$((rh / 2)); fi
-  gamma=$(grep -o '<tmGamma>[^<]*' "$xml" | head -1 | sed 's/<tmGamma>//' || true)
-  gammaopt=()
-  [ -n "$gamma" ] && gammaopt=(--gamma-a "$gamma")
+  # the reference must be an integer multiple of the render (compare --fit box-filters it down)
+  d=$DIV
+  while [ $((rw % d)) != 0 ] || [ $((rh % d)) != 0 ]; do d=$((d - 1)); done
+  w=$((rw / d)); h=$((rh / d))
   echo "== $scene (${w}x${h}, $SPP spp)" >&2
-  if ! $LOCK "$BIN" validate "$xml" >"$sd/validate.out" 2>"$sd/validate.err"; then
-    echo "   does not load: $(tail -1 "$sd/validate.err")" >&2
-    continue
-  fi
-  for integ in $INTEGRATORS; do
-    exr="$sd/$integ.exr"
-    if [ $REUSE = 0 ] || [ ! -f "$exr" ]; then
-      if ! $LOCK "$BIN" -in "$xml" -out "$exr" -width "$w" -height "$h" -spp "$SPP" -integrator "$integ" \
-          >"$sd/$integ.log" 2>&1; then
-        echo "   $integ failed: $(tail -1 "$sd/$integ.log")" >&2
-        rm -f "$exr"
-        continue
-      fi
-    fi
-    sheet=()
-    [ "$integ" = spec32 ] && sheet=(--side-by-side "$OUT/sheets/$scene.png")
-    furnace=()
-    case "$scene" in *Furnance*) furnace=(--furnace 16) ;; esac
-    "$BIN" compare "$ref" "$exr" --fit --block 8 "${gammaopt[@]}" "${furnace[@]}" "${sheet[@]}" --json \
-      >"$sd/$integ.json" 2>"$sd/$integ.compare.err" || echo "   compare $integ failed: $(cat "$sd/$integ.compare.err")" >&2
+  # Files the scene names (loc="...") that this copy of the corpus lacks: the scene is reported as
+  # incomplete, naming them, and left out of the counts (it is still rendered when it loads).
+  : >"$sd/missing.txt"
+  grep -o 'loc="[^"]*"' "$xml" | sed 's/^loc="//; s/"$//' | sort -u | while read -r f; do
+    [ -e "$scenedir/$f" ] || echo "$f" >>"$sd/missing.txt"
   done
-  if [ -f "$sd/fourier.exr" ] && [ -f "$sd/spec32.exr" ]; then
-    "$BIN" compare "$sd/spec32.exr" "$sd/fourier.exr" --block 8 --json >"$sd/fourier_vs_spec32.json" 2>/dev/null || true
+  if [ -n "$LOCK" ]; then
+    HF_CORPUS_SCENE_WORKER=1 BIN="$BIN" OUT="$OUT" SPP="$SPP" INTEGRATORS="$INTEGRATORS" REUSE="$REUSE" \
+      $LOCK bash "$0" "$scene" "$xml" "$ref" "$sd" "$w" "$h"
+  else
+    run_scene "$scene" "$xml" "$ref" "$sd" "$w" "$h"
   fi
 done
 
-python3 - "$DIR" "$OUT" "$SPP" "$FULL" "$INTEGRATORS" "$ROOT/scripts/hydra_corpus_notes.tsv" "$ONLY" <<'EOF'
+python3 - "$DIR" "$OUT" "$SPP" "$DIV" "$INTEGRATORS" "$ROOT/scripts/hydra_corpus_notes.tsv" "$ONLY" <<'EOF'
 import json, os, re, sys
-DIR, OUT, SPP, FULL, INTEG, NOTES, ONLY = sys.argv[1:8]
+DIR, OUT, SPP, DIV, INTEG, NOTES, ONLY = sys.argv[1:8]
 integs = INTEG.split()
 notes = {}
 if os.path.exists(NOTES):
@@ -152,8 +183,8 @@ for s in scenes:
         last = err.strip().splitlines()[-1] if err.strip() else "not run"
         mf = re.search(r"'([^']+)' not found", last)
         if mf and not os.path.exists(os.path.join(DIR, mf.group(1))) and not os.path.exists(mf.group(1)):
-            missing.append((s, mf.group(1)))
-            row["worst"] = "missing file " + os.path.basename(mf.group(1)) + " (stored copy incomplete)"
+            missing.append((s, os.path.relpath(mf.group(1), os.path.join(DIR, s))))
+            row["worst"] = "missing file " + missing[-1][1] + " (stored copy incomplete)"
             row["missing"] = True
         else:
             row["worst"] = last.split(": ", 1)[-1][:120]
@@ -167,8 +198,14 @@ for s in scenes:
             msg = re.sub(r" \(and \d+ more like it.*$", "", msg)
             if n > bestn: best, bestn = msg, n
         row["worst"] = best[:120]
+    mpath = os.path.join(sd, "missing.txt")
+    absent = open(mpath).read().split() if os.path.exists(mpath) else []
+    if absent and not row.get("missing"):
+        missing.append((s, ", ".join(absent)))
+        row["missing"] = True
+        row["worst"] = "missing file " + ", ".join(absent) + " (stored copy incomplete; loads: unused)"
     if not row.get("missing"): complete.append(s)
-    if loads: stats["loads"] += 1
+    if loads and not row.get("missing"): stats["loads"] += 1
     for i in integs:
         j = load(os.path.join(sd, i + ".json"))
         log = os.path.join(sd, i + ".log")
@@ -185,16 +222,17 @@ for s in scenes:
     fv = load(os.path.join(sd, "fourier_vs_spec32.json"))
     row["f_vs_s"] = fv["block_delta_e"] if fv else None
     de = row.get("de_spec32")
-    if de is not None and de <= 6: stats["within"] += 1
-    if row["f_vs_s"] is not None and row["f_vs_s"] <= 1.0: stats["fourier_ok"] += 1
-    if "furnace_spec32" in row:
+    ok = not row.get("missing")
+    if ok and de is not None and de <= 6: stats["within"] += 1
+    if ok and row["f_vs_s"] is not None and row["f_vs_s"] <= 1.0: stats["fourier_ok"] += 1
+    if ok and "furnace_spec32" in row:
         stats["furnace"] += 1
         if abs(row["furnace_spec32"]) <= 0.02: stats["furnace_ok"] += 1
     rows.append(row)
 
 def f(v, fmt="%.2f"):
     return "–" if v is None else fmt % v
-res = "reference size" if FULL == "1" else "reference size / 2"
+res = "reference size" if DIV == "1" else "reference size / " + DIV
 lines = []
 lines.append("# Hydra scene corpus (HydraAPI-tests 3dsMaxTests) against HydraCore2's reference images")
 lines.append("")
