@@ -15,6 +15,7 @@
 #   --out           output folder (default out/corpus): <scene>/<integrator>.exr, logs, JSON, the
 #                   contact sheets sheets/<scene>.png (reference | spec32 render) and report.md
 #   --reuse         keep renders that exist already (assemble a report from pieces)
+#   --report-only   render nothing: write the table from what <out> holds (an interrupted run)
 #   --bin           the hydra-fourier executable (default build/tools/hydra-fourier)
 # Environment: HF_LOCK, when set, prefixes the work of each scene (validation, renders, comparisons:
 # one command per scene), e.g. HF_LOCK=/work/bin/hf-lock on a shared machine.
@@ -69,7 +70,7 @@ if [ "${HF_CORPUS_SCENE_WORKER:-}" = 1 ]; then
 fi
 
 
-usage() { sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,31p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 1 ] || usage
 DIR=""
 FULL=0
@@ -79,6 +80,7 @@ INTEGRATORS="spectral spec32 fourier"
 ONLY=""
 OUT=out/corpus
 REUSE=0
+REPORT_ONLY=0
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN="$ROOT/build/tools/hydra-fourier"
 while [ $# -gt 0 ]; do
@@ -91,6 +93,7 @@ while [ $# -gt 0 ]; do
     --only) ONLY=$2; shift ;;
     --out) OUT=$2; shift ;;
     --reuse) REUSE=1 ;;
+    --report-only) REPORT_ONLY=1 ;;
     --bin) BIN=$2; shift ;;
     -h|--help) usage ;;
     -*) echo "run_hydra_corpus.sh: unknown option $1" >&2; exit 2 ;;
@@ -111,6 +114,7 @@ LOCK=${HF_LOCK:-}
 png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{printf "%d %d\n", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'; }
 
 for scenedir in "$DIR"/*/; do
+  [ "$REPORT_ONLY" = 1 ] && break
   scene=$(basename "$scenedir")
   xml="$scenedir/statex_00001.xml"
   ref="$DIR/Reference/$scene.png"
