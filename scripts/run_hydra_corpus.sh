@@ -135,7 +135,7 @@ for scenedir in "$DIR"/*/; do
   # Files the scene names (loc="...") that this copy of the corpus lacks: the scene is reported as
   # incomplete, naming them, and left out of the counts (it is still rendered when it loads).
   : >"$sd/missing.txt"
-  grep -o 'loc="[^"]*"' "$xml" | sed 's/^loc="//; s/"$//' | sort -u | while read -r f; do
+  grep -o 'loc="[^"]*"' "$xml" | sed 's/^loc="//; s/"$//' | { grep -v '\.c$' || true; } | sort -u | while read -r f; do
     [ -e "$scenedir/$f" ] || echo "$f" >>"$sd/missing.txt"
   done
   if [ -n "$LOCK" ]; then
@@ -203,7 +203,8 @@ for s in scenes:
             if n > bestn: best, bestn = msg, n
         row["worst"] = best[:120]
     mpath = os.path.join(sd, "missing.txt")
-    absent = open(mpath).read().split() if os.path.exists(mpath) else []
+    # procedural textures' .c files are matched by name and never read: not needed
+    absent = [f for f in (open(mpath).read().split() if os.path.exists(mpath) else []) if not f.endswith(".c")]
     if absent and not row.get("missing"):
         missing.append((s, ", ".join(absent)))
         row["missing"] = True
