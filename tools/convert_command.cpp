@@ -56,7 +56,8 @@ struct ConvertCommand : Command {
     const fourier::CoeffFramebuffer& fb = ci.fb;
     ParamSet none;
     FourierSetup setup(none);
-    Image img = setup.framebufferToRGB(fb, parseColorMethod(color), 1.0f);
+    fourier::MeseCounts mese;
+    Image img = setup.framebufferToRGB(fb, parseColorMethod(color), 1.0f, &mese);
     // The render's description (scene, samples, partial state) goes along, with the method used.
     for (const auto& kv : ci.attributes)
       if (kv.first.rfind("hydra_fourier:", 0) == 0 && kv.first != "hydra_fourier:film") img.attributes.push_back(kv);
@@ -64,6 +65,7 @@ struct ConvertCommand : Command {
     writeImage(out, img, gamma);
     std::printf("%s: %dx%d, M+1 = %d, colour by %s -> %s\n", in.c_str(), fb.width(), fb.height(), fb.size(),
                 color.c_str(), out.c_str());
+    if (color == "mese") std::printf("%s\n", meseSummaryLine(mese, "pixels").c_str());
     return 0;
   }
 };
