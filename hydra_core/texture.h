@@ -162,6 +162,8 @@ float decodeGamma(float v, float gamma);
 // Loaders (fail with "path: what is wrong").
 std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, const SourceLoc& loc);
 std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, const SourceLoc& loc);
+// .image4f bytes (8-byte header int32 width, height; then RGBA float32), linear.
+std::shared_ptr<Texture> parseImage4f(const std::string& bytes, const std::string& path, const SourceLoc& loc);
 // The same decoding from bytes in memory (glTF data: URIs and .glb buffers); `name` gives the
 // format by its extension (e.g. "image3.png") and names the image in messages.
 std::shared_ptr<Texture> loadImageMemory(const std::string& bytes, const std::string& name, float gamma,
