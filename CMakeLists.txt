@@ -14,9 +14,24 @@ if(HF_NATIVE)
   add_compile_options(-march=native)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Instrumented builds, each in its own build folder: scripts/test_sanitizers.sh (-DHF_SANITIZE=
+# address,undefined: the whole test suite under ASan + UBSan) and scripts/fuzz.sh (clang, plus
+# -DHF_INSTRUMENT="-fsanitize=fuzzer-no-link;..."). The build-time tool rgb2spec_opt stays
+# uninstrumented (hydra_core/CMakeLists.txt).
+set(HF_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (empty: none)")
+set(HF_INSTRUMENT "" CACHE STRING "Extra instrumentation flags for every target (;-separated)")
+if(HF_SANITIZE)
+  add_compile_options(-fsanitize=${HF_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${HF_SANITIZE})
+endif()
+if(HF_INSTRUMENT)
+  add_compile_options(${HF_INSTRUMENT})
+  add_link_options(${HF_INSTRUMENT})
+endif()
 
 option(HF_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HF_BUILD_FUZZERS "Build the libFuzzer targets (clang only; scripts/fuzz.sh)" OFF)
 
 add_subdirectory(external)      # find_package glue for the Debian packages
 add_subdirectory(hydra_fourier) # coefficient-space library (no dependency on hydra_core)
@@ -32,4 +47,8 @@ endif()
 
 if(HF_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(HF_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -7,6 +7,9 @@ set(HF_RGB2SPEC_TABLE ${CMAKE_BINARY_DIR}/generated/rgb2spec_srgb.bin)
 add_executable(rgb2spec_opt ${CMAKE_SOURCE_DIR}/tools/rgb2spec_opt.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cie_data.cpp)
 target_include_directories(rgb2spec_opt PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rgb2spec_opt PRIVATE TBB::tbb)
+# A build-time tool: never instrumented (under a sanitizer the table fit takes many minutes).
+set_property(TARGET rgb2spec_opt PROPERTY COMPILE_OPTIONS -O3)
+set_property(TARGET rgb2spec_opt PROPERTY LINK_OPTIONS "")
 add_custom_command(OUTPUT ${HF_RGB2SPEC_TABLE}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/generated
   COMMAND rgb2spec_opt 64 ${HF_RGB2SPEC_TABLE}

@@ -12,10 +12,61 @@ struct SourceLoc {
   std::string str() const { return line > 0 ? file + ":" + std::to_string(line) : file; }
 };
 
+// The message is kept on one printable line whatever the input: control characters (a newline in
+// a file name, ...) and bytes that are not UTF-8 (a Latin-1 file name) are written as \xNN, and a
+// message longer than 4000 bytes (a huge token quoted from a damaged file) is cut.
+std::string printableMessage(const std::string& msg);
+
 class Error : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit Error(const std::string& msg) : std::runtime_error(printableMessage(msg)) {}
+  explicit Error(const char* msg) : Error(std::string(msg)) {}
 };
+
+inline std::string printableMessage(const std::string& msg) {
+  std::string out;
+  out.reserve(msg.size());
+  auto hex = [&](unsigned char c) {
+    static const char* d = "0123456789abcdef";
+    out += "\\x";
+    out += d[c >> 4];
+    out += d[c & 15];
+  };
+  constexpr size_t kMax = 4000;
+  const size_t n = msg.size();
+  for (size_t i = 0; i < n;) {
+    if (out.size() >= kMax) {
+      out += "... (" + std::to_string(n - i) + " more bytes)";
+      break;
+    }
+    const unsigned char c = static_cast<unsigned char>(msg[i]);
+    if (c < 0x80) {
+      if (c < 0x20 || c == 0x7f) hex(c);
+      else out += char(c);
+      ++i;
+      continue;
+    }
+    // A well-formed UTF-8 sequence (no overlongs, no surrogates, <= U+10FFFF) is kept as is.
+    size_t len = c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+    bool ok = len > 0 && i + len <= n;
+    for (size_t k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(msg[i + k]) & 0xc0) == 0x80;
+    if (ok && len >= 3) {
+      const unsigned char c1 = static_cast<unsigned char>(msg[i + 1]);
+      if (c == 0xe0 && c1 < 0xa0) ok = false;  // overlong
+      if (c == 0xed && c1 >= 0xa0) ok = false;  // surrogate
+      if (c == 0xf0 && c1 < 0x90) ok = false;  // overlong
+      if (c == 0xf4 && c1 >= 0x90) ok = false;  // > U+10FFFF
+    }
+    if (ok) {
+      out.append(msg, i, len);
+      i += len;
+    } else {
+      hex(c);
+      ++i;
+    }
+  }
+  return out;
+}
 
 [[noreturn]] inline void fail(const SourceLoc& loc, const std::string& msg) {
   throw Error(loc.file.empty() ? msg : loc.str() + ": " + msg);

@@ -29,6 +29,8 @@ std::string readFileBytes(const std::string& path, const LoadOptions& opt, const
   if (opt.readFile) {
     if (auto b = opt.readFile(path)) return *b;
   }
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) fail(loc, "'" + path + "' is a folder, not a file");
   std::ifstream f(path, std::ios::binary);
   if (!f) fail(loc, "cannot open '" + path + "'");
   std::ostringstream ss;
@@ -82,6 +84,8 @@ long toInt(const std::string& s0, const SourceLoc& loc, const std::string& what)
     if (end != c && *end == '\0' && std::isfinite(d) && d == std::floor(d) && std::abs(d) < 2e9) return long(d);
     fail(loc, "bad integer '" + s0 + "' in " + what);
   }
+  if (v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
+    fail(loc, "integer '" + s0 + "' in " + what + " is out of range");
   return v;
 }
 
@@ -191,7 +195,17 @@ struct Loader {
     if (p.is_absolute()) return loc;
     return (fs::path(dir) / p).lexically_normal().string();
   }
-  std::string read(const std::string& path, const SourceLoc& loc) const { return readFileBytes(path, opt, loc); }
+  // A referenced file (mesh, texture, IES profile): from the virtual file system, else a regular
+  // file on disk (a folder, a device such as /dev/zero or a FIFO is refused, never read).
+  std::string read(const std::string& path, const SourceLoc& loc) const {
+    if (opt.readFile)
+      if (auto b = opt.readFile(path)) return *b;
+    std::error_code ec;
+    fs::file_status st = fs::status(path, ec);
+    if (!ec && fs::is_directory(st)) fail(loc, "'" + path + "' is a folder, not a file");
+    if (!ec && fs::exists(st) && !fs::is_regular_file(st)) fail(loc, "'" + path + "' is not a regular file");
+    return readFileBytes(path, opt, loc);
+  }
   bool existsOnDisk(const std::string& path) const {
     std::error_code ec;
     return fs::is_regular_file(path, ec);
@@ -509,26 +523,6 @@ class LightInputImpl : public LightInput, public ElementReader {
 // ---------------------------------------------------------------------------------------------
 // Libraries
 
-// .spd text from the virtual file system (disk files go through loadSpectrumFile).
-TabulatedSpectrum parseSpdText(const std::string& text, const std::string& file) {
-  std::vector<float> l, v;
-  std::istringstream in(text);
-  std::string line;
-  int no = 0;
-  while (std::getline(in, line)) {
-    ++no;
-    size_t h = line.find('#');
-    if (h != std::string::npos) line.resize(h);
-    auto w = splitWs(line);
-    if (w.empty()) continue;
-    if (w.size() != 2) fail(SourceLoc{file, no}, "expected 'wavelength value', got '" + line + "'");
-    l.push_back(toFloat(w[0], SourceLoc{file, no}, "wavelength"));
-    v.push_back(toFloat(w[1], SourceLoc{file, no}, "value"));
-  }
-  if (l.empty()) fail(SourceLoc{file, 0}, "empty spectrum file");
-  return TabulatedSpectrum(l, v, SourceLoc{file, 0});
-}
-
 void Loader::loadSpectra() {
   for (auto& [id, n] : spectrumNodes) {
     SourceLoc loc = x.loc(n);
@@ -549,7 +543,7 @@ void Loader::loadSpectra() {
       std::string path = resolve(locA.value());
       std::string bytes;
       if (inVfs(path, &bytes)) {
-        s = std::make_shared<TabulatedSpectrum>(parseSpdText(bytes, path));
+        s = std::make_shared<TabulatedSpectrum>(parseSpd(bytes, path));  // the one .spd parser (spectrum.h)
       } else {
         // "file.csv:column" names a column; the file is what precedes the last ':' after the last '/'.
         std::string file = path;
@@ -790,6 +784,15 @@ void Loader::loadScene() {
     if (mi == meshIndex.end()) fail(loc, "instance mesh_id " + std::to_string(meshId) + " is not in geometry_lib");
     inst.mesh = mi->second;
     inst.matrix = matrixAttr(in, "matrix");
+    {  // finite numbers can still overflow: every world-space vertex must be finite
+      const Mesh& mesh = scene->meshes[inst.mesh];
+      for (size_t v = 0; v < mesh.positions.size(); ++v) {
+        const Vec3 p = inst.matrix.point(mesh.positions[v]);
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+          fail(loc, "instance matrix maps vertex " + std::to_string(v) + " of mesh '" + mesh.name +
+                        "' to a non-finite position");
+      }
+    }
     int rmap = intAttrOr(in, "rmap_id", -1);
     if (rmap >= 0) {
       auto r = remaps.find(rmap);
@@ -902,6 +905,12 @@ void Loader::loadCamera() {
   c.focalDistance = length(c.lookAt - c.position);  // Hydra focuses on the look_at point
   if (!(c.fovY > 0 && c.fovY < 180)) fail(x.loc(cam.child("fov")), "camera fov must be in (0, 180) degrees");
   if (!(length(c.lookAt - c.position) > 0)) fail(x.loc(cam), "camera position and look_at coincide");
+  // A degenerate frame would make every camera ray NaN.
+  const Vec3 view = c.lookAt - c.position;
+  if (!std::isfinite(length(view))) fail(x.loc(cam), "camera position and look_at are too far apart (the distance overflows)");
+  const Vec3 side = cross(view / length(view), c.up);
+  if (!(length(side) > 1e-6f * length(c.up)) || !std::isfinite(length(side)))
+    fail(x.loc(cam.child("up") ? cam.child("up") : cam), "camera up vector is zero or parallel to the viewing direction");
 }
 
 void Loader::loadRender() {
@@ -922,6 +931,9 @@ void Loader::loadRender() {
   integer("diff_trace_depth", s.diffTraceDepth);
   integer("maxRaysPerPixel", s.spp);
   if (s.width <= 0 || s.height <= 0) fail(x.loc(rs), "render_settings width and height must be positive");
+  if (s.width > 32768 || s.height > 32768)  // the command line's -width/-height limit
+    fail(x.loc(rs), "render_settings width x height " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                        " exceeds the largest image, 32768x32768");
   if (s.traceDepth < 0 || s.diffTraceDepth < 0) fail(x.loc(rs), "trace depths must not be negative");
   if (s.spp <= 0) fail(x.loc(rs.child("maxRaysPerPixel")), "maxRaysPerPixel must be positive");
   // Our own element: <integrator type="NAME"> <param val="..."/> ... </integrator>.

@@ -61,20 +61,28 @@ IesProfile parseIes(const std::string& text, const std::string& file) {
     double v = std::strtod(t.s.c_str(), &end);
     if (end == t.s.c_str() || *end != '\0' || !std::isfinite(v))
       fail(SourceLoc{file, t.line}, "bad number '" + t.s + "' for " + what);
+    if (std::abs(v) > 3.0e38) fail(SourceLoc{file, t.line}, "number '" + t.s + "' for " + what + " is out of range");
     return v;
+  };
+  // A count or code: a whole number in [0, 1e6] (converted to int only then).
+  auto count = [&](const char* what) -> int {
+    double v = num(what);
+    if (!(v >= 0 && v <= 1e6 && v == std::floor(v)))
+      fail(SourceLoc{file, toks[k - 1].line}, "bad " + std::string(what) + " '" + toks[k - 1].s + "' (a whole number expected)");
+    return int(v);
   };
   if (tilt == "INCLUDE") {  // lamp-to-luminaire geometry, N, N angles, N factors: read and ignored
     num("tilt geometry");
-    int n = int(num("tilt angle count"));
+    int n = count("tilt angle count");
     for (int i = 0; i < 2 * n; ++i) num("tilt data");
   }
   IesProfile p;
   num("number of lamps");
   p.lumens = float(num("lumens per lamp"));
   const double mult = num("candela multiplier");
-  const int nV = int(num("number of vertical angles"));
-  const int nH = int(num("number of horizontal angles"));
-  const int type = int(num("photometric type"));
+  const int nV = count("number of vertical angles");
+  const int nH = count("number of horizontal angles");
+  const int type = count("photometric type");
   SourceLoc typeLoc{file, toks[k - 1].line};
   num("units type");
   num("width");
@@ -86,14 +94,33 @@ IesProfile parseIes(const std::string& text, const std::string& file) {
   if (nV < 1 || nH < 1 || nV > 100000 || nH > 100000)
     fail(typeLoc, "bad IES angle counts " + std::to_string(nV) + " x " + std::to_string(nH));
   if (type != 1) fail(typeLoc, "only photometric type C (1) is supported, got " + std::to_string(type));
-  for (int i = 0; i < nV; ++i) p.vertical.push_back(float(num("vertical angle")));
-  for (int i = 0; i < nH; ++i) p.horizontal.push_back(float(num("horizontal angle")));
+  // Type C: vertical angles 0..180 (from the nadir), horizontal 0..360.
+  auto angle = [&](const char* what, double hi) {
+    double a = num(what);
+    if (!(a >= -1e-3 && a <= hi + 1e-3))
+      fail(SourceLoc{file, toks[k - 1].line}, std::string(what) + " " + toks[k - 1].s + " is outside 0.." +
+                                                  std::to_string(int(hi)) + " degrees (photometric type C)");
+    return float(a);
+  };
+  for (int i = 0; i < nV; ++i) p.vertical.push_back(angle("vertical angle", 180));
+  for (int i = 0; i < nH; ++i) p.horizontal.push_back(angle("horizontal angle", 360));
   for (size_t i = 1; i < p.vertical.size(); ++i)
     if (!(p.vertical[i] > p.vertical[i - 1])) fail(SourceLoc{file, 0}, "IES vertical angles are not ascending");
   for (size_t i = 1; i < p.horizontal.size(); ++i)
     if (!(p.horizontal[i] > p.horizontal[i - 1])) fail(SourceLoc{file, 0}, "IES horizontal angles are not ascending");
+  // The candela table must be in the file before it is allocated (nV x nH may be absurd).
+  if (toks.size() - k < size_t(nV) * size_t(nH))
+    fail(SourceLoc{file, lineNo}, "IES file ends after " + std::to_string(toks.size() - k) + " of its " +
+                                      std::to_string(size_t(nV) * size_t(nH)) + " candela values (" + std::to_string(nV) +
+                                      " x " + std::to_string(nH) + " angles)");
   p.values.resize(size_t(nV) * nH);
-  for (auto& v : p.values) v = float(std::max(0.0, num("candela value") * mult));
+  for (auto& v : p.values) {
+    const double c = std::max(0.0, num("candela value") * mult);
+    if (!(c <= 3.0e38))
+      fail(SourceLoc{file, toks[k - 1].line}, "candela value " + toks[k - 1].s + " x multiplier " + std::to_string(mult) +
+                                                  " is out of range");
+    v = float(c);
+  }
   p.maxCandela = *std::max_element(p.values.begin(), p.values.end());
   if (!(p.maxCandela > 0)) fail(SourceLoc{file, 0}, "IES candela values are all zero");
   for (auto& v : p.values) v /= p.maxCandela;

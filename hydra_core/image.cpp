@@ -3,12 +3,15 @@
 // write; on any failure the temporary file is removed, <path> is left as it was, and hf::Error is
 // thrown ("path: what is wrong").
 #include "image.h"
+#include "image_io.h"
 
 #include <OpenImageIO/imageio.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <system_error>
 
@@ -123,16 +126,90 @@ void writeImage(const std::string& path, const Image& img, float gamma) {
   }
 }
 
+QuietStderr::QuietStderr() {
+  std::fflush(stderr);
+  saved_ = ::dup(STDERR_FILENO);
+  const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+  if (saved_ < 0 || null < 0 || ::dup2(null, STDERR_FILENO) < 0) {
+    if (saved_ >= 0) ::close(saved_);
+    saved_ = -1;
+  }
+  if (null >= 0) ::close(null);
+}
+
+QuietStderr::~QuietStderr() {
+  if (saved_ < 0) return;
+  std::fflush(stderr);
+  ::dup2(saved_, STDERR_FILENO);
+  ::close(saved_);
+}
+
+std::string oneLine(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  std::string out;
+  for (char c : s) {
+    if (c == '\r') continue;
+    if (c == '\n') out += "; ";
+    else out += c;
+  }
+  return out;
+}
+
+void checkImageFile(const std::string& path, const SourceLoc& loc) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(loc, path + ": is a folder, not an image file");
+}
+
+std::vector<float> readPixels(OIIO::ImageInput& in, const std::string& path, const SourceLoc& loc) {
+  const OIIO::ImageSpec& spec = in.spec();
+  const int64_t w = spec.width, h = spec.height, nc = spec.nchannels;
+  if (w <= 0 || h <= 0 || nc <= 0)
+    fail(loc, path + ": image has no pixels (" + std::to_string(w) + "x" + std::to_string(h) + ", " +
+                  std::to_string(nc) + " channels)");
+  if (spec.depth > 1) fail(loc, path + ": volume images (depth " + std::to_string(spec.depth) + ") are not supported");
+  if (spec.deep) fail(loc, path + ": deep images are not supported");
+  const double bytes = double(w) * double(h) * double(nc) * sizeof(float);
+  const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
+  if (pages > 0 && pageSize > 0 && bytes > double(pages) * double(pageSize)) {
+    char b[160];
+    std::snprintf(b, sizeof b, " (%.0f MiB as float), more than this machine's memory (%.0f MiB)", bytes / 1048576.0,
+                  double(pages) * double(pageSize) / 1048576.0);
+    fail(loc, path + ": image header declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels x " +
+                  std::to_string(nc) + " channels" + b);
+  }
+  // Strips of about 16 MiB (whole rows of tiles for a tiled file); the buffer grows with the data read.
+  const int64_t rowFloats = w * nc;
+  int64_t rows = std::max<int64_t>(1, (int64_t(16) << 20) / (rowFloats * int64_t(sizeof(float))));
+  if (spec.tile_width > 0 && spec.tile_height > 0) rows = std::max<int64_t>(1, rows / spec.tile_height) * spec.tile_height;
+  else if (rows >= 32) rows -= rows % 32;
+  std::vector<float> px;
+  for (int64_t y0 = 0; y0 < h; y0 += rows) {
+    const int64_t y1 = std::min(h, y0 + rows);
+    px.resize(size_t(y1 * rowFloats));
+    float* dst = px.data() + y0 * rowFloats;
+    const int ya = int(spec.y + y0), yb = int(spec.y + y1);
+    const bool ok = spec.tile_width > 0
+                        ? in.read_tiles(0, 0, spec.x, spec.x + int(w), ya, yb, spec.z, spec.z + 1, 0, int(nc),
+                                        OIIO::TypeDesc::FLOAT, dst)
+                        : in.read_scanlines(0, 0, ya, yb, spec.z, 0, int(nc), OIIO::TypeDesc::FLOAT, dst);
+    if (!ok) fail(loc, path + ": cannot read image (" + oneLine(in.geterror()) + ")");
+  }
+  return px;
+}
+
 // Float pixels as stored. EXR (float/half) is returned as is, with channel names and string
 // attributes; integer formats (PNG, JPEG, ...) are decoded from sRGB to linear (alpha linear).
 Image readImage(const std::string& path) {
+  checkImageFile(path);
+  QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
-  if (!in) fail(path + ": cannot open image (" + OIIO::geterror() + ")");
+  if (!in) fail(path + ": cannot open image (" + oneLine(OIIO::geterror()) + ")");
   const OIIO::ImageSpec& spec = in->spec();
-  Image img(spec.width, spec.height, spec.nchannels);
-  if (img.width <= 0 || img.height <= 0 || img.channels <= 0) fail(path + ": image has no pixels");
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.data.data()))
-    fail(path + ": cannot read image (" + in->geterror() + ")");
+  Image img;
+  img.data = readPixels(*in, path, SourceLoc{});
+  img.width = spec.width;
+  img.height = spec.height;
+  img.channels = spec.nchannels;
   img.channelNames = spec.channelnames;
   for (const auto& a : spec.extra_attribs)
     if (a.type() == OIIO::TypeDesc::STRING) img.attributes.emplace_back(a.name().string(), a.get_string());

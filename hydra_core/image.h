@@ -1,9 +1,11 @@
 // Float images and output. Writing is atomic: the image goes to "<path>.tmp-<pid>" and is renamed
 // over <path> only after a complete, successful write (a failed render never damages a good file).
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "error.h"
 #include "math.h"
 
 namespace hf {
@@ -23,5 +25,24 @@ struct Image {
 // (first 3 channels, sRGB-encoded or gamma 'gamma' if > 0, clamped to [0,1], 8 bit).
 void writeImage(const std::string& path, const Image& img, float gamma = 0);
 Image readImage(const std::string& path);  // float, linear as stored (EXR), decoded (PNG: sRGB -> linear)
+
+// A folder is not an image: fails "loc: path: is a folder, not an image file".
+void checkImageFile(const std::string& path, const SourceLoc& loc = {});
+// Third-party decoders (libpng, libjpeg) print their own diagnostics on stderr, which OpenImageIO
+// also returns through geterror(). While a QuietStderr lives, fd 2 goes to /dev/null, so that a
+// damaged image is reported once, in hydra-fourier's own located message (the readers hold one
+// around their OpenImageIO calls; they run on one thread). oneLine() joins a multi-line library
+// message with "; ".
+class QuietStderr {
+ public:
+  QuietStderr();
+  ~QuietStderr();
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+std::string oneLine(std::string s);
 
 }  // namespace hf

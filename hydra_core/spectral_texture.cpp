@@ -13,6 +13,8 @@
 #include <set>
 
 #include "color.h"
+#include "image.h"
+#include "image_io.h"
 
 namespace hf {
 
@@ -138,7 +140,9 @@ bool parseSpectralChannel(const std::string& name, float& lambda) {
 }
 
 bool hasSpectralChannels(const std::string& path) {
+  QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
+  if (!in) OIIO::geterror();  // clear it: the loader reports the file when it reads it
   if (!in) return false;
   float l;
   for (const auto& c : in->spec().channelnames)
@@ -147,8 +151,10 @@ bool hasSpectralChannels(const std::string& path) {
 }
 
 std::shared_ptr<SpectralTexture> loadSpectralEXR(const std::string& path, const SourceLoc& loc) {
+  checkImageFile(path, loc);
+  QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
-  if (!in) fail(loc, path + ": cannot open spectral image (" + OIIO::geterror() + ")");
+  if (!in) fail(loc, path + ": cannot open spectral image (" + oneLine(OIIO::geterror()) + ")");
   const OIIO::ImageSpec& spec = in->spec();
   const int w = spec.width, h = spec.height, nc = spec.nchannels;
   if (w <= 0 || h <= 0 || nc <= 0) fail(loc, path + ": image has no pixels");
@@ -163,9 +169,7 @@ std::shared_ptr<SpectralTexture> loadSpectralEXR(const std::string& path, const 
     if (bands[i].first == bands[i - 1].first)
       fail(loc, path + ": two channels for " + std::to_string(bands[i].first) + " nm ('" +
                     spec.channelnames[bands[i - 1].second] + "', '" + spec.channelnames[bands[i].second] + "')");
-  std::vector<float> px(size_t(w) * h * nc);
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, px.data()))
-    fail(loc, path + ": cannot read image (" + in->geterror() + ")");
+  std::vector<float> px = readPixels(*in, path, loc);
   in->close();
   const size_t B = bands.size();
   std::vector<float> lambdas(B), values(size_t(w) * h * B);

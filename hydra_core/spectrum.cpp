@@ -6,6 +6,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -161,6 +162,8 @@ std::string trim(const std::string& s) {
 // and on NaN/Inf.
 float parseNumber(const std::string& tokIn, const SourceLoc& loc, const char* what) {
   std::string tok = trim(tokIn);
+  if (tok.size() > 64) fail(loc, std::string(what) + " '" + tok.substr(0, 40) + "...' (" + std::to_string(tok.size()) +
+                                     " characters) is not a number");
   if (tok.empty()) fail(loc, std::string("empty ") + what);
   const char* b = tok.data();
   const char* e = tok.data() + tok.size();
@@ -174,10 +177,20 @@ float parseNumber(const std::string& tokIn, const SourceLoc& loc, const char* wh
   return float(v);
 }
 
-std::vector<std::string> readLines(const std::string& path) {
+std::string readText(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(path + ": is a folder, not a spectrum file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path + ": cannot open spectrum file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) fail(path + ": cannot read spectrum file");
+  return ss.str();
+}
+
+std::vector<std::string> splitLines(const std::string& text) {
   std::vector<std::string> lines;
+  std::istringstream in(text);
   std::string line;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -255,8 +268,10 @@ bool endsWithCi(const std::string& s, const std::string& suffix) {
 
 // .spd: one "lambda value" pair per line (whitespace or a comma between), '#' starts a comment
 // (whole line or trailing), blank lines ignored, CRLF accepted.
-TabulatedSpectrum loadSpd(const std::string& path) {
-  std::vector<std::string> lines = readLines(path);
+TabulatedSpectrum loadSpd(const std::string& path) { return parseSpd(readText(path), path); }
+
+TabulatedSpectrum parseSpd(const std::string& text, const std::string& path) {
+  std::vector<std::string> lines = splitLines(text);
   std::vector<float> lam, val;
   std::vector<int> lineOf;
   for (size_t li = 0; li < lines.size(); ++li) {
@@ -284,7 +299,11 @@ TabulatedSpectrum loadSpd(const std::string& path) {
 // value column is chosen by its header name (exact, after trimming; quoted names allowed), or the
 // first value column (column 1) when 'column' is empty.
 TabulatedSpectrum loadCsvSpectrum(const std::string& path, const std::string& column) {
-  std::vector<std::string> lines = readLines(path);
+  return parseCsvSpectrum(readText(path), path, column);
+}
+
+TabulatedSpectrum parseCsvSpectrum(const std::string& text, const std::string& path, const std::string& column) {
+  std::vector<std::string> lines = splitLines(text);
   size_t li = 0;
   auto skippable = [](const std::string& l) {
     std::string t = trim(l);

@@ -65,6 +65,9 @@ class TabulatedSpectrum {
 TabulatedSpectrum loadSpd(const std::string& path);
 // CSV with a header row; column by name ("" = first value column).
 TabulatedSpectrum loadCsvSpectrum(const std::string& path, const std::string& column = "");
+// The same parsers on a file's bytes (`path` names it in messages).
+TabulatedSpectrum parseSpd(const std::string& text, const std::string& path);
+TabulatedSpectrum parseCsvSpectrum(const std::string& text, const std::string& path, const std::string& column = "");
 // Either, by extension; "file.csv:column" selects a column.
 TabulatedSpectrum loadSpectrumFile(const std::string& pathAndColumn);
 

@@ -1,11 +1,14 @@
 // Textures: bilinear lookup (the shared bilinearTaps footprint, texel centres at (i + ½)/w) and the
 // .image4ub / OpenImageIO loaders. See texture.h.
 #include "texture.h"
+#include "image.h"
+#include "image_io.h"
 
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 namespace hf {
@@ -41,11 +44,22 @@ void checkGamma(float gamma, const std::string& path, const SourceLoc& loc) {
   if (!(gamma > 0.0f) || !std::isfinite(gamma)) fail(loc, path + ": texture gamma must be > 0, got " + std::to_string(gamma));
 }
 
+void checkImage4ubSize(const std::string& path, int64_t w, int64_t h, int64_t size, const SourceLoc& loc) {
+  if (w <= 0 || h <= 0 || w > 65536 || h > 65536)
+    fail(loc, path + ": .image4ub has an invalid size " + std::to_string(w) + "x" + std::to_string(h));
+  const int64_t expect = 8 + w * h * 4;
+  if (size != expect)
+    fail(loc, path + ": .image4ub of " + std::to_string(w) + "x" + std::to_string(h) + " needs " + std::to_string(expect) +
+                  " bytes, the file has " + std::to_string(size));
+}
+
 }  // namespace
 
 // .image4ub: int32 width, int32 height (little endian), then width*height RGBA8 texels, row 0 first.
 std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, const SourceLoc& loc) {
   checkGamma(gamma, path, loc);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(loc, path + ": is a folder, not a texture file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(loc, path + ": cannot open texture");
   in.seekg(0, std::ios::end);
@@ -55,14 +69,22 @@ std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, cons
   int32_t wh[2];
   in.read(reinterpret_cast<char*>(wh), 8);
   const int64_t w = wh[0], h = wh[1];
-  if (w <= 0 || h <= 0 || w > 65536 || h > 65536)
-    fail(loc, path + ": .image4ub has an invalid size " + std::to_string(w) + "x" + std::to_string(h));
-  const int64_t expect = 8 + w * h * 4;
-  if (size != expect)
-    fail(loc, path + ": .image4ub of " + std::to_string(w) + "x" + std::to_string(h) + " needs " + std::to_string(expect) +
-                  " bytes, the file has " + std::to_string(size));
-  std::vector<unsigned char> px(size_t(w * h * 4));
-  if (!in.read(reinterpret_cast<char*>(px.data()), std::streamsize(px.size()))) fail(loc, path + ": read error");
+  checkImage4ubSize(path, w, h, int64_t(size), loc);  // before reading (or allocating) the texels
+  std::string bytes(size_t(size), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), std::streamsize(bytes.size()))) fail(loc, path + ": read error");
+  return parseImage4ub(bytes, gamma, path, loc);
+}
+
+std::shared_ptr<Texture> parseImage4ub(const std::string& bytes, float gamma, const std::string& path, const SourceLoc& loc) {
+  checkGamma(gamma, path, loc);
+  if (bytes.size() < 8)
+    fail(loc, path + ": .image4ub file is too short for its 8-byte header (" + std::to_string(bytes.size()) + " bytes)");
+  int32_t wh[2];
+  std::memcpy(wh, bytes.data(), 8);
+  const int64_t w = wh[0], h = wh[1];
+  checkImage4ubSize(path, w, h, int64_t(bytes.size()), loc);
+  const unsigned char* px = reinterpret_cast<const unsigned char*>(bytes.data()) + 8;
   GammaLut lut(gamma);
   std::vector<Vec4> texels(size_t(w * h));
   for (size_t i = 0; i < texels.size(); ++i)
@@ -74,15 +96,14 @@ std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, cons
 // float/half data is linear and kept as is. 1 channel = grey, 2 = grey + alpha, 3 = RGB, 4+ = RGBA.
 std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, const SourceLoc& loc) {
   checkGamma(gamma, path, loc);
+  checkImageFile(path, loc);
+  QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
-  if (!in) fail(loc, path + ": cannot open image (" + OIIO::geterror() + ")");
+  if (!in) fail(loc, path + ": cannot open image (" + oneLine(OIIO::geterror()) + ")");
   const OIIO::ImageSpec& spec = in->spec();
   const int w = spec.width, h = spec.height, nc = spec.nchannels;
-  if (w <= 0 || h <= 0 || nc <= 0) fail(loc, path + ": image has no pixels");
   const bool isFloat = spec.format.is_floating_point();
-  std::vector<float> px(size_t(w) * h * nc);
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, px.data()))
-    fail(loc, path + ": cannot read image (" + in->geterror() + ")");
+  std::vector<float> px = readPixels(*in, path, loc);
   in->close();
   auto dec = [&](float v) {
     if (!std::isfinite(v)) return 0.0f;

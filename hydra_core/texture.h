@@ -89,6 +89,8 @@ struct TextureRef {
 
 // Loaders (fail with "path: what is wrong").
 std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, const SourceLoc& loc);
+// The .image4ub parser on a file's bytes (`path` names it in messages).
+std::shared_ptr<Texture> parseImage4ub(const std::string& bytes, float gamma, const std::string& path, const SourceLoc& loc);
 std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, const SourceLoc& loc);
 
 }  // namespace hf

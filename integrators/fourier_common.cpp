@@ -221,11 +221,20 @@ fourier::CoeffFramebuffer readCoefficientImage(const std::string& path) {
   if (n == 0 || n != img.channels)
     fail(SourceLoc{path, 0}, "not a hydra-fourier coefficient image (expected channels c0..cM, got " +
                    std::to_string(img.channels) + " channels)");
+  if (n > fourier::kMaxCoeffs)
+    fail(SourceLoc{path, 0}, "coefficient image has " + std::to_string(n) + " coefficient channels; at most " +
+                                 std::to_string(fourier::kMaxCoeffs) + " (M + 1 <= " + std::to_string(fourier::kMaxCoeffs) +
+                                 ") are supported");
   fourier::CoeffFramebuffer fb(img.width, img.height, n);
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
       fourier::Coeffs c(n);
-      for (int k = 0; k < n; ++k) c.c[k] = img.at(x, y)[k];
+      for (int k = 0; k < n; ++k) {
+        c.c[k] = img.at(x, y)[k];
+        if (!std::isfinite(c.c[k]))
+          fail(SourceLoc{path, 0}, "pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") coefficient c" +
+                                       std::to_string(k) + " is not finite");
+      }
       fb.accumulate(x, y, c);
     }
   return fb;
