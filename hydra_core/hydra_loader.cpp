@@ -1,7 +1,10 @@
 // Hydra XML scene loader. Structure: parse the XML once (as a fragment: top-level siblings with no
 // root element, or inside a <root> wrapper), index every library by id, then build in dependency
-// order: spectra, textures, meshes, materials (plugins, on demand for references), scene instances,
-// lights (plugins, one per instance_light), camera, render settings.
+// order: spectra, meshes, scene instances, the materials the instances use (plugins; referenced
+// materials on demand), lights (plugins, one per instance_light), camera, render settings.
+// Textures are read when a material or light first references them. Library entries that nothing
+// references (textures, procedural textures, materials) are skipped without loading them; a
+// recognised feature that is not implemented is a located warning (diagnostics.h).
 #include "hydra_loader.h"
 
 #include <pugixml.hpp>
@@ -18,8 +21,9 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "vsgf.h"
+#include "procedural_texture.h"
 #include "spectral_texture.h"
+#include "vsgf.h"
 
 namespace hf {
 
@@ -138,9 +142,13 @@ void parseXml(XmlDoc& x) {
 // ---------------------------------------------------------------------------------------------
 // Loader state
 
+// One textures_lib entry. Nothing is read from disk until a material or light references it
+// (Loader::texture): unused entries are skipped without loading.
 struct TexEntry {
   pugi::xml_node node;
   std::string path;
+  bool procedural = false;  // type="proc": <code file="...c" loc="data/proctex_N.c"/>
+  bool prepared = false;    // spectral detection / spectral_bands loading done
   std::map<float, std::shared_ptr<const Texture>> byGamma;
   std::shared_ptr<const SpectralTexture> spectral;  // spectral EXR / spectral_bands entries
 };
@@ -160,7 +168,8 @@ class ElementReader {
   std::string readAttr(const std::string& path, const std::string& attr, const std::string& def);
   SpectralParam readSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage);
   std::shared_ptr<const Texture> readTexture(const std::string& path);
-  TextureRef textureRef(pugi::xml_node tex);
+  TextureRef textureRef(pugi::xml_node tex, float gammaOverride = 0.0f);
+  bool readTextureRef(const std::string& path, TextureRef& out, float gammaOverride);
   // Fails on the first element below root that nothing read.
   void finish(const std::string& what) const;
 
@@ -180,6 +189,7 @@ struct Loader {
   LoadOptions opt;
   XmlDoc x;
   Scene* scene = nullptr;
+  Diagnostics diag;
   std::string dir;
 
   std::map<int, pugi::xml_node> spectrumNodes, textureNodes, meshNodes, materialNodes, lightNodes;
@@ -247,14 +257,19 @@ struct Loader {
                       (spectra.empty() ? std::string(" (no spectra defined)") : ""));
     return it->second;
   }
+  TexEntry& textureEntry(int id, const SourceLoc& where);
+  void prepareTexture(int id, TexEntry& e);
   std::shared_ptr<const Texture> texture(int id, float gamma, const SourceLoc& where);
+  TextureRef proceduralRef(int id, pugi::xml_node texref);
 
   void loadSpectra();
-  void loadTextures();
+  void indexTextures();
   void loadMeshes();
   void loadMaterials();
+  int materialIndex(int id, const SourceLoc& where);
   const Material* material(int id, const SourceLoc& where);
   void buildMaterial(int index);
+  std::set<int> usedMaterialIds;  // after remaps, from the instances' meshes (loadScene)
   void loadScene();
   void loadCamera();
   void loadRender();
@@ -355,12 +370,14 @@ std::string ElementReader::readAttr(const std::string& path, const std::string& 
   return a ? std::string(a.value()) : def;
 }
 
-TextureRef ElementReader::textureRef(pugi::xml_node t) {
+TextureRef ElementReader::textureRef(pugi::xml_node t, float gammaOverride) {
   SourceLoc loc = L_.x.loc(t);
   TextureRef r;
   int id = L_.intAttr(t, "id", " (a texture id of textures_lib)");
-  if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = toFloat(g.value(), loc, "input_gamma");
-  if (!(r.inputGamma > 0)) fail(loc, "input_gamma must be positive");
+  if (L_.textureEntry(id, loc).procedural) return L_.proceduralRef(id, t);
+  if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = parseInputGamma(g.value(), loc);
+  if (gammaOverride > 0) r.inputGamma = gammaOverride;
+  if (gammaOverride < 0 && !t.attribute("input_gamma")) r.inputGamma = 1.0f;  // data maps: linear by default
   r.texture = L_.texture(id, r.inputGamma, loc);
   r.spectral = L_.textures.at(id).spectral;
   if (pugi::xml_attribute m = t.attribute("matrix")) {
@@ -432,6 +449,18 @@ std::shared_ptr<const Texture> ElementReader::readTexture(const std::string& pat
   return textureRef(t).texture;
 }
 
+bool ElementReader::readTextureRef(const std::string& path, TextureRef& out, float gammaOverride) {
+  read_.push_back(path + "/texture");
+  pugi::xml_node n = find(path);
+  if (!n) return false;
+  markUsed(n);
+  pugi::xml_node t = n.name() == std::string("texture") ? n : n.child("texture");
+  if (!t) return false;
+  markSubtree(t);
+  out = textureRef(t, gammaOverride);
+  return true;
+}
+
 void ElementReader::finish(const std::string& what) const {
   // Depth-first: report the first (outermost) unread element.
   std::vector<std::pair<pugi::xml_node, std::string>> stack;
@@ -476,12 +505,23 @@ class MaterialInputImpl : public MaterialInput, public ElementReader {
   SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) override {
     return readSpectral(path, def, usage);
   }
+  bool getTexture(const std::string& path, TextureRef& out, float gamma) override {
+    return readTextureRef(path, out, gamma);
+  }
+  const Material* getMaterialAttr(const std::string& path, const std::string& attr) override {
+    const std::string v = readAttr(path, attr, "");
+    if (v.empty()) return nullptr;
+    return L_.material(int(toInt(v, locOf(path), "attribute '" + attr + "'")), locOf(path));
+  }
   const Material* getMaterial(const std::string& path) override {
     read_.push_back(path + "@id");
     pugi::xml_node n = find(path);
     if (!n) fail(loc(), "material '" + name_ + "' needs <" + path + " id=.../>");
     markSubtree(n);
     return L_.material(L_.intAttr(n, "id", " (a material id)"), L_.x.loc(n));
+  }
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    L_.diag.unsupported(locOf(path), kind, what);
   }
 
  private:
@@ -511,6 +551,9 @@ class LightInputImpl : public LightInput, public ElementReader {
   std::string resolvePath(const std::string& loc) const override { return L_.resolve(loc); }
   std::string readFile(const std::string& loc) const override {
     return L_.read(L_.resolve(loc), L_.x.loc(root_));
+  }
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    L_.diag.unsupported(locOf(path), kind, what);
   }
 
  private:
@@ -562,12 +605,63 @@ void Loader::loadSpectra() {
   }
 }
 
-std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const SourceLoc& where) {
+TexEntry& Loader::textureEntry(int id, const SourceLoc& where) {
   auto it = textures.find(id);
   if (it == textures.end())
     fail(where, "texture id " + std::to_string(id) + " is not in textures_lib" +
                     (textures.empty() ? std::string(" (no textures defined)") : ""));
-  TexEntry& e = it->second;
+  return it->second;
+}
+
+// First reference to an image entry: spectral_bands folders are loaded, a multispectral EXR
+// (S0.<λ>nm channels) is recognised as spectral whether or not type="spectral" says so.
+void Loader::prepareTexture(int id, TexEntry& e) {
+  if (e.prepared) return;
+  e.prepared = true;
+  pugi::xml_node n = e.node;
+  const std::string type = n.attribute("type").value();
+  std::string loc = n.attribute("loc").value();
+  if (isBlank(loc.c_str())) loc = n.attribute("path").value();
+  if (type == "spectral_bands") {
+    // docs/SPECTRAL_TEXTURES.md: loc = a folder of per-band images named by wavelength, or
+    // <band lambda="..." loc="..."/> children (relative to loc when given, else to the scene).
+    const std::string dirPath = isBlank(loc.c_str()) ? std::string() : resolve(loc);
+    std::vector<SpectralBandFile> files;
+    bool anyBand = false;
+    for (auto b : n.children("band")) {
+      anyBand = true;
+      std::string bl = b.attribute("loc").value();
+      if (isBlank(bl.c_str())) fail(x.loc(b), "<band> needs a 'loc' attribute (an image file)");
+      if (!b.attribute("lambda")) fail(x.loc(b), "<band> needs a 'lambda' attribute (nm)");
+      const float l = toFloat(b.attribute("lambda").value(), x.loc(b), "band lambda");
+      fs::path bp(bl);
+      files.push_back({l, bp.is_absolute() || dirPath.empty() ? resolve(bl) : (fs::path(dirPath) / bp).lexically_normal().string()});
+    }
+    if (!anyBand) {
+      if (dirPath.empty()) fail(x.loc(n), "spectral_bands <texture> needs a 'loc' folder or <band lambda loc/> children");
+      files = listSpectralBandFolder(dirPath, x.loc(n));
+    }
+    float gamma = 1.0f;
+    if (pugi::xml_attribute g = n.attribute("input_gamma")) gamma = toFloat(g.value(), x.loc(n), "input_gamma");
+    const std::string name = isBlank(n.attribute("name").value()) ? (dirPath.empty() ? "spectral_bands " + std::to_string(id) : dirPath)
+                                                                  : std::string(n.attribute("name").value());
+    e.path = dirPath;
+    e.spectral = loadSpectralBands(std::move(files), gamma, name, x.loc(n));
+    return;
+  }
+  std::string ext = fs::path(e.path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  const bool onDisk = !inVfs(e.path, nullptr) && existsOnDisk(e.path);
+  if (type == "spectral" || (ext == ".exr" && onDisk && hasSpectralChannels(e.path))) {
+    if (!onDisk) fail(x.loc(n), "spectral texture file '" + e.path + "' not found (spectral textures are read from disk)");
+    e.spectral = loadSpectralEXR(e.path, x.loc(n));
+  }
+}
+
+std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const SourceLoc& where) {
+  TexEntry& e = textureEntry(id, where);
+  if (e.procedural) fail(where, "texture id " + std::to_string(id) + " is a procedural texture (type=\"proc\"); it cannot be used here");
+  prepareTexture(id, e);
   auto g = e.byGamma.find(gamma);
   if (g != e.byGamma.end()) return g->second;
   if (e.spectral) {
@@ -598,7 +692,7 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
     std::vector<Vec4> tex(size_t(w) * h);
     const unsigned char* p = reinterpret_cast<const unsigned char*>(bytes.data()) + offset;
     for (size_t i = 0; i < tex.size(); ++i) {
-      auto dec = [&](unsigned char c) { return std::pow(c / 255.0f, gamma); };
+      auto dec = [&](unsigned char c) { return decodeGamma(c / 255.0f, gamma); };
       tex[i] = {dec(p[4 * i]), dec(p[4 * i + 1]), dec(p[4 * i + 2]), p[4 * i + 3] / 255.0f};
     }
     t = std::make_shared<Texture>(w, h, std::move(tex), e.node.attribute("name").value());
@@ -621,55 +715,121 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
   return t;
 }
 
-void Loader::loadTextures() {
+// One <texture type="texref_proc"> reference: its <arg id name type size val/> children and other
+// elements (<ao …/>), as a ProceduralInput (procedural_texture.h).
+class ProceduralInputImpl : public ProceduralInput {
+ public:
+  ProceduralInputImpl(Loader& L, pugi::xml_node ref, std::string file) : L_(L), ref_(ref), file_(std::move(file)) {
+    for (auto a : ref.children("arg")) {
+      std::string nm = a.attribute("name").value();
+      if (nm.empty()) fail(L_.x.loc(a), "procedural texture argument <arg> needs a 'name' attribute");
+      if (!args_.emplace(nm, a).second) fail(L_.x.loc(a), "procedural texture argument '" + nm + "' given twice");
+    }
+  }
+  const std::string& file() const override { return file_; }
+  SourceLoc loc() const override { return L_.x.loc(ref_); }
+  bool has(const std::string& arg) const override { return args_.count(arg) != 0; }
+  std::vector<float> getFloats(const std::string& arg, const std::vector<float>& def) override {
+    auto it = args_.find(arg);
+    if (it == args_.end()) return def;
+    read_.insert(arg);
+    auto v = toFloats(it->second.attribute("val").value(), L_.x.loc(it->second), "argument '" + arg + "'");
+    if (v.size() != def.size())
+      fail(L_.x.loc(it->second), file_ + ": argument '" + arg + "' must be " + std::to_string(def.size()) +
+                                     " number(s), got " + std::to_string(v.size()));
+    return v;
+  }
+  TextureRef getTexture(const std::string& arg) override {
+    TextureRef r;
+    auto it = args_.find(arg);
+    if (it == args_.end()) return r;
+    read_.insert(arg);
+    const SourceLoc where = L_.x.loc(it->second);
+    const int id = int(toInt(it->second.attribute("val").value(), where, "argument '" + arg + "' (a texture id)"));
+    if (id < 0) return r;  // none: reads as white
+    r.texture = L_.texture(id, r.inputGamma, where);
+    return r;
+  }
+  bool hasElement(const std::string& elem) const override { return bool(ref_.first_element_by_path(elem.c_str())); }
+  std::string getAttr(const std::string& elem, const std::string& attr, const std::string& def) override {
+    pugi::xml_node n = ref_.first_element_by_path(elem.c_str());
+    readElems_.insert(elem.substr(0, elem.find('/')));
+    if (!n) return def;
+    pugi::xml_attribute a = n.attribute(attr.c_str());
+    return a ? std::string(a.value()) : def;
+  }
+  void unsupported(const std::string& kind, const std::string& what) override { L_.diag.unsupported(loc(), kind, what); }
+  // Unread arguments: a warning (another version of the exporter's file); unknown elements: errors.
+  void finish() {
+    for (auto& [nm, a] : args_)
+      if (!read_.count(nm))
+        L_.diag.unsupported(L_.x.loc(a), "procedural texture " + file_ + " argument",
+                            "argument '" + nm + "' of procedural texture '" + file_ +
+                                "' is not known to the native implementation; it is ignored");
+    for (auto c : ref_.children()) {
+      if (c.type() != pugi::node_element) continue;
+      std::string nm = c.name();
+      if (nm != "arg" && !readElems_.count(nm))
+        fail(L_.x.loc(c), "unknown element <" + nm + "> in a reference to procedural texture '" + file_ + "'");
+    }
+  }
+
+ private:
+  Loader& L_;
+  pugi::xml_node ref_;
+  std::string file_;
+  std::map<std::string, pugi::xml_node> args_;
+  std::set<std::string> read_, readElems_;
+};
+
+// Procedural textures (type="proc"): the exporter writes its C source beside the scene
+// (<code file="...falloff.c" loc="data/proctex_N.c">). It is never executed: a native plugin
+// registered under the file's base name computes it (procedural_texture.h), or, with none, a
+// located warning and the parameter is rendered untextured.
+TextureRef Loader::proceduralRef(int id, pugi::xml_node texref) {
+  TexEntry& e = textures.at(id);
+  pugi::xml_node code = e.node.child("code");
+  // Windows paths as the exporter writes them ("c:/[Hydra]/…/falloff.c" or with backslashes).
+  std::string file = code.attribute("file").value();
+  std::replace(file.begin(), file.end(), '\\', '/');
+  std::string base = fs::path(file).filename().string();
+  if (base.empty()) base = e.node.attribute("name").value();
+  const std::string stem = fs::path(base).stem().string();
+  const auto& reg = ProceduralRegistry::instance();
+  if (!reg.has(stem)) {
+    diag.unsupported(x.loc(texref), "procedural texture " + base,
+                     "procedural texture '" + base + "' (textures_lib id " + std::to_string(id) + ", line " +
+                         std::to_string(x.loc(e.node).line) + ") is not implemented (implemented: " +
+                         joinNames(reg.names()) + "); the parameter is rendered untextured (its own value)");
+    return TextureRef{};
+  }
+  ProceduralInputImpl in(*this, texref, base);
+  TextureRef r;
+  r.procedural = std::shared_ptr<const ProceduralTexture>(reg.create("procedural texture", stem, x.loc(texref), in));
+  in.finish();
+  return r;
+}
+
+// Indexes textures_lib: structural checks only; files are read on first reference.
+void Loader::indexTextures() {
   for (auto& [id, n] : textureNodes) {
-    std::string loc = n.attribute("loc").value();
-    if (isBlank(loc.c_str())) loc = n.attribute("path").value();
+    TexEntry e;
+    e.node = n;
     const std::string type = n.attribute("type").value();
-    if (type == "spectral_bands") {
-      // docs/SPECTRAL_TEXTURES.md: loc = a folder of per-band images named by wavelength, or
-      // <band lambda="..." loc="..."/> children (relative to loc when given, else to the scene).
-      const std::string dirPath = isBlank(loc.c_str()) ? std::string() : resolve(loc);
-      std::vector<SpectralBandFile> files;
-      bool anyBand = false;
-      for (auto b : n.children("band")) {
-        anyBand = true;
-        std::string bl = b.attribute("loc").value();
-        if (isBlank(bl.c_str())) fail(x.loc(b), "<band> needs a 'loc' attribute (an image file)");
-        if (!b.attribute("lambda")) fail(x.loc(b), "<band> needs a 'lambda' attribute (nm)");
-        const float l = toFloat(b.attribute("lambda").value(), x.loc(b), "band lambda");
-        fs::path bp(bl);
-        files.push_back({l, bp.is_absolute() || dirPath.empty() ? resolve(bl) : (fs::path(dirPath) / bp).lexically_normal().string()});
-      }
-      if (!anyBand) {
-        if (dirPath.empty()) fail(x.loc(n), "spectral_bands <texture> needs a 'loc' folder or <band lambda loc/> children");
-        files = listSpectralBandFolder(dirPath, x.loc(n));
-      }
-      float gamma = 1.0f;
-      if (pugi::xml_attribute g = n.attribute("input_gamma")) gamma = toFloat(g.value(), x.loc(n), "input_gamma");
-      const std::string name = isBlank(n.attribute("name").value()) ? (dirPath.empty() ? "spectral_bands " + std::to_string(id) : dirPath)
-                                                                   : std::string(n.attribute("name").value());
-      TexEntry e{n, dirPath, {}, nullptr};
-      e.spectral = loadSpectralBands(std::move(files), gamma, name, x.loc(n));
+    if (type == "proc") {
+      e.procedural = true;
       textures[id] = std::move(e);
       continue;
     }
-    if (isBlank(loc.c_str())) fail(x.loc(n), "<texture> needs a 'loc' attribute");
-    TexEntry e{n, resolve(loc), {}, nullptr};
-    std::string ext = fs::path(e.path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    // Other type values (none in HydraAPI's image entries) keep the previous behaviour: an image.
-    // A multispectral EXR (S0.<λ>nm channels) is spectral whether or not type="spectral" says so.
-    const bool onDisk = !inVfs(e.path, nullptr) && existsOnDisk(e.path);
-    if (type == "spectral" || (ext == ".exr" && onDisk && hasSpectralChannels(e.path))) {
-      if (!onDisk) fail(x.loc(n), "spectral texture file '" + e.path + "' not found (spectral textures are read from disk)");
-      e.spectral = loadSpectralEXR(e.path, x.loc(n));
+    std::string loc = n.attribute("loc").value();
+    if (isBlank(loc.c_str())) loc = n.attribute("path").value();
+    if (type != "spectral_bands") {
+      // Other type values (none in HydraAPI's image entries) keep the previous behaviour: an image.
+      if (isBlank(loc.c_str())) fail(x.loc(n), "<texture> needs a 'loc' attribute");
+      e.path = resolve(loc);
     }
     textures[id] = std::move(e);
   }
-  // Load every texture once (default gamma 2.2, as TextureRef) so that missing or broken files are
-  // reported even when nothing references them; other gammas are loaded on demand.
-  for (auto& [id, e] : textures) texture(id, TextureRef{}.inputGamma, x.loc(e.node));
 }
 
 void Loader::loadMeshes() {
@@ -693,25 +853,36 @@ void Loader::loadMeshes() {
   }
 }
 
+// Materials that the instances use (after remaps) are built, in id order; materials they reference
+// (blend children) on demand. Unused materials_lib entries are skipped without reading them.
 void Loader::loadMaterials() {
-  int index = 0;
-  for (auto& [id, n] : materialNodes) {
-    scene->materialIndexById[id] = index++;
-    scene->materialNames.push_back(n.attribute("name").value());
-    materialByIndex.push_back(n);
-  }
+  for (int id : usedMaterialIds) materialIndex(id, x.loc(materialNodes.at(id)));
   if (!opt.buildMaterials) return;
-  scene->materials.resize(materialByIndex.size());
-  materialState.assign(materialByIndex.size(), 0);
-  for (int i = 0; i < int(materialByIndex.size()); ++i) buildMaterial(i);
+  for (int i = 0; i < int(materialByIndex.size()); ++i) buildMaterial(i);  // may append referenced ones
+}
+
+// The Scene::materials index of materials_lib id `id`, assigned on first use.
+int Loader::materialIndex(int id, const SourceLoc& where) {
+  auto it = scene->materialIndexById.find(id);
+  if (it != scene->materialIndexById.end()) return it->second;
+  auto n = materialNodes.find(id);
+  if (n == materialNodes.end()) fail(where, "material id " + std::to_string(id) + " is not in materials_lib");
+  const int index = int(materialByIndex.size());
+  scene->materialIndexById[id] = index;
+  scene->materialNames.push_back(n->second.attribute("name").value());
+  materialByIndex.push_back(n->second);
+  if (opt.buildMaterials) {
+    scene->materials.emplace_back();
+    materialState.push_back(0);
+  }
+  return index;
 }
 
 const Material* Loader::material(int id, const SourceLoc& where) {
-  auto it = scene->materialIndexById.find(id);
-  if (it == scene->materialIndexById.end()) fail(where, "material id " + std::to_string(id) + " is not in materials_lib");
-  if (materialState[it->second] == 1) fail(where, "material id " + std::to_string(id) + " references itself (cycle)");
-  buildMaterial(it->second);
-  return scene->materials[it->second].get();
+  const int index = materialIndex(id, where);
+  if (materialState[index] == 1) fail(where, "material id " + std::to_string(id) + " references itself (cycle)");
+  buildMaterial(index);
+  return scene->materials[index].get();
 }
 
 void Loader::buildMaterial(int index) {
@@ -757,7 +928,7 @@ void Loader::loadScene() {
       std::map<int, int> m;
       for (size_t i = 0; i < v.size(); i += 2) {
         int to = int(v[i + 1]);
-        if (!scene->materialIndexById.count(to))
+        if (!materialNodes.count(to))
           fail(x.loc(r), "remap_list " + std::to_string(id) + " maps to material id " + std::to_string(to) + " which is not in materials_lib");
         m[int(v[i])] = to;
       }
@@ -822,10 +993,11 @@ void Loader::loadScene() {
       if (id == 0xFFFFFFFFu) continue;
       auto r = inst.remap.find(int(id));
       int to = r == inst.remap.end() ? int(id) : r->second;
-      if (!scene->materialIndexById.count(to))
+      if (!materialNodes.count(to))
         fail(loc, "mesh '" + scene->meshes[inst.mesh].name + "' (id " + std::to_string(meshId) + ") uses material id " +
                       std::to_string(to) + (r == inst.remap.end() ? "" : " (after remap_list " + std::to_string(rmap) + ")") +
                       " which is not in materials_lib");
+      usedMaterialIds.insert(to);
     }
     scene->instances.push_back(std::move(inst));
   }
@@ -872,17 +1044,26 @@ void Loader::buildLights() {
   }
 }
 
+// The first camera of cam_lib. type="uvn" (HydraAPI's default) or "two_matrices" (<mWorldView>,
+// <mProj>: position and orientation from the rigid world-view matrix, fov = 2 atan(1 / mProj[1][1])
+// as HydraCore2 reads it). Elements HydraAPI documents that are not implemented warn; others warn
+// as unknown (ignored).
 void Loader::loadCamera() {
   pugi::xml_node cam;
   for (auto c : x.top.children("cam_lib"))
     if ((cam = c.child("camera"))) break;
   if (!cam) return;  // defaults
   Camera& c = scene->camera;
+  std::set<std::string> read;
   auto nums = [&](const char* e, size_t count, float* out) {
+    read.insert(e);
     pugi::xml_node n = cam.child(e);
     if (!n) return false;
     auto v = toFloats(n.attribute("val") ? n.attribute("val").value() : n.child_value(), x.loc(n), std::string("<") + e + ">");
-    if (v.size() != count) fail(x.loc(n), std::string("<") + e + "> must be " + (count == 1 ? "one number" : "three numbers"));
+    if (v.size() != count)
+      fail(x.loc(n), std::string("<") + e + "> must be " +
+                         (count == 1 ? std::string("one number") : std::to_string(count) + " numbers") + ", got " +
+                         std::to_string(v.size()));
     std::copy(v.begin(), v.end(), out);
     return true;
   };
@@ -890,19 +1071,50 @@ void Loader::loadCamera() {
     float f[3];
     if (nums(e, 3, f)) out = {f[0], f[1], f[2]};
   };
+  const std::string type = cam.attribute("type").as_string("uvn");
+  std::string lower = type;
+  std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
   nums("fov", 1, &c.fovY);
   nums("nearClipPlane", 1, &c.nearClip);
   nums("farClipPlane", 1, &c.farClip);
-  vec("position", c.position);
-  vec("look_at", c.lookAt);
-  vec("up", c.up);
+  if (lower == "two_matrices") {
+    float wv[16], pr[16];
+    if (!nums("mWorldView", 16, wv)) fail(x.loc(cam), "a two_matrices camera needs <mWorldView> (16 numbers, row-major)");
+    if (!nums("mProj", 16, pr)) fail(x.loc(cam), "a two_matrices camera needs <mProj> (16 numbers, row-major)");
+    const Vec3 r0(wv[0], wv[1], wv[2]), r1(wv[4], wv[5], wv[6]), r2(wv[8], wv[9], wv[10]), t(wv[3], wv[7], wv[11]);
+    c.position = -(r0 * t.x + r1 * t.y + r2 * t.z);
+    c.lookAt = c.position - normalize(r2);
+    c.up = normalize(r1);
+    if (!(pr[5] != 0.0f)) fail(x.loc(cam.child("mProj")), "<mProj> element [1][1] must not be 0");
+    c.fovY = 2.0f * std::atan(1.0f / std::abs(pr[5])) * 180.0f / kPi;
+  } else if (lower == "uvn") {
+    vec("position", c.position);
+    vec("look_at", c.lookAt);
+    vec("up", c.up);
+  } else {
+    fail(x.loc(cam), "camera type must be uvn or two_matrices, got '" + type + "'");
+  }
   nums("exposure_mult", 1, &c.exposure);
   float dof = 0;
   nums("enable_dof", 1, &dof);
   float radius = 0;
   nums("dof_lens_radius", 1, &radius);
-  c.lensRadius = dof != 0 ? radius : 0.0f;
+  c.lensRadius = dof > 0 ? radius : 0.0f;
+  if (!(c.lensRadius >= 0)) fail(x.loc(cam.child("dof_lens_radius")), "dof_lens_radius must not be negative");
   c.focalDistance = length(c.lookAt - c.position);  // Hydra focuses on the look_at point
+  nums("tiltRotX", 1, &c.tiltRotX);
+  nums("tiltRotY", 1, &c.tiltRotY);
+  for (const char* shift : {"tiltShiftX", "tiltShiftY"}) {
+    float v = 0;
+    if (nums(shift, 1, &v) && v != 0.0f)
+      diag.unsupported(x.loc(cam.child(shift)), "camera/tiltShift",
+                       std::string("camera <") + shift + "> (sensor shift) is not implemented (HydraCore2 does not read it either); the sensor is not shifted");
+  }
+  for (auto ch : cam.children()) {
+    if (ch.type() != pugi::node_element || read.count(ch.name())) continue;
+    diag.unsupported(x.loc(ch), std::string("camera/") + ch.name(),
+                     std::string("camera element <") + ch.name() + "> is not read by hydra-fourier; it is ignored");
+  }
   if (!(c.fovY > 0 && c.fovY < 180)) fail(x.loc(cam.child("fov")), "camera fov must be in (0, 180) degrees");
   if (!(length(c.lookAt - c.position) > 0)) fail(x.loc(cam), "camera position and look_at coincide");
   // A degenerate frame would make every camera ray NaN.
@@ -960,6 +1172,7 @@ std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions
   auto scene = std::make_unique<Scene>();
   Loader L;
   L.opt = opt;
+  L.diag = Diagnostics(opt.strict);
   L.scene = scene.get();
   L.x.file = path;
   L.x.bytes = readFileBytes(path, opt, SourceLoc{});
@@ -976,10 +1189,10 @@ std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions
   L.indexLib("lights_lib", "light", L.lightNodes);
 
   L.loadSpectra();
-  L.loadTextures();
+  L.indexTextures();
   L.loadMeshes();
-  L.loadMaterials();
   L.loadScene();
+  L.loadMaterials();
   L.buildLights();
   L.loadCamera();
   L.loadRender();
@@ -1001,6 +1214,7 @@ std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions
     radius = std::max(1e-3f, length(hi - lo) * 0.5f);
   }
   for (auto& l : scene->lights) l->preprocess(center, radius);
+  scene->warnings = L.diag.warnings();
   return scene;
 }
 

@@ -17,6 +17,7 @@
 
 #include "color.h"
 #include "error.h"
+#include "interrupt.h"
 
 namespace hf {
 
@@ -95,6 +96,11 @@ void writeImage(const std::string& path, const Image& img, float gamma) {
   }
 
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  // An immediate exit (second interrupt, interrupt.h) removes the temporary file.
+  struct TempSlot {
+    int slot;
+    ~TempSlot() { interrupt::unregisterTempFile(slot); }
+  } tempSlot{interrupt::registerTempFile(tmp)};
   auto cleanup = [&] {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);

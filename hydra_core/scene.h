@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "diagnostics.h"
 #include "light.h"
 #include "material.h"
 #include "math.h"
@@ -41,6 +42,9 @@ struct Camera {
   float nearClip = 0.01f, farClip = 100.0f;
   float exposure = 1;
   float lensRadius = 0, focalDistance = 0;  // depth of field (0 = pinhole)
+  // HydraCore2's tilt correction (<tiltRotX>, <tiltRotY>, radians): the sensor plane is rotated
+  // about the camera's up axis by −tiltRotX, then about its right axis by −tiltRotY (camera.cpp).
+  float tiltRotX = 0, tiltRotY = 0;
 };
 
 struct RenderSettings {
@@ -74,6 +78,8 @@ class Scene {
   Camera camera;
   RenderSettings settings;
   IntegratorSpec integrator;
+  // Located warnings of the loader (recognised features not implemented; see diagnostics.h).
+  std::vector<Warning> warnings;
 
   // Index into materials for a triangle's material id after the instance remap (-1 if none).
   int resolveMaterial(const Instance& inst, uint32_t materialId) const;

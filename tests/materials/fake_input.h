@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hydra_core/diagnostics.h"
 #include "hydra_core/material.h"
 
 namespace hf::test {
@@ -30,6 +31,12 @@ class FakeMaterialInput : public MaterialInput {
     return *this;
   }
   FakeMaterialInput& addElement(const std::string& path) { elements_.insert(path); return *this; }
+  // <path><texture/></path>: what getTexture(path) returns.
+  FakeMaterialInput& setTexture(const std::string& path, const TextureRef& t) {
+    textures_[path] = t;
+    elements_.insert(path);
+    return *this;
+  }
   FakeMaterialInput& setMaterial(const std::string& path, const Material* m) { materials_[path] = m; return *this; }
 
   int id() const override { return id_; }
@@ -70,11 +77,28 @@ class FakeMaterialInput : public MaterialInput {
     if (v.size() == 3) return SpectralParam::rgb(Vec3(v[0], v[1], v[2]), usage);
     return SpectralParam::constant(v[0]);
   }
+  bool getTexture(const std::string& path, TextureRef& out, float) override {
+    used_.insert(path + "/texture");
+    auto it = textures_.find(path);
+    if (it == textures_.end()) return false;
+    out = it->second;
+    return true;
+  }
+  const Material* getMaterialAttr(const std::string& path, const std::string& attr) override {
+    used_.insert(path + "@" + attr);
+    auto it = materials_.find(path + "@" + attr);
+    return it == materials_.end() ? nullptr : it->second;
+  }
   const Material* getMaterial(const std::string& path) override {
     used_.insert(path);
     auto it = materials_.find(path);
     return it == materials_.end() ? nullptr : it->second;
   }
+  // Recorded, not printed: tests inspect warnings().
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    warnings_.push_back(Warning{loc(path), kind, what});
+  }
+  const std::vector<Warning>& warnings() const { return warnings_; }
 
   // Paths / attributes set but never read.
   std::vector<std::string> unused() const {
@@ -95,10 +119,12 @@ class FakeMaterialInput : public MaterialInput {
   }
   std::string name_;
   int id_;
+  std::vector<Warning> warnings_;
   std::map<std::string, std::vector<float>> values_;
   std::map<std::string, SpectralParam> spectral_;
   std::map<std::string, std::string> attrs_;
   std::map<std::string, const Material*> materials_;
+  std::map<std::string, TextureRef> textures_;
   std::set<std::string> elements_;
   std::set<std::string> used_;
 };
