@@ -264,7 +264,7 @@ class Gltf final : public Material, public CoefficientMaterial {
     if (s && s->lobe == kLobeTransmit) {
       const float w = transmissionWeight(sc, wo, *s);
       ChannelBuffer c(n);
-      evalParam(color_, sc.uv, q, c.data());
+      evalParam(color_, sc, q, c.data());
       for (int i = 0; i < n; ++i) out[i] = w * std::clamp(c[i], 0.0f, 1.0f);
       sanitizeChannels(out, n);
       return;

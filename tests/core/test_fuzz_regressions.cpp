@@ -115,7 +115,7 @@ TEST(FuzzRegressions, ShippedFilesAreAccepted) {
   EXPECT_TRUE(o.accepted) << o.error;
   hf::fourier::CoeffFramebuffer fb(3, 2, 5);
   const fs::path tmp = fs::temp_directory_path() / ("hf_fuzzreg_" + std::to_string(::getpid()) + ".exr");
-  auto written = hf::writeCoefficientOutputs(fb, tmp.string(), 1.0f);
+  auto written = hf::writeCoefficientOutputs(fb, tmp.string());
   ASSERT_EQ(written.size(), 2u);
   ASSERT_EQ(replay(*hf::fuzz::findTarget("exr_coeffs"), slurp(written[0]), &o), "");
   EXPECT_TRUE(o.accepted) << o.error;

@@ -44,6 +44,11 @@ std::string quote(const std::string& s) {
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
+// A string literal with its embedded NULs (the whole array but the terminator).
+template <size_t N>
+std::string bytesOf(const char (&a)[N]) {
+  return std::string(a, N - 1);
+}
 void replaceOnce(std::string& s, const std::string& from, const std::string& to) {
   size_t at = s.find(from);
   ASSERT_NE(at, std::string::npos) << "'" << from << "' not in the text";
@@ -250,7 +255,7 @@ TEST_F(MalformedInput, XmlTruncated) {
   expectRejected("scene.xml:", "malformed XML");
 }
 TEST_F(MalformedInput, XmlBinaryGarbage) {
-  xml_ = std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR\xff\xfe<<<", 20);
+  xml_ = bytesOf("\x89PNG\r\n\x1a\n\0\0\0\rIHDR\xff\xfe<<<");
   expectRejected("scene.xml", "");
 }
 TEST_F(MalformedInput, XmlEmptyFile) {
@@ -426,7 +431,7 @@ TEST_F(MalformedInput, SpdThreeFields) {
   expectRejected("spd/white.spd:2: ", "found 3 fields");
 }
 TEST_F(MalformedInput, SpdBinaryGarbage) {
-  spit(dir_ / "spd" / "white.spd", std::string("\x00\x01\xff\xfe garbage\n\x7f\x80 \x81\n", 20));
+  spit(dir_ / "spd" / "white.spd", bytesOf("\x00\x01\xff\xfe garbage\n\x7f\x80 \x81\n"));
   expectRejected("spd/white.spd:1: ", "not a number");
 }
 TEST_F(MalformedInput, SpdIsAFolder) {
@@ -519,7 +524,7 @@ TEST_F(MalformedInput, IesFileIsADevice) {
 
 // ---- image textures through OpenImageIO (EXR, PNG)
 TEST_F(MalformedInput, ExrTextureIsGarbage) {
-  spit(dir_ / "tex.exr", std::string("v/1\x01 not really an EXR file\0\0\0", 32));
+  spit(dir_ / "tex.exr", bytesOf("v/1\x01 not really an EXR file\0\0\0"));
   replaceOnce(xml_, "loc=\"tex.image4ub\"", "loc=\"tex.exr\"");
   expectRejected(at("loc=\"tex.exr\""), "tex.exr");
 }
@@ -550,12 +555,12 @@ TEST_F(MalformedInput, CoefficientExrWithTooManyCoefficients) {
   std::vector<std::string> names;
   for (int k = 0; k < 65; ++k) names.push_back("c" + std::to_string(k));
   writeRawExr(dir_ / "in.coeffs.exr", 1, 1, names, std::vector<float>(65, 0.1f));
-  expectFails("convert in.coeffs.exr out.png", "in.coeffs.exr", "65 coefficient channels; at most 64", "out.png");
+  expectFails("convert in.coeffs.exr out.png", "in.coeffs.exr", "coefficient 64 is beyond the largest M+1 = 64", "out.png");
 }
 TEST_F(MalformedInput, CoefficientExrWithNanCoefficient) {
   writeRawExr(dir_ / "in.coeffs.exr", 2, 1, {"c0", "c1", "c2"},
               {0.5f, 0.1f, 0.0f, 0.5f, std::numeric_limits<float>::quiet_NaN(), 0.0f});
-  expectFails("convert in.coeffs.exr out.png", "in.coeffs.exr", "pixel (1, 0) coefficient c1 is not finite", "out.png");
+  expectFails("convert in.coeffs.exr out.png", "in.coeffs.exr", "channel 'c1' is not finite at pixel (1, 0)", "out.png");
 }
 TEST_F(MalformedInput, CoefficientExrTruncated) {
   writeRawExr(dir_ / "in.coeffs.exr", 16, 16, {"c0", "c1", "c2"}, std::vector<float>(16 * 16 * 3, 0.25f));
