@@ -5,7 +5,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "HF_BUILD_FUZZERS needs clang (libFuzzer); configure with CMAKE_CXX_COMPILER=clang++-14")
 endif()
-set(HF_FUZZ_TARGETS scene_xml vsgf spd csv image4ub ies exr_coeffs spectral_exr)
+set(HF_FUZZ_TARGETS scene_xml vsgf spd csv image4ub ies exr_coeffs spectral_exr gltf)
 foreach(t ${HF_FUZZ_TARGETS})
   add_executable(fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_target.cpp)
   target_compile_definitions(fuzz_${t} PRIVATE HF_FUZZ_TARGET="${t}")

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "hydra_core/error.h"
+#include "hydra_core/gltf_loader.h"
 #include "hydra_core/hydra_loader.h"
 #include "hydra_core/ies.h"
 #include "hydra_core/image.h"
@@ -112,6 +113,30 @@ inline std::string checkMesh(const Mesh& m) {
   return {};
 }
 
+// What every loaded scene must satisfy (the Hydra XML and the glTF loader alike).
+inline std::string checkScene(const Scene& scene) {
+  for (const Mesh& m : scene.meshes)
+    if (std::string v = detail::checkMesh(m); !v.empty()) return v;
+  for (const Instance& in : scene.instances) {
+    if (in.mesh < 0 || size_t(in.mesh) >= scene.meshes.size()) return "instance with a mesh index out of range";
+    if (in.light >= 0 && size_t(in.light) >= scene.lights.size()) return "instance with a light index out of range";
+    for (const Vec3& p : scene.meshes[size_t(in.mesh)].positions)
+      if (!detail::finite3(in.matrix.point(p))) return "accepted instance has a non-finite world-space position";
+  }
+  for (const auto& s : scene.spectra)
+    if (std::string v = detail::checkSpectrum(*s); !v.empty()) return v;
+  for (const auto& t : scene.textures)
+    if (std::string v = detail::checkTexture(*t); !v.empty()) return v;
+  for (const auto& l : scene.lights)
+    if (!std::isfinite(l->power()) || l->power() < 0) return "accepted light has a non-finite or negative power";
+  const Camera& c = scene.camera;
+  if (!detail::finite3(c.position) || !detail::finite3(c.lookAt) || !detail::finite3(c.up) || !std::isfinite(c.exposure))
+    return "accepted camera has a non-finite vector";
+  if (scene.settings.width <= 0 || scene.settings.height <= 0 || scene.settings.spp <= 0)
+    return "accepted render settings are not positive";
+  return {};
+}
+
 // A private file for the readers that only read from disk (OpenImageIO). Removed by the caller.
 inline std::string scratchFile(const char* tag, const char* ext, const std::string& bytes) {
   std::filesystem::path p = std::filesystem::temp_directory_path() /
@@ -174,27 +199,7 @@ inline Outcome sceneXml(const std::string& bytes) {
       if (p.rfind("<fuzz>", 0) == 0) return std::nullopt;  // not a shipped file: "not found" from the disk
       return std::string();  // never read the real disk (a fuzzed path may name anything): an empty file
     };
-    auto scene = loadHydraScene(file, opt);
-    for (const Mesh& m : scene->meshes)
-      if (std::string v = detail::checkMesh(m); !v.empty()) return v;
-    for (const Instance& in : scene->instances) {
-      if (in.mesh < 0 || size_t(in.mesh) >= scene->meshes.size()) return "instance with a mesh index out of range";
-      if (in.light >= 0 && size_t(in.light) >= scene->lights.size()) return "instance with a light index out of range";
-      for (const Vec3& p : scene->meshes[size_t(in.mesh)].positions)
-        if (!detail::finite3(in.matrix.point(p))) return "accepted instance has a non-finite world-space position";
-    }
-    for (const auto& s : scene->spectra)
-      if (std::string v = detail::checkSpectrum(*s); !v.empty()) return v;
-    for (const auto& t : scene->textures)
-      if (std::string v = detail::checkTexture(*t); !v.empty()) return v;
-    for (const auto& l : scene->lights)
-      if (!std::isfinite(l->power()) || l->power() < 0) return "accepted light has a non-finite or negative power";
-    const Camera& c = scene->camera;
-    if (!detail::finite3(c.position) || !detail::finite3(c.lookAt) || !detail::finite3(c.up) || !std::isfinite(c.exposure))
-      return "accepted camera has a non-finite vector";
-    if (scene->settings.width <= 0 || scene->settings.height <= 0 || scene->settings.spp <= 0)
-      return "accepted render settings are not positive";
-    return {};
+    return detail::checkScene(*loadHydraScene(file, opt));
   });
 }
 
@@ -272,6 +277,34 @@ inline Outcome spectralExr(const std::string& bytes) {
   });
 }
 
+// The glTF 2.0 loader (tinygltf underneath) on the bytes of a .gltf or .glb file. tinygltf reads
+// files only: the input goes to a private folder that also holds the external buffer and image of
+// tests/data/gltf/textured_box.gltf (so that seed loads whole). A fuzzed external URI is resolved
+// against that folder; data: URIs and the GLB binary chunk are read from the input.
+inline Outcome gltf(const std::string& bytes) {
+  namespace fs = std::filesystem;
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("hf-fuzz-" + std::to_string(::getpid()) + "-gltf");
+    fs::create_directories(d);
+    const fs::path src = fs::path(HF_SOURCE_DIR) / "tests" / "data" / "gltf";
+    std::error_code ec;
+    for (const char* f : {"textured_box.bin", "textured_box.png"})
+      fs::copy_file(src / f, d / f, fs::copy_options::overwrite_existing, ec);
+    return d;
+  }();
+  const std::string path = (dir / "fuzzed.gltf").string();
+  detail::ScratchGuard g{path};
+  {
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f.write(bytes.data(), std::streamsize(bytes.size()));
+  }
+  return detail::guarded(path, [&]() -> std::string {
+    GltfOptions opt;
+    opt.width = 16;
+    return detail::checkScene(*loadGltfScene(path, opt));
+  });
+}
+
 struct Target {
   const char* name;
   Outcome (*run)(const std::string& bytes);
@@ -281,7 +314,7 @@ struct Target {
 inline const std::vector<Target>& targets() {
   static const std::vector<Target> t = {{"scene_xml", sceneXml}, {"vsgf", vsgf},           {"spd", spd},
                                         {"csv", csv},             {"image4ub", image4ub},   {"ies", ies},
-                                        {"exr_coeffs", exrCoeffs}, {"spectral_exr", spectralExr}};
+                                        {"exr_coeffs", exrCoeffs}, {"spectral_exr", spectralExr}, {"gltf", gltf}};
   return t;
 }
 

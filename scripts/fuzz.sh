@@ -6,11 +6,10 @@
 #
 #   bash scripts/fuzz.sh [--setup] [--build-only] [-t SECONDS] [TARGET...]
 #
-#   --setup        apt-get install clang-14 libclang-rt-14-dev llvm-14 (not in scripts/setup.sh: CI
-#                  does not fuzz)
+#   --setup        install the packages first (scripts/setup.sh: clang-14 libclang-rt-14-dev llvm-14)
 #   --build-only   configure and build, make the seeds, do not fuzz
 #   -t SECONDS     time per target (default 60)
-#   TARGET         scene_xml vsgf spd csv image4ub ies exr_coeffs spectral_exr (default: all)
+#   TARGET         scene_xml vsgf spd csv image4ub ies exr_coeffs spectral_exr gltf (default: all)
 #
 # Environment: HF_FUZZ_BUILD_DIR (default build-fuzz), HF_FUZZ_OUT (default out/fuzz). The corpus
 # grows across runs in $HF_FUZZ_OUT/corpus/<target>; crashing inputs land in
@@ -24,14 +23,12 @@ B=${HF_FUZZ_BUILD_DIR:-build-fuzz}
 OUT=${HF_FUZZ_OUT:-out/fuzz}
 SECONDS_PER=60
 BUILD_ONLY=0
-ALL=(scene_xml vsgf spd csv image4ub ies exr_coeffs spectral_exr)
+ALL=(scene_xml vsgf spd csv image4ub ies exr_coeffs spectral_exr gltf)
 TARGETS=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --setup)
-      SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
-      $SUDO apt-get update -qq
-      DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends clang-14 libclang-rt-14-dev llvm-14
+      bash scripts/setup.sh
       shift ;;
     --build-only) BUILD_ONLY=1; shift ;;
     -t) SECONDS_PER=$2; shift 2 ;;
@@ -92,6 +89,7 @@ seed spd $(find scenes data -name '*.spd' | sort)
 seed csv $(find data scenes -name '*.csv' | sort | head -40)
 seed image4ub $(find scenes -name '*.image4ub' | sort)
 seed ies $(find scenes data tests/data -name '*.ies' | sort)
+seed gltf $(find scenes tests/data -name '*.gltf' -o -name '*.glb' | sort)
 # Coefficient and spectral EXRs from a tiny fourier render of the embedded Cornell box.
 TMPR=$(mktemp -d)
 "$B/tools/hydra-fourier" -integrator fourier -D coefficients=4 -D write_coefficients=true \
@@ -119,8 +117,9 @@ echo "target,seconds,executions,exec_per_s,cov,ft,corpus,crashes,line_coverage_p
 declare -A SRC=(
   [scene_xml]=hydra_core/hydra_loader.cpp [vsgf]=hydra_core/vsgf.cpp [spd]=hydra_core/spectrum.cpp
   [csv]=hydra_core/spectrum.cpp [image4ub]=hydra_core/texture.cpp [ies]=hydra_core/ies.cpp
-  [exr_coeffs]=integrators/fourier_common.cpp [spectral_exr]=hydra_core/spectral_texture.cpp)
-declare -A MAXLEN=([scene_xml]=65536 [vsgf]=65536 [image4ub]=65536 [exr_coeffs]=8192 [spectral_exr]=16384)
+  [exr_coeffs]=integrators/fourier_common.cpp [spectral_exr]=hydra_core/spectral_texture.cpp
+  [gltf]=hydra_core/gltf_loader.cpp)
+declare -A MAXLEN=([scene_xml]=65536 [vsgf]=65536 [image4ub]=65536 [exr_coeffs]=8192 [spectral_exr]=16384 [gltf]=65536)
 fail=0
 for t in "${TARGETS[@]}"; do
   C="$OUT/corpus/$t"; A="$OUT/artifacts/$t"; L="$OUT/logs/$t.log"
@@ -149,7 +148,7 @@ for t in "${TARGETS[@]}"; do
     llvm-profdata-14 merge -sparse "$P" -o "$OUT/logs/$t.profdata"
     rep=$(llvm-cov-14 report "$B/fuzz/fuzz_$t" -instr-profile="$OUT/logs/$t.profdata" 2>/dev/null || true)
     # Columns: file, regions, missed, cover, functions, missed, executed, lines, missed, cover, ...
-    { echo "== $t"; echo "$rep" | awk -v f="${SRC[$t]}" 'NR <= 2 || $1 == f || $1 ~ /^(hydra_core|integrators)\/.*(vsgf|spectrum|ies|texture|image|hydra_loader|spectral_texture|fourier_common)\.cpp$/'; } >>"$OUT/coverage.txt"
+    { echo "== $t"; echo "$rep" | awk -v f="${SRC[$t]}" 'NR <= 2 || $1 == f || $1 ~ /^(hydra_core|integrators)\/.*(vsgf|spectrum|ies|texture|image|hydra_loader|spectral_texture|fourier_common|gltf_loader)\.cpp$/'; } >>"$OUT/coverage.txt"
     pct=$(echo "$rep" | awk -v f="${SRC[$t]}" '$1 == f {print $10}' | head -1)
   fi
   echo "   executions $execs ($((execs / (SECONDS_PER > 0 ? SECONDS_PER : 1)))/s), cov $cov, ft $ft, corpus $ncorp, crashes $crashes, lines ${pct:-?} of ${SRC[$t]}"

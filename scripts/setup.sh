@@ -3,7 +3,8 @@
 set -euo pipefail
 PKGS=(cmake ninja-build g++ libembree-dev libtbb-dev libopenimageio-dev openimageio-tools
       libpugixml-dev libtinygltf-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-      python3 python3-numpy python3-matplotlib)
+      python3 python3-numpy python3-matplotlib
+      clang-14 libclang-rt-14-dev llvm-14)  # libFuzzer and llvm-cov for scripts/fuzz.sh
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

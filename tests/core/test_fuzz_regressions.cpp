@@ -92,7 +92,8 @@ TEST(FuzzRegressions, ShippedFilesAreAccepted) {
   for (const auto& e : fs::recursive_directory_iterator(scenes)) {
     if (!e.is_regular_file() || e.file_size() > (4u << 20)) continue;
     const std::string ext = e.path().extension().string();
-    const char* target = ext == ".vsgf" ? "vsgf" : ext == ".spd" ? "spd" : ext == ".image4ub" ? "image4ub" : ext == ".ies" ? "ies" : nullptr;
+    const char* target = ext == ".vsgf" ? "vsgf" : ext == ".spd" ? "spd" : ext == ".image4ub" ? "image4ub" : ext == ".ies" ? "ies"
+                         : ext == ".gltf" || ext == ".glb" ? "gltf" : nullptr;
     std::string bytes = slurp(e.path());
     if (ext == ".xml") {
       std::string folder = fs::relative(e.path().parent_path(), scenes).generic_string();
@@ -108,7 +109,14 @@ TEST(FuzzRegressions, ShippedFilesAreAccepted) {
     EXPECT_TRUE(o.accepted) << o.error;
     ++accepted[target];
   }
-  for (const char* t : {"scene_xml", "vsgf", "spd", "image4ub", "ies"}) EXPECT_GT(accepted[t], 0) << t;
+  for (const char* t : {"scene_xml", "vsgf", "spd", "image4ub", "ies", "gltf"}) EXPECT_GT(accepted[t], 0) << t;
+  // The glTF test files (with an external buffer and image, and a GLB).
+  for (const char* f : {"textured_box.gltf", "embedded.glb", "hierarchy.gltf"}) {
+    SCOPED_TRACE(f);
+    hf::fuzz::Outcome g;
+    ASSERT_EQ(replay(*hf::fuzz::findTarget("gltf"), slurp(fs::path(HF_SOURCE_DIR) / "tests/data/gltf" / f), &g), "");
+    EXPECT_TRUE(g.accepted) << g.error;
+  }
   // CSV and a coefficient EXR written by the project's own writer.
   hf::fuzz::Outcome o;
   ASSERT_EQ(replay(*hf::fuzz::findTarget("csv"), slurp(fs::path(HF_SOURCE_DIR) / "fuzz/seeds/csv/quoted_named_column.csv"), &o), "");
