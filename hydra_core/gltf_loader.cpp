@@ -595,7 +595,7 @@ struct Gltf {
     std::vector<double> P = readAccessor(posA, 3, "POSITION of " + who, &V);
     m.positions.resize(V);
     for (size_t i = 0; i < V; ++i) {
-      Vec3 v(float(P[3 * i]), float(P[3 * i + 1]), float(P[3 * i + 2]));
+      const Vec3 v(static_cast<float>(P[3 * i]), static_cast<float>(P[3 * i + 1]), static_cast<float>(P[3 * i + 2]));
       if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
         error(accName(posA, "POSITION of " + who) + ": element " + std::to_string(i) + byteOffsetOf(posA, i) +
               " is not a finite position");
@@ -682,7 +682,7 @@ struct Gltf {
       if (cnt != V) error(accName(tA, "TANGENT of " + who) + ": count " + std::to_string(cnt) + " differs from POSITION's " + std::to_string(V));
       m.tangents.resize(V);
       for (size_t i = 0; i < V; ++i) {
-        Vec3 t(float(T[4 * i]), float(T[4 * i + 1]), float(T[4 * i + 2]));
+        const Vec3 t(static_cast<float>(T[4 * i]), static_cast<float>(T[4 * i + 1]), static_cast<float>(T[4 * i + 2]));
         m.tangents[i] = std::isfinite(length(t)) ? t : Vec3(0.0f);
       }
     } else if (info.normalMap && m.texcoords.empty()) {
