@@ -77,6 +77,23 @@ const char* typeName(int n) {
   }
 }
 
+// Files tinygltf reads (the .gltf/.glb itself, external buffers and images): regular files only.
+// tinygltf's own reader opens a folder, a device (/dev/zero) or a FIFO like a file and sizes its
+// buffer from tellg(), i.e. an absurd allocation or a read that never ends.
+bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::is_directory(st)) {
+    if (err) *err += "'" + path + "' is a folder, not a file\n";
+    return false;
+  }
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    if (err) *err += "'" + path + "' is not a regular file\n";
+    return false;
+  }
+  return tinygltf::ReadWholeFile(out, err, path, user);
+}
+
 // Image bytes are kept encoded; OpenImageIO decodes them (TextureSource). For an image in a
 // bufferView, tinygltf hands over &buffer.data[byteOffset] and byteLength without checking them
 // against the buffer: they are checked here (user = the model being loaded, whose buffers and
@@ -923,6 +940,12 @@ struct Gltf {
   }
 
   void run() {
+    {
+      std::error_code ec;
+      const std::filesystem::file_status st = std::filesystem::status(path, ec);
+      if (!ec && std::filesystem::is_directory(st)) error("is a folder, not a glTF file");
+      if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) error("is not a regular file");
+    }
     std::ifstream f(path, std::ios::binary);
     if (!f) fail("cannot open '" + path + "'");
     char magic[4] = {0, 0, 0, 0};
@@ -930,6 +953,7 @@ struct Gltf {
     f.close();
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(&keepImageBytes, &model);
+    loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &readRegularFile, &tinygltf::WriteWholeFile, nullptr});
     std::string err, warnText;
     bool ok = std::memcmp(magic, "glTF", 4) == 0 ? loader.LoadBinaryFromFile(&model, &err, &warnText, path)
                                                   : loader.LoadASCIIFromFile(&model, &err, &warnText, path);

@@ -578,6 +578,50 @@ TEST_F(MalformedInput, CoefficientExrIsAFolder) {
   expectFails("convert in.coeffs.exr out.png", "in.coeffs.exr: is a folder", "", "out.png");
 }
 
+// ---- glTF 2.0 (.gltf / .glb through tinygltf)
+namespace {
+const fs::path kGltfData = fs::path(HF_SOURCE_DIR) / "tests" / "data" / "gltf";
+}
+TEST_F(MalformedInput, GltfTruncatedJson) {
+  const std::string b = slurp(fs::path(HF_SOURCE_DIR) / "scenes" / "gltf_samples" / "Box" / "Box.gltf");
+  spit(dir_ / "in.gltf", b.substr(0, b.size() / 2));
+  expectFails("-in in.gltf -out out.png --quiet", "in.gltf: ", "cannot load glTF", "out.png");
+}
+TEST_F(MalformedInput, GlbTruncated) {
+  const std::string b = slurp(kGltfData / "embedded.glb");
+  spit(dir_ / "in.glb", b.substr(0, b.size() - 100));  // the chunk lengths now exceed the file
+  expectFails("-in in.glb -out out.png --quiet", "in.glb: ", "cannot load glTF", "out.png");
+}
+TEST_F(MalformedInput, GltfAccessorCountBeyondItsBufferView) {
+  fs::copy_file(kGltfData / "malformed" / "accessor_out_of_range.gltf", dir_ / "in.gltf");
+  expectFails("-in in.gltf -out out.png --quiet", "in.gltf: accessor 0 (POSITION", "need 12000 bytes", "out.png");
+}
+TEST_F(MalformedInput, GltfNanPosition) {
+  fs::copy_file(kGltfData / "malformed" / "nan_position.gltf", dir_ / "in.gltf");
+  expectFails("-in in.gltf -out out.png --quiet", "in.gltf: accessor 0 (POSITION", "is not a finite position", "out.png");
+}
+TEST_F(MalformedInput, GltfIndexOutOfRange) {
+  fs::copy_file(kGltfData / "malformed" / "bad_index.gltf", dir_ / "in.gltf");
+  expectFails("-in in.gltf -out out.png --quiet", "in.gltf: accessor 1 (indices", "is out of range", "out.png");
+}
+TEST_F(MalformedInput, GltfIsAFolder) {
+  fs::create_directories(dir_ / "in.gltf");
+  expectFails("-in in.gltf -out out.png --quiet", "in.gltf: is a folder", "", "out.png");
+}
+TEST_F(MalformedInput, GltfExternalBufferIsAFolder) {
+  fs::copy_file(kGltfData / "textured_box.gltf", dir_ / "in.gltf");
+  fs::copy_file(kGltfData / "textured_box.png", dir_ / "textured_box.png");
+  fs::create_directories(dir_ / "textured_box.bin");
+  expectFails("-in in.gltf -out out.png --quiet", "in.gltf: ", "is a folder, not a file", "out.png");
+}
+TEST_F(MalformedInput, GltfExternalBufferIsADevice) {
+  std::string g = slurp(kGltfData / "textured_box.gltf");
+  replaceOnce(g, "\"textured_box.bin\"", "\"/dev/zero\"");
+  spit(dir_ / "in.gltf", g);
+  fs::copy_file(kGltfData / "textured_box.png", dir_ / "textured_box.png");
+  expectFails("-in in.gltf -out out.png --quiet", "in.gltf: ", "is not a regular file", "out.png");
+}
+
 // ---- files that change between `validate` and the render
 TEST_F(MalformedInput, MeshTruncatedAfterValidate) {
   writeScene();
