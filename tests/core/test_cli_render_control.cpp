@@ -323,13 +323,16 @@ TEST_F(RenderControlTest, MemoryEstimateRefusesTooLargeRenders) {
   for (const char* s : {"estimated", "256.0 MiB", "--max-memory", "framebuffer 4096x4096 x 32 coefficients", "GiB"})
     EXPECT_NE(r.err.find(s), std::string::npos) << s << " in " << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "big.exr"));
-  // Under an address-space limit (ulimit -v), without --max-memory.
+  // Under an address-space limit (ulimit -v), without --max-memory. AddressSanitizer cannot start
+  // under ulimit -v (it reserves terabytes of shadow address space): left out in the sanitizer build.
+#if !defined(__SANITIZE_ADDRESS__)
   const std::string cmd = "cd " + quote(dir_.string()) + " && ulimit -v 1500000 && " + quote(kExe) +
                           " -width 16384 -height 16384 -out big.exr 2>err.txt";
   int s = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(s) && WEXITSTATUS(s) == 1) << slurp(dir_ / "err.txt");
   EXPECT_NE(slurp(dir_ / "err.txt").find("RLIMIT_AS"), std::string::npos) << slurp(dir_ / "err.txt");
   EXPECT_FALSE(fs::exists(dir_ / "big.exr"));
+#endif
   // What fits renders.
   EXPECT_EQ(run("-width 16 -height 16 -spp 1 --max-memory 1G --quiet -out ok.exr").status, 0);
 }
