@@ -45,13 +45,24 @@ namespace detail {
 
 inline bool finite3(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
+// One printable line: printableMessage leaves it as it is. A message hf::Error already cut at 4000
+// bytes would be cut again (with another "... (N more bytes)"): its first 3900 bytes are compared,
+// ending on a UTF-8 character boundary.
+inline bool printableLine(const std::string& m) {
+  if (m.size() < 3900) return printableMessage(m) == m;
+  size_t k = 3900;
+  while (k > 0 && (static_cast<unsigned char>(m[k]) & 0xc0) == 0x80) --k;
+  const std::string head = m.substr(0, k);
+  return printableMessage(head) == head && printableMessage(m.substr(k)) == m.substr(k);
+}
+
 // A rejection must be one located line of sane length: non-empty, no control characters, starting
 // with `where` (the file, or for a scene the folder of the scene and the files it references).
 inline void checkMessage(Outcome& o, const std::string& where) {
   if (o.accepted) return;
   const std::string w = printableMessage(where);
   if (o.error.empty()) o.violation = "empty error message";
-  else if (printableMessage(o.error) != o.error) o.violation = "error message has control characters or bad UTF-8: " + o.error;
+  else if (!printableLine(o.error)) o.violation = "error message has control characters or bad UTF-8: " + o.error;
   else if (o.error.compare(0, w.size(), w) != 0) o.violation = "error message does not start with '" + w + "': " + o.error;
   else if (o.error.size() > 4100) o.violation = "error message of " + std::to_string(o.error.size()) + " bytes: " + o.error.substr(0, 300);
 }
