@@ -369,6 +369,7 @@ int render(const Args& a) {
 
   std::unique_ptr<hf::Integrator> integrator = integrators.create("integrator", type, typeLoc, params);
   params.checkUnused("integrator '" + type + "'");
+  for (const std::string& w : integrator->warnings()) std::cerr << kProgram << ": warning: " << w << "\n";
 
   // Resolution and samples: the scene's settings unless overridden.
   if (a.width) scene->settings.width = *a.width;
