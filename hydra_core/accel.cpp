@@ -1,8 +1,34 @@
 #include "accel.h"
 
+#include <algorithm>
 #include <cstring>
 
+#include "ray_offset.h"
+
 namespace hf {
+
+namespace {
+
+// An intersection context that carries what the context filter (below) needs. The Embree
+// context must be the first member: the filter gets a pointer to it.
+struct FilterContext {
+  RTCIntersectContext ctx;
+  unsigned ignoreGeom = RTC_INVALID_GEOMETRY_ID, ignorePrim = RTC_INVALID_GEOMETRY_ID;
+  const char* invisible = nullptr;  // per geometry, for camera-visibility rays
+};
+
+void filterHits(const RTCFilterFunctionNArguments* args) {
+  const FilterContext* fc = reinterpret_cast<const FilterContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    unsigned g = RTCHitN_geomID(args->hit, args->N, i);
+    if ((g == fc->ignoreGeom && RTCHitN_primID(args->hit, args->N, i) == fc->ignorePrim) ||
+        (fc->invisible && fc->invisible[g]))
+      args->valid[i] = 0;
+  }
+}
+
+}  // namespace
 
 static void embreeError(void*, RTCError code, const char* str) {
   fail(std::string("Embree error ") + std::to_string(int(code)) + ": " + (str ? str : ""));
@@ -64,6 +90,18 @@ Accel::Accel(const Scene& scene) {
     geoms_.push_back(std::move(g));
   }
 
+  lightGeoms_.assign(scene.lights.size(), {});
+  geomInvisible_.assign(geoms_.size(), 0);
+  for (size_t gi = 0; gi < geoms_.size(); ++gi) {
+    const Geom& g = geoms_[gi];
+    if (g.light < 0) continue;
+    lightGeoms_[g.light].emplace_back(g.lightTriangleOffset, unsigned(gi));
+    if (!scene.lights[g.light]->visible()) geomInvisible_[gi] = 1, anyInvisible_ = true;
+  }
+  for (auto& v : lightGeoms_) std::sort(v.begin(), v.end());
+  // Shadow rays and camera-visibility rays pass a per-ray filter in their context.
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+
   for (size_t gi = 0; gi < geoms_.size(); ++gi) {
     Geom& g = geoms_[gi];
     RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -102,9 +140,13 @@ Accel::~Accel() {
   if (device_) rtcReleaseDevice(device_);
 }
 
-bool Accel::intersect(const Ray& ray, SurfaceHit& hit) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
+bool Accel::intersect(const Ray& ray, SurfaceHit& hit, bool cameraVisibility) const {
+  FilterContext fc;
+  rtcInitIntersectContext(&fc.ctx);
+  if (cameraVisibility && anyInvisible_) {
+    fc.invisible = geomInvisible_.data();
+    fc.ctx.filter = filterHits;
+  }
   RTCRayHit rh;
   rh.ray.org_x = ray.o.x;
   rh.ray.org_y = ray.o.y;
@@ -119,7 +161,7 @@ bool Accel::intersect(const Ray& ray, SurfaceHit& hit) const {
   rh.ray.time = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(scene_, &ctx, &rh);
+  rtcIntersect1(scene_, &fc.ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
 
   const Geom& g = geoms_[rh.hit.geomID];
@@ -128,6 +170,7 @@ bool Accel::intersect(const Ray& ray, SurfaceHit& hit) const {
   float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
   hit.t = rh.ray.tfar;
   hit.p = g.P[i0] * w + g.P[i1] * u + g.P[i2] * v;
+  hit.pError = barycentricError(g.P[i0], g.P[i1], g.P[i2], w, u, v);
   Vec3 ng = cross(g.P[i1] - g.P[i0], g.P[i2] - g.P[i0]);
   float ngl = length(ng);
   ng = ngl > 0 ? ng / ngl : Vec3(0, 0, 1);
@@ -157,9 +200,19 @@ bool Accel::intersect(const Ray& ray, SurfaceHit& hit) const {
   return true;
 }
 
-bool Accel::occluded(const Ray& ray) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
+bool Accel::occluded(const Ray& ray, int light, int lightTriangle) const {
+  FilterContext fc;
+  rtcInitIntersectContext(&fc.ctx);
+  if (light >= 0 && light < int(lightGeoms_.size()) && lightTriangle >= 0 && !lightGeoms_[light].empty()) {
+    const auto& v = lightGeoms_[light];
+    auto it = std::upper_bound(v.begin(), v.end(), std::make_pair(lightTriangle, ~0u));
+    if (it != v.begin()) {
+      --it;
+      fc.ignoreGeom = it->second;
+      fc.ignorePrim = unsigned(lightTriangle - it->first);
+      fc.ctx.filter = filterHits;
+    }
+  }
   RTCRay r;
   r.org_x = ray.o.x;
   r.org_y = ray.o.y;
@@ -172,7 +225,7 @@ bool Accel::occluded(const Ray& ray) const {
   r.mask = 0xFFFFFFFFu;
   r.flags = 0;
   r.time = 0;
-  rtcOccluded1(scene_, &ctx, &r);
+  rtcOccluded1(scene_, &fc.ctx, &r);
   return r.tfar < 0;  // Embree sets tfar = -inf on a hit
 }
 

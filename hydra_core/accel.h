@@ -17,6 +17,7 @@ namespace hf {
 struct SurfaceHit {
   float t = 0;
   Vec3 p, ng, ns;
+  Vec3 pError;  // absolute floating-point error bound of p (per component; hydra_core/ray_offset.h)
   Vec2 uv;
   Vec3 tangent;
   int material = -1;  // index into Scene::materials (-1: none = black)
@@ -32,8 +33,13 @@ class Accel {
   Accel(const Accel&) = delete;
   Accel& operator=(const Accel&) = delete;
 
-  bool intersect(const Ray& ray, SurfaceHit& hit) const;
-  bool occluded(const Ray& ray) const;
+  // Closest hit. cameraVisibility: the ray is a camera ray or continues a purely specular chain
+  // from the camera, so surfaces of lights with visible="0" are passed through.
+  bool intersect(const Ray& ray, SurfaceHit& hit, bool cameraVisibility = false) const;
+  // Whether anything blocks the ray in (tmin, tmax). A shadow ray towards a sample on an area
+  // light passes (light, lightTriangle): hits on that very triangle are ignored (by identity, not
+  // by distance), so the emitter never occludes its own sample.
+  bool occluded(const Ray& ray, int light = -1, int lightTriangle = -1) const;
   Vec3 boundsCenter() const { return center_; }
   float boundsRadius() const { return radius_; }
   size_t triangleCount() const { return triangles_; }
@@ -51,6 +57,11 @@ class Accel {
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   std::vector<Geom> geoms_;
+  // Per light: (first light triangle, Embree geometry id) of each geometry holding its triangles,
+  // sorted by the first triangle.
+  std::vector<std::vector<std::pair<int, unsigned>>> lightGeoms_;
+  std::vector<char> geomInvisible_;  // per geometry: belongs to a light with visible="0"
+  bool anyInvisible_ = false;
   Vec3 center_;
   float radius_ = 1;
   size_t triangles_ = 0;

@@ -19,6 +19,12 @@ struct LightSample {
   float weight = 0; // scalar emission factor (multiplier, falloff, IES, ...)
   Vec2 uv;          // where emission() is evaluated (textured sky)
   bool delta = false;
+  // Area lights: the sampled point on the emitter, its normal (the emitting side), the absolute
+  // floating-point error bound of the point (hydra_core/ray_offset.h) and the index of the
+  // triangle of triangles() it lies on; -1 for lights without a surface. The shadow ray ends just
+  // before the point and ignores that triangle: a light never occludes its own sample.
+  Vec3 p, n, pError;
+  int triangle = -1;
 };
 
 struct Triangle {

@@ -104,7 +104,7 @@ inline Vec3 Mat4::normal(const Vec3& n) const {
   Vec3 r0{m[5] * m[10] - m[6] * m[9], m[6] * m[8] - m[4] * m[10], m[4] * m[9] - m[5] * m[8]};
   Vec3 r1{m[2] * m[9] - m[1] * m[10], m[0] * m[10] - m[2] * m[8], m[1] * m[8] - m[0] * m[9]};
   Vec3 r2{m[1] * m[6] - m[2] * m[5], m[2] * m[4] - m[0] * m[6], m[0] * m[5] - m[1] * m[4]};
-  Vec3 out = r0 * n.x + r1 * n.y + r2 * n.z;
+  Vec3 out{dot(r0, n), dot(r1, n), dot(r2, n)};  // r0..r2 are the rows of the cofactor matrix
   if (det3() < 0) out = -out;
   return normalize(out);
 }

@@ -32,6 +32,7 @@
 
 #include "accel.h"
 #include "integrator.h"
+#include "ray_offset.h"
 #include "sampler.h"
 #include "scene.h"
 
@@ -67,10 +68,22 @@ struct PathTracerConfig {
   int rrStart = 3;
 };
 
-inline Vec3 offsetRayOrigin(const Vec3& p, const Vec3& ng, const Vec3& dir) {
-  float scale = std::max(1.0f, std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))));
-  float eps = 2e-4f * scale;
-  return dot(ng, dir) >= 0 ? p + ng * eps : p - ng * eps;
+// Shadow ray from a surface hit towards a light sample (robust at both ends, hydra_core/ray_offset.h).
+// An area light sample is a surface point: the segment ends just before it, at t = 1, and the
+// sampled triangle is ignored by Accel::occluded. Other finite lights (point, spot, IES) are no
+// geometry: the ray ends at their position. Directional and sky lights: unbounded.
+inline Ray shadowRay(const SurfaceHit& hit, const LightSample& ls) {
+  Ray r;
+  r.tmin = 0;
+  if (ls.triangle >= 0) {
+    Segment s = spawnRayTo(hit.p, hit.pError, hit.ng, ls.p, ls.pError, ls.n);
+    r.o = s.o, r.d = s.d, r.tmax = 1;
+  } else {
+    r.o = offsetRayOrigin(hit.p, hit.pError, hit.ng, ls.wi);
+    r.d = ls.wi;
+    r.tmax = std::isfinite(ls.dist) ? ls.dist : 1e30f;
+  }
+  return r;
 }
 
 template <class Rep>
@@ -149,13 +162,17 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
   int diffuseBounces = 0;
   const bool useNEE = cfg_.mode != PathMode::Naive && !lights_.empty();
   const bool useHits = cfg_.mode != PathMode::Shadow;
+  // A camera ray, or one continuing a purely specular chain from the camera (HydraCore2's "eye
+  // ray"): lights with visible="0" are not seen by it (their surfaces are passed through, an
+  // invisible sky is black). Every other ray sees them as usual.
+  bool eye = true;
 
   for (int bounce = 0;; ++bounce) {
     SurfaceHit hit;
     ++ctr.rays;
-    if (!accel_.intersect(ray, hit)) {
+    if (!accel_.intersect(ray, hit, eye)) {
       int env = lights_.environment();
-      if (env >= 0) {
+      if (env >= 0 && !(eye && !scene_.lights[env]->visible())) {
         const Light& light = *scene_.lights[env];
         Vec2 uv;
         float pdfL = 0;
@@ -204,13 +221,8 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
       LightSample ls;
       if (li >= 0 && pmf > 0 && scene_.lights[li]->sample(hit.p, ul, ls) && ls.pdf > 0 && ls.weight > 0) {
         if (rep_.bsdf(hit.material, mat, sc, wo, ls.wi, nullptr, path, f)) {
-          Ray sh;
-          sh.o = offsetRayOrigin(hit.p, hit.ng, ls.wi);
-          sh.d = ls.wi;
-          sh.tmin = 0;
-          sh.tmax = std::isfinite(ls.dist) ? ls.dist * (1 - 1e-3f) : 1e30f;
           ++ctr.rays;
-          if (!accel_.occluded(sh)) {
+          if (!accel_.occluded(shadowRay(hit, ls), li, ls.triangle)) {
             float lightPdf = pmf * ls.pdf;
             float mis = 1;
             if (!ls.delta && cfg_.mode == PathMode::MIS) mis = powerHeuristic(lightPdf, mat.pdf(sc, wo, ls.wi));
@@ -238,6 +250,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
     if (!rep_.bsdf(hit.material, mat, sc, wo, bs.wi, &bs, path, f)) break;
     rep_.mulScale(beta, f, 1.0f / bs.pdf, path);
     specularBounce = (bs.flags & kSpecular) != 0;
+    eye = eye && specularBounce;
     prevPdf = bs.pdf;
     prevP = hit.p;
     if (bs.flags & kDiffuse)
@@ -248,7 +261,7 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
       if (!(q > 0) || sampler.next1D() >= q) break;
       rep_.scale(beta, 1.0f / q, path);
     }
-    ray.o = offsetRayOrigin(hit.p, hit.ng, bs.wi);
+    ray.o = offsetRayOrigin(hit.p, hit.pError, hit.ng, bs.wi);
     ray.d = bs.wi;
     ray.tmin = 0;
     ray.tmax = 1e30f;

@@ -80,9 +80,9 @@ class AreaLight : public Light {
   const std::vector<Triangle>* triangles() const override { return &set_.triangles(); }
 
   bool sample(const Vec3& p, Vec2 u, LightSample& s) const override {
-    Vec3 q;
+    Vec3 q, qErr;
     Vec2 uv;
-    int i = set_.sample(u, q, uv);
+    int i = set_.sample(u, q, uv, &qErr);
     if (i < 0) return false;
     Vec3 d = q - p;
     float d2 = dot(d, d);
@@ -97,6 +97,10 @@ class AreaLight : public Light {
     s.weight = mult_;
     s.uv = uv;
     s.delta = false;
+    s.p = q;
+    s.n = set_.normal(i);
+    s.pError = qErr;
+    s.triangle = i;
     return std::isfinite(s.pdf);
   }
 

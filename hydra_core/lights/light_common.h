@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "../light.h"
+#include "../ray_offset.h"
 
 namespace hf::lights {
 
@@ -26,6 +28,13 @@ inline Emission readEmission(LightInput& in) {
   if (!(e.multiplier >= 0) || !std::isfinite(e.multiplier))
     fail(in.loc("intensity/multiplier"), "light multiplier must be a finite non-negative number");
   return e;
+}
+
+// A number for messages ("-30", "0.25").
+inline std::string number(float v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
 }
 
 // A numeric attribute of a light's child element (e.g. <size half_length="0.5"/>), strictly parsed.
@@ -64,7 +73,8 @@ class TriangleSet {
   const Vec3& normal(int i) const { return normals_[i]; }
 
   // Samples a point proportional to area; returns the triangle index (-1 if there is no area).
-  int sample(Vec2 u, Vec3& q, Vec2& uv) const {
+  // qErr: the absolute floating-point error bound of q.
+  int sample(Vec2 u, Vec3& q, Vec2& uv, Vec3* qErr = nullptr) const {
     if (!(area_ > 0)) return -1;
     double target = double(u.x) * cdf_.back();
     size_t i = std::upper_bound(cdf_.begin() + 1, cdf_.end(), target) - cdf_.begin() - 1;
@@ -76,6 +86,7 @@ class TriangleSet {
     float b0 = 1 - su, b1 = u.y * su;  // uniform barycentrics
     const Triangle& t = tris_[i];
     q = t.p0 * b0 + t.p1 * b1 + t.p2 * (1 - b0 - b1);
+    if (qErr) *qErr = barycentricError(t.p0, t.p1, t.p2, b0, b1, 1 - b0 - b1);
     uv = t.uv0 * b0 + t.uv1 * b1 + t.uv2 * (1 - b0 - b1);
     return int(i);
   }
