@@ -1,19 +1,22 @@
-// Image output and input through OpenImageIO. Writing is atomic: the file is written to
-// "<path>.tmp-<pid>" in the same folder and renamed over <path> only after a complete, successful
-// write; on any failure the temporary file is removed, <path> is left as it was, and hf::Error is
-// thrown ("path: what is wrong").
+// Image output and input through OpenImageIO. Writing is atomic (hydra_core/output_files.h): the
+// file is written to a temporary file in the same folder and renamed over <path> only after a
+// complete, successful write; on any failure the temporary file is removed, <path> is left as it
+// was, and hf::Error is thrown ("path: what is wrong").
 #include "image.h"
 
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
 #include <cctype>
+#include <cstdio>
+#include <memory>
 #include <cmath>
 #include <filesystem>
 #include <system_error>
 
 #include "color.h"
 #include "error.h"
+#include "output_files.h"
 
 namespace hf {
 
@@ -45,6 +48,12 @@ inline float finiteOr0(float v) { return std::isfinite(v) ? v : 0.0f; }
 }  // namespace
 
 void writeImage(const std::string& path, const Image& img, float gamma) {
+  OutputFiles out;
+  out.addImage(path, img, gamma);
+  out.commit();
+}
+
+void writeImageFile(const std::string& file, const std::string& path, const Image& img, float gamma) {
   if (img.width <= 0 || img.height <= 0 || img.channels <= 0)
     fail(path + ": cannot write an empty image (" + std::to_string(img.width) + "x" + std::to_string(img.height) + "x" +
          std::to_string(img.channels) + ")");
@@ -91,7 +100,7 @@ void writeImage(const std::string& path, const Image& img, float gamma) {
       }
   }
 
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  const std::string& tmp = file;
   auto cleanup = [&] {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
@@ -115,24 +124,92 @@ void writeImage(const std::string& path, const Image& img, float gamma) {
     cleanup();
     fail(path + ": cannot write image: " + err);
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    cleanup();
-    fail(path + ": cannot replace the file: " + ec.message());
+}
+
+std::string withStderrCaptured(const std::function<void()>& f) {
+  std::fflush(stderr);
+  FILE* tmp = std::tmpfile();
+  int saved = tmp ? ::dup(STDERR_FILENO) : -1;
+  if (saved < 0 || ::dup2(::fileno(tmp), STDERR_FILENO) < 0) {
+    if (saved >= 0) ::close(saved);
+    if (tmp) std::fclose(tmp);
+    f();  // no capture possible: run as is
+    return {};
   }
+  auto restore = [&] {
+    std::fflush(stderr);
+    ::dup2(saved, STDERR_FILENO);
+    ::close(saved);
+  };
+  try {
+    f();
+  } catch (...) {
+    restore();
+    std::fclose(tmp);
+    throw;
+  }
+  restore();
+  std::string text;
+  std::rewind(tmp);
+  char buf[512];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, tmp)) > 0) text.append(buf, n);
+  std::fclose(tmp);
+  return text;
+}
+
+std::string oneLineError(const std::string& text) {
+  std::vector<std::string> parts;
+  size_t b = 0;
+  while (b <= text.size()) {
+    size_t e = text.find('\n', b);
+    if (e == std::string::npos) e = text.size();
+    std::string line = text.substr(b, e - b);
+    line.erase(0, line.find_first_not_of(" \t\r"));
+    line.erase(line.find_last_not_of(" \t\r") + 1);
+    if (line.rfind("libpng error: ", 0) == 0) line = line.substr(14);
+    bool dup = line.empty();
+    for (const auto& p : parts) dup = dup || p == line || p.find(line) != std::string::npos;
+    if (!dup) parts.push_back(line);
+    b = e + 1;
+  }
+  std::string out;
+  for (const auto& p : parts) out += (out.empty() ? "" : "; ") + p;
+  return out;
+}
+
+void reportLibraryOutput(const std::string& path, const std::string& printed) {
+  std::string line = oneLineError(printed);
+  if (!line.empty()) std::fprintf(stderr, "hydra-fourier: warning: %s: %s\n", path.c_str(), line.c_str());
 }
 
 // Float pixels as stored. EXR (float/half) is returned as is, with channel names and string
 // attributes; integer formats (PNG, JPEG, ...) are decoded from sRGB to linear (alpha linear).
 Image readImage(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) fail(path + ": cannot open image (" + OIIO::geterror() + ")");
+  std::unique_ptr<OIIO::ImageInput> in;
+  Image img;
+  std::string what, detail;  // what went wrong, the library's words
+  std::string printed = withStderrCaptured([&] {
+    in = OIIO::ImageInput::open(path);
+    if (!in) {
+      what = "cannot open image", detail = OIIO::geterror();
+      return;
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    img = Image(spec.width, spec.height, spec.nchannels);
+    if (img.width <= 0 || img.height <= 0 || img.channels <= 0) {
+      what = "image has no pixels";
+      return;
+    }
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.data.data()))
+      what = "cannot read image", detail = in->geterror();
+  });
+  if (!what.empty()) {
+    const std::string d = oneLineError(detail + "\n" + printed);
+    fail(path + ": " + what + (d.empty() ? std::string() : " (" + d + ")"));
+  }
+  reportLibraryOutput(path, printed);
   const OIIO::ImageSpec& spec = in->spec();
-  Image img(spec.width, spec.height, spec.nchannels);
-  if (img.width <= 0 || img.height <= 0 || img.channels <= 0) fail(path + ": image has no pixels");
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.data.data()))
-    fail(path + ": cannot read image (" + in->geterror() + ")");
   img.channelNames = spec.channelnames;
   for (const auto& a : spec.extra_attribs)
     if (a.type() == OIIO::TypeDesc::STRING) img.attributes.emplace_back(a.name().string(), a.get_string());

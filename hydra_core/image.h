@@ -1,6 +1,8 @@
-// Float images and output. Writing is atomic: the image goes to "<path>.tmp-<pid>" and is renamed
-// over <path> only after a complete, successful write (a failed render never damages a good file).
+// Float images and output. Writing is atomic: the image goes to a temporary file next to <path> and
+// is renamed over it only after a complete, successful write (a failed render never damages a good
+// file; hydra_core/output_files.h).
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,7 +23,20 @@ struct Image {
 
 // By extension: .exr (linear float, all channels, names/attributes kept), .png/.jpg/.bmp
 // (first 3 channels, sRGB-encoded or gamma 'gamma' if > 0, clamped to [0,1], 8 bit).
+// Atomic (one file of hydra_core/output_files.h; write several files together with OutputFiles).
 void writeImage(const std::string& path, const Image& img, float gamma = 0);
+// The same written directly to `file` (not atomically), in the format of `path`'s extension,
+// errors named after `path`: what OutputFiles uses for its temporary files.
+void writeImageFile(const std::string& file, const std::string& path, const Image& img, float gamma = 0);
 Image readImage(const std::string& path);  // float, linear as stored (EXR), decoded (PNG: sRGB -> linear)
+
+// Image libraries (libpng through OpenImageIO) print some of their errors straight to stderr.
+// Runs `f` with the process's stderr captured and returns what was printed, so that a reader can
+// fold it into its one "path: what is wrong" message (single-threaded callers: the loaders).
+std::string withStderrCaptured(const std::function<void()>& f);
+// An image library's (possibly multi-line, repetitive) error text as one line: "a; b".
+std::string oneLineError(const std::string& text);
+// After a successful read: anything the library printed becomes one warning line naming the file.
+void reportLibraryOutput(const std::string& path, const std::string& printed);
 
 }  // namespace hf

@@ -40,9 +40,10 @@ class Integrator {
   virtual RenderStats render(const Scene& scene, const RenderOptions& opt) = 0;
   // Final image: linear sRGB (D65), 3 channels, camera exposure applied.
   virtual Image image() const = 0;
-  // Writes integrator-specific extra outputs next to outPath (e.g. "<stem>.coeffs.exr"); returns
-  // the paths written.
-  virtual std::vector<std::string> writeExtraOutputs(const std::string& outPath) const { return {}; }
+  // Integrator-specific extra outputs next to outPath (e.g. "<stem>.coeffs.exr"): the path and the
+  // image of each. The CLI writes them together with the main image, all or none
+  // (hydra_core/output_files.h).
+  virtual std::vector<std::pair<std::string, Image>> extraOutputs(const std::string& outPath) const { return {}; }
   // One line for the log ("spectral: 4 wavelengths, hero rotation, mispt").
   virtual std::string describe() const { return typeName(); }
 };

@@ -2,9 +2,12 @@
 // .image4ub / OpenImageIO loaders. See texture.h.
 #include "texture.h"
 
+#include "image.h"
+
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
+#include <memory>
 #include <cstring>
 #include <fstream>
 
@@ -74,16 +77,34 @@ std::shared_ptr<Texture> loadImage4ub(const std::string& path, float gamma, cons
 // float/half data is linear and kept as is. 1 channel = grey, 2 = grey + alpha, 3 = RGB, 4+ = RGBA.
 std::shared_ptr<Texture> loadImageOIIO(const std::string& path, float gamma, const SourceLoc& loc) {
   checkGamma(gamma, path, loc);
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) fail(loc, path + ": cannot open image (" + OIIO::geterror() + ")");
-  const OIIO::ImageSpec& spec = in->spec();
-  const int w = spec.width, h = spec.height, nc = spec.nchannels;
-  if (w <= 0 || h <= 0 || nc <= 0) fail(loc, path + ": image has no pixels");
-  const bool isFloat = spec.format.is_floating_point();
-  std::vector<float> px(size_t(w) * h * nc);
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, px.data()))
-    fail(loc, path + ": cannot read image (" + in->geterror() + ")");
-  in->close();
+  std::unique_ptr<OIIO::ImageInput> in;
+  std::vector<float> px;
+  int w = 0, h = 0, nc = 0;
+  bool isFloat = false;
+  std::string what, detail;  // what went wrong, the library's words (libpng also prints to stderr)
+  std::string printed = withStderrCaptured([&] {
+    in = OIIO::ImageInput::open(path);
+    if (!in) {
+      what = "cannot open image", detail = OIIO::geterror();
+      return;
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    w = spec.width, h = spec.height, nc = spec.nchannels;
+    if (w <= 0 || h <= 0 || nc <= 0) {
+      what = "image has no pixels";
+      return;
+    }
+    isFloat = spec.format.is_floating_point();
+    px.resize(size_t(w) * h * nc);
+    if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, px.data()))
+      what = "cannot read image", detail = in->geterror();
+    in->close();
+  });
+  if (!what.empty()) {
+    const std::string d = oneLineError(detail + "\n" + printed);
+    fail(loc, path + ": " + what + (d.empty() ? std::string() : " (" + d + ")"));
+  }
+  reportLibraryOutput(path, printed);
   auto dec = [&](float v) {
     if (!std::isfinite(v)) return 0.0f;
     if (isFloat || gamma == 1.0f) return v;

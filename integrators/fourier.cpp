@@ -64,11 +64,9 @@ class FourierIntegrator : public PathIntegratorBase {
 
   Image image() const override { return setup_.coefficientBuffer ? final_ : rgbFilm_.image(exposure_); }
 
-  std::vector<std::string> writeExtraOutputs(const std::string& outPath) const override {
+  std::vector<std::pair<std::string, Image>> extraOutputs(const std::string& outPath) const override {
     if (!setup_.writeCoefficients) return {};
-    if (!setup_.coefficientBuffer)
-      fail(setup_.loc, "write_coefficients needs framebuffer=coefficients");
-    return writeCoefficientOutputs(coeffFilm_, outPath, exposure_);
+    return coefficientOutputs(coeffFilm_, outPath, exposure_);
   }
 
  private:

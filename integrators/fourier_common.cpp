@@ -37,6 +37,7 @@ FourierSetup::FourierSetup(const ParamSet& p) {
   coefficientBuffer = p.getEnum("framebuffer", {"coefficients", "rgb"}, "coefficients") == "coefficients";
   writeCoefficients = p.getBool("write_coefficients", false);
   loc = p.where("write_coefficients");
+  if (writeCoefficients && !coefficientBuffer) fail(loc, "write_coefficients needs framebuffer=coefficients");
 }
 
 namespace {
@@ -182,8 +183,8 @@ static std::string stemOf(const std::string& outPath) {
   return (p.parent_path() / p.stem()).string();
 }
 
-std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& fb, const std::string& outPath,
-                                                 float exposure) {
+std::vector<std::pair<std::string, Image>> coefficientOutputs(const fourier::CoeffFramebuffer& fb,
+                                                             const std::string& outPath, float exposure) {
   const int n = fb.size();
   Image ci(fb.width(), fb.height(), n);
   for (int k = 0; k < n; ++k) ci.channelNames.push_back("c" + std::to_string(k));
@@ -208,9 +209,7 @@ std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer
     }
   std::string stem = stemOf(outPath);
   std::string cpath = stem + ".coeffs.exr", spath = stem + ".spectral.exr";
-  writeImage(cpath, ci);
-  writeImage(spath, si);
-  return {cpath, spath};
+  return {{cpath, std::move(ci)}, {spath, std::move(si)}};
 }
 
 fourier::CoeffFramebuffer readCoefficientImage(const std::string& path) {

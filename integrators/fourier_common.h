@@ -40,10 +40,11 @@ struct FourierSetup {
   Image framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourier::ColorMethod m, float exposure) const;
 };
 
-// Writes <stem>.coeffs.exr (channels c0..cM, convention in the header) and <stem>.spectral.exr
-// (bands S0.<λ>nm every 5 nm, series reconstruction); returns the paths.
-std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& fb, const std::string& outPath,
-                                                 float exposure);
+// <stem>.coeffs.exr (channels c0..cM, convention in the header) and <stem>.spectral.exr (bands
+// S0.<λ>nm every 5 nm, series reconstruction): path and image of each (the CLI writes them
+// together with the main image).
+std::vector<std::pair<std::string, Image>> coefficientOutputs(const fourier::CoeffFramebuffer& fb,
+                                                             const std::string& outPath, float exposure);
 // Reads a coefficient EXR written above back into a framebuffer (weights 1).
 fourier::CoeffFramebuffer readCoefficientImage(const std::string& path);
 

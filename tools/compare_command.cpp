@@ -2,9 +2,11 @@
 // Colour difference of two renders (metrics defined in hydra_core/image_metrics.h and
 // docs/COLOR.md). Exit code 0 on success, 1 on an error (unreadable file, size mismatch, ...),
 // 2 on a usage error.
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "hydra_core/error.h"
@@ -84,6 +86,12 @@ class CompareCommand : public Command {
       }
     }
     if (b.empty()) return usage("two images are needed");
+    if (!heatmap.empty()) {
+      std::string ext = std::filesystem::path(heatmap).extension().string();
+      for (char& c : ext) c = char(std::tolower((unsigned char)c));
+      if (ext != ".png" && ext != ".exr" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp")
+        return usage("--heatmap '" + heatmap + "': unknown image format '" + ext + "'; use .png, .exr, .jpg or .bmp");
+    }
     try {
       Image ia = readImage(a), ib = readImage(b);
       CompareResult r;

@@ -1,7 +1,10 @@
 // hydra-fourier convert IN.coeffs.exr OUT.{exr,png} [--color series|lut|zeroth|mese] [-gamma 2.2]
 // Turns a coefficient image (written by the fourier integrator with write_coefficients=true) into
 // colour by any of the conversion methods, so one render serves every method.
+#include <cctype>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <cstring>
 #include <string>
 
@@ -20,38 +23,54 @@ struct ConvertCommand : Command {
       std::string a = argv[i];
       if (a == "--color" && i + 1 < argc) {
         color = argv[++i];
-      } else if (a == "-gamma" && i + 1 < argc) {
+      } else if ((a == "-gamma" || a == "--gamma") && i + 1 < argc) {
         std::string g = argv[++i];
-        gamma = g == "srgb" ? 0.0f : std::stof(g);
+        char* end = nullptr;
+        gamma = g == "srgb" ? 0.0f : std::strtof(g.c_str(), &end);
+        if (g != "srgb" && (end == g.c_str() || *end != '\0' || !(gamma > 0) || !std::isfinite(gamma)))
+          return usage(a + " expects 'srgb' or a positive number (e.g. 2.2), got '" + g + "'");
       } else if (a == "--help" || a == "-h") {
-        std::puts("usage: hydra-fourier convert IN.coeffs.exr OUT.{exr,png} [--color series|lut|zeroth|mese] [-gamma 2.2|srgb]");
+        std::fputs(kUsage, stdout);
         return 0;
+      } else if (!a.empty() && a[0] == '-') {
+        return usage("unknown or incomplete option '" + a + "'");
       } else if (in.empty()) {
         in = a;
       } else if (out.empty()) {
         out = a;
       } else {
-        std::fprintf(stderr, "hydra-fourier convert: unexpected argument '%s'\n", a.c_str());
-        return 2;
+        return usage("unexpected argument '" + a + "'");
       }
     }
-    if (in.empty() || out.empty()) {
-      std::fprintf(stderr, "usage: hydra-fourier convert IN.coeffs.exr OUT.{exr,png} [--color METHOD]\n");
-      return 2;
+    if (in.empty() || out.empty()) return usage("needs an input and an output file");
+    if (color != "series" && color != "lut" && color != "zeroth" && color != "mese")
+      return usage("unknown --color '" + color + "'; valid choices are: series, lut, zeroth, mese");
+    std::string ext = std::filesystem::path(out).extension().string();
+    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    if (ext != ".exr" && ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp")
+      return usage("output '" + out + "': unknown image format '" + ext + "'; use .exr, .png, .jpg or .bmp");
+    try {
+      fourier::CoeffFramebuffer fb = readCoefficientImage(in);
+      ParamSet none;
+      FourierSetup setup(none);
+      Image img = setup.framebufferToRGB(fb, parseColorMethod(color), 1.0f);
+      writeImage(out, img, gamma);
+      std::printf("%s: %dx%d, M+1 = %d, colour by %s -> %s\n", in.c_str(), fb.width(), fb.height(), fb.size(),
+                  color.c_str(), out.c_str());
+    } catch (const Error& e) {
+      std::fprintf(stderr, "hydra-fourier convert: %s\n", e.what());
+      return 1;
     }
-    if (color != "series" && color != "lut" && color != "zeroth" && color != "mese") {
-      std::fprintf(stderr, "hydra-fourier convert: unknown --color '%s'; valid choices are: series, lut, zeroth, mese\n",
-                   color.c_str());
-      return 2;
-    }
-    fourier::CoeffFramebuffer fb = readCoefficientImage(in);
-    ParamSet none;
-    FourierSetup setup(none);
-    Image img = setup.framebufferToRGB(fb, parseColorMethod(color), 1.0f);
-    writeImage(out, img, gamma);
-    std::printf("%s: %dx%d, M+1 = %d, colour by %s -> %s\n", in.c_str(), fb.width(), fb.height(), fb.size(),
-                color.c_str(), out.c_str());
     return 0;
+  }
+
+ private:
+  static constexpr const char* kUsage =
+      "usage: hydra-fourier convert IN.coeffs.exr OUT.{exr,png,jpg,bmp} [--color series|lut|zeroth|mese]\n"
+      "                             [-gamma 2.2|srgb]\n";
+  static int usage(const std::string& msg) {
+    std::fprintf(stderr, "hydra-fourier convert: %s\n%s", msg.c_str(), kUsage);
+    return 2;
   }
 };
 

@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -37,6 +38,7 @@
 #include "hydra_core/spectral_texture.h"
 #include "hydra_core/image.h"
 #include "hydra_core/integrator.h"
+#include "hydra_core/output_files.h"
 #include "hydra_core/light.h"
 #include "hydra_core/material.h"
 #include "hydra_core/scene.h"
@@ -62,6 +64,11 @@ struct Args {
   std::vector<std::pair<std::string, std::string>> defines;  // -D k=v, in order
   bool spectral = false, quiet = false, help = false, listPlugins = false;
   float gamma = 0;  // 0 = sRGB curve for 8-bit outputs
+  std::map<std::string, std::string> spelled;  // option name -> as typed ("--channels"), for messages
+  std::string flag(const std::string& name) const {
+    auto it = spelled.find(name);
+    return it == spelled.end() ? "-" + name : it->second;
+  }
 };
 
 long long parseInteger(const std::string& flag, const std::string& v, long long lo, long long hi) {
@@ -107,8 +114,10 @@ Args parseArgs(int argc, char** argv) {
       name = name.substr(0, eq);
       hasInline = true;
     }
-    auto val = [&]() { return hasInline ? inlineValue : value(arg); };
-    const std::string flag = "-" + name;
+    // Messages name the option as it was typed (-spp, --spp or --spp=...).
+    const std::string flag = hasInline ? arg.substr(0, arg.find('=')) : arg;
+    auto val = [&]() { return hasInline ? inlineValue : value(flag); };
+    a.spelled[name] = flag;
     if (name == "in") a.in = val();
     else if (name == "out") a.out = val();
     else if (name == "scn_dir") a.scnDir = val();
@@ -128,7 +137,7 @@ Args parseArgs(int argc, char** argv) {
         char* end = nullptr;
         float x = std::strtof(g.c_str(), &end);
         if (g.empty() || *end != '\0' || !(x > 0.0f) || !std::isfinite(x))
-          throw UsageError("option -gamma expects 'srgb' or a positive number (e.g. 2.2), got '" + g + "'");
+          throw UsageError("option " + flag + " expects 'srgb' or a positive number (e.g. 2.2), got '" + g + "'");
         a.gamma = x;
       }
     } else if (hasInline) {
@@ -332,11 +341,11 @@ int render(const Args& a) {
   checkOutputPath(out);
   const int channels = a.channels.value_or(3);
   if (channels != 1 && channels != 3 && channels != 4)
-    throw UsageError("-channels " + std::to_string(channels) +
+    throw UsageError(a.flag("channels") + " " + std::to_string(channels) +
                      ": only 1 (luminance), 3 (RGB) and 4 (RGBA) are supported (HydraCore3's multi-spectral "
                      "channel output is not)");
   if (a.camId && *a.camId != 0)
-    throw UsageError("-cam_id " + std::to_string(*a.camId) + ": only camera 0 is supported (the scene's first camera)");
+    throw UsageError(a.flag("cam_id") + " " + std::to_string(*a.camId) + ": only camera 0 is supported (the scene's first camera)");
 
   // Integrator selection from the command line, checked before loading the scene.
   const hf::SourceLoc cmdline{"command line", 0};
@@ -376,8 +385,8 @@ int render(const Args& a) {
     type = newType;
     typeLoc = cmdline;
   };
-  if (integratorIsType) replaceType(a.integrator, "-integrator");
-  else if (a.spectral && type == "rgb") replaceType("spectral", "--spectral");
+  if (integratorIsType) replaceType(a.integrator, a.flag("integrator"));
+  else if (a.spectral && type == "rgb") replaceType("spectral", a.flag("spectral"));
   if (integratorIsMode) params.set("mode", a.integrator, cmdline);
   for (const auto& [k, v] : a.defines) params.set(k, v, cmdline);
 
@@ -426,12 +435,18 @@ int render(const Args& a) {
   img.attributes.emplace_back("hydra_fourier:integrator", integrator->describe());
   img.attributes.emplace_back("hydra_fourier:scene", scenePath);
   img.attributes.emplace_back("hydra_fourier:spp", std::to_string(opt.spp));
-  hf::writeImage(out, img, a.gamma);
-  std::vector<std::string> extra = integrator->writeExtraOutputs(out);
+  // Every output of the render is committed together, or none (hydra_core/output_files.h).
+  hf::OutputFiles files;
+  files.addImage(out, img, a.gamma);
+  for (const auto& [path, extraImage] : integrator->extraOutputs(out)) files.addImage(path, extraImage);
+  std::vector<std::string> written = files.commit();
 
   if (!a.quiet) {
-    std::error_code ec;
-    fs::path absOut = fs::absolute(out, ec);
+    auto absolute = [](const std::string& p) {
+      std::error_code ec;
+      fs::path q = fs::absolute(p, ec);
+      return (ec ? fs::path(p) : q.lexically_normal()).string();
+    };
     std::printf("scene        %s (%d x %d, %d spp)\n", scenePath.c_str(), opt.width, opt.height, opt.spp);
     std::printf("integrator   %s\n", integrator->describe().c_str());
     std::printf("time         %.2f s render, %.2f s prepare, %.2f s load\n", st.seconds, st.prepareSeconds,
@@ -442,8 +457,8 @@ int render(const Args& a) {
     std::printf("rays/s       %srays/s (%llu rays)\n", humanCount(double(st.rays) / secs).c_str(),
                 (unsigned long long)st.rays);
     std::printf("peak memory  %.1f MiB\n", peakMemoryMiB());
-    std::printf("output       %s\n", (ec ? fs::path(out) : absOut).string().c_str());
-    for (const auto& e : extra) std::printf("extra output %s\n", e.c_str());
+    std::printf("output       %s\n", absolute(written[0]).c_str());
+    for (size_t i = 1; i < written.size(); ++i) std::printf("extra output %s\n", absolute(written[i]).c_str());
     std::fflush(stdout);
   }
   return 0;

@@ -13,6 +13,7 @@
 //     Memory of the texture as a 1 nm volume (W×H×471 floats), as its band stack (W×H×B) and as
 //     M+1 coefficients (W×H×(M+1)) for each count, with the colour error of the coefficient form
 //     against the band stack (CIE76 ΔE under D65, mean and max over texels) — a markdown table.
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,11 +24,10 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imageio.h>
-
 #include "hydra_core/color.h"
 #include "hydra_core/error.h"
 #include "hydra_core/integrator.h"
+#include "hydra_core/output_files.h"
 #include "hydra_core/scene.h"
 #include "hydra_core/spectral_texture.h"
 #include "hydra_core/vsgf.h"
@@ -52,24 +52,30 @@ std::string lambdaName(double l) {
   return b;
 }
 
-bool writeExr(const std::string& path, int w, int h, const std::vector<std::string>& names, const std::vector<float>& px,
-              std::string& err) {
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) {
-    err = OIIO::geterror();
-    return false;
-  }
-  OIIO::ImageSpec spec(w, h, int(names.size()), OIIO::TypeDesc::FLOAT);
-  spec.channelnames = names;
-  spec.alpha_channel = -1;
-  spec.attribute("compression", "zip");
-  if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, px.data())) {
-    err = out->geterror();
-    return false;
-  }
-  out->close();
+// Strict "AxB" (two positive integers).
+bool parseDims(const std::string& v, int& a, int& b) {
+  char* end = nullptr;
+  long x = std::strtol(v.c_str(), &end, 10);
+  if (end == v.c_str() || *end != 'x') return false;
+  const char* s2 = end + 1;
+  long y = std::strtol(s2, &end, 10);
+  if (end == s2 || *end != '\0' || x <= 0 || y <= 0 || x > (1 << 16) || y > (1 << 16)) return false;
+  a = int(x), b = int(y);
   return true;
 }
+bool parseNumber(const std::string& v, double& out) {
+  char* end = nullptr;
+  out = std::strtod(v.c_str(), &end);
+  return end != v.c_str() && *end == '\0' && std::isfinite(out);
+}
+
+const char* kMakeUsage =
+    "usage: hydra-fourier make-spectral-texture CSV --out FILE.exr [--size WxH] [--grid COLSxROWS]\n"
+    "                     [--range LO HI] [--bands-dir DIR] [--plane-mesh FILE.vsgf]\n"
+    "  CSV: a header line, then rows 'lambda_nm,v1,...,vN' with exactly COLS x ROWS patch columns\n"
+    "  (default grid 6x4, size 256x192, range 380 780 nm). Writes a multispectral OpenEXR (one channel\n"
+    "  S0.<lambda>nm per CSV wavelength in the range); --bands-dir also one EXR per band; --plane-mesh a\n"
+    "  unit quad (.vsgf). All files are written together or not at all.\n";
 
 class MakeSpectralTextureCommand : public Command {
  public:
@@ -79,19 +85,66 @@ class MakeSpectralTextureCommand : public Command {
     double lo = 380, hi = 780;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--out") out = next();
-      else if (a == "--size") { if (std::sscanf(next().c_str(), "%dx%d", &W, &H) != 2) return usage(); }
-      else if (a == "--grid") { if (std::sscanf(next().c_str(), "%dx%d", &cols, &rows) != 2) return usage(); }
-      else if (a == "--range") { lo = std::atof(next().c_str()); hi = std::atof(next().c_str()); }
-      else if (a == "--bands-dir") bandsDir = next();
-      else if (a == "--plane-mesh") planeMesh = next();
-      else if (!a.empty() && a[0] != '-' && csv.empty()) csv = a;
-      else return usage();
+      auto has = [&](int n) { return i + n < argc; };
+      if (a == "-h" || a == "--help") {
+        std::fputs(kMakeUsage, stdout);
+        return 0;
+      } else if (a == "--out" && has(1)) {
+        out = argv[++i];
+      } else if (a == "--size" && has(1)) {
+        if (!parseDims(argv[++i], W, H)) return usage("--size expects WxH with positive integers, got '" + std::string(argv[i]) + "'");
+      } else if (a == "--grid" && has(1)) {
+        if (!parseDims(argv[++i], cols, rows))
+          return usage("--grid expects COLSxROWS with positive integers, got '" + std::string(argv[i]) + "'");
+      } else if (a == "--range" && has(2)) {
+        if (!parseNumber(argv[i + 1], lo) || !parseNumber(argv[i + 2], hi))
+          return usage("--range expects two numbers (nm), got '" + std::string(argv[i + 1]) + " " + argv[i + 2] + "'");
+        i += 2;
+        if (!(lo < hi)) return usage("--range LO HI needs LO < HI, got " + num(lo) + " " + num(hi));
+      } else if (a == "--bands-dir" && has(1)) {
+        bandsDir = argv[++i];
+      } else if (a == "--plane-mesh" && has(1)) {
+        planeMesh = argv[++i];
+      } else if (!a.empty() && a[0] == '-') {
+        return usage("unknown or incomplete option '" + a + "'");
+      } else if (csv.empty()) {
+        csv = a;
+      } else {
+        return usage("unexpected argument '" + a + "'");
+      }
     }
+    if (csv.empty() != out.empty()) return usage(csv.empty() ? "missing the CSV file" : "missing --out FILE.exr");
+    if (csv.empty() && planeMesh.empty()) return usage("nothing to do");
+    if (!out.empty()) {
+      std::string ext = std::filesystem::path(out).extension().string();
+      for (char& c : ext) c = char(std::tolower((unsigned char)c));
+      if (ext != ".exr")
+        return usage("--out must be an OpenEXR file (.exr): a spectral texture has one channel per band, got '" + out + "'");
+    }
+    try {
+      return make(csv, out, W, H, cols, rows, lo, hi, bandsDir, planeMesh);
+    } catch (const Error& e) {
+      std::fprintf(stderr, "hydra-fourier make-spectral-texture: %s\n", e.what());
+      return 1;
+    }
+  }
+
+ private:
+  static std::string num(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+  }
+  static int usage(const std::string& msg) {
+    std::fprintf(stderr, "hydra-fourier make-spectral-texture: %s\n%s", msg.c_str(), kMakeUsage);
+    return 2;
+  }
+
+  int make(const std::string& csv, const std::string& out, int W, int H, int cols, int rows, double lo, double hi,
+           const std::string& bandsDir, const std::string& planeMesh) {
+    // Every file is written to a temporary first and committed at the end, all or none.
+    OutputFiles files;
+    std::vector<std::string> report;
     if (!planeMesh.empty()) {
       Mesh m;
       m.positions = {{-1, 0, -1}, {1, 0, -1}, {1, 0, 1}, {-1, 0, 1}};
@@ -100,75 +153,87 @@ class MakeSpectralTextureCommand : public Command {
       // clockwise seen from +y (HydraCore3's winding)
       m.indices = {0, 1, 2, 0, 2, 3};
       m.materialIds = {0, 0};
-      std::ofstream o(planeMesh, std::ios::binary);
-      const std::string b = writeVsgf(m);
-      o.write(b.data(), std::streamsize(b.size()));
-      if (!o) fail(planeMesh + ": cannot write");
-      std::printf("wrote %s\n", planeMesh.c_str());
+      files.addBytes(planeMesh, writeVsgf(m));
+      report.push_back("wrote " + planeMesh);
     }
-    if (csv.empty() || out.empty()) return planeMesh.empty() ? usage() : 0;
-    if (W <= 0 || H <= 0 || cols <= 0 || rows <= 0) return usage();
-    // CSV: header, then λ,v1,v2,...
-    std::ifstream in(csv);
-    if (!in) fail(csv + ": cannot open");
-    std::string line;
-    std::getline(in, line);
-    std::vector<double> lam;
-    std::vector<std::vector<double>> patch;  // [patch][band]
-    int lineNo = 1;
-    while (std::getline(in, line)) {
-      ++lineNo;
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      std::stringstream ss(line);
-      std::string cell;
-      std::vector<double> v;
-      while (std::getline(ss, cell, ',')) {
-        char* end = nullptr;
-        double d = std::strtod(cell.c_str(), &end);
-        if (end == cell.c_str() || !std::isfinite(d)) fail(SourceLoc{csv, lineNo}, "not a number: '" + cell + "'");
-        v.push_back(d);
+    bool createdBandsDir = false;
+    if (!csv.empty()) {
+      // CSV: header, then λ,v1,v2,...
+      std::ifstream in(csv);
+      if (!in) fail(csv + ": cannot open");
+      std::string line;
+      std::getline(in, line);
+      std::vector<double> lam;
+      std::vector<std::vector<double>> patch(size_t(cols) * rows);  // [patch][band]
+      int lineNo = 1;
+      while (std::getline(in, line)) {
+        ++lineNo;
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        std::stringstream ss(line);
+        std::string cell;
+        std::vector<double> v;
+        while (std::getline(ss, cell, ',')) {
+          char* end = nullptr;
+          double d = std::strtod(cell.c_str(), &end);
+          while (end && (*end == ' ' || *end == '\t' || *end == '\r')) ++end;
+          if (end == cell.c_str() || *end != '\0' || !std::isfinite(d))
+            fail(SourceLoc{csv, lineNo}, "not a number: '" + cell + "'");
+          v.push_back(d);
+        }
+        if (v.size() != size_t(cols) * rows + 1)
+          fail(SourceLoc{csv, lineNo}, "--grid " + std::to_string(cols) + "x" + std::to_string(rows) + " needs exactly " +
+                                           std::to_string(cols * rows) + " patch columns, the row has " +
+                                           std::to_string(v.size() - 1));
+        if (v[0] < lo - 1e-9 || v[0] > hi + 1e-9) continue;
+        lam.push_back(v[0]);
+        for (int p = 0; p < cols * rows; ++p) patch[p].push_back(v[1 + p]);
       }
-      if (v.size() < size_t(cols * rows) + 1)
-        fail(SourceLoc{csv, lineNo}, "needs " + std::to_string(cols * rows) + " patch columns, has " + std::to_string(v.size() - 1));
-      if (v[0] < lo - 1e-9 || v[0] > hi + 1e-9) continue;
-      lam.push_back(v[0]);
-      patch.resize(size_t(cols * rows));
-      for (int p = 0; p < cols * rows; ++p) patch[p].push_back(v[1 + p]);
+      if (lam.empty()) fail(csv + ": no wavelengths inside the range " + num(lo) + ".." + num(hi) + " nm");
+      const size_t B = lam.size();
+      Image tex(W, H, int(B));
+      for (double l : lam) tex.channelNames.push_back("S0." + lambdaName(l));
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+          const int p = (y * rows / H) * cols + (x * cols / W);
+          for (size_t b = 0; b < B; ++b) tex.data[(size_t(y) * W + x) * B + b] = float(patch[p][b]);
+        }
+      files.addImage(out, tex);
+      char b[256];
+      std::snprintf(b, sizeof b, ": %dx%d, %zu bands %g..%g nm, %d patches", W, H, B, lam.front(), lam.back(), cols * rows);
+      report.push_back("wrote " + out + b);
+      if (!bandsDir.empty()) {
+        std::error_code ec;
+        if (!std::filesystem::is_directory(bandsDir, ec)) {
+          std::filesystem::create_directories(bandsDir, ec);
+          if (ec) fail(bandsDir + ": cannot create the folder: " + ec.message());
+          createdBandsDir = true;
+        }
+        try {
+          Image one(W, H, 1);
+          one.channelNames = {"Y"};
+          for (size_t b2 = 0; b2 < B; ++b2) {
+            for (size_t i = 0; i < one.data.size(); ++i) one.data[i] = tex.data[i * B + b2];
+            files.addImage((std::filesystem::path(bandsDir) / ("band_" + lambdaName(lam[b2]) + ".exr")).string(), one);
+          }
+          files.commit();
+        } catch (const Error&) {
+          files.discard();
+          if (createdBandsDir) std::filesystem::remove(bandsDir, ec);  // the folder made here, still empty
+          throw;
+        }
+        report.push_back("wrote " + std::to_string(B) + " band images to " + bandsDir);
+      }
     }
-    if (lam.empty()) fail(csv + ": no wavelengths inside the range");
-    const size_t B = lam.size();
-    std::vector<std::string> names;
-    for (double l : lam) names.push_back("S0." + lambdaName(l));
-    std::vector<float> px(size_t(W) * H * B);
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x) {
-        const int p = (y * rows / H) * cols + (x * cols / W);
-        for (size_t b = 0; b < B; ++b) px[(size_t(y) * W + x) * B + b] = float(patch[p][b]);
-      }
-    std::string err;
-    if (!writeExr(out, W, H, names, px, err)) fail(out + ": cannot write EXR (" + err + ")");
-    std::printf("wrote %s: %dx%d, %zu bands %g..%g nm, %d patches\n", out.c_str(), W, H, B, lam.front(), lam.back(), cols * rows);
-    if (!bandsDir.empty()) {
-      std::filesystem::create_directories(bandsDir);
-      std::vector<float> one(size_t(W) * H);
-      for (size_t b = 0; b < B; ++b) {
-        for (size_t i = 0; i < one.size(); ++i) one[i] = px[i * B + b];
-        const std::string f = (std::filesystem::path(bandsDir) / ("band_" + lambdaName(lam[b]) + ".exr")).string();
-        if (!writeExr(f, W, H, {"Y"}, one, err)) fail(f + ": cannot write EXR (" + err + ")");
-      }
-      std::printf("wrote %zu band images to %s\n", B, bandsDir.c_str());
-    }
+    files.commit();
+    for (const auto& r : report) std::printf("%s\n", r.c_str());
     return 0;
   }
-
- private:
-  static int usage() {
-    std::fprintf(stderr,
-                 "usage: hydra-fourier make-spectral-texture CSV --out FILE.exr [--size WxH] [--grid COLSxROWS]\n"
-                 "                     [--range LO HI] [--bands-dir DIR] [--plane-mesh FILE.vsgf]\n");
-    return 2;
-  }
 };
+
+const char* kTableUsage =
+    "usage: hydra-fourier spectral-texture-table FILE.exr [--coeffs 8,12,16,32]\n"
+    "  Memory of a spectral texture as a 1 nm volume, as its band stack and as M+1 coefficients for\n"
+    "  each count (1..64), with the colour error of the coefficient form (a markdown table).\n";
 
 class SpectralTextureTableCommand : public Command {
  public:
@@ -177,24 +242,47 @@ class SpectralTextureTableCommand : public Command {
     std::vector<int> counts = {8, 12, 16, 32};
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      if (a == "--coeffs" && i + 1 < argc) {
+      if (a == "-h" || a == "--help") {
+        std::fputs(kTableUsage, stdout);
+        return 0;
+      } else if (a == "--coeffs" && i + 1 < argc) {
         counts.clear();
         std::stringstream ss(argv[++i]);
         std::string c;
-        while (std::getline(ss, c, ',')) counts.push_back(std::atoi(c.c_str()));
-      } else if (!a.empty() && a[0] != '-' && file.empty()) {
+        while (std::getline(ss, c, ',')) {
+          char* end = nullptr;
+          long n = std::strtol(c.c_str(), &end, 10);
+          if (end == c.c_str() || *end != '\0' || n < 1 || n > fo::kMaxCoeffs)
+            return usage("--coeffs expects a comma-separated list of counts in 1.." + std::to_string(fo::kMaxCoeffs) +
+                         ", got '" + std::string(argv[i]) + "'");
+          counts.push_back(int(n));
+        }
+        if (counts.empty()) return usage("--coeffs expects at least one count");
+      } else if (!a.empty() && a[0] == '-') {
+        return usage("unknown or incomplete option '" + a + "'");
+      } else if (file.empty()) {
         file = a;
       } else {
-        std::fprintf(stderr, "usage: hydra-fourier spectral-texture-table FILE.exr [--coeffs 8,12,16,32]\n");
-        return 2;
+        return usage("unexpected argument '" + a + "'");
       }
     }
-    if (file.empty()) {
-      std::fprintf(stderr, "usage: hydra-fourier spectral-texture-table FILE.exr [--coeffs 8,12,16,32]\n");
-      return 2;
+    if (file.empty()) return usage("missing the spectral EXR file");
+    try {
+      table(file, counts);
+    } catch (const Error& e) {
+      std::fprintf(stderr, "hydra-fourier spectral-texture-table: %s\n", e.what());
+      return 1;
     }
-    for (int n : counts)
-      if (n < 1 || n > fo::kMaxCoeffs) fail("--coeffs: counts must be 1.." + std::to_string(fo::kMaxCoeffs));
+    return 0;
+  }
+
+ private:
+  static int usage(const std::string& msg) {
+    std::fprintf(stderr, "hydra-fourier spectral-texture-table: %s\n%s", msg.c_str(), kTableUsage);
+    return 2;
+  }
+
+  void table(const std::string& file, const std::vector<int>& counts) {
     auto st = loadSpectralEXR(file, SourceLoc{file, 0});
     const int W = st->width(), H = st->height(), B = st->bands();
     static const fo::ColorMatcher cm(cieX(), cieY(), cieZ());
@@ -245,7 +333,6 @@ class SpectralTextureTableCommand : public Command {
       std::printf("| M+1 = %d coefficients | %d | %.3f | 1/%.1f | %.3f / %.3f | %.3f / %.3f |\n", n, n, mib(texels * n * 4),
                   double(fo::kGridCount) / n, sumA / texels, maxA, sumB / texels, maxB);
     }
-    return 0;
   }
 };
 

@@ -5,11 +5,14 @@
 // grid). --min-m adds the smallest M with CIE76 ΔE < 1 (as an emitter, Y normalised to 1, D65
 // white; and, for values in [0,1], as a reflectance under D65). --plot writes a PNG via
 // /usr/bin/python3 + matplotlib. Exit codes: 0 ok, 1 error (file:line: message), 2 usage.
+#include <unistd.h>
+
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -17,6 +20,7 @@
 #include "hydra_core/color.h"
 #include "hydra_core/error.h"
 #include "hydra_core/integrator.h"
+#include "hydra_core/output_files.h"
 #include "hydra_core/spectrum.h"
 #include "hydra_fourier/fourier.h"
 
@@ -107,15 +111,26 @@ fig.tight_layout()
 fig.savefig(sys.argv[2])
 )PY";
 
+// A shell word in single quotes ('\'' for a quote inside).
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+// Writes the plot to `out` (a temporary of OutputFiles; its extension picks the format).
 bool writePlot(const std::string& out, const std::string& title, const std::vector<double>& data,
                const fo::CoeffsD& c, std::string& err) {
-  const std::string base = out + ".tmp-" + std::to_string(std::rand());
+  std::error_code ec;
+  const std::string base = (std::filesystem::temp_directory_path(ec) /
+                            ("hydra-fourier-plot-" + std::to_string(::getpid()) + "-" + std::to_string(std::rand())))
+                               .string();
   const std::string dat = base + ".txt", py = base + ".py";
   std::string mesLabel;
   {
     std::ofstream d(dat), s(py);
     if (!d || !s) {
-      err = "cannot write temporary files next to " + out;
+      err = "cannot write temporary files in " + std::filesystem::temp_directory_path(ec).string();
       return false;
     }
     // Reflectance-like data (all values in [0, 1]): bounded MESE; otherwise the unbounded one.
@@ -133,7 +148,8 @@ bool writePlot(const std::string& out, const std::string& title, const std::vect
   }
   std::string safeTitle;
   for (char ch : title) safeTitle += (std::isalnum((unsigned char)ch) || std::strchr(" ._:-()/+=", ch)) ? ch : '_';
-  const std::string cmd = "/usr/bin/python3 '" + py + "' '" + dat + "' '" + out + "' '" + safeTitle + "' '" + mesLabel + "' 2>&1";
+  const std::string cmd = "/usr/bin/python3 " + shellQuote(py) + " " + shellQuote(dat) + " " + shellQuote(out) + " " +
+                          shellQuote(safeTitle) + " " + shellQuote(mesLabel) + " 2>&1";
   const int rc = std::system(cmd.c_str());
   std::remove(dat.c_str());
   std::remove(py.c_str());
@@ -183,7 +199,7 @@ class SpectrumCommand : public Command {
       std::fprintf(stderr, "%s: %s\n", (line > 0 ? file + ":" + std::to_string(line) : file).c_str(), e.what());
       return 1;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s\n", e.what());
+      std::fprintf(stderr, "hydra-fourier spectrum: %s\n", e.what());
       return 1;
     }
   }
@@ -240,6 +256,15 @@ class SpectrumCommand : public Command {
       }
     }
 
+    // The plot is made (into a temporary file) before anything is printed: a plot that cannot be
+    // written fails the command with no results printed; it is committed after printing.
+    OutputFiles files;
+    if (!plot.empty())
+      files.addWith(plot, [&](const std::string& tmp) {
+        std::string err;
+        if (!writePlot(tmp, file + " (M = " + std::to_string(n - 1) + ")", grid, c, err)) fail(plot + ": " + err);
+      });
+
     if (json) {
       std::string s = "{\n  \"file\": \"" + file + "\",\n  \"convention\": \"P\",\n  \"coeffs\": [";
       for (int k = 0; k < n; ++k) s += (k ? ", " : "") + num(c.c[k]);
@@ -274,11 +299,7 @@ class SpectrumCommand : public Command {
       }
     }
     if (!plot.empty()) {
-      std::string err;
-      if (!writePlot(plot, file + " (M = " + std::to_string(n - 1) + ")", grid, c, err)) {
-        std::fprintf(stderr, "%s: %s\n", plot.c_str(), err.c_str());
-        return 1;
-      }
+      files.commit();
       if (!json) std::printf("plot written to %s\n", plot.c_str());
     }
     return 0;

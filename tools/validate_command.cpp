@@ -1,7 +1,7 @@
 // hydra-fourier validate scene.xml [-scn_dir DIR]
 // Loads a Hydra scene and builds everything (meshes, textures, spectra, material and light
 // plugins) without rendering; prints the counts and exits 0, or prints "file:line: what is wrong"
-// and exits 1.
+// and exits 1; a bad command line exits 2.
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -33,19 +33,14 @@ struct ValidateCommand : Command {
                     "Loads the scene, builds every material and light, renders nothing.\n");
         return 0;
       } else if (!a.empty() && a[0] == '-') {
-        std::fprintf(stderr, "validate: unknown option '%s' (usage: hydra-fourier validate scene.xml [-scn_dir DIR])\n", a.c_str());
-        return 1;
+        return usage("unknown or incomplete option '" + a + "'");
       } else if (scenePath.empty()) {
         scenePath = a;
       } else {
-        std::fprintf(stderr, "validate: more than one scene file given ('%s', '%s')\n", scenePath.c_str(), a.c_str());
-        return 1;
+        return usage("more than one scene file given ('" + scenePath + "', '" + a + "')");
       }
     }
-    if (scenePath.empty()) {
-      std::fprintf(stderr, "usage: hydra-fourier validate scene.xml [-scn_dir DIR]\n");
-      return 1;
-    }
+    if (scenePath.empty()) return usage("missing the scene file");
     try {
       auto s = loadHydraScene(scenePath, opt);
       size_t meshTris = 0;
@@ -71,14 +66,20 @@ struct ValidateCommand : Command {
       const RenderSettings& r = s->settings;
       std::printf("settings:    %dx%d, %d spp, trace_depth %d, diff_trace_depth %d\n", r.width, r.height, r.spp,
                   r.traceDepth, r.diffTraceDepth);
-      // The integrator and its parameters are checked too (constructing one is cheap: the
-      // heavy work happens in prepare()).
+      // The integrator and its parameters are checked too, and it is prepared for the scene
+      // (acceleration structure, projections, the automatic choices), so that what is printed
+      // is what a render of this scene uses (e.g. the fourier integrator's M+1).
       const auto& integrators = IntegratorRegistry::instance();
       ParamSet params = s->integrator.params;  // a copy: the queried-marks stay local
       std::string described = s->integrator.type;
       if (!integrators.names().empty()) {
         auto integ = integrators.create("integrator", s->integrator.type, s->integrator.loc, params);
         params.checkUnused("integrator '" + s->integrator.type + "'");
+        RenderOptions ro;
+        ro.width = r.width;
+        ro.height = r.height;
+        ro.spp = r.spp;
+        integ->prepare(*s, ro);
         described = integ->describe();
       }
       std::printf("integrator:  %s", described.c_str());
@@ -87,9 +88,15 @@ struct ValidateCommand : Command {
       std::printf("OK\n");
       return 0;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s\n", e.what());
+      std::fprintf(stderr, "hydra-fourier validate: %s\n", e.what());
       return 1;
     }
+  }
+
+ private:
+  static int usage(const std::string& msg) {
+    std::fprintf(stderr, "hydra-fourier validate: %s\nusage: hydra-fourier validate scene.xml [-scn_dir DIR]\n", msg.c_str());
+    return 2;
   }
 };
 

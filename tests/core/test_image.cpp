@@ -9,6 +9,7 @@
 
 #include "hydra_core/color.h"
 #include "hydra_core/image.h"
+#include "hydra_core/output_files.h"
 #include "hydra_core/image_metrics.h"
 
 using namespace hf;
@@ -96,17 +97,15 @@ TEST(Image, FailedWriteLeavesExistingFileUntouched) {
   Image bad(4, 4, 3);
   bad.data.resize(5);
   EXPECT_THROW(writeImage(p, bad), Error);
-  // 2. The temporary file cannot be created (a directory is in the way).
-  fs::path blocker = p + ".tmp-" + std::to_string(::getpid());
-  fs::create_directories(blocker / "x");
+  // 2. An image the writer rejects (no channels).
   try {
-    writeImage(p, ramp(8, 8, 3));
+    writeImage(p, Image(8, 8, 0));
     ADD_FAILURE() << "expected an error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
   }
-  fs::remove_all(blocker);
   EXPECT_EQ(slurp(p), before);
+  EXPECT_EQ(countTempFiles(tmpDir()), 0u);
   // 3. The final rename fails (the target is a non-empty directory): the temp file is removed.
   fs::path dirTarget = tmpDir() / "dir.exr";
   fs::create_directories(dirTarget / "child");
@@ -184,4 +183,70 @@ TEST(Compare, HeatmapRamp) {
   writeImage(p, h);
   Image r = readImage(p);
   EXPECT_NEAR(srgbEncode(r.at(1, 0)[2]), 0.5f, 0.003f);
+}
+
+// Several outputs together (hydra_core/output_files.h): one that cannot be written (a directory of
+// that name, an unknown format, a failing writer) leaves every existing target byte-identical and
+// no temporary file behind; otherwise all are replaced.
+TEST(OutputFiles, AllOrNothing) {
+  const fs::path d = tmpDir() / "outset";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string a = (d / "a.exr").string(), b = (d / "b.png").string(), c = (d / "c.bin").string();
+  writeImage(a, ramp(4, 4, 3));
+  writeImage(b, ramp(4, 4, 3));
+  const std::string beforeA = slurp(a), beforeB = slurp(b);
+  auto unchanged = [&] {
+    EXPECT_EQ(slurp(a), beforeA);
+    EXPECT_EQ(slurp(b), beforeB);
+    EXPECT_FALSE(fs::exists(c));
+    EXPECT_EQ(countTempFiles(d), 0u);
+  };
+  // A directory where the last output should go.
+  fs::create_directories(d / "blocked.exr");
+  {
+    OutputFiles o;
+    o.addImage(a, ramp(8, 8, 3));
+    o.addBytes(c, "xyz");
+    EXPECT_THROW(o.addImage((d / "blocked.exr").string(), ramp(8, 8, 3)), Error);
+  }
+  unchanged();
+  // A writer that fails after others were written.
+  {
+    OutputFiles o;
+    o.addImage(a, ramp(8, 8, 3));
+    o.addBytes(c, "xyz");
+    EXPECT_THROW(o.addWith(b, [](const std::string&) { fail("the plotter failed"); }), Error);
+    EXPECT_THROW(o.commit(), Error) << "a set with a failed output cannot be committed";
+  }
+  unchanged();
+  // Destroyed without commit: discarded.
+  {
+    OutputFiles o;
+    o.addImage(a, ramp(8, 8, 3));
+  }
+  unchanged();
+  // The commit itself fails at the second rename (the target became a directory after the add):
+  // the first target is restored.
+  {
+    OutputFiles o;
+    o.addImage(a, ramp(8, 8, 3));
+    o.addImage((d / "late.exr").string(), ramp(8, 8, 3));
+    fs::create_directories(d / "late.exr" / "child");
+    EXPECT_THROW(o.commit(), Error);
+  }
+  unchanged();
+  // Success replaces all.
+  {
+    OutputFiles o;
+    o.addImage(a, ramp(8, 8, 3));
+    o.addImage(b, ramp(8, 8, 3));
+    o.addBytes(c, "xyz");
+    EXPECT_EQ(o.commit().size(), 3u);
+  }
+  EXPECT_NE(slurp(a), beforeA);
+  EXPECT_NE(slurp(b), beforeB);
+  EXPECT_EQ(slurp(c), "xyz");
+  EXPECT_EQ(readImage(a).width, 8);
+  EXPECT_EQ(countTempFiles(d), 0u);
 }
