@@ -343,6 +343,13 @@ std::string ElementReader::readAttr(const std::string& path, const std::string& 
 
 TextureRef ElementReader::textureRef(pugi::xml_node t) {
   SourceLoc loc = L_.x.loc(t);
+  // Every attribute of a texref is read: a misspelt one is an error, not a silent default.
+  static const std::vector<std::string> kTexrefAttributes = {"id",          "type",        "matrix",
+                                                             "addressing_mode_u", "addressing_mode_v",
+                                                             "input_gamma", "input_alpha"};
+  for (pugi::xml_attribute a : t.attributes())
+    if (std::find(kTexrefAttributes.begin(), kTexrefAttributes.end(), a.name()) == kTexrefAttributes.end())
+      fail(loc, "unknown attribute '" + std::string(a.name()) + "' of <texture>; it reads: " + joinNames(kTexrefAttributes));
   TextureRef r;
   int id = L_.intAttr(t, "id", " (a texture id of textures_lib)");
   if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = toFloat(g.value(), loc, "input_gamma");
@@ -370,6 +377,8 @@ TextureRef ElementReader::textureRef(pugi::xml_node t) {
   r.modeU = mode("addressing_mode_u");
   r.modeV = mode("addressing_mode_v");
   std::string alpha = t.attribute("input_alpha").as_string("alpha");
+  if (alpha != "alpha" && alpha != "rgb" && alpha != "luminance" && !alpha.empty())
+    fail(loc, "input_alpha must be alpha, rgb or luminance, got '" + alpha + "'");
   r.alphaFromRGB = (alpha == "rgb" || alpha == "luminance");
   return r;
 }
@@ -540,11 +549,7 @@ void Loader::loadSpectra() {
       if (v.size() < 2 || v.size() % 2) fail(loc, "spectrum value must be 'lambda value' pairs, got " + std::to_string(v.size()) + " numbers");
       std::vector<float> l, y;
       for (size_t i = 0; i < v.size(); i += 2) l.push_back(v[i]), y.push_back(v[i + 1]);
-      try {
-        s = std::make_shared<TabulatedSpectrum>(l, y, loc);
-      } catch (const Error& e) {
-        fail(loc, e.what());
-      }
+      s = std::make_shared<TabulatedSpectrum>(l, y, loc);  // its errors name loc already
     } else if (locA && !isBlank(locA.value())) {
       std::string path = resolve(locA.value());
       std::string bytes;
@@ -901,6 +906,8 @@ void Loader::loadCamera() {
   c.lensRadius = dof != 0 ? radius : 0.0f;
   c.focalDistance = length(c.lookAt - c.position);  // Hydra focuses on the look_at point
   if (!(c.fovY > 0 && c.fovY < 180)) fail(x.loc(cam.child("fov")), "camera fov must be in (0, 180) degrees");
+  if (!(c.exposure >= 0)) fail(x.loc(cam.child("exposure_mult")), "camera exposure_mult must be >= 0");
+  if (!(radius >= 0)) fail(x.loc(cam.child("dof_lens_radius")), "camera dof_lens_radius must be >= 0");
   if (!(length(c.lookAt - c.position) > 0)) fail(x.loc(cam), "camera position and look_at coincide");
 }
 

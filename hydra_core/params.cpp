@@ -1,6 +1,8 @@
 #include "params.h"
 
 #include <cerrno>
+#include <climits>
+#include <cmath>
 #include <cstdlib>
 
 namespace hf {
@@ -21,7 +23,7 @@ int ParamSet::getInt(const std::string& name, int def) const {
   char* end = nullptr;
   errno = 0;
   long v = std::strtol(e->value.c_str(), &end, 10);
-  if (end == e->value.c_str() || *end != '\0' || errno == ERANGE)
+  if (end == e->value.c_str() || *end != '\0' || errno == ERANGE || v < INT_MIN || v > INT_MAX)
     fail(e->loc, "parameter '" + name + "' must be an integer, got '" + e->value + "'");
   return int(v);
 }
@@ -31,8 +33,8 @@ float ParamSet::getFloat(const std::string& name, float def) const {
   if (!e) return def;
   char* end = nullptr;
   float v = std::strtof(e->value.c_str(), &end);
-  if (end == e->value.c_str() || *end != '\0')
-    fail(e->loc, "parameter '" + name + "' must be a number, got '" + e->value + "'");
+  if (end == e->value.c_str() || *end != '\0' || !std::isfinite(v))
+    fail(e->loc, "parameter '" + name + "' must be a finite number, got '" + e->value + "'");
   return v;
 }
 

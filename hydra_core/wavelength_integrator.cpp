@@ -8,7 +8,10 @@ PathIntegratorBase::PathIntegratorBase(const ParamSet& params) {
   config_.mode = parsePathMode(params);
   depthOverride_ = params.getInt("max_depth", -1);
   diffuseOverride_ = params.getInt("max_diffuse_depth", -1);
-  if (params.has("max_depth") && depthOverride_ < 0) fail(params.where("max_depth"), "max_depth must be >= 0");
+  if (params.has("max_depth") && depthOverride_ < 0)
+    fail(params.where("max_depth"), "max_depth must be >= 0, got " + std::to_string(depthOverride_));
+  if (params.has("max_diffuse_depth") && diffuseOverride_ < 0)
+    fail(params.where("max_diffuse_depth"), "max_diffuse_depth must be >= 0, got " + std::to_string(diffuseOverride_));
 }
 
 void PathIntegratorBase::prepare(const Scene& scene, const RenderOptions& opt) {

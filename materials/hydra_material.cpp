@@ -40,6 +40,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     if (hasEmission) {
       emission_ = in.getSpectral("emission/color", SpectralParam::constant(0.0f), RGBUsage::Illuminant);
       float mult = in.getFloat("emission/multiplier", 1.0f);
+      if (!(mult >= 0)) fail(in.loc("emission/multiplier"), who + ": emission multiplier must be >= 0");
       emission_.setScale(emission_.scale() * mult);
       in.getFloat("emission/cast_gi", 1.0f);  // legacy flag, no effect here
       hasEmission_ = !emission_.isBlack();

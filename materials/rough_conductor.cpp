@@ -16,6 +16,8 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "hydra_core/error.h"
@@ -87,6 +89,18 @@ class RoughConductor final : public Material, public CoefficientMaterial {
     // HydraCore3's spectral_cornell_conductor.xml.
     eta_ = in.getSpectral("eta", SpectralParam::constant(1.5f), RGBUsage::Unbounded);
     k_ = in.getSpectral("k", SpectralParam::constant(1.0f), RGBUsage::Unbounded);
+    // The same rule as every other IOR of the project: eta > 0 and k >= 0 at every wavelength
+    // (checked where the value is known at load time, i.e. untextured).
+    for (const auto& [path, param, positive] : {std::tuple<const char*, const SpectralParam*, bool>{"eta", &eta_, true},
+                                                std::tuple<const char*, const SpectralParam*, bool>{"k", &k_, false}}) {
+      if (param->hasTexture()) continue;
+      for (int l = 360; l <= 830; ++l) {
+        float v = param->evalBase(float(l));
+        if (!std::isfinite(v) || (positive ? !(v > 0) : v < 0))
+          fail(in.loc(path), "rough_conductor '" + in.name() + "': " + path + (positive ? " must be > 0" : " must be >= 0") +
+                                 " (got " + std::to_string(v) + " at " + std::to_string(l) + " nm)");
+      }
+    }
     hasTint_ = in.has("reflectance");
     if (hasTint_) tint_ = in.getSpectral("reflectance", SpectralParam::constant(1.0f), RGBUsage::Albedo);
     loc_ = in.loc();

@@ -33,8 +33,12 @@ class PointLight : public Light {
     } else if (d == "spot") {
       dist_ = Spot;
       float a1 = in.getFloat("falloff_angle", 90), a2 = in.getFloat("falloff_angle2", 90);
+      for (const char* name : {"falloff_angle", "falloff_angle2"}) {
+        float a = std::string(name) == "falloff_angle" ? a1 : a2;
+        if (!(a > 0 && a <= 360))
+          fail(in.loc(name), std::string("spot ") + name + " must be in (0, 360] degrees, got " + lights::number(a));
+      }
       float outer = std::max(a1, a2), inner = std::min(a1, a2);
-      if (!(outer > 0 && outer <= 360)) fail(in.loc("falloff_angle"), "spot falloff angles must be in (0, 360] degrees");
       cosOuter_ = std::cos(0.5f * outer * kPi / 180);
       cosInner_ = std::cos(0.5f * inner * kPi / 180);
     } else if (d == "ies") {
