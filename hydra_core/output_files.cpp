@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "error.h"
+#include "interrupt.h"
 
 namespace fs = std::filesystem;
 
@@ -30,7 +31,10 @@ void removeQuietly(const std::string& p) {
 OutputFiles::~OutputFiles() { discard(); }
 
 void OutputFiles::discard() {
-  for (const File& f : files_) removeQuietly(f.tmp);
+  for (const File& f : files_) {
+    removeQuietly(f.tmp);
+    interrupt::unregisterTempFile(f.slot);
+  }
   files_.clear();
 }
 
@@ -57,7 +61,7 @@ std::string OutputFiles::reserve(const std::string& path) {
   if (!dir.empty() && !fs::is_directory(dir, ec)) failHere("folder '" + dir.string() + "' does not exist");
   fs::path tmp = dir / (p.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
                         std::to_string(gCounter.fetch_add(1)) + p.extension().string());
-  files_.push_back({path, tmp.string()});
+  files_.push_back({path, tmp.string(), interrupt::registerTempFile(tmp.string())});
   return tmp.string();
 }
 
@@ -142,6 +146,7 @@ std::vector<std::string> OutputFiles::commit() {
   }
   for (const Done& d : done)
     if (!d.backup.empty()) removeQuietly(d.backup);
+  for (const File& f : files_) interrupt::unregisterTempFile(f.slot);
   files_.clear();
   return targets;
 }

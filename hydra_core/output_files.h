@@ -12,7 +12,8 @@
 // of each existing target; if one rename fails, the targets already replaced are restored from their
 // backups (or removed if they did not exist) and hf::Error is thrown. On any failure, and when the
 // object is destroyed without commit(), every temporary file is removed and every existing target
-// is left byte-identical.
+// is left byte-identical. The temporaries are registered with interrupt.h, so that an immediate exit
+// (a second SIGINT) removes them too.
 #pragma once
 #include <functional>
 #include <string>
@@ -51,6 +52,7 @@ class OutputFiles {
   bool failed_ = false;
   struct File {
     std::string target, tmp;
+    int slot = -1;  // interrupt.h: an immediate exit (second signal) removes the temporary
   };
   std::vector<File> files_;
 };

@@ -6,6 +6,8 @@
 //   void startPath(Sampler&, Path&) const;
 //   void setOne(Spec&, const Path&) const;  void setZero(Spec&, const Path&) const;
 //   void emission(int lightIndex, const Light&, Vec2 uv, float w, const Path&, Spec& out) const;
+//   void surfaceEmission(int matIndex, const SpectralParam&, Vec2 uv, const Path&, Spec& out) const;
+//        (an emissive material on a surface that no light represents: seen by rays, never sampled)
 //   bool bsdf(int matIndex, const Material&, const ShadingContext&, Vec3 wo, Vec3 wi,
 //             const BSDFSample*, const Path&, Spec& out) const;   // false = black
 //   void mulScale(Spec& a, const Spec& b, float s, Path&) const;    // a = a*b*s (spectral product)
@@ -35,6 +37,7 @@
 #include "ray_offset.h"
 #include "sampler.h"
 #include "scene.h"
+#include "shading_normal.h"
 
 namespace hf {
 
@@ -68,6 +71,18 @@ struct PathTracerConfig {
   int rrStart = 3;
 };
 
+// A 32-bit hash of (seed, pixel, sample, bounce): the per-hit seed of procedural textures, so that
+// every lookup at one hit agrees and no sampler dimension is consumed.
+inline uint32_t hashSeed(uint64_t seed, size_t pixel, uint32_t s, uint32_t bounce) {
+  uint64_t h = seed * 0x9E3779B97F4A7C15ull ^ (uint64_t(pixel) * 0xC2B2AE3D27D4EB4Full) ^ (uint64_t(s) << 20) ^ bounce;
+  h ^= h >> 33;
+  h *= 0xFF51AFD7ED558CCDull;
+  h ^= h >> 33;
+  h *= 0xC4CEB9FE1A85EC53ull;
+  h ^= h >> 33;
+  return uint32_t(h);
+}
+
 // Shadow ray from a surface hit towards a light sample (robust at both ends, hydra_core/ray_offset.h).
 // An area light sample is a surface point: the segment ends just before it, at t = 1, and the
 // sampled triangle is ignored by Accel::occluded. Other finite lights (point, spot, IES) are no
@@ -100,8 +115,10 @@ class PathTracer {
   void tracePixelSample(const PerspectiveCamera& cam, int x, int y, int width, uint64_t seed, uint32_t s,
                         RenderCounters& ctr) const;
 
-  // Renders all pixels with TBB over 16x16 tiles.
-  RenderStats render(const PerspectiveCamera& cam, const RenderOptions& opt) const {
+  // Renders samples s0..s1-1 of every pixel with TBB over 16x16 tiles (the whole image once per
+  // call: a progressive pass). Every sample is a pure function of (seed, pixel, sample index) and
+  // films sum exactly, so the result does not depend on the tiles, the threads or the passes.
+  RenderStats render(const PerspectiveCamera& cam, const RenderOptions& opt, uint32_t s0, uint32_t s1) const {
     auto t0 = std::chrono::steady_clock::now();
     std::atomic<uint64_t> rays{0}, rejected{0};
     int W = opt.width, H = opt.height;
@@ -109,27 +126,38 @@ class PathTracer {
       RenderCounters ctr;
       for (int y = r.rows().begin(); y < r.rows().end(); ++y)
         for (int x = r.cols().begin(); x < r.cols().end(); ++x)
-          for (int s = 0; s < opt.spp; ++s) tracePixelSample(cam, x, y, W, opt.seed, uint32_t(s), ctr);
+          for (uint32_t s = s0; s < s1; ++s) tracePixelSample(cam, x, y, W, opt.seed, s, ctr);
       rays += ctr.rays;
       rejected += ctr.rejected;
-      if (opt.progress) opt.progress(uint64_t(r.rows().size()) * r.cols().size() * opt.spp);
+      if (opt.progress) opt.progress(uint64_t(r.rows().size()) * r.cols().size() * (s1 - s0));
     });
     RenderStats st;
-    st.samples = uint64_t(W) * H * opt.spp;
+    st.samples = uint64_t(W) * H * (s1 - s0);
     st.rays = rays.load();
     st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rejectedSamples_ = rejected.load();
+    rejectedSamples_ += rejected.load();
     return st;
+  }
+  RenderStats render(const PerspectiveCamera& cam, const RenderOptions& opt) const {
+    return render(cam, opt, 0, uint32_t(opt.spp));
   }
   uint64_t rejectedSamples() const { return rejectedSamples_; }
 
  private:
-  void makeContext(const SurfaceHit& h, ShadingContext& sc) const {
+  // wo: towards the viewer; seed: a per-hit random number for procedural textures (texture.h).
+  void makeContext(const SurfaceHit& h, const Vec3& wo, uint32_t seed, ShadingContext& sc) const {
     sc.p = h.p;
     sc.ng = h.ng;
     sc.ns = h.ns;
     sc.uv = h.uv;
+    sc.wo = wo;
+    sc.geometry = h.geometry;
+    sc.rays = &accel_;
+    sc.seed = seed;
     sc.triangle = h.primitive;
+    sc.dpdu = h.dpdu;
+    sc.dpdv = h.dpdv;
+    sc.rayDistance = h.t;
     sc.frame = (h.tangent.x != 0 || h.tangent.y != 0 || h.tangent.z != 0) ? Frame::fromNormalTangent(h.ns, h.tangent)
                                                                          : Frame::fromNormal(h.ns);
   }
@@ -207,10 +235,18 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
         }
       }
     }
+    // Emission of a material that no light represents (a Hydra <emission> without light_id): two-sided,
+    // only found by rays (weight 1: it is never light-sampled).
+    if (hit.light < 0 && hit.material >= 0 && (bounce == 0 || specularBounce || useHits))
+      if (const SpectralParam* e = scene_.materials[hit.material]->emission()) {
+        rep_.surfaceEmission(hit.material, *e, hit.uv, path, tmp);
+        rep_.addProduct(L, beta, tmp, 1.0f, path);
+      }
     if (bounce >= cfg_.maxDepth || hit.material < 0) break;
     const Material& mat = *scene_.materials[hit.material];
     ShadingContext sc;
-    makeContext(hit, sc);
+    makeContext(hit, wo, hashSeed(seed, pixel, s, uint32_t(bounce)), sc);
+    applyNormalPerturbation(mat, sc);  // bump / normal map (shading_normal.h)
     const uint32_t mflags = mat.flags();
 
     // Next-event estimation.

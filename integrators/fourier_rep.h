@@ -49,9 +49,10 @@ struct FourierRep {
   int n = 12;
   std::vector<const CoefficientMaterial*> materials;  // by material index
   std::vector<CoeffParam> emitters;                   // by light index
+  std::vector<CoeffParam> surfaceEmitters;            // by material index (emissive materials without a light)
   // Output: either a coefficient framebuffer (colour once at the end) or an RGB film fed with
   // per-sample colour.
-  mutable fourier::CoeffFramebuffer* coeffFilm = nullptr;
+  mutable SampleFilm* coeffFilm = nullptr;  // n channels: exact sums of the coefficients
   mutable RGBFilm* rgbFilm = nullptr;
   int width = 0;
   FourierColor color;
@@ -71,6 +72,19 @@ struct FourierRep {
     }
     emitters[li].eval(uv, out);
     for (int k = 0; k < fourier::paddedSize(n); ++k) out.c[k] *= w;
+  }
+  void surfaceEmission(int mi, const SpectralParam& e, Vec2 uv, const Path& p, Spec& out) const {
+    if (p.collapsed) {
+      float v = 0;
+      e.eval(uv, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
+      out = Spec::constant(n, v);
+      return;
+    }
+    if (mi >= int(surfaceEmitters.size()) || surfaceEmitters[mi].size() == 0) {
+      out = Spec::constant(n, 0.0f);  // not prepared (prepare builds one per emissive material)
+      return;
+    }
+    surfaceEmitters[mi].eval(uv, out);
   }
   bool bsdf(int mi, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
             const Path& p, Spec& out) const {
@@ -131,12 +145,13 @@ struct FourierRep {
       for (int k = 0; k < n; ++k) withLine.c[k] += float(a * std::cos(k * phi));
       L = &withLine;
     }
-    int x = int(pixel % size_t(width)), y = int(pixel / size_t(width));
     if (coeffFilm) {
-      if (!coeffFilm->accumulate(x, y, *L)) {
+      if (!L->allFinite()) {
         ++ctr.rejected;
-        coeffFilm->accumulate(x, y, Spec::constant(n, 0.0f));
+        coeffFilm->addRejected(pixel);
+        return;
       }
+      coeffFilm->add(pixel, L->c);
       return;
     }
     fourier::XYZf xyz = color.toXYZ(*L);

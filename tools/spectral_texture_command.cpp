@@ -191,7 +191,8 @@ class MakeSpectralTextureCommand : public Command {
       if (lam.empty()) fail(csv + ": no wavelengths inside the range " + num(lo) + ".." + num(hi) + " nm");
       const size_t B = lam.size();
       Image tex(W, H, int(B));
-      for (double l : lam) tex.channelNames.push_back("S0." + lambdaName(l));
+      // Zero-padded so that the alphabetical channel order OpenEXR stores is the wavelength order.
+      tex.channelNames = spectralChannelNames(lam);
       for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
           const int p = (y * rows / H) * cols + (x * cols / W);

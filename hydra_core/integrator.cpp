@@ -1,0 +1,26 @@
+#include "integrator.h"
+
+#include <chrono>
+
+#include "error.h"
+#include "output_files.h"
+
+namespace hf {
+
+RenderStats Integrator::render(const Scene& scene, const RenderOptions& opt) {
+  if (!progressive()) fail("integrator '" + typeName() + "' implements neither render() nor progressive rendering");
+  startFilm(opt);
+  RenderStats st = addSamples(scene, opt, 0, uint32_t(opt.spp));
+  auto t0 = std::chrono::steady_clock::now();
+  finishFilm();  // e.g. the deferred colour conversion: part of the render time
+  st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return st;
+}
+
+std::vector<std::string> Integrator::writeExtraOutputs(const std::string& outPath, const ExtraOutputOptions& o) const {
+  OutputFiles files;
+  for (const auto& [path, img] : extraOutputs(outPath, o)) files.addImage(path, img);
+  return files.commit();
+}
+
+}  // namespace hf
