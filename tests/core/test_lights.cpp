@@ -312,5 +312,26 @@ TEST_F(LightTest, SkyConstantAndTextured) {
   EXPECT_GT(bright, n / 4);  // the bright texel is sampled far more often than 1/8
 }
 
+// Each spot angle must be in (0, 360]: a negative falloff_angle was accepted (only the larger of the
+// two was checked) while 0 and 400 were rejected.
+TEST_F(LightTest, SpotAnglesOutOfRangeAreErrors) {
+  auto spot = [](const std::string& a1, const std::string& a2) {
+    return sceneWithLight("<light id=\"0\" name=\"s\" type=\"point\" distribution=\"spot\"><falloff_angle val=\"" + a1 +
+                              "\"/><falloff_angle2 val=\"" + a2 +
+                              "\"/><intensity><color val=\"1\"/><multiplier val=\"1\"/></intensity></light>",
+                          "1 0 0 0 0 1 0 1 0 0 1 0 0 0 0 1");
+  };
+  EXPECT_NO_THROW(load(spot("60", "40")));
+  for (const auto& [a1, a2] : std::vector<std::pair<std::string, std::string>>{
+           {"-30", "40"}, {"60", "-30"}, {"0", "40"}, {"400", "40"}, {"60", "0"}}) {
+    try {
+      load(spot(a1, a2));
+      ADD_FAILURE() << "falloff_angle " << a1 << ", falloff_angle2 " << a2 << " accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("must be in (0, 360] degrees"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hf

@@ -682,5 +682,22 @@ TEST(LoaderDisk, RelativePathsAgainstFileFolderOrSceneDir) {
   EXPECT_EQ(s->dir, root);
 }
 
+// A misspelt texref attribute is an error naming the attributes a texref reads (it was silently
+// ignored: addressing_mod_u="clamp" left the default wrap); so is an unknown input_alpha.
+TEST_F(LoaderTest, TexrefAttributesAreChecked) {
+  vfs.files["vfs/tex/t.image4ub"] = std::string(8 + 4, '\0').replace(0, 8, std::string("\1\0\0\0\1\0\0\0", 8));
+  auto scene = [](const std::string& attrs) {
+    SceneText t;
+    t.textures = R"(<textures_lib><texture id="3" name="t" loc="tex/t.image4ub" offset="8" width="1" height="1"/></textures_lib>)";
+    t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat"><reflectance val="0.5 0.5 0.5">
+      <texture id="3" type="texref" )" + attrs + R"(/></reflectance></material></materials_lib>)";
+    return t.str();
+  };
+  EXPECT_NO_THROW(vfs.load(scene(R"(addressing_mode_u="clamp")")));
+  expectError(vfs, scene(R"(addressing_mod_u="clamp")"), {"unknown attribute 'addressing_mod_u'", "addressing_mod_u"});
+  EXPECT_NE(vfs.error(scene(R"(addressing_mod_u="clamp")")).find("addressing_mode_u"), std::string::npos);
+  expectError(vfs, scene(R"(input_alpha="blue")"), {"input_alpha must be alpha, rgb or luminance", "input_alpha"});
+}
+
 }  // namespace
 }  // namespace hf
