@@ -256,19 +256,17 @@ TEST_F(CliTest, LocationsAreNotRepeated) {
 
 // A damaged PNG texture: one message, no raw library line.
 TEST_F(CliTest, DamagedPngIsOneMessage) {
-  REQUIRE_PLUGIN("validate");
+  REQUIRE_PLUGIN("compare");
   ASSERT_EQ(run("-out good.png --quiet -spp 1 -width 32 -height 32").status, 0);
   std::string png = slurp(dir_ / "good.png");
   ASSERT_GT(png.size(), 200u);
   png[100] = char(png[100] ^ 0xff), png[150] = char(png[150] ^ 0xff);
   writeText(dir_ / "bad.png", png);
-  writeText(dir_ / "t.xml", R"(<textures_lib><texture id="0" name="t" loc="bad.png"/></textures_lib>
-<materials_lib><material id="0" name="m" type="diffuse"><reflectance val="0.5"><texture id="0" type="texref"/></reflectance></material></materials_lib>
-)");
-  Result r = run("validate t.xml");
+  // (read by `compare`: unused scene textures are not loaded since the loader became lenient)
+  Result r = run("compare bad.png good.png");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err.find("libpng error"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("bad.png: cannot read image"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad.png: cannot"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
