@@ -80,6 +80,8 @@ void provideReferences(const pugi::xml_node& root, MiniScene& m, const fs::path&
   if (png) writeSmallPng(dir / "tex.png");
   std::set<int> mats = referencedIds(root, "bsdf_1"), m2 = referencedIds(root, "bsdf_2");
   mats.insert(m2.begin(), m2.end());
+  for (const char* a : {"node_top", "node_bottom"})  // hydra_blend's children
+    if (pugi::xml_attribute at = root.attribute(a)) mats.insert(at.as_int());
   for (int id : mats)
     if (id != exceptMaterial)
       m.materials += "<material id=\"" + std::to_string(id) + "\" name=\"child" + std::to_string(id) +
