@@ -17,6 +17,7 @@ namespace hf {
 struct SurfaceHit {
   float t = 0;
   Vec3 p, ng, ns;
+  Vec3 pError;  // absolute floating-point error bound of p (per component; hydra_core/ray_offset.h)
   Vec2 uv;
   Vec3 tangent;
   Vec3 dpdu, dpdv;    // world dp/du, dp/dv; only for materials with a normal perturbation, else 0
@@ -33,8 +34,13 @@ class Accel : public RayQuery {
   Accel(const Accel&) = delete;
   Accel& operator=(const Accel&) = delete;
 
-  bool intersect(const Ray& ray, SurfaceHit& hit) const;
-  bool occluded(const Ray& ray) const;
+  // Closest hit. cameraVisibility: the ray is a camera ray or continues a purely specular chain
+  // from the camera, so surfaces of lights with visible="0" are passed through.
+  bool intersect(const Ray& ray, SurfaceHit& hit, bool cameraVisibility = false) const;
+  // Whether anything blocks the ray in (tmin, tmax). A shadow ray towards a sample on an area
+  // light passes (light, lightTriangle): hits on that very triangle are ignored (by identity, not
+  // by distance), so the emitter never occludes its own sample.
+  bool occluded(const Ray& ray, int light = -1, int lightTriangle = -1) const;
   // RayQuery (texture.h), for textures that trace rays at the hit (AmbOcc).
   bool occludedBy(const Vec3& o, const Vec3& d, float tmax, int onlyGeometry) const override;
   Vec3 boundsCenter() const { return center_; }
@@ -59,6 +65,11 @@ class Accel : public RayQuery {
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   std::vector<Geom> geoms_;
+  // Per light: (first light triangle, Embree geometry id) of each geometry holding its triangles,
+  // sorted by the first triangle.
+  std::vector<std::vector<std::pair<int, unsigned>>> lightGeoms_;
+  std::vector<char> geomInvisible_;  // per geometry: belongs to a light with visible="0"
+  bool anyInvisible_ = false;
   Vec3 center_;
   float radius_ = 1;
   size_t triangles_ = 0;

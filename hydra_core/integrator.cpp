@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "error.h"
+#include "output_files.h"
 
 namespace hf {
 
@@ -14,6 +15,12 @@ RenderStats Integrator::render(const Scene& scene, const RenderOptions& opt) {
   finishFilm();  // e.g. the deferred colour conversion: part of the render time
   st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return st;
+}
+
+std::vector<std::string> Integrator::writeExtraOutputs(const std::string& outPath, const ExtraOutputOptions& o) const {
+  OutputFiles files;
+  for (const auto& [path, img] : extraOutputs(outPath, o)) files.addImage(path, img);
+  return files.commit();
 }
 
 }  // namespace hf

@@ -62,12 +62,15 @@ class Integrator {
   // Final image: linear sRGB (D65), 3 channels, camera exposure applied (of what has been added so
   // far, for a progressive integrator).
   virtual Image image() const = 0;
-  // Writes integrator-specific extra outputs next to outPath (e.g. "<stem>.coeffs.exr"); returns
-  // the paths written.
-  virtual std::vector<std::string> writeExtraOutputs(const std::string& outPath) const { return {}; }
-  virtual std::vector<std::string> writeExtraOutputs(const std::string& outPath, const ExtraOutputOptions&) const {
-    return writeExtraOutputs(outPath);
+  // Integrator-specific extra outputs next to outPath (e.g. "<stem>.coeffs.exr"): the path and the
+  // image of each (o.attributes in every header). The command line commits them together with the
+  // main image, all or none (hydra_core/output_files.h).
+  virtual std::vector<std::pair<std::string, Image>> extraOutputs(const std::string& outPath,
+                                                                 const ExtraOutputOptions& o) const {
+    return {};
   }
+  // extraOutputs() written together (all or none); returns their paths.
+  std::vector<std::string> writeExtraOutputs(const std::string& outPath, const ExtraOutputOptions& o = {}) const;
 
   // Progressive rendering (what the command line uses: passes of increasing spp over the whole
   // image, interruptible between passes). startFilm() allocates and clears the framebuffer;

@@ -19,6 +19,7 @@
 #include <set>
 #include <sstream>
 
+#include "output_files.h"
 #include "vsgf.h"
 
 namespace hf {
@@ -414,13 +415,6 @@ void writeParams(pugi::xml_node x, const ParamNode& n) {
 
 std::string matrixText(const Mat4& m) { return formatFloats(m.m, 16); }
 
-void writeFile(const fs::path& p, const std::string& bytes) {
-  std::ofstream o(p, std::ios::binary);
-  if (!o) fail("cannot write '" + p.string() + "'");
-  o.write(bytes.data(), std::streamsize(bytes.size()));
-  if (!o) fail("cannot write '" + p.string() + "'");
-}
-
 std::string safeName(const std::string& s) {
   std::string r;
   for (char c : s) r += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_') ? c : '_';
@@ -436,6 +430,9 @@ std::string writeHydraScene(const SceneDescription& d, const std::string& outDir
   if (!d.textures.empty()) fs::create_directories(fs::path(outDir) / "textures", ec);
   if (ec) fail("cannot create folder '" + (fs::path(outDir) / "textures").string() + "': " + ec.message());
 
+  // Every file of the scene is written to a temporary next to its target and all are committed
+  // together at the end, or none (output_files.h).
+  OutputFiles files;
   pugi::xml_document doc;
   doc.append_child(pugi::node_comment)
       .set_value((" Hydra XML written by hydra-fourier convert from " + fs::path(d.path).filename().string() + " ").c_str());
@@ -444,10 +441,13 @@ std::string writeHydraScene(const SceneDescription& d, const std::string& outDir
     const TextureSource& t = d.textures[i];
     std::string rel = "textures/" + std::to_string(i) + "_" + safeName(t.name);
     if (t.file.empty()) {
-      writeFile(fs::path(outDir) / rel, t.bytes);
+      files.addBytes((fs::path(outDir) / rel).string(), t.bytes);
     } else {
-      fs::copy_file(t.file, fs::path(outDir) / rel, fs::copy_options::overwrite_existing, ec);
-      if (ec) fail("cannot copy texture '" + t.file + "' to '" + (fs::path(outDir) / rel).string() + "': " + ec.message());
+      files.addWith((fs::path(outDir) / rel).string(), [&](const std::string& tmp) {
+        std::error_code cec;
+        fs::copy_file(t.file, tmp, fs::copy_options::overwrite_existing, cec);
+        if (cec) fail("cannot copy texture '" + t.file + "' to '" + (fs::path(outDir) / rel).string() + "': " + cec.message());
+      });
     }
     pugi::xml_node x = tl.append_child("texture");
     x.append_attribute("id") = int(i);
@@ -466,12 +466,13 @@ std::string writeHydraScene(const SceneDescription& d, const std::string& outDir
   for (size_t i = 0; i < d.meshes.size(); ++i) {
     const Mesh& m = d.meshes[i];
     std::string rel = "meshes/" + std::to_string(i) + ".vsgf";
-    writeFile(fs::path(outDir) / rel, writeVsgf(m));
+    const std::string vsgf = writeVsgf(m);
+    files.addBytes((fs::path(outDir) / rel).string(), vsgf);
     pugi::xml_node x = gl.append_child("mesh");
     x.append_attribute("id") = int(i);
     x.append_attribute("name") = m.name.c_str();
     x.append_attribute("type") = "vsgf";
-    x.append_attribute("bytesize") = (unsigned long long)fs::file_size(fs::path(outDir) / rel, ec);
+    x.append_attribute("bytesize") = (unsigned long long)vsgf.size();
     x.append_attribute("loc") = rel.c_str();
     x.append_attribute("vertNum") = (unsigned long long)m.positions.size();
     x.append_attribute("triNum") = (unsigned long long)m.triangleCount();
@@ -542,7 +543,10 @@ std::string writeHydraScene(const SceneDescription& d, const std::string& outDir
     }
   }
   const std::string xmlPath = (fs::path(outDir) / "scene.xml").string();
-  if (!doc.save_file(xmlPath.c_str(), "  ")) fail("cannot write '" + xmlPath + "'");
+  std::ostringstream xml;
+  doc.save(xml, "  ");
+  files.addBytes(xmlPath, xml.str());
+  files.commit();
   return xmlPath;
 }
 

@@ -4,6 +4,8 @@
 #include "image.h"
 #include "image_io.h"
 
+#include "image.h"
+
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 

@@ -147,10 +147,8 @@ class FourierIntegrator : public PathIntegratorBase {
     if (tex) out.push_back({"coefficient textures (" + std::to_string(n) + " floats per texel)", tex});
   }
 
-  std::vector<std::string> writeExtraOutputs(const std::string& outPath) const override {
-    return writeExtraOutputs(outPath, ExtraOutputOptions{});
-  }
-  std::vector<std::string> writeExtraOutputs(const std::string& outPath, const ExtraOutputOptions& o) const override {
+  std::vector<std::pair<std::string, Image>> extraOutputs(const std::string& outPath,
+                                                         const ExtraOutputOptions& o) const override {
     if (!setup_.writeCoefficients) return {};
     if (!setup_.coefficientBuffer) fail(setup_.loc, "write_coefficients needs framebuffer=coefficients");
     update();
@@ -159,7 +157,7 @@ class FourierIntegrator : public PathIntegratorBase {
     for (auto& kv : attrs)
       if (kv.first == "hydra_fourier:film") kv.second = coefficientFilmDescription(), film = true;
     if (!film) attrs.emplace_back("hydra_fourier:film", coefficientFilmDescription());
-    return writeCoefficientOutputs(normalized_, outPath, attrs, o.sumLayer ? &coeffFilm_ : nullptr);
+    return coefficientOutputs(normalized_, outPath, attrs, o.sumLayer ? &coeffFilm_ : nullptr);
   }
 
  private:

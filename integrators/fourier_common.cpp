@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include "hydra_core/color.h"
+#include "hydra_core/output_files.h"
 #include "hydra_core/spectral_texture.h"
 
 namespace hf {
@@ -39,6 +40,7 @@ FourierSetup::FourierSetup(const ParamSet& p) {
   coefficientBuffer = p.getEnum("framebuffer", {"coefficients", "rgb"}, "coefficients") == "coefficients";
   writeCoefficients = p.getBool("write_coefficients", false);
   loc = p.where("write_coefficients");
+  if (writeCoefficients && !coefficientBuffer) fail(loc, "write_coefficients needs framebuffer=coefficients");
   colorLoc = p.where("color");
 }
 
@@ -207,8 +209,7 @@ std::vector<std::string> coefficientNames(int n) {
 }
 }  // namespace
 
-void writeCoefficientExr(const std::string& path, const fourier::CoeffFramebuffer& fb, const Attributes& attributes,
-                         const SampleFilm* sums) {
+Image coefficientExrImage(const fourier::CoeffFramebuffer& fb, const Attributes& attributes, const SampleFilm* sums) {
   const int n = fb.size();
   const size_t P = fb.pixelCount();
   Image ci(fb.width(), fb.height(), n);
@@ -221,16 +222,22 @@ void writeCoefficientExr(const std::string& path, const fourier::CoeffFramebuffe
   for (size_t p = 0; p < P; ++p)
     for (int k = 0; k < n; ++k) ci.data[p * n + k] = fb.plane(k)[p];
   if (sums) appendSumLayer(ci, *sums, ci.channelNames);
-  writeImage(path, ci);
+  return ci;
 }
 
-std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& fb, const std::string& outPath,
-                                                 const Attributes& attributes, const SampleFilm* sums) {
+void writeCoefficientExr(const std::string& path, const fourier::CoeffFramebuffer& fb, const Attributes& attributes,
+                         const SampleFilm* sums) {
+  writeImage(path, coefficientExrImage(fb, attributes, sums));
+}
+
+std::vector<std::pair<std::string, Image>> coefficientOutputs(const fourier::CoeffFramebuffer& fb,
+                                                             const std::string& outPath, const Attributes& attributes,
+                                                             const SampleFilm* sums) {
   const int n = fb.size();
   const size_t P = fb.pixelCount();
   const std::string stem = stemOf(outPath);
   const std::string cpath = stem + ".coeffs.exr", spath = stem + ".spectral.exr";
-  writeCoefficientExr(cpath, fb, attributes, sums);
+  Image ci = coefficientExrImage(fb, attributes, sums);
   const int bands = 95;  // 360, 365, ..., 830
   Image si(fb.width(), fb.height(), bands);
   std::vector<double> lambdas;
@@ -245,8 +252,17 @@ std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer
     float* sp = &si.data[p * bands];
     for (int b = 0; b < bands; ++b) sp[b] = float(fourier::evalSeries(c, 360.0 + 5.0 * b));
   }
-  writeImage(spath, si);
-  return {cpath, spath};
+  std::vector<std::pair<std::string, Image>> out;
+  out.emplace_back(cpath, std::move(ci));
+  out.emplace_back(spath, std::move(si));
+  return out;
+}
+
+std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& fb, const std::string& outPath,
+                                                 const Attributes& attributes, const SampleFilm* sums) {
+  OutputFiles files;
+  for (const auto& [path, img] : coefficientOutputs(fb, outPath, attributes, sums)) files.addImage(path, img);
+  return files.commit();
 }
 
 namespace {

@@ -74,10 +74,19 @@ fourier::CoeffFramebuffer normalizedFramebuffer(const SampleFilm& sums, float ex
 // Writes <stem>.coeffs.exr (channels c00..cMM, convention in the header) and <stem>.spectral.exr
 // (bands S0.<λ>nm every 5 nm, series reconstruction) from a normalised framebuffer (weights 1, see
 // normalizedFramebuffer); `attributes` are added to both headers; with `sums`, the coefficient EXR
-// also carries the film's exact sums (film.h, for an exact `merge`). Returns the paths.
+// also carries the film's exact sums (film.h, for an exact `merge`). Both or neither are written; returns the paths.
 using Attributes = std::vector<std::pair<std::string, std::string>>;
 std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& normalized, const std::string& outPath,
                                                  const Attributes& attributes = {}, const SampleFilm* sums = nullptr);
+// The same two files as (path, image), not written: what the integrator hands to the command line,
+// which commits them together with the main image (hydra_core/output_files.h).
+std::vector<std::pair<std::string, Image>> coefficientOutputs(const fourier::CoeffFramebuffer& normalized,
+                                                             const std::string& outPath,
+                                                             const Attributes& attributes = {},
+                                                             const SampleFilm* sums = nullptr);
+// The coefficient EXR's image (channels, header, optional sum layer).
+Image coefficientExrImage(const fourier::CoeffFramebuffer& normalized, const Attributes& attributes,
+                          const SampleFilm* sums);
 // The coefficient EXR alone, at `path`.
 void writeCoefficientExr(const std::string& path, const fourier::CoeffFramebuffer& normalized,
                          const Attributes& attributes, const SampleFilm* sums);

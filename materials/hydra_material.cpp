@@ -564,6 +564,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     if (!hasEmissionElement_) return;
     emission_ = readColour(in, "emission/color", SpectralParam::constant(0.0f), RGBUsage::Illuminant);
     const float mult = in.getFloat("emission/multiplier", 1.0f);
+    if (!(mult >= 0)) fail(in.loc("emission/multiplier"), who_ + ": emission multiplier must be >= 0");
     emission_.setScale(emission_.scale() * mult);
     const bool castGI = in.getFloat("emission/cast_gi", 1.0f) != 0.0f;
     hasEmission_ = !emission_.isBlack();

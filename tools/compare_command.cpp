@@ -11,6 +11,7 @@
 #include <vector>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "hydra_core/error.h"
@@ -172,6 +173,12 @@ class CompareCommand : public Command {
       }
     }
     if (b.empty()) return usage("two images are needed");
+    if (!heatmap.empty()) {
+      std::string ext = std::filesystem::path(heatmap).extension().string();
+      for (char& c : ext) c = char(std::tolower((unsigned char)c));
+      if (ext != ".png" && ext != ".exr" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp")
+        return usage("--heatmap '" + heatmap + "': unknown image format '" + ext + "'; use .png, .exr, .jpg or .bmp");
+    }
     try {
       if (exact) return compareExact(a, b);
       Image ia = readImage(a), ib = readImage(b);

@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -40,6 +41,7 @@
 #include "hydra_core/spectral_texture.h"
 #include "hydra_core/image.h"
 #include "hydra_core/integrator.h"
+#include "hydra_core/output_files.h"
 #include "hydra_core/light.h"
 #include "hydra_core/material.h"
 #include "hydra_core/scene.h"
@@ -68,6 +70,11 @@ struct Args {
   std::vector<std::pair<std::string, std::string>> defines;  // -D k=v, in order
   bool spectral = false, quiet = false, help = false, listPlugins = false, strict = false, noDefaultLight = false;
   float gamma = 0;  // 0 = sRGB curve for 8-bit outputs
+  std::map<std::string, std::string> spelled;  // option name -> as typed ("--channels"), for messages
+  std::string flag(const std::string& name) const {
+    auto it = spelled.find(name);
+    return it == spelled.end() ? "-" + name : it->second;
+  }
 };
 
 long long parseInteger(const std::string& flag, const std::string& v, long long lo, long long hi) {
@@ -121,8 +128,10 @@ Args parseArgs(int argc, char** argv) {
       name = name.substr(0, eq);
       hasInline = true;
     }
-    auto val = [&]() { return hasInline ? inlineValue : value(arg); };
-    const std::string flag = "-" + name;
+    // Messages name the option as it was typed (-spp, --spp or --spp=...).
+    const std::string flag = hasInline ? arg.substr(0, arg.find('=')) : arg;
+    auto val = [&]() { return hasInline ? inlineValue : value(flag); };
+    a.spelled[name] = flag;
     if (name == "in") a.in = val();
     else if (name == "out") a.out = val();
     else if (name == "scn_dir") a.scnDir = val();
@@ -140,15 +149,15 @@ Args parseArgs(int argc, char** argv) {
       std::string r = val();
       hf::cli::SampleRange sr;
       if (!hf::cli::parseSampleRange(r, sr))
-        throw UsageError("option --spp-range expects A:B with 0 <= A < B <= 16777216 (samples A..B-1), got '" + r + "'");
+        throw UsageError("option " + flag + " expects A:B with 0 <= A < B <= 16777216 (samples A..B-1), got '" + r + "'");
       a.sppRange = r;
-    } else if (name == "time-limit" || name == "time_limit") a.timeLimit = parseSeconds("--time-limit", val());
-    else if (name == "checkpoint") a.checkpoint = parseSeconds("--checkpoint", val());
+    } else if (name == "time-limit" || name == "time_limit") a.timeLimit = parseSeconds(flag, val());
+    else if (name == "checkpoint") a.checkpoint = parseSeconds(flag, val());
     else if (name == "max-memory" || name == "max_memory") {
       std::string m = val();
       uint64_t b = 0;
       if (!hf::cli::parseBytes(m, b))
-        throw UsageError("option --max-memory expects a size such as 8G, 512M or 1000000 (bytes), got '" + m + "'");
+        throw UsageError("option " + flag + " expects a size such as 8G, 512M or 1000000 (bytes), got '" + m + "'");
       a.maxMemory = b;
     }
     else if (name == "gamma") {
@@ -159,7 +168,7 @@ Args parseArgs(int argc, char** argv) {
         char* end = nullptr;
         float x = std::strtof(g.c_str(), &end);
         if (g.empty() || *end != '\0' || !(x > 0.0f) || !std::isfinite(x))
-          throw UsageError("option -gamma expects 'srgb' or a positive number (e.g. 2.2), got '" + g + "'");
+          throw UsageError("option " + flag + " expects 'srgb' or a positive number (e.g. 2.2), got '" + g + "'");
         a.gamma = x;
       }
     } else if (hasInline) {
@@ -297,12 +306,12 @@ int render(const Args& a) {
   checkOutputPath(out);
   const int channels = a.channels.value_or(3);
   if (channels != 1 && channels != 3 && channels != 4)
-    throw UsageError("-channels " + std::to_string(channels) +
+    throw UsageError(a.flag("channels") + " " + std::to_string(channels) +
                      ": only 1 (luminance), 3 (RGB) and 4 (RGBA) are supported (HydraCore3's multi-spectral "
                      "channel output is not)");
   const bool gltf = !builtin && hf::isGltfPath(scenePath);
   if (a.camId && *a.camId != 0 && !gltf)
-    throw UsageError("-cam_id " + std::to_string(*a.camId) + ": only camera 0 is supported (the scene's first camera)");
+    throw UsageError(a.flag("cam_id") + " " + std::to_string(*a.camId) + ": only camera 0 is supported (the scene's first camera)");
   if (!a.camera.empty() && !gltf) throw UsageError("--camera NAME applies to glTF scenes only");
   if (a.noDefaultLight && !gltf) throw UsageError("--no-default-light applies to glTF scenes only");
 
@@ -362,8 +371,8 @@ int render(const Args& a) {
     type = newType;
     typeLoc = cmdline;
   };
-  if (integratorIsType) replaceType(a.integrator, "-integrator");
-  else if (a.spectral && type == "rgb") replaceType("spectral", "--spectral");
+  if (integratorIsType) replaceType(a.integrator, a.flag("integrator"));
+  else if (a.spectral && type == "rgb") replaceType("spectral", a.flag("spectral"));
   if (integratorIsMode) params.set("mode", a.integrator, cmdline);
   for (const auto& [k, v] : a.defines) params.set(k, v, cmdline);
 
@@ -411,7 +420,7 @@ int render(const Args& a) {
   if (a.sppRange) {
     hf::cli::parseSampleRange(*a.sppRange, job.samples);
     if (a.spp && job.samples.end > uint32_t(*a.spp))
-      throw UsageError("--spp-range " + *a.sppRange + " goes beyond -spp " + std::to_string(*a.spp) +
+      throw UsageError(a.flag("spp-range") + " " + *a.sppRange + " goes beyond " + a.flag("spp") + " " + std::to_string(*a.spp) +
                        " (the range names samples of the whole render; -spp may be left out)");
     job.sampleRange = true;
     if (ext != ".exr" && !a.quiet)

@@ -22,6 +22,7 @@
 #include "hydra_core/error.h"
 #include "hydra_core/film.h"
 #include "hydra_core/interrupt.h"
+#include "hydra_core/output_files.h"
 #include "hydra_core/spectral_texture.h"
 #include "materials/coefficient_material.h"
 
@@ -184,11 +185,16 @@ std::vector<std::string> writeOutputs(Integrator& integ, const RenderOptions& op
   const Attributes attrs = outputAttributes(integ, opt, job, pr);
   img.attributes.insert(img.attributes.end(), attrs.begin(), attrs.end());
   if (exr && job.sampleRange && integ.film()) appendSumLayer(img, *integ.film(), integ.filmChannels());
-  writeImage(job.out, img, job.gamma);
   ExtraOutputOptions eo;
   eo.attributes = attrs;
   eo.sumLayer = job.sampleRange;
-  return integ.writeExtraOutputs(job.out, eo);
+  // The image and every extra output are committed together, or none is (final, partial and
+  // checkpoint images alike; hydra_core/output_files.h).
+  OutputFiles files;
+  files.addImage(job.out, img, job.gamma);
+  for (const auto& [path, extra] : integ.extraOutputs(job.out, eo)) files.addImage(path, extra);
+  std::vector<std::string> written = files.commit();
+  return std::vector<std::string>(written.begin() + 1, written.end());
 }
 
 void checkMemory(const Scene& scene, const Integrator& integ, const RenderOptions& opt, const RenderJob& job) {
@@ -418,8 +424,11 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
                  timeStop ? "time limit reached" : (sig == SIGTERM ? "SIGTERM" : "interrupted"), reached, requested,
                  job.out.c_str());
   if (!job.quiet) {
-    std::error_code ec;
-    fs::path absOut = fs::absolute(job.out, ec);
+    auto absolute = [](const std::string& p) {
+      std::error_code ec;
+      fs::path q = fs::absolute(p, ec);
+      return (ec ? fs::path(p) : q.lexically_normal()).string();
+    };
     std::printf("scene        %s (%d x %d, %u spp)\n", job.scenePath.c_str(), opt.width, opt.height, reached);
     std::printf("integrator   %s\n", integ.describe().c_str());
     for (const std::string& l : integ.summary()) std::printf("%s\n", l.c_str());
@@ -436,8 +445,8 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
     std::printf("rays/s       %srays/s (%llu rays)\n", humanCount(double(total.rays) / secs).c_str(),
                 (unsigned long long)total.rays);
     std::printf("peak memory  %.1f MiB\n", peakMemoryMiB());
-    std::printf("output       %s\n", (ec ? fs::path(job.out) : absOut).string().c_str());
-    for (const auto& e : extra) std::printf("extra output %s\n", e.c_str());
+    std::printf("output       %s\n", absolute(job.out).c_str());
+    for (const auto& e : extra) std::printf("extra output %s\n", absolute(e).c_str());
     if (checkpoints) std::printf("checkpoints  %d\n", checkpoints);
     std::fflush(stdout);
   }
