@@ -16,10 +16,7 @@
 #include <cstring>
 #include <type_traits>
 #include <vector>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#define HF_FOURIER_SSE 1
-#endif
+#include "simd.h"
 
 namespace hf::fourier {
 
@@ -158,7 +155,28 @@ BasicCoeffs<T> operator*(T s, const BasicCoeffs<T>& a) { return a * s; }
 template <class T>
 void addScaled(BasicCoeffs<T>& acc, const BasicCoeffs<T>& a, T s) {
   assert(acc.n == a.n);
-  for (int k = 0; k < a.n; ++k) acc.c[k] += s * a.c[k];
+  if constexpr (std::is_same_v<T, float>) {
+    kernels().addScaled(acc.c, a.c, s, a.n);
+  } else {
+    for (int k = 0; k < a.n; ++k) acc.c[k] += s * a.c[k];
+  }
+}
+// a *= s in place (the padding stays zero for finite s).
+template <class T>
+void scaleInPlace(BasicCoeffs<T>& a, T s) {
+  if constexpr (std::is_same_v<T, float>) {
+    kernels().scaled(a.c, a.c, s, paddedSize(a.n));
+  } else {
+    for (int k = 0; k < paddedSize(a.n); ++k) a.c[k] *= s;
+  }
+}
+// Bilinear (or any 4-tap) blend of unpadded n-vectors, e.g. coefficient-texture texels:
+// out = Σ_t w[t]·taps[t], reading exactly n floats of each tap.
+inline void blendTaps4(const float* t0, const float* t1, const float* t2, const float* t3, const float w[4], int n,
+                       BasicCoeffs<float>& out) {
+  assert(n >= 1 && n <= kMaxCoeffs);
+  out.n = n;
+  kernels().blend4(t0, t1, t2, t3, w, n, out.c);
 }
 // Affine blend (1 − w)·a + w·constant(v): Schlick-type Fresnel in coefficient space (MATH §8.1).
 template <class T>
@@ -173,7 +191,9 @@ BasicCoeffs<T> blendConstant(const BasicCoeffs<T>& a, T w, T v) {
 // with b_i = 0 for i > M. j = 0 is counted once (pitfall 1 of MATH §3.1).
 // Fixed-size kernel: b is laid out once as the symmetric, zero-extended sequence
 // e[i + M] = b_{|i|} (−M ≤ i ≤ M), 0 (M < i ≤ 2M); then every j adds a_j·(two contiguous slices),
-// a loop over k with fixed trip count N that the compiler vectorises (SSE2: N/4 packets).
+// a loop over k with fixed trip count N that the compiler vectorises. This portable form serves
+// double; float uses the hand-written kernels of kernels_sse2/avx2/avx512.cpp (same sum, other
+// order of additions).
 namespace detail {
 template <class T, int N>
 inline void productFixed(const T* __restrict a, const T* __restrict b, T* __restrict p) {
@@ -194,66 +214,25 @@ inline void productFixed(const T* __restrict a, const T* __restrict b, T* __rest
   for (int k = 0; k < N; ++k) p[k] = acc[k];
 }
 
-#if HF_FOURIER_SSE
-// Hand-scheduled SSE2 kernel for float (x86-64 baseline; no -march needed). Output packet v holds
-// k = 4v..4v+3. Every operand slice is read straight from b (no temporary array, so no
-// store-to-load forwarding stalls):
-//   lo = b_{|k−j|}: offset o = 4v − j ≥ 0: load b[o..o+3]; o = −1..−3: one shuffle of b[0..3];
-//        o < −3: load b[−o−3..−o] and reverse;
-//   hi = b_{k+j}: load b[4v+j..]; skipped when 4v + j > M (all zero), so it reads at most up to
-//        index N + 2 (zero by the padding invariant).
-// After unrolling every branch is resolved at compile time; a_j is broadcast once per j.
-template <int N>
-inline void productFixedSse(const float* a, const float* b, float* p) {
-  constexpr int M = N - 1, V = N / 4;
-  const __m128 B0 = _mm_loadu_ps(b);
-  __m128 acc[V];
-#pragma GCC unroll 16
-  for (int v = 0; v < V; ++v) acc[v] = _mm_mul_ps(_mm_set1_ps(a[0]), _mm_loadu_ps(b + 4 * v));
-#pragma GCC unroll 64
-  for (int j = 1; j <= M; ++j) {
-    const __m128 aj = _mm_set1_ps(a[j]);
-#pragma GCC unroll 16
-    for (int v = 0; v < V; ++v) {
-      const int o = 4 * v - j;
-      __m128 s;
-      if (o >= 0) s = _mm_loadu_ps(b + o);
-      else if (o == -1) s = _mm_shuffle_ps(B0, B0, _MM_SHUFFLE(2, 1, 0, 1));  // b1 b0 b1 b2
-      else if (o == -2) s = _mm_shuffle_ps(B0, B0, _MM_SHUFFLE(1, 0, 1, 2));  // b2 b1 b0 b1
-      else if (o == -3) s = _mm_shuffle_ps(B0, B0, _MM_SHUFFLE(0, 1, 2, 3));  // b3 b2 b1 b0
-      else {
-        const __m128 x = _mm_loadu_ps(b + (-o - 3));
-        s = _mm_shuffle_ps(x, x, _MM_SHUFFLE(0, 1, 2, 3));
-      }
-      if (4 * v + j <= M) s = _mm_add_ps(s, _mm_loadu_ps(b + 4 * v + j));
-      acc[v] = _mm_add_ps(acc[v], _mm_mul_ps(aj, s));
-    }
-  }
-#pragma GCC unroll 16
-  for (int v = 0; v < V; ++v) _mm_storeu_ps(p + 4 * v, acc[v]);
-}
-#endif
-
-// Dispatch on the padded size (multiple of 4, 4..64): every size has a fixed-size kernel.
+// Dispatch on the padded size (multiple of 4, 4..64): every size has a fixed-size kernel. Float
+// runs the kernel of the instruction-set level chosen at start-up (simd.h: SSE2, AVX2+FMA or
+// AVX-512, kernels_*.cpp); double (projection, tables, tests) runs the portable template above.
 template <class T>
 inline void productPadded(const T* a, const T* b, T* p, int padded) {
-  switch (padded >> 2) {
-#if HF_FOURIER_SSE
-#define HF_FOURIER_CASE(Q)                                                \
-  case Q:                                                                 \
-    if constexpr (std::is_same_v<T, float>) productFixedSse<4 * Q>(a, b, p); \
-    else productFixed<T, 4 * Q>(a, b, p);                                 \
-    break;
-#else
+  if constexpr (std::is_same_v<T, float>) {
+    assert(padded >= 4 && padded <= kMaxCoeffs && padded % 4 == 0);
+    kernels().product[padded >> 2](a, b, p);
+  } else {
+    switch (padded >> 2) {
 #define HF_FOURIER_CASE(Q) \
   case Q: productFixed<T, 4 * Q>(a, b, p); break;
-#endif
-    HF_FOURIER_CASE(1) HF_FOURIER_CASE(2) HF_FOURIER_CASE(3) HF_FOURIER_CASE(4)
-    HF_FOURIER_CASE(5) HF_FOURIER_CASE(6) HF_FOURIER_CASE(7) HF_FOURIER_CASE(8)
-    HF_FOURIER_CASE(9) HF_FOURIER_CASE(10) HF_FOURIER_CASE(11) HF_FOURIER_CASE(12)
-    HF_FOURIER_CASE(13) HF_FOURIER_CASE(14) HF_FOURIER_CASE(15) HF_FOURIER_CASE(16)
+      HF_FOURIER_CASE(1) HF_FOURIER_CASE(2) HF_FOURIER_CASE(3) HF_FOURIER_CASE(4)
+      HF_FOURIER_CASE(5) HF_FOURIER_CASE(6) HF_FOURIER_CASE(7) HF_FOURIER_CASE(8)
+      HF_FOURIER_CASE(9) HF_FOURIER_CASE(10) HF_FOURIER_CASE(11) HF_FOURIER_CASE(12)
+      HF_FOURIER_CASE(13) HF_FOURIER_CASE(14) HF_FOURIER_CASE(15) HF_FOURIER_CASE(16)
 #undef HF_FOURIER_CASE
-    default: assert(false);
+      default: assert(false);
+    }
   }
 }
 }  // namespace detail
@@ -282,6 +261,12 @@ inline BasicCoeffs<T> product(const BasicCoeffs<T>& a, const BasicCoeffs<T>& b) 
 // the kernel reads both operands before writing).
 template <class T>
 inline void productInto(const BasicCoeffs<T>& a, const BasicCoeffs<T>& b, BasicCoeffs<T>& out) {
+  if (a.n == b.n && &out != &a && &out != &b) {  // straight into out (no temporary copy)
+    out.n = a.n;
+    detail::productPadded(a.c, b.c, out.c, paddedSize(a.n));
+    out.zeroTail();
+    return;
+  }
   out = product(a, b);
 }
 

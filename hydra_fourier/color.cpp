@@ -3,6 +3,7 @@
 #include <xmmintrin.h>
 
 #include <cmath>
+#include <memory>
 
 #include "mese.h"
 
@@ -166,6 +167,58 @@ XYZf CosineLut::xyz(const Coeffs& c) const {
   for (int i = 0; i < kGridCount; ++i)
     for (int ch = 0; ch < 3; ++ch) s[ch] += v[i] * cmfWf_[ch][i];
   return {s[0], s[1], s[2]};
+}
+
+XYZ LinearColor::apply(const CoeffsD& c) const {
+  double s[3] = {};
+  const int m = c.n < n ? c.n : n;
+  for (int ch = 0; ch < 3; ++ch)
+    for (int k = 0; k < m; ++k) s[ch] += rows[ch][k] * c.c[k];
+  return {s[0], s[1], s[2]};
+}
+
+LinearColor linearColor(const ColorMatcher& cm, ColorMethod m, int n, const CosineLut* lut) {
+  if (!isLinearMethod(m)) throw FourierError("linearColor: the colour method mese is not linear");
+  if (n < 1 || n > kMaxCoeffs) throw FourierError("linearColor: bad number of coefficients");
+  LinearColor r;
+  r.method = m;
+  r.n = n;
+  std::unique_ptr<CosineLut> own;
+  if (m == ColorMethod::Lut && (!lut || lut->size() < n)) {
+    own = std::make_unique<CosineLut>(cm, n);
+    lut = own.get();
+  }
+  for (int k = 0; k < n; ++k) {
+    CoeffsD e(n);
+    e.c[k] = 1.0;
+    XYZ v;
+    switch (m) {
+      case ColorMethod::Series: v = cm.xyzSeries(e); break;
+      case ColorMethod::Lut: v = lut->xyz(e); break;
+      default: v = {cm.weightRow(0)[k], cm.weightRow(1)[k], cm.weightRow(2)[k]}; break;
+    }
+    r.rows[0][k] = v.x, r.rows[1][k] = v.y, r.rows[2][k] = v.z;
+  }
+  for (int ch = 0; ch < 3; ++ch)
+    for (int k = 0; k < kMaxCoeffs; ++k) r.rowsF[ch][k] = float(r.rows[ch][k]);
+  return r;
+}
+
+LinearColor composeWithProduct(const LinearColor& a, const CoeffsD& e) {
+  if (e.n != a.n) throw FourierError("composeWithProduct: the spectrum and the matrix differ in size");
+  const int n = a.n;
+  auto ev = [&](int i) { return i < n ? e.c[i] : 0.0; };
+  LinearColor r;
+  r.method = a.method;
+  r.n = n;
+  for (int ch = 0; ch < 3; ++ch)
+    for (int j = 0; j < n; ++j) {
+      double s = 0;
+      for (int k = 0; k < n; ++k) s += a.rows[ch][k] * (j == 0 ? ev(k) : ev(std::abs(k - j)) + ev(k + j));
+      r.rows[ch][j] = s;
+      r.rowsF[ch][j] = float(s);
+    }
+  return r;
 }
 
 std::array<double, 3> xyzToLab(const XYZ& v, const XYZ& w) {

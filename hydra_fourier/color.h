@@ -46,36 +46,11 @@ class ColorMatcher {
 
   // (c) zeroth coefficient: XYZ = W·c.
   XYZ xyzZeroth(const CoeffsD& c) const;
-  // Float hot path (per sample / per pixel): 3 dot products, 4-lane vectorisable.
+  // Float hot path (per sample / per pixel): 3 dot products (the dispatched kernel of simd.h).
   XYZf xyzZeroth(const Coeffs& c) const {
-    const int np = paddedSize(c.n);
-#if HF_FOURIER_SSE
-    __m128 ax = _mm_setzero_ps(), ay = ax, az = ax;
-    for (int k = 0; k < np; k += 4) {
-      const __m128 v = _mm_load_ps(c.c + k);
-      ax = _mm_add_ps(ax, _mm_mul_ps(_mm_load_ps(wf_[0] + k), v));
-      ay = _mm_add_ps(ay, _mm_mul_ps(_mm_load_ps(wf_[1] + k), v));
-      az = _mm_add_ps(az, _mm_mul_ps(_mm_load_ps(wf_[2] + k), v));
-    }
-    // Horizontal sums of the three packets.
-    const __m128 s = _mm_add_ps(_mm_unpacklo_ps(ax, ay), _mm_unpackhi_ps(ax, ay));  // x02 y02 x13 y13
-    const __m128 xy = _mm_add_ps(s, _mm_movehl_ps(s, s));                           // x y . .
-    const __m128 z2 = _mm_add_ps(az, _mm_movehl_ps(az, az));
-    const __m128 z1 = _mm_add_ss(z2, _mm_shuffle_ps(z2, z2, 1));
-    alignas(16) float out[4];
-    _mm_store_ps(out, xy);
-    return {out[0], out[1], _mm_cvtss_f32(z1)};
-#else
-    float ax[4] = {}, ay[4] = {}, az[4] = {};
-    for (int k = 0; k < np; k += 4)
-      for (int l = 0; l < 4; ++l) {
-        ax[l] += wf_[0][k + l] * c.c[k + l];
-        ay[l] += wf_[1][k + l] * c.c[k + l];
-        az[l] += wf_[2][k + l] * c.c[k + l];
-      }
-    return {(ax[0] + ax[1]) + (ax[2] + ax[3]), (ay[0] + ay[1]) + (ay[2] + ay[3]),
-            (az[0] + az[1]) + (az[2] + az[3])};
-#endif
+    float o[3];
+    kernels().dot3(wf_[0], wf_[1], wf_[2], c.c, c.n, o);
+    return {o[0], o[1], o[2]};
   }
   // (a) Clenshaw reconstruction on the 1 nm grid + trapezoid.
   XYZ xyzSeries(const CoeffsD& c) const;
@@ -119,6 +94,31 @@ class CosineLut {
   std::vector<float> lutf_;
   std::vector<float> cmfWf_[3];  // w_i · cmf_i / Y_n (float)
 };
+
+// A linear colour method (zeroth, series or lut) as its 3×n matrix: XYZ = A·c. Series and lut
+// reconstruct on the 1 nm grid and integrate, which is linear in c, so their matrix is the method
+// itself applied (in double) to the unit vectors e_k; applying it costs what zeroth costs (3 dot
+// products, the dispatched kernel) and equals the method to rounding. MESE is not linear.
+struct LinearColor {
+  ColorMethod method = ColorMethod::Zeroth;
+  int n = 0;
+  alignas(64) double rows[3][kMaxCoeffs] = {};  // entries n..63 are zero
+  alignas(64) float rowsF[3][kMaxCoeffs] = {};
+  XYZ apply(const CoeffsD& c) const;
+  XYZf apply(const Coeffs& c) const {
+    float o[3];
+    kernels().dot3(rowsF[0], rowsF[1], rowsF[2], c.c, c.n < n ? c.n : n, o);
+    return {o[0], o[1], o[2]};
+  }
+};
+inline bool isLinearMethod(ColorMethod m) { return m != ColorMethod::Mese; }
+// The matrix of method m for n coefficients (lut: the table to use, built here when null).
+// Throws FourierError for Mese or n outside 1..64.
+LinearColor linearColor(const ColorMatcher& cm, ColorMethod m, int n, const CosineLut* lut = nullptr);
+// The matrix of c ↦ A·product(c, e) (the truncated product is linear in c: product(c, e) = P(e)·c
+// with P(e)_{kj} = e_{|k−j|} + e_{k+j} for j ≥ 1 and e_k for j = 0), computed in double: the colour
+// of a throughput-like vector times a fixed spectrum e (an emitter) without the product.
+LinearColor composeWithProduct(const LinearColor& a, const CoeffsD& e);
 
 // CIELAB (MATH §10) with white (Xn, Yn, Zn) on the same scale as xyz. Default: D65 with Y = 1.
 std::array<double, 3> xyzToLab(const XYZ& xyz, const XYZ& white = {0.95047, 1.0, 1.08883});

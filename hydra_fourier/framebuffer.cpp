@@ -35,23 +35,29 @@ Coeffs CoeffFramebuffer::pixel(int x, int y) const { return pixelD(x, y).cast<fl
 
 std::vector<float> CoeffFramebuffer::toXYZ(const ColorMatcher& cm, ColorMethod method) const {
   std::vector<float> out(3 * pixelCount(), 0.0f);
-  std::unique_ptr<CosineLut> lut;
-  if (method == ColorMethod::Lut) lut = std::make_unique<CosineLut>(cm, n_);
-  toXYZRows(cm, method, lut.get(), 0, h_, out.data());
+  std::unique_ptr<LinearColor> linear;
+  if (isLinearMethod(method)) linear = std::make_unique<LinearColor>(linearColor(cm, method, n_));
+  toXYZRows(cm, method, nullptr, 0, h_, out.data(), linear.get());
   return out;
 }
 
 void CoeffFramebuffer::toXYZRows(const ColorMatcher& cm, ColorMethod method, const CosineLut* lut, int y0, int y1,
-                                 float* out) const {
+                                 float* out, const LinearColor* linear) const {
+  if (linear && (linear->method != method || linear->n != n_))
+    throw FourierError("CoeffFramebuffer::toXYZRows: the linear colour matrix is for another method or size");
   for (int y = y0; y < y1; ++y)
     for (int x = 0; x < w_; ++x) {
       const CoeffsD c = pixelD(x, y);
       XYZ v;
-      switch (method) {
-        case ColorMethod::Series: v = cm.xyzSeries(c); break;
-        case ColorMethod::Lut: v = lut->xyz(c); break;
-        case ColorMethod::Zeroth: v = cm.xyzZeroth(c); break;
-        case ColorMethod::Mese: v = cm.xyzMese(c); break;
+      if (linear) {
+        v = linear->apply(c);
+      } else {
+        switch (method) {
+          case ColorMethod::Series: v = cm.xyzSeries(c); break;
+          case ColorMethod::Lut: v = lut->xyz(c); break;
+          case ColorMethod::Zeroth: v = cm.xyzZeroth(c); break;
+          case ColorMethod::Mese: v = cm.xyzMese(c); break;
+        }
       }
       float* o = out + 3 * (size_t(y) * w_ + x);
       o[0] = std::isfinite(v.x) ? float(v.x) : 0.0f;

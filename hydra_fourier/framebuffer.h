@@ -47,12 +47,16 @@ class CoeffFramebuffer {
   CoeffsD pixelD(int x, int y) const;
 
   // XYZ per pixel (3 floats per pixel, interleaved, row-major), coefficients divided by the
-  // weight; pixels with weight 0 are black. Mese = unbounded MESE reconstruct + integrate.
+  // weight; pixels with weight 0 are black. Series / Lut / Zeroth apply the method's 3×n matrix
+  // (linearColor, in double); Mese = unbounded MESE reconstruct + integrate.
   // Results are finite (non-finite conversions are written as 0).
   std::vector<float> toXYZ(const ColorMatcher& cm, ColorMethod method) const;
   // The same for rows [y0, y1) into out (3 floats per pixel of the whole image); lets a caller
-  // convert rows in parallel. lut is required for ColorMethod::Lut (size() coefficients).
-  void toXYZRows(const ColorMatcher& cm, ColorMethod method, const CosineLut* lut, int y0, int y1, float* out) const;
+  // convert rows in parallel. lut is required for ColorMethod::Lut (size() coefficients) unless
+  // `linear` is given: the matrix of the linear method (linearColor, size() coefficients), which
+  // then converts Series / Lut / Zeroth pixels at the cost of zeroth (equal to rounding).
+  void toXYZRows(const ColorMatcher& cm, ColorMethod method, const CosineLut* lut, int y0, int y1, float* out,
+                 const LinearColor* linear = nullptr) const;
 
  private:
   int w_ = 0, h_ = 0, n_ = 0;

@@ -105,14 +105,15 @@ const double* gridCosTable() {
 CoeffsD projectGrid(const double* v, int n) {
   checkN(n);
   const double* cosT = gridCosTable();
-  double acc[kMaxCoeffs] = {};
+  double wv[kGridCount];
   for (int i = 0; i < kGridCount; ++i) {
     if (!std::isfinite(v[i]))
       throw FourierError("value at " + std::to_string(360 + i) + " nm is not a finite number", i);
-    const double w = gridWeight(i) * v[i];
-    const double* row = cosT + i * kMaxCoeffs;
-    for (int k = 0; k < n; ++k) acc[k] += w * row[k];
+    wv[i] = gridWeight(i) * v[i];
   }
+  // acc[k] = Σ_i wv_i cos(kφ_i): the dispatched kernel (simd.h) runs over whole registers of k.
+  alignas(64) double acc[kMaxCoeffs + 8];
+  kernels().projectRows(wv, kGridCount, cosT, n, acc);
   CoeffsD r(n);
   for (int k = 0; k < n; ++k) r.c[k] = acc[k] / (kGridCount - 1);
   return r;

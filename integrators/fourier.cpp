@@ -10,6 +10,9 @@
 //   color        = series | lut | zeroth | mese      (default zeroth)
 //   framebuffer  = coefficients | rgb                (default coefficients)
 //   write_coefficients = true|false: also write <out>.coeffs.exr and <out>.spectral.exr (default false)
+//   fold_products = true|false: fewer truncated products per path by exact rearrangement (deferred
+//                   emitters, one throughput product per diffuse hit; fourier_products.h). false
+//                   computes every product as written: the reference of the tests (default true)
 //   mode, max_depth, max_diffuse_depth as for every path integrator.
 #include <chrono>
 #include <cstdio>
@@ -31,7 +34,8 @@ class FourierIntegrator : public PathIntegratorBase {
     return "fourier: M+1 = " + std::to_string(rep_.n) + " coefficients" + (setup_.autoChosen ? " (auto)" : "") +
            ", colour " + fourier::methodName(setup_.method) + ", " +
            (setup_.coefficientBuffer ? "coefficient framebuffer" : "rgb framebuffer") + ", " +
-           pathModeName(config_.mode);
+           pathModeName(config_.mode) + ", kernels " + fourier::simdLevelName(fourier::kernels().level) +
+           (setup_.foldProducts ? "" : ", products unfolded");
   }
 
   void prepare(const Scene& scene, const RenderOptions& opt) override {

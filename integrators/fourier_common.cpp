@@ -36,6 +36,7 @@ FourierSetup::FourierSetup(const ParamSet& p) {
   method = parseColorMethod(p.getEnum("color", {"series", "lut", "zeroth", "mese"}, "zeroth"));
   coefficientBuffer = p.getEnum("framebuffer", {"coefficients", "rgb"}, "coefficients") == "coefficients";
   writeCoefficients = p.getBool("write_coefficients", false);
+  foldProducts = p.getBool("fold_products", true);
   loc = p.where("write_coefficients");
 }
 
@@ -149,6 +150,22 @@ void FourierSetup::prepareScene(const Scene& scene, FourierRep& rep) {
     lut = std::make_unique<fourier::CosineLut>(cieMatcher(), rep.n);
     rep.color.lut = lut.get();
   }
+  prepareProductFolding(scene, rep);
+}
+
+void FourierSetup::prepareProductFolding(const Scene& scene, FourierRep& rep) const {
+  // The linear colour methods as their 3×(M+1) matrices (per-sample colour at the cost of zeroth),
+  // and, for an RGB framebuffer, each untextured emitter's product folded into that matrix
+  // (integrators/fourier_products.h).
+  rep.foldProducts = foldProducts;
+  rep.emitterColor.clear();
+  if (!fourier::isLinearMethod(method)) return;
+  rep.color.linear = fourier::linearColor(cieMatcher(), method, rep.n, rep.color.lut);
+  if (coefficientBuffer || !foldProducts) return;
+  rep.emitterColor.resize(scene.lights.size());
+  for (size_t i = 0; i < scene.lights.size(); ++i)
+    if (!rep.emitters[i].textured())
+      rep.emitterColor[i] = fourier::composeWithProduct(rep.color.linear, rep.emitters[i].base().cast<double>());
 }
 
 Image FourierSetup::framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourier::ColorMethod m,
@@ -165,8 +182,11 @@ Image FourierSetup::framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourie
       l = ownLut.get();
     }
   }
+  // Linear methods: their 3×(M+1) matrix, once (the cost of zeroth per pixel).
+  std::unique_ptr<fourier::LinearColor> linear;
+  if (fourier::isLinearMethod(m)) linear = std::make_unique<fourier::LinearColor>(fourier::linearColor(cieMatcher(), m, fb.size(), l));
   tbb::parallel_for(tbb::blocked_range<int>(0, fb.height(), 4), [&](const tbb::blocked_range<int>& r) {
-    fb.toXYZRows(cieMatcher(), m, l, r.begin(), r.end(), xyz.data());
+    fb.toXYZRows(cieMatcher(), m, l, r.begin(), r.end(), xyz.data(), linear.get());
   });
   Image img(fb.width(), fb.height(), 3);
   img.channelNames = {"R", "G", "B"};

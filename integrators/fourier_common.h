@@ -25,6 +25,7 @@ struct FourierSetup {
   fourier::ColorMethod method = fourier::ColorMethod::Zeroth;
   bool coefficientBuffer = true;
   bool writeCoefficients = false;
+  bool foldProducts = true;  // fold_products (fourier_products.h); false = every product as written
   bool autoChosen = false;
   double chosenWorstDE = 0;
   std::string chosenReason;
@@ -37,6 +38,8 @@ struct FourierSetup {
   // (truncated product of the projections, as the first bounce computes it) is within targetDE of
   // its exact colour (CIELAB relative to the light's own white).
   int chooseSize(const Scene& scene, double* worstDE, std::string* reason) const;
+  // The colour matrices and the emitters' folded colour (after the emitters are projected).
+  void prepareProductFolding(const Scene& scene, FourierRep& rep) const;
   Image framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourier::ColorMethod m, float exposure) const;
 };
 

@@ -11,29 +11,28 @@
 #include "hydra_fourier/fourier.h"
 #include "materials/coefficient_material.h"
 #include "materials/spectral_coeffs.h"
+#include "integrators/fourier_products.h"
 
 namespace hf {
 
-// How a coefficient vector becomes colour.
+// How a coefficient vector becomes colour. The linear methods (zeroth, series, lut) apply their
+// 3×(M+1) matrix (hydra_fourier linearColor: the cost of zeroth); MESE reconstructs per wavelength.
 struct FourierColor {
   fourier::ColorMethod method = fourier::ColorMethod::Zeroth;
   const fourier::ColorMatcher* cm = nullptr;
   const fourier::CosineLut* lut = nullptr;  // for Lut
+  fourier::LinearColor linear;              // the matrix of a linear method
+  bool isLinear() const { return fourier::isLinearMethod(method); }
   fourier::XYZf toXYZ(const fourier::Coeffs& c) const {
-    switch (method) {
-      case fourier::ColorMethod::Series: return cm->xyzSeries(c);
-      case fourier::ColorMethod::Lut: return lut->xyz(c);
-      case fourier::ColorMethod::Mese: {
-        fourier::XYZ x = cm->xyzMese(c.cast<double>());
-        return {float(x.x), float(x.y), float(x.z)};
-      }
-      default: return cm->xyzZeroth(c);
-    }
+    if (isLinear()) return linear.apply(c);
+    fourier::XYZ x = cm->xyzMese(c.cast<double>());
+    return {float(x.x), float(x.y), float(x.z)};
   }
 };
 
 struct FourierRep {
-  using Spec = fourier::Coeffs;
+  // Value = scale·c, or scale·(an untextured emitter's coefficients) (fourier_products.h).
+  using Spec = FourierSpec;
   // After a dispersive event (sample().wavelengthDependentDirection) a path cannot carry a
   // coefficient vector any more: it collapses to its hero wavelength λ (sampled uniformly per
   // camera sample, MATH.md §6) and continues as a scalar (stored in c[0]); its radiance from then
@@ -44,11 +43,18 @@ struct FourierRep {
     float invPdf = kLambdaRange;
     bool collapsed = false;
     float Lhero = 0;
+    ProductFolding fold;  // deferred emitters and the product memo (fourier_products.h)
   };
 
   int n = 12;
   std::vector<const CoefficientMaterial*> materials;  // by material index
   std::vector<CoeffParam> emitters;                   // by light index
+  // Fewer products per path (fourier_products.h); false = one product per spectral product of the
+  // path tracer, as written (the reference the folded sums are tested against).
+  bool foldProducts = true;
+  // Per light, for an RGB framebuffer with a linear colour method: A·P(E), the colour matrix
+  // folded with the product by the light's (untextured) emission E; empty otherwise.
+  std::vector<fourier::LinearColor> emitterColor;
   // Output: either a coefficient framebuffer (colour once at the end) or an RGB film fed with
   // per-sample colour.
   mutable fourier::CoeffFramebuffer* coeffFilm = nullptr;
@@ -57,89 +63,172 @@ struct FourierRep {
   FourierColor color;
 
   void startPath(Sampler& s, Path& p) const {
-    p = Path{};
+    // (field by field: Path{} would zero the folding buffers)
     p.lambda = kLambdaMin + s.next1D() * kLambdaRange;  // same sampler layout as SampledRep
+    p.invPdf = kLambdaRange;
+    p.collapsed = false;
+    p.Lhero = 0;
+    p.fold.reset();
   }
-  void setOne(Spec& a, const Path&) const { a = Spec::constant(n, 1.0f); }
-  void setZero(Spec& a, const Path&) const { a.resize(n); }
+  void setOne(Spec& a, const Path&) const {
+    a.c = fourier::Coeffs::constant(n, 1.0f);
+    a.scale = 1.0f, a.emitter = -1, a.constant = true;
+  }
+  void setZero(Spec& a, const Path&) const {
+    a.c.resize(n);
+    a.scale = 1.0f, a.emitter = -1, a.constant = true;
+  }
   void emission(int li, const Light& light, Vec2 uv, float w, const Path& p, Spec& out) const {
+    out.scale = 1.0f, out.emitter = -1, out.constant = false;
     if (p.collapsed) {
       float v = 0;
       light.emission().eval(uv, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
-      out = Spec::constant(n, v * w);
+      out.c = fourier::Coeffs::constant(n, v * w);
+      out.constant = true;
       return;
     }
-    emitters[li].eval(uv, out);
-    for (int k = 0; k < fourier::paddedSize(n); ++k) out.c[k] *= w;
+    if (foldProducts) {
+      out.scale = w;
+      if (!emitters[li].textured()) {
+        out.emitter = li;  // deferred: c is not filled
+        return;
+      }
+      emitters[li].eval(uv, out.c);
+      return;
+    }
+    emitters[li].eval(uv, out.c);
+    for (int k = 0; k < fourier::paddedSize(n); ++k) out.c.c[k] *= w;
   }
   bool bsdf(int mi, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
             const Path& p, Spec& out) const {
+    out.scale = 1.0f, out.emitter = -1, out.constant = false;
     if (p.collapsed) {
       float v = 0;
       m.eval(sc, wo, wi, bs, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
-      out = Spec::constant(n, v);
+      out.c = fourier::Coeffs::constant(n, v);
+      out.constant = true;
       return v > 0;
     }
-    return materials[mi]->evalCoefficients(sc, wo, wi, bs, out);
+    if (foldProducts) return materials[mi]->evalCoefficientsScaled(sc, wo, wi, bs, out.c, out.scale);
+    return materials[mi]->evalCoefficients(sc, wo, wi, bs, out.c);
   }
+  // a = a·b·s (a: the throughput, b: a BSDF value).
   void mulScale(Spec& a, const Spec& b, float s, Path& p) const {
     if (p.collapsed) {
-      a.c[0] *= b.c[0] * s;
+      a.c.c[0] *= b.c.c[0] * b.scale * s;
       return;
     }
-    Spec r;
-    fourier::productInto(a, b, r);
-    for (int k = 0; k < fourier::paddedSize(n); ++k) a.c[k] = r.c[k] * s;
+    if (!foldProducts) {
+      Spec r;
+      fourier::productInto(a.c, b.c, r.c);
+      for (int k = 0; k < fourier::paddedSize(n); ++k) a.c.c[k] = r.c.c[k] * s;
+      a.constant = false;
+      return;
+    }
+    const float w = b.scale * s;
+    if (a.constant) {  // (a₀, 0, ...)·b = a₀·b
+      const float a0 = a.c.c[0];
+      a.c = b.c;
+      fourier::scaleInPlace(a.c, a0 * w);
+      a.constant = b.constant;
+      return;
+    }
+    const fourier::Coeffs& prod = p.fold.product(a.c, b.c);  // shared with the NEE of this hit
+    a.c.n = n;
+    kernelsScale(a.c, prod, w);
+    a.constant = false;
   }
-  void scale(Spec& a, float s, Path&) const {
-    for (int k = 0; k < fourier::paddedSize(n); ++k) a.c[k] *= s;
-  }
+  void scale(Spec& a, float s, Path&) const { fourier::scaleInPlace(a.c, s); }
+  // L += a·b·s (a: the throughput, b: an emission).
   void addProduct(Spec& acc, const Spec& a, const Spec& b, float s, Path& p) const {
     if (p.collapsed) {
-      p.Lhero += a.c[0] * b.c[0] * s;
+      p.Lhero += a.c.c[0] * b.c.c[0] * b.scale * s;
       return;
     }
-    Spec r;
-    fourier::productInto(a, b, r);
-    fourier::addScaled(acc, r, s);
+    if (!foldProducts) {
+      Spec r;
+      fourier::productInto(a.c, b.c, r.c);
+      fourier::addScaled(acc.c, r.c, s);
+      return;
+    }
+    addTimesEmission(acc, a.c, a.constant, b, b.scale * s, p);
   }
+  // L += a·b·c·s (a: the throughput, b: a BSDF value, c: an emission; next-event estimation).
   void addProduct3(Spec& acc, const Spec& a, const Spec& b, const Spec& c, float s, Path& p) const {
     if (p.collapsed) {
-      p.Lhero += a.c[0] * b.c[0] * c.c[0] * s;
+      p.Lhero += a.c.c[0] * b.c.c[0] * b.scale * c.c.c[0] * c.scale * s;
       return;
     }
-    Spec r, q;
-    fourier::productInto(a, b, r);
-    fourier::productInto(r, c, q);
-    fourier::addScaled(acc, q, s);
+    if (!foldProducts) {
+      Spec r, q;
+      fourier::productInto(a.c, b.c, r.c);
+      fourier::productInto(r.c, c.c, q.c);
+      fourier::addScaled(acc.c, q.c, s);
+      return;
+    }
+    const float w = b.scale * c.scale * s;
+    if (a.constant) {
+      addTimesEmission(acc, b.c, b.constant, c, a.c.c[0] * w, p);
+      return;
+    }
+    addTimesEmission(acc, p.fold.product(a.c, b.c), false, c, w, p);
   }
   // The mean of the throughput spectrum drives Russian roulette.
-  float rrValue(const Spec& beta, const Path&) const { return std::max(0.0f, beta.c[0]); }
+  float rrValue(const Spec& beta, const Path&) const { return std::max(0.0f, beta.c.c[0]); }
   float heroLambda(const Path& p) const { return p.lambda; }
   void terminateSecondary(Path& p, Spec& beta) const {
     if (p.collapsed) return;
-    float v = std::max(0.0f, float(fourier::evalSeries(beta, p.lambda)));
-    beta = Spec::constant(n, v);
+    float v = std::max(0.0f, float(fourier::evalSeries(beta.c, p.lambda)));
+    beta.c = fourier::Coeffs::constant(n, v);
+    beta.constant = true;
     p.collapsed = true;
   }
   void splat(size_t pixel, const Spec& Lin, const Path& p, RenderCounters& ctr) const {
-    const Spec* L = &Lin;
-    Spec withLine;
+    const fourier::Coeffs* L = &Lin.c;
+    fourier::Coeffs withLine;
     if (p.Lhero != 0) {
-      withLine = Lin;
+      withLine = Lin.c;
       const double a = double(p.Lhero) * p.invPdf / kLambdaRange, phi = fourier::phaseOf(p.lambda);
       for (int k = 0; k < n; ++k) withLine.c[k] += float(a * std::cos(k * phi));
       L = &withLine;
     }
     int x = int(pixel % size_t(width)), y = int(pixel / size_t(width));
+    if (!coeffFilm && color.isLinear() && !emitterColor.empty()) {
+      // Colour folded with the deferred emitters' products: XYZ = A·L + Σ (A·P(E_i))·T_i.
+      fourier::XYZf xyz = color.linear.apply(*L);
+      for (int i = 0; i < p.fold.used; ++i) {
+        const fourier::XYZf e = emitterColor[size_t(p.fold.emitter[i])].apply(p.fold.weight[i]);
+        xyz.x += e.x, xyz.y += e.y, xyz.z += e.z;
+      }
+      splatXYZ(pixel, xyz, ctr);
+      return;
+    }
+    fourier::Coeffs total;
+    if (p.fold.used > 0) {
+      total = *L;
+      fourier::Coeffs prod;
+      for (int i = 0; i < p.fold.used; ++i) {
+        fourier::productInto(p.fold.weight[i], emitters[size_t(p.fold.emitter[i])].base(), prod);
+        fourier::addScaled(total, prod, 1.0f);
+      }
+      L = &total;
+    }
     if (coeffFilm) {
       if (!coeffFilm->accumulate(x, y, *L)) {
         ++ctr.rejected;
-        coeffFilm->accumulate(x, y, Spec::constant(n, 0.0f));
+        coeffFilm->accumulate(x, y, fourier::Coeffs::constant(n, 0.0f));
       }
       return;
     }
-    fourier::XYZf xyz = color.toXYZ(*L);
+    splatXYZ(pixel, color.toXYZ(*L), ctr);
+  }
+
+ private:
+  static void kernelsScale(fourier::Coeffs& out, const fourier::Coeffs& a, float s) {
+    fourier::kernels().scaled(out.c, a.c, s, fourier::paddedSize(a.n));
+    for (int k = fourier::paddedSize(a.n); k < fourier::paddedSize(a.n) + 4; ++k) out.c[k] = 0.0f;
+  }
+  void splatXYZ(size_t pixel, const fourier::XYZf& xyz, RenderCounters& ctr) const {
     Vec3 rgb = xyzToLinearSRGB(Vec3(xyz.x, xyz.y, xyz.z));
     if (!std::isfinite(rgb.x) || !std::isfinite(rgb.y) || !std::isfinite(rgb.z)) {
       ++ctr.rejected;
@@ -147,6 +236,38 @@ struct FourierRep {
       return;
     }
     rgbFilm->add(pixel, rgb.x, rgb.y, rgb.z);
+  }
+  // acc += t·e·w with e an emission Spec: deferred (Σ w·t per emitter) when e is an untextured
+  // emitter, a product otherwise. tConstant: t is a multiple of (1, 0, ...).
+  void addTimesEmission(Spec& acc, const fourier::Coeffs& t, bool tConstant, const Spec& e, float w, Path& p) const {
+    if (e.emitter < 0) {
+      if (tConstant) {
+        fourier::addScaled(acc.c, e.c, t.c[0] * w);
+      } else {
+        fourier::Coeffs prod;
+        fourier::productInto(t, e.c, prod);
+        fourier::addScaled(acc.c, prod, w);
+      }
+      return;
+    }
+    ProductFolding& f = p.fold;
+    int i = f.find(e.emitter);
+    if (i >= 0) {
+      if (tConstant) f.weight[i].c[0] += t.c[0] * w;
+      else fourier::addScaled(f.weight[i], t, w);
+      return;
+    }
+    if (f.used == ProductFolding::kSlots) {  // all slots busy: multiply out the last one
+      i = ProductFolding::kSlots - 1;
+      fourier::Coeffs prod;
+      fourier::productInto(f.weight[i], emitters[size_t(f.emitter[i])].base(), prod);
+      fourier::addScaled(acc.c, prod, 1.0f);
+    } else {
+      i = f.used++;
+    }
+    f.emitter[i] = e.emitter;
+    f.weight[i].n = n;
+    kernelsScale(f.weight[i], t, w);
   }
 };
 

@@ -27,6 +27,15 @@ class CoefficientMaterial {
   // Cosine-weighted BSDF value as coefficients; false = black (out unspecified).
   virtual bool evalCoefficients(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
                                 fourier::Coeffs& out) const = 0;
+  // The same value as scale · spectrum. A material whose spectrum does not depend on the directions
+  // (Lambert: R(uv), scale cos θi/π) returns it unscaled, so that a Fourier path can take ONE
+  // truncated product β·spectrum for next-event estimation and the BSDF sample at a hit
+  // (integrators/fourier_products.h). Default: evalCoefficients with scale 1.
+  virtual bool evalCoefficientsScaled(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
+                                      fourier::Coeffs& spectrum, float& scale) const {
+    scale = 1.0f;
+    return evalCoefficients(sc, wo, wi, s, spectrum);
+  }
   // Memory of the coefficient-space data (tables, textures), for the log.
   virtual size_t coefficientMemoryBytes() const { return 0; }
   // One line describing the coefficient form (e.g. "exact Fresnel LUT 90x16").

@@ -49,6 +49,16 @@ class DiffuseMaterial final : public Material, public CoefficientMaterial {
     for (int k = 0; k < out.n; ++k) out[k] *= c;
     return true;
   }
+  // R(uv) does not depend on the directions: the scale is cos θi / π.
+  bool evalCoefficientsScaled(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
+                              fourier::Coeffs& spectrum, float& scale) const override {
+    Frame f;
+    if (!twoSidedFrame(sc, wo, f)) return false;
+    scale = LambertLobe::pdfLocal(f.toLocal(wo), f.toLocal(wi));
+    if (!(scale > 0)) return false;
+    coeffR_.eval(sc.uv, spectrum);
+    return true;
+  }
   size_t coefficientMemoryBytes() const override { return coeffR_.memoryBytes(); }
   std::string coefficientDescription() const override { return "Lambert, projected reflectance"; }
   std::vector<SpectralParam> spectralParams() const override { return {lambert_.reflectance}; }

@@ -213,6 +213,22 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     }
     return out.allFinite();
   }
+  // Without a coat the value is coef[rho_d](uv) · cos_i / π: the spectrum does not depend on the
+  // directions (one throughput product per hit, integrators/fourier_products.h).
+  bool evalCoefficientsScaled(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
+                              fourier::Coeffs& spectrum, float& scale) const override {
+    if (hasCoat_ || !hasDiffuse_) {
+      scale = 1.0f;
+      return evalCoefficients(sc, wo, wi, s, spectrum);
+    }
+    Frame f;
+    if (!twoSidedFrame(sc, wo, f)) return false;
+    Vec3 lo = f.toLocal(wo), li = f.toLocal(wi);
+    if (!(lo.z > 0) || !(li.z > 0)) return false;
+    scale = li.z * kInvPi;
+    cd_.eval(sc.uv, spectrum);
+    return spectrum.allFinite();
+  }
   size_t coefficientMemoryBytes() const override { return cd_.memoryBytes() + cs_.memoryBytes(); }
   std::string coefficientDescription() const override { return "Lambert + dielectric-Fresnel GGX coat"; }
   std::vector<SpectralParam> spectralParams() const override {

@@ -131,9 +131,8 @@ void CoeffParam::evalTexture(Vec2 uv, fourier::Coeffs& out) const {
   const float* c10 = &planes_[(size_t(b.y0) * w_ + b.x1) * n_];
   const float* c01 = &planes_[(size_t(b.y1) * w_ + b.x0) * n_];
   const float* c11 = &planes_[(size_t(b.y1) * w_ + b.x1) * n_];
-  float w00 = (1 - b.fx) * (1 - b.fy), w10 = b.fx * (1 - b.fy), w01 = (1 - b.fx) * b.fy, w11 = b.fx * b.fy;
-  out.resize(n_);
-  for (int k = 0; k < n_; ++k) out.c[k] = w00 * c00[k] + w10 * c10[k] + w01 * c01[k] + w11 * c11[k];
+  const float w[4] = {(1 - b.fx) * (1 - b.fy), b.fx * (1 - b.fy), (1 - b.fx) * b.fy, b.fx * b.fy};
+  fourier::blendTaps4(c00, c10, c01, c11, w, n_, out);  // dispatched kernel (hydra_fourier/simd.h)
 }
 
 }  // namespace hf

@@ -40,6 +40,7 @@
 #include "hydra_core/light.h"
 #include "hydra_core/material.h"
 #include "hydra_core/scene.h"
+#include "hydra_fourier/simd.h"
 
 namespace fs = std::filesystem;
 
@@ -60,7 +61,7 @@ struct Args {
   std::optional<int> spp, width, height, threads, channels, camId;
   std::optional<uint64_t> seed;
   std::vector<std::pair<std::string, std::string>> defines;  // -D k=v, in order
-  bool spectral = false, quiet = false, help = false, listPlugins = false;
+  bool spectral = false, quiet = false, help = false, listPlugins = false, cpuFeatures = false;
   float gamma = 0;  // 0 = sRGB curve for 8-bit outputs
 };
 
@@ -137,6 +138,7 @@ Args parseArgs(int argc, char** argv) {
     else if (name == "quiet" || name == "q") a.quiet = true;
     else if (name == "help" || name == "h") a.help = true;
     else if (name == "list-plugins" || name == "list_plugins") a.listPlugins = true;
+    else if (name == "cpu-features" || name == "cpu_features") a.cpuFeatures = true;
     else throw UsageError("unknown option '" + arg + "'");
   }
   if (!positional.empty()) {
@@ -204,6 +206,8 @@ void printUsage(std::ostream& os) {
      << "  --seed S             random seed (default 0; renders are deterministic per seed)\n"
      << "  --quiet              no progress bar, no summary\n"
      << "  --list-plugins       list integrators, materials, lights and commands\n"
+     << "  --cpu-features       the CPU's SIMD features and the coefficient kernels in use (HF_SIMD=sse2|avx2|\n"
+     << "                       avx512|auto caps the level; see README)\n"
      << "  --help               this text\n\n"
      << "Scene integrator: <render_settings><integrator type=\"NAME\"> chooses it (default 'spectral');\n"
      << "its child elements are its parameters, -D overrides them.\n\n"
@@ -324,6 +328,8 @@ std::optional<std::string> readVirtual(const std::string& path) {
 
 int render(const Args& a) {
   using clock = std::chrono::steady_clock;
+  if (const std::string& note = hf::fourier::simdSelection().note; !note.empty())
+    std::cerr << kProgram << ": warning: " << note << "\n";
   const bool builtin = a.in.empty();
   const std::string scenePath = builtin ? hf::embedded::kDefaultScene : a.in;
   std::string out = a.out;
@@ -442,6 +448,7 @@ int render(const Args& a) {
     std::printf("rays/s       %srays/s (%llu rays)\n", humanCount(double(st.rays) / secs).c_str(),
                 (unsigned long long)st.rays);
     std::printf("peak memory  %.1f MiB\n", peakMemoryMiB());
+    std::printf("kernels      %s\n", hf::fourier::kernelSummary().c_str());
     std::printf("output       %s\n", (ec ? fs::path(out) : absOut).string().c_str());
     for (const auto& e : extra) std::printf("extra output %s\n", e.c_str());
     std::fflush(stdout);
@@ -465,6 +472,10 @@ int main(int argc, char** argv) {
     }
     if (a.listPlugins) {
       listPlugins(std::cout);
+      return 0;
+    }
+    if (a.cpuFeatures) {
+      std::cout << hf::fourier::cpuFeatureReport();
       return 0;
     }
     return render(a);

@@ -51,9 +51,10 @@ class CliTest : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_, ec);
   }
   // Runs the executable with args (already shell-quoted where needed) in the temporary folder.
-  Result run(const std::string& args) {
+  // env: "NAME=value" assignments put before the command ("" for none).
+  Result run(const std::string& args, const std::string& env = "") {
     Result r;
-    std::string cmd = "cd " + quote(dir_.string()) + " && " + quote(kExe) + " " + args + " >" +
+    std::string cmd = "cd " + quote(dir_.string()) + " && " + env + (env.empty() ? "" : " ") + quote(kExe) + " " + args + " >" +
                       quote((dir_ / "stdout.txt").string()) + " 2>" + quote((dir_ / "stderr.txt").string());
     int s = std::system(cmd.c_str());
     r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
@@ -314,4 +315,28 @@ TEST_F(CliTest, ConvertReproducesTheFourierImageByEveryMethod) {
   }
   Result bad = run("convert f.exr x.png");  // an RGB image is not a coefficient image
   EXPECT_NE(bad.status, 0);
+}
+
+// --cpu-features names the level in use; HF_SIMD forces the baseline (and any lower level) and a
+// render's summary (and the fourier integrator's description) says which kernels ran; a bad
+// HF_SIMD value is a warning, not an error.
+TEST_F(CliTest, CpuFeaturesAndForcedKernelLevel) {
+  Result r = run("--cpu-features");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("in use        "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("sse2 yes"), std::string::npos) << r.out;
+  Result forced = run("--cpu-features", "HF_SIMD=sse2");
+  ASSERT_EQ(forced.status, 0) << forced.err;
+  EXPECT_NE(forced.out.find("in use        sse2 (kernels sse2)"), std::string::npos) << forced.out;
+  EXPECT_NE(forced.out.find("HF_SIMD       sse2"), std::string::npos) << forced.out;
+
+  const std::string small = " -spp 1 -width 16 -height 12 ";  // with the summary
+  Result base = run("-integrator fourier -D coefficients=8 -out f.png" + small, "HF_SIMD=sse2");
+  ASSERT_EQ(base.status, 0) << base.err;
+  EXPECT_NE(base.out.find("kernels      sse2 (HF_SIMD=sse2"), std::string::npos) << base.out;
+  EXPECT_NE(base.out.find("kernels sse2"), std::string::npos) << base.out;  // integrator line
+
+  Result bogus = run("-integrator fourier -D coefficients=8 -out h.png" + small, "HF_SIMD=bogus");
+  EXPECT_EQ(bogus.status, 0) << bogus.err;
+  EXPECT_NE(bogus.err.find("warning: HF_SIMD='bogus' not understood"), std::string::npos) << bogus.err;
 }

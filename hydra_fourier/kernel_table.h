@@ -1,0 +1,49 @@
+// The table of hot-path kernels of hydra_fourier, one per instruction-set level (simd.h chooses
+// one at start-up). This header is deliberately plain C-like declarations with NO inline
+// functions: it is included by the per-ISA translation units (kernels_sse2.cpp, kernels_avx2.cpp,
+// kernels_avx512.cpp, compiled with their own -m flags), and an inline function emitted there
+// could be picked by the linker for baseline code (an illegal instruction on an older CPU).
+//
+// Data conventions shared by every kernel (the padding invariant of coeffs.h):
+//  * a coefficient vector of n entries (1 <= n <= 64) lives in storage of at least 68 floats whose
+//    entries n .. paddedSize(n)+4 are zero; kernels READ at most that far, and only through masked
+//    loads beyond it;
+//  * "padded" is paddedSize(n) = n rounded up to a multiple of 4.
+#pragma once
+
+namespace hf::fourier {
+
+// Instruction-set levels, lowest first. Sse2 is the x86-64 baseline (always available).
+enum class SimdLevel : int { Sse2 = 0, Avx2 = 1, Avx512 = 2 };
+constexpr int kSimdLevelCount = 3;
+
+struct KernelTable {
+  SimdLevel level;
+  const char* name;  // "sse2", "avx2+fma", "avx512 (f, vl, bw, dq)"
+  // Truncated product p = P_M(a·b) for padded size 4q: product[q] (q = 1..16; [0] unused). Reads
+  // a[0..4q) and b[0..4q+4), writes exactly p[0..4q) (entries from n on hold the product at the
+  // padded size: the caller re-zeroes them, as product() does). p may not alias a or b.
+  void (*product[17])(const float* a, const float* b, float* p);
+  // acc[k] += s·a[k] for k < n (entries >= n untouched).
+  void (*addScaled)(float* acc, const float* a, float s, int n);
+  // out[k] = s·a[k] for k < padded (the padding stays zero for finite s).
+  void (*scaled)(float* out, const float* a, float s, int padded);
+  // Three dot products over n entries: out[r] = Σ_k w_r[k] c[k]; rows w_r have >= 64 readable
+  // entries (c: padding invariant).
+  void (*dot3)(const float* w0, const float* w1, const float* w2, const float* c, int n, float* out);
+  // Bilinear blend of four unpadded n-vectors (texture taps): out[k] = Σ_t w[t] c_t[k] for k < n;
+  // reads exactly n floats from each tap; writes out[0..n) and zeros out[n .. paddedSize(n)+4).
+  void (*blend4)(const float* c0, const float* c1, const float* c2, const float* c3, const float* w, int n,
+                 float* out);
+  // Trapezoid projection on the 1 nm grid in double: out[k] = Σ_i v[i] cosT[i*64 + k] for k < n,
+  // i = 0..count-1 (v already weighted; cosT rows of 64 doubles).
+  void (*projectRows)(const double* v, int count, const double* cosT, int n, double* out);
+};
+
+// Filled by the per-ISA translation units (compiled with their own flags). Callers must only use a
+// table whose level the CPU supports (simd.h: kernelsFor).
+void fillKernelsSse2(KernelTable& t);
+void fillKernelsAvx2(KernelTable& t);
+void fillKernelsAvx512(KernelTable& t);
+
+}  // namespace hf::fourier
