@@ -8,11 +8,13 @@
                                         (CIE FL11 tri-band fluorescent, CIE LED-B3, CIE illuminant A)
   scenes/fourier/scene2_peaks.xml       the same box with ColorChecker reflectances, lit by CIE FL12
                                         at 1 nm (sharp mercury / rare-earth lines)
+  scenes/fourier/scene3_fl10_rgb_led.xml other ColorChecker patches and a rough gold sphere under CIE FL10
+                                        and a CIE LED-RGB1 lamp (both peaked)
   scenes/fourier/furnace.xml            a reflectance-1 diffuse sphere in a constant sky of radiance 1
   scenes/fourier/point_in_sphere.xml    an omni point light at the centre of a diffuse sphere, the camera
                                         inside (closed form, see the comment in the file)
 
-Only "diffuse" materials, "area"/"rect", "sky" and "point" lights are used, so the scenes render as soon
+Only "diffuse" materials (and scene 3's "rough_conductor"), "area"/"rect", "sky" and "point" lights are used, so the scenes render as soon
 as the core does. Light spectra are written to <scene>/spd/*.spd with a comment naming the source file
 and column; lamp spectra are scaled to luminance 1 (sum S*ybar / sum ybar = 1, CIE 1931 2 deg), so a
 light's radiance is set by its <multiplier>.
@@ -160,6 +162,19 @@ class SceneXML:
             f'    <reflectance val="{val:g}">\n'
             f'      <spectrum id="{spectrum_id}" type="ref" />\n'
             f'    </reflectance>\n'
+            f'  </material>')
+
+    def rough_conductor(self, mid, name, eta_id, k_id, alpha):
+        self.materials.append(
+            f'  <material id="{mid}" name="{name}" type="rough_conductor">\n'
+            f'    <bsdf type="ggx" />\n'
+            f'    <alpha val="{alpha:g}" />\n'
+            f'    <eta val="1">\n'
+            f'      <spectrum id="{eta_id}" type="ref" />\n'
+            f'    </eta>\n'
+            f'    <k val="1">\n'
+            f'      <spectrum id="{k_id}" type="ref" />\n'
+            f'    </k>\n'
             f'  </material>')
 
     def mesh(self, name, loc, builder, out_dir):
@@ -317,6 +332,36 @@ def make_fourier():
     sc.mesh("boxes_sphere", "meshes/boxes_sphere.vsgf", boxes_mesh(with_sphere=True), d)
     sc.rect_light("lamp_fl12", s_fl12, 16.0, (0, 3.95, 0), 1.0)
     sc.write(os.path.join(d, "scene2_peaks.xml"), CORNELL_CAMERA, 256, 256, spp=64)
+
+    # Scene 3: other ColorChecker patches and a rough gold sphere under two peaked lamps: CIE FL10
+    # (narrow tri-band fluorescent, 1 nm) and a smaller CIE LED-RGB1 (three narrow LED bands).
+    lamp_spd(os.path.join(spd, "cie_fl10.spd"), "illuminants/cie_illum_FL_1nm.csv", "FL10")
+    lamp_spd(os.path.join(spd, "cie_led_rgb1.spd"), "illuminants/cie_illum_LED_1nm.csv", "LED-RGB1")
+    for col in ("eta", "k"):
+        lam, val = read_csv_column("ior/metal_Au_eta_k.csv", col)
+        write_spd(os.path.join(spd, f"Au_{col}.spd"), lam, val,
+                  [f"source: data/spectra/ior/metal_Au_eta_k.csv, column '{col}' (unscaled)"])
+    cc3 = {FLOOR: "white 9.5 (.05 D)", CEILING: "white 9.5 (.05 D)", BACK: "neutral 6.5 (.44 D)",
+           LEFT: "purplish blue", RIGHT: "orange yellow", SHORT_BOX: "cyan", TALL_BOX: "foliage"}
+    sc = SceneXML("Fourier measurement scene 3: other ColorChecker reflectances (Ohta 1997) and a rough gold "
+                  "sphere (GGX alpha 0.2, measured eta/k), lit by CIE FL10 at 1 nm (narrow tri-band) and a "
+                  "smaller CIE LED-RGB1 lamp (three narrow LED bands)")
+    ids = {}
+    for mid, col in cc3.items():
+        fn = "colorchecker_" + col.split(" (")[0].replace(" ", "_").replace(".", "_") + ".spd"
+        if fn not in ids:
+            reflectance_spd(os.path.join(spd, fn), "reflectances/colorchecker_classic_ohta1997_5nm.csv", col)
+            ids[fn] = sc.spectrum(fn[:-4], f"spd/{fn}")
+        sc.diffuse(mid, SURFACES[mid], ids[fn])
+    au_eta, au_k = sc.spectrum("Au_eta", "spd/Au_eta.spd"), sc.spectrum("Au_k", "spd/Au_k.spd")
+    sc.rough_conductor(SPHERE, "gold_sphere", au_eta, au_k, alpha=0.2)
+    s_fl10 = sc.spectrum("cie_fl10", "spd/cie_fl10.spd")
+    s_rgb = sc.spectrum("cie_led_rgb1", "spd/cie_led_rgb1.spd")
+    sc.mesh("room", "meshes/room.vsgf", room, d)
+    sc.mesh("boxes_sphere", "meshes/boxes_sphere.vsgf", boxes_mesh(with_sphere=True), d)
+    sc.rect_light("lamp_fl10", s_fl10, 16.0, (-0.8, 3.95, 0.3), 0.9)
+    sc.rect_light("lamp_led_rgb1", s_rgb, 24.0, (2.2, 3.95, -1.5), 0.4)
+    sc.write(os.path.join(d, "scene3_fl10_rgb_led.xml"), CORNELL_CAMERA, 256, 256, spp=64)
 
     # Furnace: a reflectance-1 sphere in a constant sky of radiance 1 -> every pixel has radiance 1
     # (the sphere is convex: a reflected ray always escapes to the sky after one bounce).
