@@ -55,9 +55,10 @@ struct FourierRep {
   // Per light, for an RGB framebuffer with a linear colour method: A·P(E), the colour matrix
   // folded with the product by the light's (untextured) emission E; empty otherwise.
   std::vector<fourier::LinearColor> emitterColor;
+  std::vector<CoeffParam> surfaceEmitters;            // by material index (emissive materials without a light)
   // Output: either a coefficient framebuffer (colour once at the end) or an RGB film fed with
   // per-sample colour.
-  mutable fourier::CoeffFramebuffer* coeffFilm = nullptr;
+  mutable SampleFilm* coeffFilm = nullptr;  // n channels: exact sums of the coefficients
   mutable RGBFilm* rgbFilm = nullptr;
   int width = 0;
   FourierColor color;
@@ -98,6 +99,22 @@ struct FourierRep {
     }
     emitters[li].eval(uv, out.c);
     for (int k = 0; k < fourier::paddedSize(n); ++k) out.c.c[k] *= w;
+  }
+  void surfaceEmission(int mi, const SpectralParam& e, Vec2 uv, const Path& p, Spec& out) const {
+    out.scale = 1.0f, out.emitter = -1, out.constant = false;
+    if (p.collapsed) {
+      float v = 0;
+      e.eval(uv, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
+      out.c = fourier::Coeffs::constant(n, v);
+      out.constant = true;
+      return;
+    }
+    if (mi >= int(surfaceEmitters.size()) || surfaceEmitters[mi].size() == 0) {
+      out.c = fourier::Coeffs::constant(n, 0.0f);  // not prepared (prepare builds one per emissive material)
+      out.constant = true;
+      return;
+    }
+    surfaceEmitters[mi].eval(uv, out.c);
   }
   bool bsdf(int mi, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
             const Path& p, Spec& out) const {
@@ -192,7 +209,6 @@ struct FourierRep {
       for (int k = 0; k < n; ++k) withLine.c[k] += float(a * std::cos(k * phi));
       L = &withLine;
     }
-    int x = int(pixel % size_t(width)), y = int(pixel / size_t(width));
     if (!coeffFilm && color.isLinear() && !emitterColor.empty()) {
       // Colour folded with the deferred emitters' products: XYZ = A·L + Σ (A·P(E_i))·T_i.
       fourier::XYZf xyz = color.linear.apply(*L);
@@ -214,10 +230,12 @@ struct FourierRep {
       L = &total;
     }
     if (coeffFilm) {
-      if (!coeffFilm->accumulate(x, y, *L)) {
+      if (!L->allFinite()) {
         ++ctr.rejected;
-        coeffFilm->accumulate(x, y, fourier::Coeffs::constant(n, 0.0f));
+        coeffFilm->addRejected(pixel);
+        return;
       }
+      coeffFilm->add(pixel, L->c);
       return;
     }
     splatXYZ(pixel, color.toXYZ(*L), ctr);

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <iostream>
 
+#include "hydra_core/diagnostics.h"
+#include "hydra_core/gltf_loader.h"
 #include "hydra_core/hydra_loader.h"
 #include "hydra_core/integrator.h"
 #include "embedded_scene.h"
@@ -26,11 +28,15 @@ struct ValidateCommand : Command {
       std::string a = argv[i];
       if ((a == "-scn_dir" || a == "--scn_dir") && i + 1 < argc) {
         opt.sceneDir = argv[++i];
+      } else if (a == "--strict" || a == "-strict") {
+        opt.strict = true;
       } else if (a == "-in" && i + 1 < argc) {
         scenePath = argv[++i];
       } else if (a == "-h" || a == "--help") {
-        std::printf("usage: hydra-fourier validate scene.xml [-scn_dir DIR]\n"
-                    "Loads the scene, builds every material and light, renders nothing.\n");
+        std::printf("usage: hydra-fourier validate scene.xml|scene.gltf|scene.glb [-scn_dir DIR] [--strict]\n"
+                    "Loads the scene, builds every material and light, renders nothing; prints the\n"
+                    "warnings (recognised features that are not implemented, and what is done instead).\n"
+                    "--strict makes every such warning an error.\n");
         return 0;
       } else if (!a.empty() && a[0] == '-') {
         std::fprintf(stderr, "validate: unknown option '%s' (usage: hydra-fourier validate scene.xml [-scn_dir DIR])\n", a.c_str());
@@ -47,7 +53,14 @@ struct ValidateCommand : Command {
       return 1;
     }
     try {
-      auto s = loadHydraScene(scenePath, opt);
+      std::unique_ptr<Scene> s;
+      if (isGltfPath(scenePath)) {  // a glTF 2.0 file (docs/GLTF.md)
+        GltfOptions go;
+        go.strict = opt.strict;
+        s = loadGltfScene(scenePath, go);
+      } else {
+        s = loadHydraScene(scenePath, opt);
+      }
       size_t meshTris = 0;
       for (const auto& m : s->meshes) meshTris += m.triangleCount();
       std::printf("scene:       %s (paths relative to %s)\n", scenePath.c_str(), s->dir.c_str());
@@ -84,6 +97,9 @@ struct ValidateCommand : Command {
       std::printf("integrator:  %s", described.c_str());
       for (const auto& n : params.names()) std::printf(" %s=%s", n.c_str(), params.getString(n, "").c_str());
       std::printf("\n");
+      auto warnings = summarizeWarnings(s->warnings);
+      for (const auto& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
+      std::printf("warnings:    %zu\n", s->warnings.size());
       std::printf("OK\n");
       return 0;
     } catch (const std::exception& e) {
