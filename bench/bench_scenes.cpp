@@ -4,11 +4,17 @@
 //   bench_scenes --scene scenes/fourier/scene2_peaks.xml --out out/scene2 [--width 128 --height 128]
 //                [--spp 64] [--ref-spp 4096] [--experiments table,spp,m] [--coefficients N|0=auto]
 //                [--repeats R (best of R timings)]
+//   bench_scenes --scene ... --experiments speed --repeats 5 [--out DIR]
+//                time only (no reference): spectral, spec32 and fourier configurations (automatic M
+//                unless --coefficients), repetitions interleaved round-robin; prints the median
+//                and minimum per configuration and the median ratios fourier/spec32 and
+//                fourier/spectral; writes speed.csv. The SIMD level is the process's (HF_SIMD).
 //
 // Writes CSV files into --out (table.csv, spp.csv, m.csv) and the reference EXR (cached: reused
 // if it exists with the same size and spp). Every configuration renders the same scene, same
 // resolution, same seed, in this one process. Metrics are those of `hydra-fourier compare`
 // (hydra_core/image_metrics.h) plus the relative deviation of the image's mean colour per channel.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +25,7 @@
 #include "hydra_core/hydra_loader.h"
 #include "hydra_core/image_metrics.h"
 #include "hydra_core/integrator.h"
+#include "hydra_fourier/simd.h"
 
 using namespace hf;
 
@@ -102,6 +109,49 @@ int main(int argc, char** argv) {
     }
   }
   std::filesystem::create_directories(out);
+  if (experiments == "speed") {
+    // Time only, no reference. Round-robin repetitions so that a change of machine load hits
+    // every configuration alike.
+    std::vector<Config> cfgs = {
+        {"spectral", "spectral", {}},
+        {"spec32", "spec32", {}},
+        {"fourier-zeroth-coefficients", "fourier", {{"coefficients", coeffs}}},
+        {"fourier-zeroth-coefficients-unfolded", "fourier", {{"coefficients", coeffs}, {"fold_products", "false"}}},
+        {"fourier-zeroth-rgb", "fourier", {{"coefficients", coeffs}, {"framebuffer", "rgb"}}},
+        {"fourier-series-rgb", "fourier", {{"coefficients", coeffs}, {"framebuffer", "rgb"}, {"color", "series"}}},
+        {"fourier-lut-rgb", "fourier", {{"coefficients", coeffs}, {"framebuffer", "rgb"}, {"color", "lut"}}},
+    };
+    std::vector<std::vector<double>> t(cfgs.size());
+    std::vector<std::string> desc(cfgs.size());
+    for (int r = 0; r < std::max(1, repeats); ++r)
+      for (size_t i = 0; i < cfgs.size(); ++i) {
+        double sec = 0;
+        render(cfgs[i], W, H, spp, 1, &sec, &desc[i]);
+        t[i].push_back(sec);
+      }
+    auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      const size_t m = v.size() / 2;
+      return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+    };
+    std::printf("scene %s, %dx%d, %d spp, %d repetitions, kernels %s\n", gScene.c_str(), W, H, spp,
+                std::max(1, repeats), fourier::kernelSummary().c_str());
+    std::printf("%-38s %9s %9s  %s\n", "config", "median s", "min s", "description");
+    std::ofstream csv(out + "/speed.csv");
+    csv << "config,median_seconds,min_seconds,repeats,kernels,description\n";
+    std::vector<double> med(cfgs.size());
+    for (size_t i = 0; i < cfgs.size(); ++i) {
+      med[i] = median(t[i]);
+      const double mn = *std::min_element(t[i].begin(), t[i].end());
+      std::printf("%-38s %9.3f %9.3f  %s\n", cfgs[i].label.c_str(), med[i], mn, desc[i].c_str());
+      csv << cfgs[i].label << "," << med[i] << "," << mn << "," << t[i].size() << ",\""
+          << fourier::kernelSummary() << "\",\"" << desc[i] << "\"\n";
+    }
+    std::printf("fourier/spec32 %.3f  fourier/spectral %.3f  unfolded/spec32 %.3f  "
+                "series-rgb/zeroth-rgb %.3f  lut-rgb/zeroth-rgb %.3f\n",
+                med[2] / med[1], med[2] / med[0], med[3] / med[1], med[5] / med[4], med[6] / med[4]);
+    return 0;
+  }
   // Reference: spec32 at high spp, cached.
   std::string refPath = out + "/reference_spec32_" + std::to_string(W) + "x" + std::to_string(H) + "_" +
                         std::to_string(refSpp) + "spp.exr";
