@@ -27,3 +27,10 @@ endforeach()
 if(TARGET tests_core AND TARGET hydra-fourier)
   add_dependencies(tests_core hydra-fourier)
 endif()
+
+# The release binary stays baseline x86-64: VEX/EVEX code only in the per-ISA kernel files
+# (scripts/check_baseline_isa.sh inspects the objects and the linked hydra-fourier).
+if(TARGET hydra-fourier AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_test(NAME BaselineIsa.OnlyKernelFilesUseWiderSimd
+           COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_baseline_isa.sh ${CMAKE_BINARY_DIR})
+endif()
