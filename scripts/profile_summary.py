@@ -6,17 +6,18 @@ import re
 import sys
 
 GROUPS = [  # (label, regex on the symbol), first match wins
+    ("process start-up (dynamic linker)", r"do_lookup|_dl_|dl_|check_match|strcmp"),
     ("truncated product (kernels)", r"Product(Avx2|Avx512|Sse2)?<|productKernel|product(Into)?\b|::product"),
     ("addScaled / scaled / blend (kernels)", r"addScaled|scaledK|scaleInPlace|blend4"),
     ("colour (dot3, XYZ, MESE)", r"dot3|toXYZ|xyz|Mese|LinearColor|Clenshaw|evalSeries"),
-    ("film sums (exact fixed point)", r"SampleFilm|toFixed|FixedSum"),
+    ("splat: exact film sums, deferred emitters (FourierRep::splat)", r"SampleFilm|toFixed|FixedSum|::splat"),
     ("Embree traversal", r"embree|rtc|BVH|Intersector|intersect|occluded"),
     ("materials / BSDF", r"Material|Lambert|BSDF|Ggx|GGX|Fresnel|evalCoefficients|conductor|diffuse"),
-    ("spectra look-up (wavelength paths)", r"Spectral(Query|Param)|SpectrumGrid|lookup|eval\(|Spec32|Sampled"),
+    ("spectra look-up (wavelength paths)", r"Spectral(Query|Param)|SpectrumGrid|Spec32|Sampled"),
     ("path tracer (remaining inlined code)", r"tracePixelSample|PathTracer"),
     ("sampler / camera / lights", r"Sampler|sobol|Camera|Light|sample"),
     ("load / prepare / projection", r"project|Projection|CoeffParam|load|parse|pugi|Vsgf|choose|Lut"),
-    ("kernel / libc / other", r"."),
+    ("malloc / OS kernel / other", r"."),
 ]
 
 
