@@ -118,6 +118,9 @@ TEST(FourierProducts, CoefficientFramebufferIsExact) {
   expectSameImage("scenes/fourier/scene2_peaks.xml", "", "", kShallow, "scene2");
   // Three lamps of different spectra (three deferred emitters per path).
   expectSameImage("scenes/fourier/scene1_lamps.xml", "", "", with(kShallow, "coefficients", "16"), "scene1");
+  // Two lamps of different peaked spectra, Lambert walls and a rough gold sphere (shared and
+  // unshared throughput products in one path).
+  expectSameImage("scenes/fourier/scene3_fl10_rgb_led.xml", "", "", kShallow, "scene3");
   // Rough conductors (direction-dependent spectra: no sharing) under an area light and a sky.
   expectSameImage("scenes/materials/fresnel_spheres_fl11.xml", "", "", with(kShallow, "coefficients", "12"),
                   "fresnel spheres");
@@ -133,6 +136,8 @@ TEST(FourierProducts, RgbFramebufferFoldedColourIsExact) {
     expectSameImage("scenes/fourier/scene1_lamps.xml", "", "", with(p, "coefficients", "16"),
                     std::string("scene1 rgb ") + m);
   }
+  expectSameImage("scenes/fourier/scene3_fl10_rgb_led.xml", "", "",
+                  with(with(kShallow, "framebuffer", "rgb"), "color", "series"), "scene3 rgb series");
   // MESE is not linear: the emitters' products are taken at the splat.
   expectSameImage("scenes/fourier/scene2_peaks.xml", "", "",
                   with(with(kShallow, "framebuffer", "rgb"), "color", "mese"), "scene2 rgb mese");
