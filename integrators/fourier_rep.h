@@ -3,6 +3,7 @@
 // spectral product is the truncated product, emitters and reflectances are projected once.
 // Used by the "fourier" integrator (integrators/fourier.cpp) and the control-variate integrator.
 #pragma once
+#include <atomic>
 #include <memory>
 #include <vector>
 
@@ -15,6 +16,14 @@
 
 namespace hf {
 
+// Per-sample MESE (framebuffer=rgb, color=mese): how many samples needed shrinkage or the linear
+// fallback (thread-safe; the summary prints it). Defined in fourier_common.cpp.
+struct MeseSampleTally {
+  std::atomic<uint64_t> shrunk{0}, fallback{0}, empty{0};
+  std::atomic<double> maxShrink{0};
+};
+fourier::XYZf meseSampleXYZ(const fourier::ColorMatcher& cm, const fourier::Coeffs& c, MeseSampleTally* tally);
+
 // How a coefficient vector becomes colour. The linear methods (zeroth, series, lut) apply their
 // 3×(M+1) matrix (hydra_fourier linearColor: the cost of zeroth); MESE reconstructs per wavelength.
 struct FourierColor {
@@ -22,11 +31,11 @@ struct FourierColor {
   const fourier::ColorMatcher* cm = nullptr;
   const fourier::CosineLut* lut = nullptr;  // for Lut
   fourier::LinearColor linear;              // the matrix of a linear method
+  MeseSampleTally* meseTally = nullptr;     // for Mese
   bool isLinear() const { return fourier::isLinearMethod(method); }
   fourier::XYZf toXYZ(const fourier::Coeffs& c) const {
     if (isLinear()) return linear.apply(c);
-    fourier::XYZ x = cm->xyzMese(c.cast<double>());
-    return {float(x.x), float(x.y), float(x.z)};
+    return meseSampleXYZ(*cm, c, meseTally);
   }
 };
 
@@ -190,8 +199,83 @@ struct FourierRep {
     }
     addTimesEmission(acc, p.fold.product(a.c, b.c), false, c, w, p);
   }
-  // The mean of the throughput spectrum drives Russian roulette.
-  float rrValue(const Spec& beta, const Path&) const { return std::max(0.0f, beta.c.c[0]); }
+  // The same operations on plain coefficient vectors, every product as written (no folding):
+  // for integrators that embed this representation in their own (spectral_cv.cpp).
+  void setOne(fourier::Coeffs& a, const Path&) const { a = fourier::Coeffs::constant(n, 1.0f); }
+  void setZero(fourier::Coeffs& a, const Path&) const { a.resize(n); }
+  void emission(int li, const Light& light, Vec2 uv, float w, const Path& p, fourier::Coeffs& out) const {
+    if (p.collapsed) {
+      float v = 0;
+      light.emission().eval(uv, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
+      out = fourier::Coeffs::constant(n, v * w);
+      return;
+    }
+    emitters[li].eval(uv, out);
+    for (int k = 0; k < fourier::paddedSize(n); ++k) out.c[k] *= w;
+  }
+  void surfaceEmission(int mi, const SpectralParam& e, Vec2 uv, const Path& p, fourier::Coeffs& out) const {
+    if (p.collapsed) {
+      float v = 0;
+      e.eval(uv, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
+      out = fourier::Coeffs::constant(n, v);
+      return;
+    }
+    if (mi >= int(surfaceEmitters.size()) || surfaceEmitters[mi].size() == 0) {
+      out = fourier::Coeffs::constant(n, 0.0f);  // not prepared (prepare builds one per emissive material)
+      return;
+    }
+    surfaceEmitters[mi].eval(uv, out);
+  }
+  bool bsdf(int mi, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
+            const Path& p, fourier::Coeffs& out) const {
+    if (p.collapsed) {
+      float v = 0;
+      m.eval(sc, wo, wi, bs, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
+      out = fourier::Coeffs::constant(n, v);
+      return v > 0;
+    }
+    return materials[mi]->evalCoefficients(sc, wo, wi, bs, out);
+  }
+  void mulScale(fourier::Coeffs& a, const fourier::Coeffs& b, float s, Path& p) const {
+    if (p.collapsed) {
+      a.c[0] *= b.c[0] * s;
+      return;
+    }
+    fourier::Coeffs r;
+    fourier::productInto(a, b, r);
+    for (int k = 0; k < fourier::paddedSize(n); ++k) a.c[k] = r.c[k] * s;
+  }
+  void scale(fourier::Coeffs& a, float s, Path&) const {
+    for (int k = 0; k < fourier::paddedSize(n); ++k) a.c[k] *= s;
+  }
+  void addProduct(fourier::Coeffs& acc, const fourier::Coeffs& a, const fourier::Coeffs& b, float s, Path& p) const {
+    if (p.collapsed) {
+      p.Lhero += a.c[0] * b.c[0] * s;
+      return;
+    }
+    fourier::Coeffs r;
+    fourier::productInto(a, b, r);
+    fourier::addScaled(acc, r, s);
+  }
+  void addProduct3(fourier::Coeffs& acc, const fourier::Coeffs& a, const fourier::Coeffs& b, const fourier::Coeffs& c, float s, Path& p) const {
+    if (p.collapsed) {
+      p.Lhero += a.c[0] * b.c[0] * c.c[0] * s;
+      return;
+    }
+    fourier::Coeffs r, q;
+    fourier::productInto(a, b, r);
+    fourier::productInto(r, c, q);
+    fourier::addScaled(acc, q, s);
+  }
+  // Russian roulette is driven by the MAXIMUM of the throughput spectrum (over the 32 stratum
+  // centres of SeriesMaxProbe), as spec32/spectral (max over their wavelengths), pbrt-v4 and
+  // Mitsuba do. Driving it by the mean c₀ terminated coloured paths too often: unbiased, but
+  // +11% mean ΔE on ColorChecker scenes (docs/INTEGRATORS.md, "Russian roulette").
+  fourier::SeriesMaxProbe rrProbe;  // built for n in prepareScene
+  float rrValue(const Spec& beta, const Path& p) const {
+    if (p.collapsed || rrProbe.size() != beta.c.n) return std::max(0.0f, beta.c.c[0]);
+    return std::max(0.0f, rrProbe.max(beta.c));
+  }
   float heroLambda(const Path& p) const { return p.lambda; }
   void terminateSecondary(Path& p, Spec& beta) const {
     if (p.collapsed) return;

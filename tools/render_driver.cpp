@@ -423,6 +423,7 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
     fs::path absOut = fs::absolute(job.out, ec);
     std::printf("scene        %s (%d x %d, %u spp)\n", job.scenePath.c_str(), opt.width, opt.height, reached);
     std::printf("integrator   %s\n", integ.describe().c_str());
+    for (const std::string& l : integ.summary()) std::printf("%s\n", l.c_str());
     if (job.sampleRange || s < end)
       std::printf("samples      %u..%u of every pixel (%u spp%s), %u passes\n", begin, s - 1, reached,
                   s < end ? (", stopped early: " + pr.partial).c_str() : "", passes);

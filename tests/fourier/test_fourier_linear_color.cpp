@@ -91,5 +91,5 @@ TEST(FourierLinearColor, FramebufferConversionUsesTheMatrices) {
   }
   const LinearColor wrong = linearColor(cie(), ColorMethod::Series, n + 1);
   std::vector<float> out(18);
-  EXPECT_THROW(fb.toXYZRows(cie(), ColorMethod::Series, nullptr, 0, 2, out.data(), &wrong), FourierError);
+  EXPECT_THROW(fb.toXYZRows(cie(), ColorMethod::Series, nullptr, 0, 2, out.data(), nullptr, &wrong), FourierError);
 }
