@@ -26,6 +26,7 @@ struct FourierSetup {
   fourier::ColorMethod method = fourier::ColorMethod::Zeroth;
   bool coefficientBuffer = true;
   bool writeCoefficients = false;
+  bool foldProducts = true;  // fold_products (fourier_products.h); false = every product as written
   bool autoChosen = false;
   double chosenWorstDE = 0;
   std::string chosenReason;
@@ -40,6 +41,8 @@ struct FourierSetup {
   // its exact colour (CIELAB relative to the light's own white). Textured parameters contribute
   // every distinct texel spectrum (integrators/fourier_choose_m.cpp).
   int chooseSize(const Scene& scene, double* worstDE, std::string* reason) const;
+  // The colour matrices and the emitters' folded colour (after the emitters are projected).
+  void prepareProductFolding(const Scene& scene, FourierRep& rep) const;
   mutable size_t spectraChecked = 0, lightSpectraChecked = 0;  // of the last chooseSize
   // "auto M        ..." for the render summary (empty unless chosen automatically).
   std::string autoSummaryLine() const;

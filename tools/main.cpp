@@ -45,6 +45,7 @@
 #include "hydra_core/light.h"
 #include "hydra_core/material.h"
 #include "hydra_core/scene.h"
+#include "hydra_fourier/simd.h"
 
 namespace fs = std::filesystem;
 
@@ -69,6 +70,7 @@ struct Args {
   std::optional<uint64_t> maxMemory;                // bytes
   std::vector<std::pair<std::string, std::string>> defines;  // -D k=v, in order
   bool spectral = false, quiet = false, help = false, listPlugins = false, strict = false, noDefaultLight = false;
+  bool cpuFeatures = false;
   float gamma = 0;  // 0 = sRGB curve for 8-bit outputs
   std::map<std::string, std::string> spelled;  // option name -> as typed ("--channels"), for messages
   std::string flag(const std::string& name) const {
@@ -179,6 +181,7 @@ Args parseArgs(int argc, char** argv) {
     else if (name == "strict") a.strict = true;
     else if (name == "help" || name == "h") a.help = true;
     else if (name == "list-plugins" || name == "list_plugins") a.listPlugins = true;
+    else if (name == "cpu-features" || name == "cpu_features") a.cpuFeatures = true;
     else throw UsageError("unknown option '" + arg + "'");
   }
   if (!positional.empty()) {
@@ -257,6 +260,8 @@ void printUsage(std::ostream& os) {
      << "  --max-memory SIZE    refuse a render estimated above SIZE (8G, 512M; default: available memory)\n"
      << "  --strict             a recognised but unimplemented scene feature is an error, not a warning\n"
      << "  --list-plugins       list integrators, materials, lights and commands\n"
+     << "  --cpu-features       the CPU's SIMD features and the coefficient kernels in use (HF_SIMD=sse2|avx2|\n"
+     << "                       avx512|auto caps the level; see README)\n"
      << "  --help               this text\n\n"
      << "Scene integrator: <render_settings><integrator type=\"NAME\"> chooses it (default 'spectral');\n"
      << "its child elements are its parameters, -D overrides them.\n\n"
@@ -298,6 +303,8 @@ std::optional<std::string> readVirtual(const std::string& path) {
 
 int render(const Args& a) {
   using clock = std::chrono::steady_clock;
+  if (const std::string& note = hf::fourier::simdSelection().note; !note.empty())
+    std::cerr << kProgram << ": warning: " << note << "\n";
   const bool builtin = a.in.empty();
   const std::string scenePath = builtin ? hf::embedded::kDefaultScene : a.in;
   std::string out = a.out;
@@ -451,6 +458,10 @@ int main(int argc, char** argv) {
     }
     if (a.listPlugins) {
       listPlugins(std::cout);
+      return 0;
+    }
+    if (a.cpuFeatures) {
+      std::cout << hf::fourier::cpuFeatureReport();
       return 0;
     }
     return render(a);

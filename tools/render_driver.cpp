@@ -24,6 +24,7 @@
 #include "hydra_core/interrupt.h"
 #include "hydra_core/output_files.h"
 #include "hydra_core/spectral_texture.h"
+#include "hydra_fourier/simd.h"
 #include "materials/coefficient_material.h"
 
 namespace fs = std::filesystem;
@@ -445,6 +446,7 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
     std::printf("rays/s       %srays/s (%llu rays)\n", humanCount(double(total.rays) / secs).c_str(),
                 (unsigned long long)total.rays);
     std::printf("peak memory  %.1f MiB\n", peakMemoryMiB());
+    std::printf("kernels      %s\n", fourier::kernelSummary().c_str());
     std::printf("output       %s\n", absolute(job.out).c_str());
     for (const auto& e : extra) std::printf("extra output %s\n", absolute(e).c_str());
     if (checkpoints) std::printf("checkpoints  %d\n", checkpoints);
