@@ -49,9 +49,10 @@ class CliTest : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_, ec);
   }
   // Runs the executable with args (already shell-quoted where needed) in the temporary folder.
-  Result run(const std::string& args) {
+  // env: "NAME=value" assignments put before the command ("" for none).
+  Result run(const std::string& args, const std::string& env = "") {
     Result r;
-    std::string cmd = "cd " + quote(dir_.string()) + " && " + quote(kExe) + " " + args + " >" +
+    std::string cmd = "cd " + quote(dir_.string()) + " && " + env + (env.empty() ? "" : " ") + quote(kExe) + " " + args + " >" +
                       quote((dir_ / "stdout.txt").string()) + " 2>" + quote((dir_ / "stderr.txt").string());
     int s = std::system(cmd.c_str());
     r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;

@@ -222,8 +222,14 @@ class MalformedInput : public ::testing::Test {
     Result r = run(args);
     EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "exactly one line expected:\n" << r.err;
+    // "hydra-fourier: WHERE..." or, from a sub-command, "hydra-fourier COMMAND: WHERE..."
+    std::string err = r.err;
+    const size_t colon = err.find(": ");
+    if (err.rfind("hydra-fourier ", 0) == 0 && colon != std::string::npos && err.find(' ', 14) > colon - 1 &&
+        err.find(' ', 14) >= colon)
+      err = "hydra-fourier" + err.substr(colon);
     const std::string prefix = "hydra-fourier: " + where;
-    EXPECT_EQ(r.err.compare(0, prefix.size(), prefix), 0) << "expected '" << prefix << "...':\n" << r.err;
+    EXPECT_EQ(err.compare(0, prefix.size(), prefix), 0) << "expected '" << prefix << "...':\n" << r.err;
     EXPECT_NE(r.err.find(what), std::string::npos) << "expected '" << what << "' in:\n" << r.err;
     EXPECT_FALSE(fs::exists(dir_ / output)) << output << " was written";
     for (const auto& e : fs::directory_iterator(dir_))

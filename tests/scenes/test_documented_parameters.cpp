@@ -46,6 +46,9 @@ const std::vector<IntegratorCase>& integratorCases() {
       {{"fourier"}, "framebuffer", {}, {{"framebuffer", "rgb"}}, {{{"framebuffer", "foo"}}}},
       {{"fourier"}, "write_coefficients", {}, {{"write_coefficients", "true"}},
        {{{"write_coefficients", "maybe"}}, {{"write_coefficients", "true"}, {"framebuffer", "rgb"}}}},
+      // false computes every product as written: the image differs in its last bits only (equal to
+      // rounding: tests/integrators/test_fourier_products.cpp)
+      {{"fourier"}, "fold_products", {}, {{"fold_products", "false"}}, {{{"fold_products", "maybe"}}}},
   };
   return cases;
 }
@@ -300,6 +303,9 @@ const std::vector<MaterialCase>& materialCases() {
        R"(<alpha_mode val="mask"/><alpha val="0.4"/><alpha_cutoff val="0.3"/>)", {}},
       {"gltf", "transmission", "<transmission/>", "", R"(<transmission val="1"/>)", {R"(<transmission val="1.5"/>)"}},
       {"thin_film", "bsdf@type", "<bsdf type=\"ggx\"/>", "", R"(<bsdf type="ggx"/>)", {R"(<bsdf type="lambert"/>)"}, Expect::NoEffect},
+      // exact is the default; a neural network needs its weights file (tests/materials/test_neural_fresnel.cpp)
+      {"thin_film", "fresnel@type", "<fresnel type=", "", R"(<fresnel type="exact"/>)",
+       {R"(<fresnel type="foo"/>)", R"(<fresnel type="neural"/>)", R"(<fresnel type="neural" loc="missing.hfnn"/>)"}, Expect::NoEffect},
       {"thin_film", "alpha", "<alpha/>", "", R"(<alpha val="0.4"/>)", {R"(<alpha val="-0.1"/>)", R"(<alpha val="1.5"/>)"}},
       {"thin_film", "eta", "<eta/>", "", R"(<eta val="2.5"/>)", {R"(<eta val="0"/>)"}},
       {"thin_film", "k", "<k/>", "", R"(<k val="2"/>)", {R"(<k val="-1"/>)"}},
