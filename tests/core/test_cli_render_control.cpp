@@ -18,33 +18,13 @@
 #include <string>
 #include <thread>
 
+#include "cli_util.h"
 #include "hydra_core/image.h"
 
 extern char** environ;
-namespace fs = std::filesystem;
+using namespace hf::test;
 
 namespace {
-
-const std::string kExe = HF_BINARY_DIR "/tools/hydra-fourier";
-const std::string kSrc = HF_SOURCE_DIR;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
 
 const std::string* attribute(const hf::Image& img, const std::string& name) {
   for (const auto& kv : img.attributes)
@@ -52,29 +32,9 @@ const std::string* attribute(const hf::Image& img, const std::string& name) {
   return nullptr;
 }
 
-class RenderControlTest : public ::testing::Test {
+// The CLI fixture of cli_util.h (temporary folder, run()) plus background renders for the signal tests.
+class RenderControlTest : public CliTest {
  protected:
-  void SetUp() override {
-    if (!fs::exists(kExe)) GTEST_SKIP() << "hydra-fourier is not built (" << kExe << ")";
-    dir_ = fs::temp_directory_path() / ("hf_test_rc_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    if (!dir_.empty()) fs::remove_all(dir_, ec);
-  }
-  Result run(const std::string& args) {
-    Result r;
-    std::string cmd = "cd " + quote(dir_.string()) + " && " + quote(kExe) + " " + args + " >" +
-                      quote((dir_ / "stdout.txt").string()) + " 2>" + quote((dir_ / "stderr.txt").string());
-    int s = std::system(cmd.c_str());
-    r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-    r.out = slurp(dir_ / "stdout.txt");
-    r.err = slurp(dir_ / "stderr.txt");
-    return r;
-  }
   // Starts the renderer in the background (sh -c 'cd dir && exec hydra-fourier args').
   pid_t start(const std::string& args) {
     const std::string cmd = "cd " + quote(dir_.string()) + " && exec " + quote(kExe) + " " + args + " >" +
@@ -91,7 +51,6 @@ class RenderControlTest : public ::testing::Test {
     return WIFEXITED(s) ? WEXITSTATUS(s) : 128 + WTERMSIG(s);
   }
   Result exact(const std::string& a, const std::string& b) { return run("compare " + a + " " + b + " --exact"); }
-  fs::path dir_;
 };
 
 const std::string kScene2 = quote(kSrc + "/scenes/fourier/scene2_peaks.xml");
