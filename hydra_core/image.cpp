@@ -129,63 +129,6 @@ void writeImageFile(const std::string& file, const std::string& path, const Imag
   }
 }
 
-std::string withStderrCaptured(const std::function<void()>& f) {
-  std::fflush(stderr);
-  FILE* tmp = std::tmpfile();
-  int saved = tmp ? ::dup(STDERR_FILENO) : -1;
-  if (saved < 0 || ::dup2(::fileno(tmp), STDERR_FILENO) < 0) {
-    if (saved >= 0) ::close(saved);
-    if (tmp) std::fclose(tmp);
-    f();  // no capture possible: run as is
-    return {};
-  }
-  auto restore = [&] {
-    std::fflush(stderr);
-    ::dup2(saved, STDERR_FILENO);
-    ::close(saved);
-  };
-  try {
-    f();
-  } catch (...) {
-    restore();
-    std::fclose(tmp);
-    throw;
-  }
-  restore();
-  std::string text;
-  std::rewind(tmp);
-  char buf[512];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, tmp)) > 0) text.append(buf, n);
-  std::fclose(tmp);
-  return text;
-}
-
-std::string oneLineError(const std::string& text) {
-  std::vector<std::string> parts;
-  size_t b = 0;
-  while (b <= text.size()) {
-    size_t e = text.find('\n', b);
-    if (e == std::string::npos) e = text.size();
-    std::string line = text.substr(b, e - b);
-    line.erase(0, line.find_first_not_of(" \t\r"));
-    line.erase(line.find_last_not_of(" \t\r") + 1);
-    if (line.rfind("libpng error: ", 0) == 0) line = line.substr(14);
-    bool dup = line.empty();
-    for (const auto& p : parts) dup = dup || p == line || p.find(line) != std::string::npos;
-    if (!dup) parts.push_back(line);
-    b = e + 1;
-  }
-  std::string out;
-  for (const auto& p : parts) out += (out.empty() ? "" : "; ") + p;
-  return out;
-}
-
-void reportLibraryOutput(const std::string& path, const std::string& printed) {
-  std::string line = oneLineError(printed);
-  if (!line.empty()) std::fprintf(stderr, "hydra-fourier: warning: %s: %s\n", path.c_str(), line.c_str());
-}
-
 QuietStderr::QuietStderr() {
   std::fflush(stderr);
   saved_ = ::dup(STDERR_FILENO);

@@ -3,7 +3,6 @@
 // file; hydra_core/output_files.h).
 #pragma once
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -50,13 +49,5 @@ class QuietStderr {
   int saved_ = -1;
 };
 std::string oneLine(std::string s);
-// Image libraries (libpng through OpenImageIO) print some of their errors straight to stderr.
-// Runs `f` with the process's stderr captured and returns what was printed, so that a reader can
-// fold it into its one "path: what is wrong" message (single-threaded callers: the loaders).
-std::string withStderrCaptured(const std::function<void()>& f);
-// An image library's (possibly multi-line, repetitive) error text as one line: "a; b".
-std::string oneLineError(const std::string& text);
-// After a successful read: anything the library printed becomes one warning line naming the file.
-void reportLibraryOutput(const std::string& path, const std::string& printed);
 
 }  // namespace hf
