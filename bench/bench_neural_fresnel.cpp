@@ -10,6 +10,8 @@
 // Inputs: 4096 pre-drawn (cos θ, d) pairs, cycled. Networks: the shipped one, and every .hfnn given
 // with --nets a.hfnn,b.hfnn (e.g. other widths).
 //   /work/bin/hf-lock ./build/bench/bench_neural_fresnel [--nets FILES] [--benchmark_repetitions=5]
+// The forward pass and the table look-up run at the SIMD level in use (simd.h); HF_SIMD=sse2|avx2|avx512
+// selects a lower one (scripts/measure_neural_fresnel.py runs every level the CPU has).
 #include <benchmark/benchmark.h>
 
 #include <cstring>
@@ -18,6 +20,7 @@
 #include <sstream>
 
 #include "hydra_fourier/projection.h"
+#include "hydra_fourier/simd.h"
 #include "materials/airy.h"
 #include "materials/neural_fresnel.h"
 
@@ -135,6 +138,8 @@ int main(int argc, char** argv) {
   }
   int rc = int(rest.size());
   benchmark::Initialize(&rc, rest.data());
+  // The level of the dispatched kernels (the forward pass, the table's blend): HF_SIMD caps it.
+  benchmark::AddCustomContext("simd", fo::kernelSummary());
   const int n = coefficientsOf(nets[0]);
   benchmark::RegisterBenchmark(("Table/M+1=" + std::to_string(n)).c_str(), BM_Table, n);
   for (const std::string& f : nets) {

@@ -17,6 +17,27 @@ namespace hf::fourier {
 enum class SimdLevel : int { Sse2 = 0, Avx2 = 1, Avx512 = 2 };
 constexpr int kSimdLevelCount = 3;
 
+// The forward pass of a sine-activated MLP (sine_mlp.h: SineMlpEvaluator builds this). All
+// weights sit in one 64-byte aligned float buffer `data`; offsets count floats:
+//   hidden layer l (0 ≤ l < hiddenLayers): W^T at data + wOff[l], [rows][width[l]] row-major
+//     (rows = inputs for l = 0, width[l−1] after), b at data + bOff[l], [width[l]];
+//     a_l = sin(W_l a_{l−1} + b_l) (the input normalisation is folded into layer 0);
+//   output layer, group g: W^T at data + outW + g·width[H−1]·groupPad, [width[H−1]][groupPad],
+//     b at data + outB + g·groupPad, [groupPad]; out = W a_H + b (denormalisation folded in).
+// width[l] is a multiple of kSineMlpLanes (16) and ≤ 128; padded rows/columns and biases are zero;
+// groupPad is a multiple of 4, ≤ 64; every offset is a multiple of 16 (64-byte aligned rows).
+constexpr int kSineMlpLanes = 16;
+constexpr int kSineMlpMaxLayers = 8;
+constexpr int kSineMlpMaxWidth = 128;
+struct SineMlpPlan {
+  const float* data;
+  int inputs;        // 1..8
+  int hiddenLayers;  // 1..kSineMlpMaxLayers
+  int width[kSineMlpMaxLayers];
+  int wOff[kSineMlpMaxLayers], bOff[kSineMlpMaxLayers];
+  int outW, outB, groupPad;
+};
+
 struct KernelTable {
   SimdLevel level;
   const char* name;  // "sse2", "avx2+fma", "avx512 (f, vl, bw, dq)"
@@ -38,6 +59,12 @@ struct KernelTable {
   // Trapezoid projection on the 1 nm grid in double: out[k] = Σ_i v[i] cosT[i*64 + k] for k < n,
   // i = 0..count-1 (v already weighted; cosT rows of 64 doubles).
   void (*projectRows)(const double* v, int count, const double* cosT, int n, double* out);
+  // Sine-MLP forward pass (SineMlpPlan above): reads x[0..inputs), writes exactly
+  // out[0..groupPad) of group `group` (the padded entries are 0); out 16-byte aligned.
+  void (*sineMlpForward)(const SineMlpPlan* plan, const float* x, int group, float* out);
+  // out[i] = sin(in[i]) for i < n, n a multiple of 8 (in may equal out): range reduction by π
+  // (Cody–Waite) and an odd degree-9 polynomial; |error| < 2e-7 for |x| ≤ 100 (sine_mlp.h).
+  void (*sineMlpSin)(const float* in, float* out, int n);
 };
 
 // Filled by the per-ISA translation units (compiled with their own flags). Callers must only use a

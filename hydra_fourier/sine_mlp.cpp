@@ -1,5 +1,7 @@
 #include "sine_mlp.h"
 
+#include "simd.h"
+
 #include <algorithm>
 #include <array>
 #include <cassert>
@@ -180,111 +182,31 @@ void Adam::step(double* params, const double* grad, double lr, const double* lrS
 }
 
 // ------------------------------------------------------------------ SineMlpEvaluator
+// The forward pass itself is a dispatched kernel (kernel_table.h: sineMlpForward, one per SIMD
+// level in kernels_{sse2,avx2,avx512}.cpp); this file only lays the weights out for it.
 
 namespace {
-
-typedef float v4f __attribute__((vector_size(16)));
-typedef int v4i __attribute__((vector_size(16)));
-
-#define HF_MLP_INLINE __attribute__((always_inline)) inline
-
-HF_MLP_INLINE v4f load4(const float* p) {
-  v4f v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-HF_MLP_INLINE void store4(float* p, v4f v) { std::memcpy(p, &v, sizeof v); }
-HF_MLP_INLINE v4f splat(float x) { return v4f{x, x, x, x}; }
-
-// sin x: k = round(x/π) (the 1.5·2^23 trick: exact for |x/π| < 2^22), r = x − kπ with π split
-// in two floats (Cody–Waite; k·PA is exact for |k| < 2^16, the dropped tail of π is 1.2e-11·k),
-// sin x = (−1)^k p(r), p the odd degree-9 near-minimax fit of sin on [−π/2, π/2] (|p − sin| <
-// 5e-9 in exact arithmetic, < 1.2e-7 evaluated in float).
-HF_MLP_INLINE v4f vsin(v4f x) {
-  const v4f magic = splat(12582912.0f);
-  const v4f kf = (x * splat(0.318309873f) + magic) - magic;
-  v4f r = x - kf * splat(3.140625f);
-  r = r - kf * splat(9.67653589793e-4f);
-  const v4f r2 = r * r;
-  v4f p = splat(2.600054586e-06f);
-  p = p * r2 + splat(-1.980661473e-04f);
-  p = p * r2 + splat(8.333017118e-03f);
-  p = p * r2 + splat(-1.666665673e-01f);
-  p = r + r * r2 * p;
-  const v4i k = __builtin_convertvector(kf, v4i);
-  const v4i sign = (k & 1) << 31;
-  return (v4f)((v4i)p ^ sign);
-}
-
-// out[o] = sin(b[o] + Σ_i W[i·HP + o] in[i]) for o < HP (HP a multiple of 8).
-template <int HP>
-void sineLayer(const float* __restrict W, const float* __restrict b, const float* __restrict in, int nin,
-               float* __restrict out) {
-  constexpr int V = HP / 4;
-  v4f acc[V];
-#pragma GCC unroll 32
-  for (int v = 0; v < V; ++v) acc[v] = load4(b + 4 * v);
-  for (int i = 0; i < nin; ++i) {
-    const v4f x = splat(in[i]);
-    const float* w = W + size_t(i) * HP;
-#pragma GCC unroll 32
-    for (int v = 0; v < V; ++v) acc[v] += load4(w + 4 * v) * x;
-  }
-#pragma GCC unroll 32
-  for (int v = 0; v < V; ++v) store4(out + 4 * v, vsin(acc[v]));
-}
-
-// out[o] = b[o] + Σ_i W[i·GP + o] in[i] for o < GP (GP a multiple of 4).
-template <int GP>
-void linearLayer(const float* __restrict W, const float* __restrict b, const float* __restrict in, int nin,
-                 float* __restrict out) {
-  constexpr int V = GP / 4;
-  v4f acc[V];
-#pragma GCC unroll 16
-  for (int v = 0; v < V; ++v) acc[v] = load4(b + 4 * v);
-  for (int i = 0; i < nin; ++i) {
-    const v4f x = splat(in[i]);
-    const float* w = W + size_t(i) * GP;
-#pragma GCC unroll 16
-    for (int v = 0; v < V; ++v) acc[v] += load4(w + 4 * v) * x;
-  }
-#pragma GCC unroll 16
-  for (int v = 0; v < V; ++v) store4(out + 4 * v, acc[v]);
-}
-
-using LayerFn = void (*)(const float*, const float*, const float*, int, float*);
-constexpr int kMaxWidth = 128;
-constexpr int kMaxGroup = 64;
-
-template <int... Q>
-constexpr auto makeSineTable(std::integer_sequence<int, Q...>) {
-  return std::array<LayerFn, sizeof...(Q)>{&sineLayer<8 * (Q + 1)>...};
-}
-template <int... Q>
-constexpr auto makeLinearTable(std::integer_sequence<int, Q...>) {
-  return std::array<LayerFn, sizeof...(Q)>{&linearLayer<4 * (Q + 1)>...};
-}
-const auto kSineLayers = makeSineTable(std::make_integer_sequence<int, kMaxWidth / 8>{});
-const auto kLinearLayers = makeLinearTable(std::make_integer_sequence<int, kMaxGroup / 4>{});
-
 int roundUp(int v, int m) { return (v + m - 1) / m * m; }
-
 }  // namespace
 
-void sineMlpSin(const float* in, float* out, int n) {
-  for (int i = 0; i + 4 <= n; i += 4) store4(out + i, vsin(load4(in + i)));
-}
+void sineMlpSin(const float* in, float* out, int n) { kernels().sineMlpSin(in, out, n); }
+
+void sineMlpSinAt(const KernelTable& k, const float* in, float* out, int n) { k.sineMlpSin(in, out, n); }
 
 void SineMlpEvaluator::Free::operator()(float* p) const { ::operator delete[](p, std::align_val_t(64)); }
 
 void SineMlpEvaluator::build(const SineMlp& net, int groupSize) {
-  if (groupSize < 1 || groupSize > kMaxGroup || net.outputs() % groupSize != 0)
+  if (groupSize < 1 || groupSize > kMaxCoefficientsPerGroup || net.outputs() % groupSize != 0)
     throw std::invalid_argument("SineMlpEvaluator: " + std::to_string(net.outputs()) + " outputs are not groups of " +
                                 std::to_string(groupSize));
+  if (net.inputs() < 1 || net.inputs() > 8)
+    throw std::invalid_argument("SineMlpEvaluator: " + std::to_string(net.inputs()) + " inputs (1..8)");
+  if (net.hidden().empty() || int(net.hidden().size()) > kSineMlpMaxLayers)
+    throw std::invalid_argument("SineMlpEvaluator: " + std::to_string(net.hidden().size()) + " hidden layers (1..8)");
   for (int h : net.hidden())
-    if (h > kMaxWidth)
+    if (h > kSineMlpMaxWidth)
       throw std::invalid_argument("SineMlpEvaluator: hidden width " + std::to_string(h) + " > " +
-                                  std::to_string(kMaxWidth));
+                                  std::to_string(kSineMlpMaxWidth));
   in_ = net.inputs();
   gs_ = groupSize;
   gsPad_ = roundUp(groupSize, 4);
@@ -350,25 +272,25 @@ void SineMlpEvaluator::build(const SineMlp& net, int groupSize) {
       }
     }
   }
-  hiddenFn_.clear();
-  for (int l = 0; l < H; ++l) hiddenFn_.push_back(kSineLayers[width_[l] / 8 - 1]);
-  outFn_ = kLinearLayers[gsPad_ / 4 - 1];
+  plan_ = SineMlpPlan{};
+  plan_.data = d;
+  plan_.inputs = in_;
+  plan_.hiddenLayers = H;
+  for (int l = 0; l < H; ++l) plan_.width[l] = width_[l], plan_.wOff[l] = int(wOff_[l]), plan_.bOff[l] = int(bOff_[l]);
+  plan_.outW = int(outW_);
+  plan_.outB = int(outB_);
+  plan_.groupPad = gsPad_;
+  forward_ = kernels().sineMlpForward;
 }
 
 void SineMlpEvaluator::eval(const float* x, int group, float* out) const {
   assert(!empty() && group >= 0 && group < groups_);
-  alignas(64) float buf[2][kMaxWidth];
-  const float* d = data_.get();
-  const float* in = x;
-  int nin = in_;
-  const int H = int(width_.size());
-  for (int l = 0; l < H; ++l) {
-    float* dst = buf[l & 1];
-    hiddenFn_[l](d + wOff_[l], d + bOff_[l], in, nin, dst);
-    in = dst;
-    nin = width_[l];
-  }
-  outFn_(d + outW_ + size_t(group) * nin * gsPad_, d + outB_ + size_t(group) * gsPad_, in, nin, out);
+  forward_(&plan_, x, group, out);
+}
+
+void SineMlpEvaluator::evalAt(const KernelTable& k, const float* x, int group, float* out) const {
+  assert(!empty() && group >= 0 && group < groups_);
+  k.sineMlpForward(&plan_, x, group, out);
 }
 
 }  // namespace hf::fourier

@@ -17,17 +17,24 @@
 //                   initialisation; per-sample back-propagation of a weighted squared error
 //                   (training); Adam.
 // SineMlpEvaluator  the float inference form: normalisation folded into the first and last layers,
-//                   weights transposed to [in][out] and padded to 8 lanes, outputs in groups (a
+//                   weights transposed to [in][out] and padded to 16 lanes, outputs in groups (a
 //                   group = one block of coefficients, e.g. R or T; only the requested group's rows
-//                   are computed), sines by a range-reduced odd polynomial (|error| < 2e-7). Written
-//                   with fixed-width vector types (GCC vector extensions, 8 floats) so that it
-//                   vectorises at the x86-64 baseline (each 8-lane operation is two SSE2
-//                   instructions); there is no run-time ISA dispatch for it.
+//                   are computed), sines by a range-reduced odd polynomial. The forward pass is a
+//                   kernel of the SIMD dispatch (simd.h; kernel_table.h: sineMlpForward): SSE2 (the
+//                   x86-64 baseline, 4 lanes), AVX2+FMA (8 lanes) or AVX-512 (16 lanes, masked
+//                   output packet), chosen once at run time and capped by HF_SIMD.
+// The sine (sineMlpSin, the same polynomial at every level): k = round(x/π), r = x − kπ
+// (Cody–Waite: two float parts of π at SSE2, three with FMA), sin x = (−1)^k p(r) with p the odd
+// degree-9 near-minimax polynomial on [−π/2, π/2]. Measured |error| against sin in double of the
+// same float argument (tests/materials/test_neural_fresnel.cpp): < 3e-7 for |x| ≤ π, < 5e-7 for
+// |x| ≤ 200 at every level; the shipped networks' pre-activations stay within |x| < 60.
 #pragma once
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#include "kernel_table.h"
 
 namespace hf::fourier {
 
@@ -106,16 +113,21 @@ class Adam {
 // Movable, not copyable.
 class SineMlpEvaluator {
  public:
-  static constexpr int kLanes = 8;  // padding of every layer width
-  // outputs = groups × groupSize; groupSize 1..64.
+  static constexpr int kLanes = kSineMlpLanes;        // padding of every hidden layer width
+  static constexpr int kMaxCoefficientsPerGroup = 64;  // group size limit
+  // outputs = groups × groupSize; groupSize 1..64; inputs 1..8; 1..8 hidden layers of width ≤ 128.
+  // Takes the forward-pass kernel of the SIMD level in use (simd.h: kernels()).
   void build(const SineMlp& net, int groupSize);
   bool empty() const { return in_ == 0; }
   int inputs() const { return in_; }
   int groupSize() const { return gs_; }
   int groups() const { return groups_; }
   // out[0 .. groupSize) = outputs [group·groupSize, (group+1)·groupSize) at the raw input x;
-  // out must hold paddedGroupSize() floats (multiple of 4); the padded entries are written as 0.
+  // out must be 16-byte aligned and hold paddedGroupSize() floats (multiple of 4); the padded
+  // entries are written as 0, nothing beyond them is written.
   void eval(const float* x, int group, float* out) const;
+  // The same with the kernel of a given level's table (simd.h: kernelsFor; tests and benchmarks).
+  void evalAt(const KernelTable& k, const float* x, int group, float* out) const;
   int paddedGroupSize() const { return gsPad_; }
   // Bytes of the resident weights (padded), the number that counts as the network's memory.
   size_t memoryBytes() const { return size_ * sizeof(float); }
@@ -125,18 +137,18 @@ class SineMlpEvaluator {
     void operator()(float* p) const;
   };
   int in_ = 0, gs_ = 0, gsPad_ = 0, groups_ = 0;
-  std::vector<int> width_;                 // padded widths of the hidden layers
-  std::vector<size_t> wOff_, bOff_;        // hidden layers
-  size_t outW_ = 0, outB_ = 0;             // output layer: [group][in][gsPad], [group][gsPad]
+  std::vector<int> width_;           // padded widths of the hidden layers
+  std::vector<size_t> wOff_, bOff_;  // hidden layers
+  size_t outW_ = 0, outB_ = 0;       // output layer: [group][in][gsPad], [group][gsPad]
   std::unique_ptr<float[], Free> data_;
   size_t size_ = 0;
-  using LayerFn = void (*)(const float* W, const float* b, const float* in, int nin, float* out);
-  std::vector<LayerFn> hiddenFn_;
-  LayerFn outFn_ = nullptr;
+  SineMlpPlan plan_{};
+  void (*forward_)(const SineMlpPlan*, const float*, int, float*) = nullptr;
 };
 
-// The vectorised sine of SineMlpEvaluator on n floats (n a multiple of 8; in may equal out); the
-// reference for its accuracy bound (tests).
+// The vectorised sine of SineMlpEvaluator on n floats (n a multiple of 8; in may equal out), at
+// the SIMD level in use, or with a given level's table (tests: the accuracy bound at each level).
 void sineMlpSin(const float* in, float* out, int n);
+void sineMlpSinAt(const KernelTable& k, const float* in, float* out, int n);
 
 }  // namespace hf::fourier

@@ -467,10 +467,11 @@ std::shared_ptr<const NeuralFresnelNetwork> loadNeuralFresnel(MaterialInput& in,
 }
 
 void neuralFresnelCoeffs(const NeuralFresnelNetwork& net, int block, const float* x, int n, fourier::Coeffs& out) {
-  alignas(32) float buf[fourier::kMaxCoeffs + 4];
-  net.eval(block, x, buf);
-  out.resize(n);
-  for (int k = 0; k < n; ++k) out.c[k] = buf[k];
+  // Straight into out.c (68 aligned floats hold the padded group); then the padding invariant
+  // beyond n (n may be below the network's M+1).
+  net.eval(block, x, out.c);
+  out.n = n;
+  out.zeroTail();
 }
 
 void neuralFresnelChannels(const NeuralFresnelNetwork& net, int block, const float* x, const float* lambdas, int count,

@@ -120,8 +120,10 @@ class NeuralFresnelNetwork {
 
   int inputs() const { return net.inputs(); }
   // The fast forward pass: `block`'s M+1 coefficients at the (clamped, see clampInputs) inputs;
-  // out holds at least fourier::paddedSize(coefficients) floats.
+  // out holds at least fourier::paddedSize(coefficients) floats, 16-byte aligned.
   void eval(int block, const float* x, float* out) const;
+  // The fast evaluator (its evalAt runs the forward pass of a given SIMD level: tests, benchmarks).
+  const fourier::SineMlpEvaluator& evaluator() const { return ev_; }
   // The scalar reference (double, std::sin) of the same weights: all blocks × (M+1) outputs.
   void evalReference(const double* x, double* out) const;
   // Inputs outside [lo, hi] are clamped to it (documented: only rounding can get there once the

@@ -5,14 +5,16 @@ Runs (each under the machine-wide lock when --lock is given):
   build/bench/bench_neural_fresnel_figure   Figure 3 data (R over angle x wavelength at one thickness:
                                             exact 1 nm | coefficient table | network; whole-domain
                                             error maps) and the renders against spec32 exact
-  build/bench/bench_neural_fresnel          the forward pass vs the table look-up (ns per evaluation)
+  build/bench/bench_neural_fresnel          the forward pass vs the table look-up (ns per evaluation), once
+                                            per SIMD level (HF_SIMD=sse2|avx2|avx512; a level the CPU
+                                            lacks is skipped)
 then draws out/neural/fig3.png (three images side by side, their storage, the two error maps) and
 out/neural/fig3_domain.png (RMS error over lambda for every (theta, d)), and prints the tables as
 Markdown (also out/neural/summary.md).
 
 Usage: /usr/bin/python3 scripts/measure_neural_fresnel.py [--build build] [--out out/neural]
          [--lock] [--spp 64] [--ref-spp 1024] [--thickness 400] [--no-renders] [--nets a.hfnn,b.hfnn]
-         [--plot-only]
+         [--plot-only] [--docs-figures docs/figures] [--bench-only] [--levels sse2,avx2,avx512]
 """
 import argparse
 import csv
@@ -26,11 +28,11 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def run(cmd, lock):
+def run(cmd, lock, env=None):
     if lock:
         cmd = ["/work/bin/hf-lock"] + cmd
-    print("+", " ".join(cmd), flush=True)
-    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    print("+", " ".join(([f"{k}={v}" for k, v in env.items()] if env else []) + cmd), flush=True)
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, env=dict(os.environ, **env) if env else None)
     sys.stdout.write(r.stdout)
     if r.returncode != 0:
         sys.stderr.write(r.stderr)
@@ -46,7 +48,8 @@ def human(b):
         b /= 1000.0
 
 
-def figure(out):
+def figure(out, docs=None):
+    """docs: also save small copies (72 dpi) as DOCS/neural_fresnel_fig3.png, neural_fresnel_fig3_domain.png."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -78,6 +81,9 @@ def figure(out):
     p = os.path.join(out, "fig3.png")
     fig.savefig(p)
     print(f"wrote {p}")
+    if docs:
+        fig.savefig(os.path.join(docs, "neural_fresnel_fig3.png"), dpi=72)
+        print(f"wrote {os.path.join(docs, 'neural_fresnel_fig3.png')}")
 
     et = np.loadtxt(os.path.join(out, "fig3_domain_table_rms.csv"), delimiter=",")
     en = np.loadtxt(os.path.join(out, "fig3_domain_network_rms.csv"), delimiter=",")
@@ -95,6 +101,9 @@ def figure(out):
     p = os.path.join(out, "fig3_domain.png")
     fig.savefig(p)
     print(f"wrote {p}")
+    if docs:
+        fig.savefig(os.path.join(docs, "neural_fresnel_fig3_domain.png"), dpi=72)
+        print(f"wrote {os.path.join(docs, 'neural_fresnel_fig3_domain.png')}")
     return summary
 
 
@@ -109,36 +118,61 @@ def main():
     ap.add_argument("--no-renders", action="store_true")
     ap.add_argument("--nets", default="", help="more .hfnn files for the microbenchmark")
     ap.add_argument("--plot-only", action="store_true", help="redraw the figures from the CSVs of a previous run")
+    ap.add_argument("--docs-figures", default="", help="also write small copies of the figures into this folder "
+                    "(docs/figures: the committed ones)")
+    ap.add_argument("--bench-only", action="store_true", help="only the microbenchmark (no figure, no renders)")
+    ap.add_argument("--levels", default="sse2,avx2,avx512", help="SIMD levels of the microbenchmark (HF_SIMD values)")
     a = ap.parse_args()
     out = os.path.join(ROOT, a.out)
     os.makedirs(out, exist_ok=True)
+    docs = os.path.join(ROOT, a.docs_figures) if a.docs_figures else None
     if a.plot_only:
-        figure(out)
+        figure(out, docs)
         return
-    cmd = [os.path.join(a.build, "bench", "bench_neural_fresnel_figure"), "--out", out, "--thickness", str(a.thickness),
-           "--spp", str(a.spp), "--ref-spp", str(a.ref_spp)]
-    if a.no_renders:
-        cmd.append("--no-renders")
-    run(cmd, a.lock)
-    summary = figure(out)
-    bj = os.path.join(out, "bench_neural_fresnel.json")
-    cmd = [os.path.join(a.build, "bench", "bench_neural_fresnel"), "--benchmark_repetitions=5",
-           "--benchmark_report_aggregates_only=true", f"--benchmark_out={bj}", "--benchmark_out_format=json"]
-    if a.nets:
-        cmd += ["--nets", a.nets]
-    run(cmd, a.lock)
-    bench = json.load(open(bj))
-    med = {b["run_name"]: b for b in bench["benchmarks"] if b.get("aggregate_name") == "median"}
+    summary = []
+    if not a.bench_only:
+        cmd = [os.path.join(a.build, "bench", "bench_neural_fresnel_figure"), "--out", out, "--thickness", str(a.thickness),
+               "--spp", str(a.spp), "--ref-spp", str(a.ref_spp)]
+        if a.no_renders:
+            cmd.append("--no-renders")
+        run(cmd, a.lock)
+        summary = figure(out, docs)
+    # The microbenchmark once per SIMD level (the forward pass and the table's blend are dispatched).
+    med = {}  # level -> {run_name: median}
+    for level in [l for l in a.levels.split(",") if l]:
+        bj = os.path.join(out, f"bench_neural_fresnel_{level}.json")
+        cmd = [os.path.join(a.build, "bench", "bench_neural_fresnel"), "--benchmark_repetitions=5",
+               "--benchmark_report_aggregates_only=true", f"--benchmark_out={bj}", "--benchmark_out_format=json"]
+        if a.nets:
+            cmd += ["--nets", a.nets]
+        run(cmd, a.lock, {"HF_SIMD": level})
+        bench = json.load(open(bj))
+        used = bench["context"].get("simd", level)
+        if not used.startswith(level):  # the CPU lacks it (the kernels fell back): skip
+            print(f"(level {level} not available: {used})")
+            continue
+        med[level] = {b["run_name"]: b for b in bench["benchmarks"] if b.get("aggregate_name") == "median"}
 
-    lines = ["| | values | memory (4 blocks) | RMS / max over (theta, d) of R vs exact |", "|---|---:|---:|---:|"]
+    lines = []
+    if summary:
+        lines = ["| | values | memory (4 blocks) | RMS / max over (theta, d) of R vs exact |", "|---|---:|---:|---:|"]
     for r in summary:
         lines.append(f"| {r['what']} | {int(r['values']):,} | {human(r['bytes'])} | "
                      f"{float(r['domain_rms_vs_exact']):.4f} / {float(r['domain_max_vs_exact']):.4f} |")
-    lines += ["", "| evaluation (coefficient domain) | ns (median of 5) |", "|---|---:|"]
-    for name, b in med.items():
-        lines.append(f"| {name} | {b['real_time']:.1f} |")
+    levels = list(med)
+    if levels:
+        names = list(med[levels[0]])
+        lines += ["", "| evaluation (coefficient domain), ns per evaluation (median of 5) | " + " | ".join(levels) + " |",
+                  "|---|" + "---:|" * len(levels)]
+        for name in names:
+            lines.append(f"| {name} | " + " | ".join(f"{med[l][name]['real_time']:.1f}" if name in med[l] else "" for l in levels) + " |")
+        table = [n for n in names if n.startswith("Table/")]
+        if table:
+            for name in [n for n in names if n.startswith("Network/")]:
+                lines.append(f"| {name} / {table[0]} | " + " | ".join(
+                    f"{med[l][name]['real_time'] / med[l][table[0]]['real_time']:.2f}x" for l in levels) + " |")
     rp = os.path.join(out, "renders.csv")
-    if not a.no_renders and os.path.exists(rp):
+    if not a.no_renders and not a.bench_only and os.path.exists(rp):
         lines += ["", f"| integrator | Fresnel | spp | ns / sample | prepare (s) | mean dE vs ref | max dE | dE vs exact model, same seed |"
                   f" bubble coeff. memory |", "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
         for r in csv.DictReader(open(rp)):

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <fstream>
 #include <sstream>
 
@@ -15,6 +17,7 @@
 #include "hydra_core/integrator.h"
 #include <regex>
 #include "hydra_fourier/projection.h"
+#include "hydra_fourier/simd.h"
 #include "materials/neural_fresnel.h"
 #include "materials/neural_fresnel_train.h"
 
@@ -60,46 +63,108 @@ NeuralFresnelTrainOptions tinyOptions(uint64_t seed) {
 
 // ---- forward pass
 
-TEST(SineMlp, VectorisedForwardPassMatchesScalarReference) {
-  // Widths that exercise the padding (not multiples of 8) and several output groups.
-  for (const auto& hidden : {std::vector<int>{16, 16}, std::vector<int>{13, 21}, std::vector<int>{32, 32, 7}}) {
-    fo::SineMlp net(3, hidden, 3 * 10);
-    net.initSiren(7, 8.0, 30.0);
-    for (int i = 0; i < 3; ++i) net.inOffset[i] = 0.3 * i, net.inScale[i] = 1.0 / (1 + i);
+// The SIMD levels this machine runs (the forward pass is a dispatched kernel: simd.h).
+std::vector<const fo::KernelTable*> runnableLevels() {
+  std::vector<const fo::KernelTable*> v;
+  for (int l = 0; l < fo::kSimdLevelCount; ++l)
+    if (const fo::KernelTable* k = fo::kernelsFor(fo::SimdLevel(l))) v.push_back(k);
+  return v;
+}
+
+TEST(SineMlp, VectorisedForwardPassMatchesScalarReferenceAtEverySimdLevel) {
+  struct Case {
+    int inputs;
+    std::vector<int> hidden;
+    int groupSize, groups;
+  };
+  // Widths that exercise the padding (not multiples of 16), one to three hidden layers, the widest
+  // layer, 1 and 8 inputs, group sizes whose padding is 0 or not a multiple of 8/16.
+  const std::vector<Case> cases = {{3, {16, 16}, 12, 4}, {3, {13, 21}, 10, 3}, {3, {32, 32, 7}, 10, 3},
+                                   {1, {16, 16}, 12, 1}, {2, {128}, 64, 1},    {8, {40, 24}, 1, 5},
+                                   {3, {48, 48}, 20, 2}, {3, {64, 64}, 16, 2}};
+  const auto levels = runnableLevels();
+  ASSERT_GE(levels.size(), 1u);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const Case& c : cases) {
+    fo::SineMlp net(c.inputs, c.hidden, c.groupSize * c.groups);
+    net.initSiren(7, 30.0, 30.0);
+    for (int i = 0; i < c.inputs; ++i) net.inOffset[i] = 0.3 * i, net.inScale[i] = 1.0 / (1 + i);
     for (int k = 0; k < net.outputs(); ++k) net.outOffset[k] = 0.01 * k, net.outScale[k] = 0.1 + 0.01 * k;
     for (double& p : net.parameters()) p = double(float(p));  // the evaluator holds floats
     fo::SineMlpEvaluator ev;
-    ev.build(net, 10);
-    ASSERT_EQ(ev.groups(), 3);
+    ev.build(net, c.groupSize);
+    ASSERT_EQ(ev.groups(), c.groups);
     std::vector<double> ref(net.outputs());
-    alignas(32) float out[16];
-    double worst = 0;
-    for (int s = 0; s < 200; ++s) {
-      const float x[3] = {float(-1 + 0.01 * s), float(0.5 - 0.007 * s), float(std::sin(0.1 * s))};
-      const double xd[3] = {x[0], x[1], x[2]};
-      net.forwardReference(xd, ref.data());
-      for (int g = 0; g < 3; ++g) {
-        ev.eval(x, g, out);
-        for (int k = 0; k < 10; ++k) worst = std::max(worst, std::abs(double(out[k]) - ref[g * 10 + k]));
-        for (int k = 10; k < ev.paddedGroupSize(); ++k) EXPECT_EQ(out[k], 0.0f);
+    for (const fo::KernelTable* k : levels) {
+      double worst = 0;
+      for (int s = 0; s < 300; ++s) {
+        // Normalised inputs x' in [−1, 1]: the first 2^D samples are the corners of the trained
+        // range (its edges), the rest uniform.
+        float x[8];
+        double xd[8];
+        for (int i = 0; i < c.inputs; ++i) {
+          const double xn = s < (1 << c.inputs) ? ((s >> i) & 1 ? 1.0 : -1.0) : u(rng);
+          x[i] = float(xn / net.inScale[i] + net.inOffset[i]);
+          xd[i] = x[i];
+        }
+        net.forwardReference(xd, ref.data());
+        for (int g = 0; g < c.groups; ++g) {
+          alignas(64) float out[80];
+          for (float& o : out) o = -7.0f;
+          ev.evalAt(*k, x, g, out);
+          for (int j = 0; j < c.groupSize; ++j) worst = std::max(worst, std::abs(double(out[j]) - ref[g * c.groupSize + j]));
+          for (int j = c.groupSize; j < ev.paddedGroupSize(); ++j) ASSERT_EQ(out[j], 0.0f) << k->name;
+          for (int j = ev.paddedGroupSize(); j < 80; ++j) ASSERT_EQ(out[j], -7.0f) << k->name << ": wrote beyond the group";
+        }
       }
+      EXPECT_LT(worst, 1e-5) << k->name << ", " << c.inputs << " inputs, hidden " << c.hidden[0] << "...";
     }
-    EXPECT_LT(worst, 1e-5) << "hidden " << hidden[0] << "," << hidden[1];
   }
 }
 
-TEST(SineMlp, VectorisedSineIsAccurate) {
-  std::vector<float> x(4096), y(4096);
-  for (size_t i = 0; i < x.size(); ++i) x[i] = -200.0f + 400.0f * float(i) / float(x.size());
-  fo::sineMlpSin(x.data(), y.data(), int(x.size()));
-  double worst = 0;
-  for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(double(y[i]) - std::sin(double(x[i]))));
-  EXPECT_LT(worst, 2e-5);  // |x| up to 200: the float argument's own rounding dominates
-  for (size_t i = 0; i < x.size(); ++i) x[i] = -3.2f + 6.4f * float(i) / float(x.size());
-  fo::sineMlpSin(x.data(), y.data(), int(x.size()));
-  worst = 0;
-  for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(double(y[i]) - std::sin(double(x[i]))));
-  EXPECT_LT(worst, 3e-7);
+TEST(SineMlp, ShippedNetworkForwardPassMatchesReferenceAtEverySimdLevel) {
+  const NeuralFresnelNetwork net = NeuralFresnelNetwork::fromBytes(slurp(kSoapNet));
+  std::mt19937 rng(5);
+  std::vector<double> ref(size_t(net.blocks) * net.coefficients);
+  for (const fo::KernelTable* k : runnableLevels()) {
+    double worst = 0;
+    for (int s = 0; s < 2000; ++s) {
+      float x[3];
+      for (int i = 0; i < 3; ++i) {
+        const double lo = net.inLo[i], hi = net.inHi[i];
+        const double t = s < 8 ? double((s >> i) & 1) : std::uniform_real_distribution<double>(0, 1)(rng);
+        x[i] = float(lo + t * (hi - lo));
+        x[i] = std::clamp(x[i], float(lo), float(hi));
+      }
+      const double xd[3] = {x[0], x[1], x[2]};
+      net.evalReference(xd, ref.data());
+      for (int b = 0; b < net.blocks; ++b) {
+        alignas(64) float out[fo::kMaxCoeffs + 4];
+        net.evaluator().evalAt(*k, x, b, out);
+        for (int j = 0; j < net.coefficients; ++j)
+          worst = std::max(worst, std::abs(double(out[j]) - ref[size_t(b) * net.coefficients + j]));
+      }
+    }
+    EXPECT_LT(worst, 1e-5) << k->name;
+  }
+}
+
+TEST(SineMlp, VectorisedSineIsAccurateAtEverySimdLevel) {
+  std::vector<float> x(8192), y(8192);
+  for (const fo::KernelTable* k : runnableLevels()) {
+    for (size_t i = 0; i < x.size(); ++i) x[i] = -200.0f + 400.0f * float(i) / float(x.size());
+    x[0] = 0.0f, x[1] = -0.0f, x[2] = 1.5707964f, x[3] = -1.5707964f, x[4] = 3.1415927f, x[5] = 199.99998f;
+    fo::sineMlpSinAt(*k, x.data(), y.data(), int(x.size()));
+    double worst = 0;
+    for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(double(y[i]) - std::sin(double(x[i]))));
+    EXPECT_LT(worst, 5e-7) << k->name << ": |x| <= 200";
+    for (size_t i = 0; i < x.size(); ++i) x[i] = -3.2f + 6.4f * float(i) / float(x.size());
+    fo::sineMlpSinAt(*k, x.data(), y.data(), int(x.size()));
+    worst = 0;
+    for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(double(y[i]) - std::sin(double(x[i]))));
+    EXPECT_LT(worst, 3e-7) << k->name << ": |x| <= 3.2";
+  }
 }
 
 TEST(SineMlp, GradientMatchesFiniteDifferences) {
