@@ -253,7 +253,7 @@ HF_INLINE void mlpAccumulate(const float* __restrict W, const float* __restrict 
 }
 
 template <int N>
-void mlpSineLayer(const float* W, const float* b, const float* in, int nin, float* out) {
+HF_INLINE void mlpSineLayer(const float* W, const float* b, const float* in, int nin, float* out) {
   constexpr int V = N / 4;
   __m128 acc[V];
   mlpAccumulate<N, (V >= 8 ? 1 : 2)>(W, b, in, nin, acc);
@@ -283,7 +283,7 @@ HF_INLINE float sinMlp1(float x) {
   return (static_cast<long>(kf) & 1) ? -p : p;
 }
 template <int N>
-void mlpSineLayer(const float* W, const float* b, const float* in, int nin, float* out) {
+HF_INLINE void mlpSineLayer(const float* W, const float* b, const float* in, int nin, float* out) {
   for (int o = 0; o < N; ++o) {
     float a = b[o];
     for (int i = 0; i < nin; ++i) a += W[i * N + o] * in[i];
@@ -313,9 +313,23 @@ constexpr const MlpLayerFn* sineTable(std::integer_sequence<int, Q...>) { return
 template <int... Q>
 constexpr const MlpLayerFn* linearTable(std::integer_sequence<int, Q...>) { return kMlpLinear<Q...>; }
 
+// Two hidden layers of common widths in one function: the layers inline, the second one's row
+// count is a constant (its loop unrolls), no calls between the layers.
+template <int W0, int W1>
+void sineMlpForward2(const SineMlpPlan* p, const float* x, int group, float* out, MlpLayerFn linear) {
+  alignas(64) float a0[W0], a1[W1];
+  mlpSineLayer<W0>(p->data + p->wOff[0], p->data + p->bOff[0], x, p->inputs, a0);
+  mlpSineLayer<W1>(p->data + p->wOff[1], p->data + p->bOff[1], a0, W0, a1);
+  linear(p->data + p->outW + group * W1 * p->groupPad, p->data + p->outB + group * p->groupPad, a1, W1, out);
+}
+
 void sineMlpForwardK(const SineMlpPlan* p, const float* x, int group, float* out) {
   static constexpr const MlpLayerFn* sine = sineTable(std::make_integer_sequence<int, kSineMlpMaxWidth / kSineMlpLanes>{});
   static constexpr const MlpLayerFn* linear = linearTable(std::make_integer_sequence<int, 16>{});
+  if (p->hiddenLayers == 2 && p->width[0] == p->width[1]) {
+    if (p->width[0] == 16) return sineMlpForward2<16, 16>(p, x, group, out, linear[p->groupPad / 4 - 1]);
+    if (p->width[0] == 32) return sineMlpForward2<32, 32>(p, x, group, out, linear[p->groupPad / 4 - 1]);
+  }
   alignas(64) float buf[2][kSineMlpMaxWidth];
   const float* in = x;
   int nin = p->inputs;

@@ -356,10 +356,13 @@ NeuralFresnelNetwork NeuralFresnelNetwork::fromBytes(const std::string& bytes) {
   return n;
 }
 
-void NeuralFresnelNetwork::prepare() { ev_.build(net, coefficients); }
+void NeuralFresnelNetwork::prepare() {
+  ev_.build(net, coefficients);
+  for (int i = 0; i < net.inputs() && i < 8; ++i) loF_[i] = float(inLo[i]), hiF_[i] = float(inHi[i]);
+}
 
 void NeuralFresnelNetwork::clampInputs(float* x) const {
-  for (int i = 0; i < net.inputs(); ++i) x[i] = std::clamp(x[i], float(inLo[i]), float(inHi[i]));
+  for (int i = 0; i < net.inputs(); ++i) x[i] = std::clamp(x[i], loF_[i], hiF_[i]);
 }
 
 void NeuralFresnelNetwork::eval(int block, const float* x, float* out) const {

@@ -135,6 +135,7 @@ class NeuralFresnelNetwork {
 
  private:
   fourier::SineMlpEvaluator ev_;
+  float loF_[8] = {}, hiF_[8] = {};  // inLo, inHi in float (prepare)
 };
 
 // Implemented by the materials that accept <fresnel type="neural"/> (thin_film, rough_conductor):
