@@ -389,21 +389,14 @@ TextureRef ElementReader::textureRef(pugi::xml_node t, float gammaOverride) {
   r.spectral = L_.textures.at(id).spectral;
   if (pugi::xml_attribute m = t.attribute("matrix")) {
     auto v = toFloats(m.value(), loc, "texture matrix");
-    if (v.size() == 16) {
-      const float t6[6] = {v[0], v[1], v[3], v[4], v[5], v[7]};
-      std::copy(t6, t6 + 6, r.matrix);
-    } else if (v.size() == 6) {
-      std::copy(v.begin(), v.end(), r.matrix);
-    } else {
+    if (!r.setMatrix(v))
       fail(loc, "texture matrix must have 16 (row-major 4x4) or 6 numbers, got " + std::to_string(v.size()));
-    }
   }
   auto mode = [&](const char* a) {
-    std::string s = t.attribute(a).as_string("wrap");
-    if (s == "wrap" || s.empty()) return AddressMode::Wrap;
-    if (s == "clamp") return AddressMode::Clamp;
-    if (s == "mirror") return AddressMode::Mirror;
-    fail(loc, std::string(a) + " must be wrap, clamp or mirror, got '" + s + "'");
+    const std::string s = t.attribute(a).as_string("wrap");
+    AddressMode m;
+    if (!parseAddressMode(s, m)) fail(loc, std::string(a) + " must be wrap, clamp or mirror, got '" + s + "'");
+    return m;
   };
   r.modeU = mode("addressing_mode_u");
   r.modeV = mode("addressing_mode_v");
@@ -1053,23 +1046,7 @@ void Loader::buildLights() {
       }
     for (const Source& src : sources) {
       if (src.inst) src.inst->lightTriangleOffset = int(tris.size());
-      const Mesh& m = *src.mesh;
-      const Mat4& M = src.matrix;
-      for (size_t t = 0; t < m.triangleCount(); ++t) {
-        Triangle tr;
-        Vec3* P[3] = {&tr.p0, &tr.p1, &tr.p2};
-        Vec3* N[3] = {&tr.n0, &tr.n1, &tr.n2};
-        Vec2* U[3] = {&tr.uv0, &tr.uv1, &tr.uv2};
-        Vec3 ng = cross(m.positions[m.indices[3 * t + 1]] - m.positions[m.indices[3 * t]],
-                        m.positions[m.indices[3 * t + 2]] - m.positions[m.indices[3 * t]]);
-        for (int k = 0; k < 3; ++k) {
-          uint32_t v = m.indices[3 * t + k];
-          *P[k] = M.point(m.positions[v]);
-          *N[k] = M.normal(m.normals.empty() ? ng : m.normals[v]);
-          *U[k] = m.texcoords.empty() ? Vec2{} : m.texcoords[v];
-        }
-        tris.push_back(tr);
-      }
+      appendWorldTriangles(*src.mesh, src.matrix, tris);
     }
     LightInputImpl in(*this, n, L.lightId, L.matrix, std::move(tris));
     auto light = reg.create("light", type, loc, in);

@@ -26,6 +26,10 @@ struct Mesh {
   size_t triangleCount() const { return indices.size() / 3; }
 };
 
+// Appends the mesh's triangles in world space (positions and normals through M; a mesh without
+// normals gets each triangle's geometric normal), as lights with a visible mesh sample them.
+void appendWorldTriangles(const Mesh& m, const Mat4& M, std::vector<Triangle>& out);
+
 struct Instance {
   int mesh = -1;           // index into Scene::meshes
   Mat4 matrix;

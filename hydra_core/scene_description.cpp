@@ -204,21 +204,14 @@ TextureRef NodeReader::textureRef(const ParamNode& t, float gammaOverride) const
   r.texture = B_.texture(std::atoi(id->c_str()), r.inputGamma, loc_);
   if (const std::string* m = t.attr("matrix")) {
     auto v = parseFloats(*m, loc_, "texture matrix");
-    if (v.size() == 16) {
-      const float t6[6] = {v[0], v[1], v[3], v[4], v[5], v[7]};
-      std::copy(t6, t6 + 6, r.matrix);
-    } else if (v.size() == 6) {
-      std::copy(v.begin(), v.end(), r.matrix);
-    } else {
-      fail(loc_, "texture matrix must have 16 or 6 numbers, got " + std::to_string(v.size()));
-    }
+    if (!r.setMatrix(v))
+      fail(loc_, "texture matrix must have 16 (row-major 4x4) or 6 numbers, got " + std::to_string(v.size()));
   }
   auto mode = [&](const char* a) {
     const std::string* s = t.attr(a);
-    if (!s || *s == "wrap" || s->empty()) return AddressMode::Wrap;
-    if (*s == "clamp") return AddressMode::Clamp;
-    if (*s == "mirror") return AddressMode::Mirror;
-    fail(loc_, std::string(a) + " must be wrap, clamp or mirror, got '" + *s + "'");
+    AddressMode m = AddressMode::Wrap;
+    if (s && !parseAddressMode(*s, m)) fail(loc_, std::string(a) + " must be wrap, clamp or mirror, got '" + *s + "'");
+    return m;
   };
   r.modeU = mode("addressing_mode_u");
   r.modeV = mode("addressing_mode_v");
@@ -299,22 +292,7 @@ std::vector<Triangle> lightTriangles(Scene& scene, int li) {
   for (Instance& inst : scene.instances) {
     if (inst.light != li) continue;
     inst.lightTriangleOffset = int(tris.size());
-    const Mesh& m = scene.meshes[size_t(inst.mesh)];
-    for (size_t t = 0; t < m.triangleCount(); ++t) {
-      Triangle tr;
-      Vec3* P[3] = {&tr.p0, &tr.p1, &tr.p2};
-      Vec3* N[3] = {&tr.n0, &tr.n1, &tr.n2};
-      Vec2* U[3] = {&tr.uv0, &tr.uv1, &tr.uv2};
-      Vec3 ng = cross(m.positions[m.indices[3 * t + 1]] - m.positions[m.indices[3 * t]],
-                      m.positions[m.indices[3 * t + 2]] - m.positions[m.indices[3 * t]]);
-      for (int k = 0; k < 3; ++k) {
-        uint32_t v = m.indices[3 * t + k];
-        *P[k] = inst.matrix.point(m.positions[v]);
-        *N[k] = inst.matrix.normal(m.normals.empty() ? ng : m.normals[v]);
-        *U[k] = m.texcoords.empty() ? Vec2{} : m.texcoords[v];
-      }
-      tris.push_back(tr);
-    }
+    appendWorldTriangles(scene.meshes[size_t(inst.mesh)], inst.matrix, tris);
   }
   return tris;
 }

@@ -9,6 +9,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -16,6 +17,26 @@
 #include <fstream>
 
 namespace hf {
+
+bool parseAddressMode(const std::string& s, AddressMode& out) {
+  if (s.empty() || s == "wrap") out = AddressMode::Wrap;
+  else if (s == "clamp") out = AddressMode::Clamp;
+  else if (s == "mirror") out = AddressMode::Mirror;
+  else return false;
+  return true;
+}
+
+bool TextureRef::setMatrix(const std::vector<float>& v) {
+  if (v.size() == 16) {
+    const float t6[6] = {v[0], v[1], v[3], v[4], v[5], v[7]};
+    std::copy(t6, t6 + 6, matrix);
+  } else if (v.size() == 6) {
+    std::copy(v.begin(), v.end(), matrix);
+  } else {
+    return false;
+  }
+  return true;
+}
 
 Texture::Texture(int w, int h, std::vector<Vec4> texels, std::string name)
     : w_(w), h_(h), texels_(std::move(texels)), name_(std::move(name)) {

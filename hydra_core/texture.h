@@ -17,6 +17,8 @@
 namespace hf {
 
 enum class AddressMode { Wrap, Clamp, Mirror };
+// "wrap" (or empty), "clamp", "mirror"; false for anything else.
+bool parseAddressMode(const std::string& s, AddressMode& out);
 
 class SpectralTexture;  // spectral_texture.h: per-texel band spectra
 
@@ -138,6 +140,9 @@ struct TextureRef {
   // addressing and gamma fields do not apply.
   std::shared_ptr<const ProceduralTexture> procedural;
   bool valid() const { return texture != nullptr || procedural != nullptr; }
+  // The uv transform from a Hydra texture matrix: 16 numbers (row-major 4x4, of which the 2-D
+  // affine part is used) or 6. False (and unchanged) for any other count.
+  bool setMatrix(const std::vector<float>& v);
   Vec2 transform(Vec2 uv) const {
     return {matrix[0] * uv.x + matrix[1] * uv.y + matrix[2], matrix[3] * uv.x + matrix[4] * uv.y + matrix[5]};
   }

@@ -134,10 +134,15 @@ class FourierIntegrator : public PathIntegratorBase {
       out.push_back({"framebuffer " + size + " x " + std::to_string(n) + " coefficients (exact 128-bit sums + counts)",
                      SampleFilm::bytesFor(opt.width, opt.height, n)});
       out.push_back({"colour conversion " + size + " (mean coefficients, XYZ, RGB)", P * 4 * uint64_t(n + 1 + 3 + 3)});
-      if (setup_.writeCoefficients)
-        out.push_back({"coefficient and spectral EXR images " + size + " (" + std::to_string(n) + " + 95 channels, "
-                       "written one after the other)",
-                       P * 4 * uint64_t(std::max(n + 6 * n + 1, 95) * 2)});
+      if (setup_.writeCoefficients) {
+        // Both images are built before either is written (the outputs are replaced together or not
+        // at all): the coefficient image with its exact-sum layer (n x kFixedChunks + 1 channels)
+        // and the 95-band spectral image, plus the writer's copy of the larger one.
+        const uint64_t coeffCh = uint64_t(n) * (1 + kFixedChunks) + 1, spectralCh = 95;
+        out.push_back({"coefficient and spectral EXR images " + size + " (" + std::to_string(coeffCh) + " + " +
+                           std::to_string(spectralCh) + " channels, held together until both are written)",
+                       P * 4 * (coeffCh + spectralCh + std::max(coeffCh, spectralCh))});
+      }
     } else {
       out.push_back({"framebuffer " + size + " RGB (exact 128-bit sums + counts)", SampleFilm::bytesFor(opt.width, opt.height, 3)});
     }
