@@ -69,6 +69,10 @@ class Material {
   // Emission defined by the material itself (hydra_material <emission>), or nullptr. The surface's
   // radiance is provided by the area light tied to the mesh; this only exposes the parameter.
   virtual const SpectralParam* emission() const { return nullptr; }
+  // False when the emission is seen only by paths without a diffuse bounce (Hydra's cast_gi = 0:
+  // it shows to the camera and through specular / glossy chains, lights nothing diffuse). Honoured
+  // for material emission that no light represents (path_tracer.h).
+  virtual bool emissionCastsGI() const { return true; }
   // Cut-out opacity (alpha test) honoured by camera, bounce and shadow rays (opacity.h), or nullptr
   // for an opaque surface. Asked once when the acceleration structure is built.
   virtual const OpacityMask* opacity() const { return nullptr; }

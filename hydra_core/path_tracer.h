@@ -236,9 +236,11 @@ void PathTracer<Rep>::tracePixelSample(const PerspectiveCamera& cam, int x, int 
       }
     }
     // Emission of a material that no light represents (a Hydra <emission> without light_id): two-sided,
-    // only found by rays (weight 1: it is never light-sampled).
+    // only found by rays (weight 1: it is never light-sampled); with cast_gi = 0 only by paths that
+    // have not bounced diffusely yet.
     if (hit.light < 0 && hit.material >= 0 && (bounce == 0 || specularBounce || useHits))
-      if (const SpectralParam* e = scene_.materials[hit.material]->emission()) {
+      if (const SpectralParam* e = scene_.materials[hit.material]->emission();
+          e && (diffuseBounces == 0 || scene_.materials[hit.material]->emissionCastsGI())) {
         rep_.surfaceEmission(hit.material, *e, hit.uv, path, tmp);
         rep_.addProduct(L, beta, tmp, 1.0f, path);
       }

@@ -7,7 +7,8 @@
 //   <transparency><color/><glossiness/><ior/><thin_walled/><fog_color/><fog_multiplier/></transparency>
 //                                                                                    rough_transmission.h, beer_lambert.h
 //   <translucency><color/></translucency>                                            translucency.h
-//   <emission><color/><multiplier/><cast_gi/></emission>                             (the area light / surface emits)
+//   <emission><color/><multiplier/><cast_gi/></emission>                             (the area light / surface emits;
+//                                                                                    cast_gi 0: not after a diffuse bounce)
 //   <opacity smooth skip_shadow><texture/></opacity>                                 hydra_core/opacity.h
 //   <displacement type="height_bump|normal_bump"><height_map amount/>|<normal_map><invert/></normal_map>
 //                                                                                    hydra_core/shading_normal.h
@@ -18,7 +19,10 @@
 //        ½ρt·Translucent + (1 − max ρt)·Diffuse   (HydraCore2 halves the translucency colour)
 //   S  = the reflectivity lobe × ρs (a perfect mirror for an untextured glossiness ≥ 0.995)
 //   T  = the transparency lobe × ρT: rough (GGX, alpha = (1 − g)²) or smooth refraction with ior,
-//        thin-walled glass (thin_walled = 1 or ior = 0: straight through), Beer–Lambert fog
+//        thin-walled glass (thin_walled = 1 or ior = 0: straight through), Beer–Lambert fog;
+//        the rough lobes are divided by their single-scattering albedo (rough_transmission.h), so
+//        that a white lossless glass passes everything at every glossiness (HydraCore2's GGX glass
+//        applies a tabulated multiple-scattering factor only with energy_fix)
 //   αS = ext(ρs) · F(|cos θo|, fresnel_ior) with fresnel = 1, else ext(ρs); ext = max (maxcolor,
 //        colored) or luminance of the RGB colour; F the dielectric Fresnel of the view direction.
 //   wS = αS with fresnel = 1, else 1 ("the reflection weight is one").
@@ -114,6 +118,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
   std::string typeName() const override { return "hydra_material"; }
   uint32_t flags() const override { return flags_; }
   const SpectralParam* emission() const override { return hasEmission_ ? &emission_ : nullptr; }
+  bool emissionCastsGI() const override { return castGI_; }
   const OpacityMask* opacity() const override { return hasOpacity_ ? &opacity_ : nullptr; }
   const NormalPerturbation* normalPerturbation() const override { return hasBump_ ? &bump_ : nullptr; }
 
@@ -129,6 +134,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     GlossyParams gp;
     bool sMirror = false, tSmooth = false, tThin = false;
     float tEta = 1.5f, tAlpha = 0, tCosPower = 0;
+    float tComp = 1;  // the rough transmission's albedo compensation 1/E(μo) (rough_transmission.h)
     float ms = 0;  // GGX energy fix k
     bool inside = false;
   };
@@ -175,9 +181,11 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
       if (thin_) {
         P.tCosPower = legacy::cosPowerFromGlossiness(g);
         P.tSmooth = P.tCosPower >= legacy::kMaxCosPower;
+        if (!P.tSmooth) P.tComp = 1.0f / thinTransmissionPass(P.loT.z, g);
       } else {
         P.tAlpha = g >= 0.999f ? 0.0f : legacy::ggxAlpha(g);
         P.tSmooth = P.tAlpha < kDeltaAlpha;
+        if (!P.tSmooth && tAlbedo_) P.tComp = tAlbedo_->compensation(P.loT.z, std::sqrt(P.tAlpha));
       }
     }
     // Weights (HydraCore2's blend tree).
@@ -259,11 +267,12 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
         if (liT.z * P.loT.z < 0) {
           v.f[kT] = powerCosinePdf(ca, P.tCosPower);
           if (wantPdf) v.pdf[kT] = v.f[kT];
+          v.f[kT] *= P.tComp;
         }
         v.tRefracted = true;
       } else {
         RoughTransmission rt(P.tEta, P.tAlpha);
-        v.f[kT] = rt.eval(P.loT, liT, &v.tRefracted);
+        v.f[kT] = rt.eval(P.loT, liT, &v.tRefracted) * P.tComp;
         if (wantPdf) v.pdf[kT] = rt.pdf(P.loT, liT);
       }
     }
@@ -566,12 +575,11 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     const float mult = in.getFloat("emission/multiplier", 1.0f);
     if (!(mult >= 0)) fail(in.loc("emission/multiplier"), who_ + ": emission multiplier must be >= 0");
     emission_.setScale(emission_.scale() * mult);
-    const bool castGI = in.getFloat("emission/cast_gi", 1.0f) != 0.0f;
+    castGI_ = in.getFloat("emission/cast_gi", 1.0f) != 0.0f;
     hasEmission_ = !emission_.isBlack();
-    if (!castGI && hasEmission_)
-      in.unsupported("emission/cast_gi", "hydra_material/emission cast_gi=0",
-                     "cast_gi 0 (no light after a diffuse bounce) is not implemented; the surface lights its "
-                     "surroundings like any emitter");
+    // cast_gi = 0 (HydraCore2's PLAIN_MATERIAL_FORBID_EMISSIVE_GI): the emission is not seen after a
+    // diffuse bounce (path_tracer.h). A material that an area light represents (light_id) emits
+    // through that light, which does not read it.
   }
 
   void readBase(MaterialInput& in) {
@@ -683,6 +691,7 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
     hasT_ = !isBlack(transColour_.p);
     transColour_.present = hasT_;
     if (hasT_ && !thin_) fog_ = BeerLambert(fogColour, fogMult);
+    if (hasT_ && !thin_ && (tGloss_.textured || tGloss_.value < 0.999f)) tAlbedo_ = &RoughTransmissionAlbedo::forEta(ior_);
   }
 
   void readOpacity(MaterialInput& in) {
@@ -788,12 +797,13 @@ class HydraMaterial final : public Material, public CoefficientMaterial {
   bool sMirror_ = false, fresnel_ = false, lumExtrusion_ = false, flipAxis_ = false, energyFix_ = false;
   bool thin_ = false;
   float fresnelIor_ = 1.5f, ior_ = 1.5f;
+  const RoughTransmissionAlbedo* tAlbedo_ = nullptr;  // rough glass: its albedo compensation
   BeerLambert fog_;
   Structure structure_ = Structure::None;
   uint32_t flags_ = 0;
   // emission, opacity, bump
   SpectralParam emission_;
-  bool hasEmissionElement_ = false, hasEmission_ = false;
+  bool hasEmissionElement_ = false, hasEmission_ = false, castGI_ = true;
   OpacityMask opacity_;
   bool hasOpacity_ = false;
   NormalPerturbation bump_ = NormalPerturbation::normalMap(TextureRef{});

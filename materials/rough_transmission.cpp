@@ -1,7 +1,14 @@
 // Rough dielectric transmission: see rough_transmission.h.
 #include "materials/rough_transmission.h"
 
+#include "materials/legacy_glossiness.h"
+#include "materials/power_cosine.h"
+
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
 
 namespace hf {
 
@@ -113,6 +120,91 @@ float RoughTransmission::pdf(const Vec3& wo, const Vec3& wi) const {
   const float den = im + om / etap;
   const float v = ggx_.visibleNormalPdf(o, m) * std::abs(im) / (den * den);
   return std::isfinite(v) && v > 0 ? v : 0.0f;
+}
+
+RoughTransmissionAlbedo::RoughTransmissionAlbedo(float eta) : eta_(eta) {
+  constexpr int kS = 24;
+  for (int side = 0; side < 2; ++side) {
+    std::array<float, kN * kN>& t = side == 0 ? out_ : in_;
+    for (int j = 0; j < kN; ++j) {
+      const float r = float(j) / (kN - 1);
+      const float a = std::max(r * r, 2.0f * kDeltaAlpha);  // the smooth end: E = 1 (see below)
+      const RoughTransmission rt(eta, a);
+      for (int i = 0; i < kN; ++i) {
+        const float mu = std::max(2e-3f, float(i) / (kN - 1));
+        const Vec3 wo(std::sqrt(1 - mu * mu), 0.0f, side == 0 ? mu : -mu);
+        double sum = 0;
+        for (int y = 0; y < kS; ++y)
+          for (int x = 0; x < kS; ++x) {
+            RoughTransmission::Sample s;
+            if (!rt.sample(wo, Vec2((x + 0.5f) / kS, (y + 0.5f) / kS), s)) continue;
+            sum += double(s.weight) * s.etap * s.etap;
+          }
+        t[size_t(j) * kN + i] = float(sum / (kS * kS));
+      }
+    }
+    for (int i = 0; i < kN; ++i) t[i] = 1.0f;  // r = 0: the smooth lobe passes everything
+  }
+}
+
+const RoughTransmissionAlbedo& RoughTransmissionAlbedo::forEta(float eta) {
+  static std::mutex mu;
+  static std::map<float, std::unique_ptr<RoughTransmissionAlbedo>> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto& p = cache[eta];
+  if (!p) p = std::make_unique<RoughTransmissionAlbedo>(eta);
+  return *p;
+}
+
+float RoughTransmissionAlbedo::albedo(float cosO, float r) const {
+  const std::array<float, kN * kN>& t = cosO >= 0 ? out_ : in_;
+  const float x = std::clamp(std::abs(cosO), 0.0f, 1.0f) * (kN - 1), y = std::clamp(r, 0.0f, 1.0f) * (kN - 1);
+  const int i0 = std::min(int(x), kN - 2), j0 = std::min(int(y), kN - 2);
+  const float fx = x - i0, fy = y - j0;
+  auto at = [&](int i, int j) { return t[size_t(j) * kN + i]; };
+  const float a = at(i0, j0) + fx * (at(i0 + 1, j0) - at(i0, j0));
+  const float b = at(i0, j0 + 1) + fx * (at(i0 + 1, j0 + 1) - at(i0, j0 + 1));
+  return a + fy * (b - a);
+}
+
+float RoughTransmissionAlbedo::compensation(float cosO, float r) const {
+  const float e = albedo(cosO, r);
+  return e > 0.125f ? 1.0f / e : 8.0f;
+}
+
+namespace {
+struct ThinPassTable {
+  static constexpr int kN = 32, kS = 48;
+  std::array<float, kN * kN> t{};
+  ThinPassTable() {
+    for (int j = 0; j < kN; ++j) {
+      const float g = float(j) / (kN - 1);
+      const float n = legacy::cosPowerFromGlossiness(g);
+      for (int i = 0; i < kN; ++i) {
+        const float mu = std::max(2e-3f, float(i) / (kN - 1));
+        const Vec3 axis(-std::sqrt(1 - mu * mu), 0.0f, -mu);  // −wo for wo = (sin, 0, mu)
+        int pass = 0;
+        for (int y = 0; y < kS; ++y)
+          for (int x = 0; x < kS; ++x)
+            if (samplePowerCosine(axis, n, Vec2((x + 0.5f) / kS, (y + 0.5f) / kS)).z < 0) ++pass;
+        t[size_t(j) * kN + i] = n >= legacy::kMaxCosPower ? 1.0f : float(pass) / (kS * kS);
+      }
+    }
+  }
+};
+}  // namespace
+
+float thinTransmissionPass(float cosO, float glossiness) {
+  static const ThinPassTable tab;
+  constexpr int kN = ThinPassTable::kN;
+  if (glossiness >= 0.99f) return 1.0f;
+  const float x = std::clamp(std::abs(cosO), 0.0f, 1.0f) * (kN - 1), y = std::clamp(glossiness, 0.0f, 1.0f) * (kN - 1);
+  const int i0 = std::min(int(x), kN - 2), j0 = std::min(int(y), kN - 2);
+  const float fx = x - i0, fy = y - j0;
+  auto at = [&](int i, int j) { return tab.t[size_t(j) * kN + i]; };
+  const float a = at(i0, j0) + fx * (at(i0 + 1, j0) - at(i0, j0));
+  const float b = at(i0, j0 + 1) + fx * (at(i0 + 1, j0 + 1) - at(i0, j0 + 1));
+  return std::max(a + fy * (b - a), 0.125f);
 }
 
 }  // namespace hf

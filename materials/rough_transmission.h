@@ -15,7 +15,20 @@
 // G2/G1 (/etap² when refracted). A white lobe therefore passes E[G2/G1] ≤ 1 of the importance.
 // Smooth (alpha < kDeltaAlpha or smoothSample): Snell refraction through the normal, mirror
 // reflection at TIR, weights 1/etap² and 1.
+//
+// Energy: a single-scattering microsurface passes only E(μo) = E[G2/G1] (refracted and TIR parts,
+// the 1/etap² taken out) of what arrives; the rest is the light that scatters more than once
+// between microfacets, which this model drops (at alpha = 1 a third of it at normal incidence, more
+// at grazing angles). Since the lobe has no Fresnel factor, all of that light leaves through the
+// interface (refracted or reflected) in a real non-absorbing microsurface. The albedo
+// compensation below restores it: the lobe times 1/E(μo) passes exactly 1 (a white furnace, with
+// the η² radiance scaling, sees a lossless glass object disappear at every roughness). E is
+// tabulated per eta (both sides of the interface) from the sampling estimator; the factor depends
+// on wo only (like the legacy material's blend weights), so the compensated lobe keeps the shape
+// and the sampling pdf of the single-scattering one.
 #pragma once
+#include <array>
+
 #include "materials/microfacet.h"
 
 namespace hf {
@@ -42,5 +55,32 @@ class RoughTransmission {
   float eta_;
   GGX ggx_;
 };
+
+// E(μo, r) of RoughTransmission(eta, alpha = r²) for wo outside (μo > 0) and inside (μo < 0):
+// 32 × 32 nodes in |μo| ∈ [0, 1] and r ∈ [0, 1] per side, each a 24 × 24 stratified estimate of
+// E[weight · etap²] over visible normals (deterministic), bilinear in between. One table per eta,
+// built on first use and shared (thread-safe).
+class RoughTransmissionAlbedo {
+ public:
+  static constexpr int kN = 32;
+  static const RoughTransmissionAlbedo& forEta(float eta);
+  explicit RoughTransmissionAlbedo(float eta);
+  // cosO: the signed cosine of wo (z = the outward normal); r = sqrt(alpha).
+  float albedo(float cosO, float r) const;
+  // 1 / albedo, bounded (a factor of at most 8: E never gets that small for alpha <= 1).
+  float compensation(float cosO, float r) const;
+  float eta() const { return eta_; }
+
+ private:
+  float eta_;
+  std::array<float, kN * kN> out_{}, in_{};
+};
+
+// Thin-walled glossy glass (hydra_material thin_walled = 1): a power-cosine lobe around −wo
+// (power_cosine.h, exponent cosPowerFromGlossiness(g)) of which the part that points back to wo's
+// side is lost. thinTransmissionPass(|μo|, g) is the part that passes (32 × 32 nodes in |μo| and
+// g ∈ [0, 1], 48 × 48 stratified samples each, bilinear; 1 at g >= 0.99, the straight-through
+// delta); the material divides the lobe by it so that the thin glass passes everything.
+float thinTransmissionPass(float cosO, float glossiness);
 
 }  // namespace hf

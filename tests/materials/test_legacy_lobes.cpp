@@ -12,6 +12,7 @@
 #include "materials/glossy_lobe.h"
 #include "materials/legacy_glossiness.h"
 #include "materials/oren_nayar.h"
+#include "materials/power_cosine.h"
 #include "materials/rough_transmission.h"
 #include "materials/translucency.h"
 #include "tests/materials/bsdf_test_util.h"
@@ -263,6 +264,63 @@ TEST(LegacyLobes, RoughTransmissionTendsToSmooth) {
   const Vec3 o = normalize(Vec3(0.5f, 0, 0.8f));
   EXPECT_NEAR(safeSqrt(1 - o.z * o.z), 1.5f * safeSqrt(1 - s.wi.z * s.wi.z), 1e-5f);
   EXPECT_NEAR(s.weight, 1.0f / (1.5f * 1.5f), 1e-6f);
+}
+
+// The rough transmission lobe in a white furnace (importance units: the refracted part times
+// etap²): its single-scattering albedo E(μo) = ∫ f |cos θi| dωi is at most 1 everywhere and at
+// least 0.97 at low roughness (alpha <= 0.04) on both sides; the tabulated E matches a fresh
+// estimate of the integral of eval() (importance-sampled with pdf()), and the compensated lobe
+// f / E(μo) that hydra_material uses passes exactly 1 (within the table's interpolation, 1 %).
+TEST(LegacyLobes, RoughTransmissionAlbedoBoundsAndCompensation) {
+  for (float eta : {1.5f, 1.33f}) {
+    const RoughTransmissionAlbedo& tab = RoughTransmissionAlbedo::forEta(eta);
+    EXPECT_EQ(&tab, &RoughTransmissionAlbedo::forEta(eta));  // one shared table per eta
+    for (float r : {0.05f, 0.2f, 0.45f, 0.75f, 1.0f}) {
+      RoughTransmission rt(eta, r * r);
+      for (float c : {1.0f, 0.7f, 0.3f, 0.05f, -0.2f, -0.6f, -0.95f}) {
+        const float sn = safeSqrt(1 - c * c);
+        const Vec3 wo(sn * std::cos(0.3f), sn * std::sin(0.3f), c);
+        test::Rng rng(23);
+        const int n = 40000;
+        double sum = 0, sum2 = 0;
+        for (int k = 0; k < n; ++k) {
+          RoughTransmission::Sample s;
+          if (!rt.sample(wo, rng.uniform2(), s)) continue;
+          const float pd = rt.pdf(wo, s.wi);
+          ASSERT_GT(pd, 0.0f);
+          const double v = double(rt.eval(wo, s.wi)) / pd * s.etap * s.etap;
+          sum += v;
+          sum2 += v * v;
+        }
+        const double mean = sum / n, se = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+        SCOPED_TRACE("eta " + std::to_string(eta) + " r " + std::to_string(r) + " cos " + std::to_string(c) +
+                     ": E " + std::to_string(mean) + " table " + std::to_string(tab.albedo(c, r)));
+        EXPECT_LE(mean, 1.0 + 4 * se + 1e-4);
+        if (r * r <= 0.04f) EXPECT_GE(mean, 0.97);
+        EXPECT_NEAR(tab.albedo(c, r), mean, 4 * se + 0.01);
+        EXPECT_NEAR(mean * tab.compensation(c, r), 1.0, 4 * se + 0.01);
+      }
+    }
+    // the smooth end of the table passes everything
+    EXPECT_EQ(tab.albedo(0.5f, 0.0f), 1.0f);
+    EXPECT_EQ(tab.albedo(-0.5f, 0.0f), 1.0f);
+  }
+  // Thin-walled glossy glass: the part of the power-cosine lobe around −wo that crosses the surface.
+  for (float g : {0.0f, 0.4f, 0.8f, 0.95f})
+    for (float c : {1.0f, 0.6f, 0.2f, -0.4f}) {
+      const float n = legacy::cosPowerFromGlossiness(g);
+      const float sn = safeSqrt(1 - c * c);
+      const Vec3 wo(sn, 0, c);
+      test::Rng rng(29);
+      int pass = 0;
+      const int m = 40000;
+      for (int k = 0; k < m; ++k)
+        if (samplePowerCosine(-wo, n, rng.uniform2()).z * wo.z < 0) ++pass;
+      const double p = double(pass) / m;
+      EXPECT_NEAR(thinTransmissionPass(c, g), p, 4 * std::sqrt(p * (1 - p) / m) + 0.01) << "g " << g << " cos " << c;
+      EXPECT_LE(thinTransmissionPass(c, g), 1.0f);
+    }
+  EXPECT_EQ(thinTransmissionPass(0.3f, 0.995f), 1.0f);
 }
 
 TEST(LegacyLobes, GGXEnergyFixRestoresWhiteFurnace) {

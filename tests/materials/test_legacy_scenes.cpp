@@ -279,6 +279,107 @@ TEST(LegacyScenes, FurnaceEveryLobeAtMostOneLosslessGlassExactlyOne) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Lossless glass in a white furnace, smooth and rough (up to glossiness 0, alpha 1), in a sky and
+// in an emissive enclosure with cast_gi = 0 (the corpus's furnace scenes: glass sees the emitter
+// through specular and glossy chains, a diffuse surface does not): the centre of the sphere over
+// the background is 1 within 4 standard errors of the 64 centre pixels (independent samples) and
+// 1.5 % (the bilinear albedo table of the rough lobe, rough_transmission.h). Before the albedo
+// compensation the sphere at glossiness 0 rendered at about 0.6 of the background.
+
+struct RatioStat {
+  double mean = 0, se = 0;
+};
+RatioStat centreRatioStat(const Image& img) {
+  double k = 0;
+  int kc = 0;
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x) {
+      if ((x - 11.5) * (x - 11.5) + (y - 11.5) * (y - 11.5) < 100.0) continue;
+      k += lum(img, x, y, x + 1, y + 1);
+      ++kc;
+    }
+  const double bg = k / kc;
+  double s = 0, s2 = 0;
+  for (int y = 8; y < 16; ++y)
+    for (int x = 8; x < 16; ++x) {
+      const double v = lum(img, x, y, x + 1, y + 1) / bg;
+      s += v;
+      s2 += v * v;
+    }
+  RatioStat r;
+  r.mean = s / 64;
+  r.se = std::sqrt(std::max(0.0, s2 / 64 - r.mean * r.mean) / 63);
+  return r;
+}
+
+const char* kEnclosure = R"(<material id="1" name="wall" type="hydra_material"><emission><color val="1 1 1"/>
+    <cast_gi val="0"/></emission></material>)";
+
+TEST(LegacyScenes, LosslessGlassDisappearsInAWhiteFurnaceAtEveryRoughness) {
+  struct Case {
+    const char* name;
+    std::string body;
+  };
+  const std::string glass = R"(<transparency><color val="1 1 1"/><glossiness val="%"/><ior val="1.5"/>
+      <thin_walled val="#"/></transparency>)";
+  auto glassOf = [&](const std::string& g, const std::string& thin) {
+    std::string s = glass;
+    s.replace(s.find('%'), 1, g);
+    s.replace(s.find('#'), 1, thin);
+    return s;
+  };
+  const std::vector<Case> cases = {
+      {"smooth glass", glassOf("1", "0")},
+      {"rough glass g=0.6", glassOf("0.6", "0")},
+      {"rough glass g=0.3", glassOf("0.3", "0")},
+      {"rough glass g=0", glassOf("0", "0")},
+      {"rough thin glass g=0", glassOf("0", "1")},
+      {"glass with a fresnel reflection, g=0.2", glassOf("0.2", "0") + R"(<reflectivity brdf_type="ggx"><color val="1 1 1"/>
+          <glossiness val="0.2"/><fresnel val="1"/><fresnel_ior val="1.5"/><energy_fix val="1"/></reflectivity>)"},
+  };
+  for (const auto& c : cases)
+    for (bool enclosure : {false, true}) {
+      GenScene g;
+      g.depth = 64;
+      g.objects.push_back({sphereMesh(1.0f), withId(mat(c.body), 0)});
+      if (enclosure) {
+        g.sky = 0;
+        g.objects.push_back({boxMesh(Vec3(-8.0f), Vec3(8.0f)), kEnclosure});
+      }
+      auto scene = g.load();
+      for (const char* integ : kIntegrators) {
+        const RatioStat r = centreRatioStat(render(*scene, integ, 256));
+        std::cout << c.name << (enclosure ? " (emissive box, cast_gi 0) " : " (sky) ") << integ << ": " << r.mean
+                  << " +- " << r.se << "\n";
+        EXPECT_NEAR(r.mean, 1.0, 4 * r.se + 0.015) << c.name << " " << integ << (enclosure ? " box" : " sky");
+      }
+    }
+}
+
+// cast_gi = 0: an emissive enclosure lights a white Lambert sphere (a furnace, = 1) only with
+// cast_gi 1; with 0 the sphere is black while the camera still sees the walls.
+TEST(LegacyScenes, EmissionCastGIZeroIsNotSeenAfterADiffuseBounce) {
+  for (const char* castGI : {"1", "0"}) {
+    GenScene g;
+    g.depth = 32;
+    g.sky = 0;
+    g.objects.push_back({sphereMesh(1.0f), withId(mat(R"(<diffuse brdf_type="lambert"><color val="1 1 1"/></diffuse>)"), 0)});
+    g.objects.push_back({boxMesh(Vec3(-8.0f), Vec3(8.0f)),
+                         std::string(R"(<material id="1" name="wall" type="hydra_material"><emission><color val="1 1 1"/><cast_gi val=")") +
+                             castGI + R"("/></emission></material>)"});
+    auto scene = g.load(true);  // strict: nothing unsupported
+    for (const char* integ : kIntegrators) {
+      const Image img = render(*scene, integ, 64);
+      const float bg = lum(img, 0, 0, 3, 3);
+      EXPECT_NEAR(bg, 1.0f, 0.02f) << integ;  // (spectral: 4 wavelengths of an upsampled white)
+      const float v = centreOverSky(img);
+      if (castGI[0] == '1') EXPECT_NEAR(v, 1.0f, 0.03f) << integ;
+      else EXPECT_EQ(v, 0.0f) << integ;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Fog: a slab of clear glass (ior 1: no refraction, no Fresnel) of thickness d seen face-on in a
 // uniform sky transmits exp(−σ d), σ = (1 − fog_color) · fog_multiplier (HydraCore2).
 
@@ -644,14 +745,13 @@ TEST(LegacyScenes, LeniencyWithHydraMaterial) {
       EXPECT_EQ(std::string(e.what()).rfind("vfs/scene.xml:" + std::to_string(line) + ": ", 0), 0u) << e.what();
     }
   }
-  {  // emission cast_gi 0 is recognised, not applied: one located warning
+  {  // emission cast_gi 0 is implemented (EmissionCastGIZeroIsNotSeenAfterADiffuseBounce): no warning
     GenScene g;
     g.objects.push_back({quadXY(-1, -1, 1, 1, 0),
                          withId(mat("<emission><color val=\"1 1 1\"/>\n<cast_gi val=\"0\"/></emission>"), 0)});
     auto s = g.load();
-    ASSERT_EQ(s->warnings.size(), 1u);
-    EXPECT_NE(s->warnings[0].message.find("cast_gi"), std::string::npos) << s->warnings[0].message;
-    EXPECT_THROW(g.load(true), Error);
+    EXPECT_EQ(s->warnings.size(), 0u);
+    EXPECT_NO_THROW(g.load(true));
   }
   {
     GenScene g;

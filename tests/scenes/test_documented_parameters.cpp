@@ -255,7 +255,7 @@ const std::vector<MaterialCase>& materialCases() {
        kHydraBase + R"(<emission><color val="5 5 5"/><multiplier val="2"/></emission>)",
        {kHydraBase + R"(<emission><color val="5 5 5"/><multiplier val="-1"/></emission>)"}},
       {"hydra_material", "emission/cast_gi", "`emission/cast_gi`", kHydraBase + R"(<emission><color val="5 5 5"/></emission>)",
-       kHydraBase + R"(<emission><color val="5 5 5"/><cast_gi val="0"/></emission>)", {}, Expect::NoEffect},
+       kHydraBase + R"(<emission><color val="5 5 5"/><cast_gi val="0"/></emission>)", {}},
       // docs/MATERIALS_TRANSPORT.md
       {"dielectric", "int_ior", "<int_ior/>", "", R"(<int_ior val="1.9"/>)", {R"(<int_ior val="0"/>)", R"(<int_ior val="-1"/>)"}},
       {"dielectric", "ext_ior", "<ext_ior/>", "", R"(<ext_ior val="1.3"/>)", {R"(<ext_ior val="0"/>)"}},
