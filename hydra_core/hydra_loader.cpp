@@ -1186,6 +1186,20 @@ void Loader::loadRender() {
                         " exceeds the largest image, 32768x32768");
   if (s.traceDepth < 0 || s.diffTraceDepth < 0) fail(x.loc(rs), "trace depths must not be negative");
   if (s.spp <= 0) fail(x.loc(rs.child("maxRaysPerPixel")), "maxRaysPerPixel must be positive");
+  // HydraCore2 with caustics off lets shadow rays through its transparent materials (times their
+  // transparency colour and fog) and drops the caustic paths instead; here glass blocks shadow rays
+  // and light reaches through it by the transmitted paths, caustics included.
+  if (pugi::xml_node mc = rs.child("method_caustic")) {
+    const std::string v = mc.child_value();
+    if (v.find("none") != std::string::npos || v.find("disabled") != std::string::npos)
+      for (const auto& m : scene->materials)
+        if (m && m->typeName() == "hydra_material" && (m->flags() & kTransmission) && (m->flags() & (kSpecular | kGlossy))) {
+          diag.unsupported(x.loc(mc), "render_settings/method_caustic none (transparent shadows)",
+                           "HydraCore2's shadows through transparent materials with caustics off are not implemented; "
+                           "glass blocks shadow rays and light reaches through it by the refracted paths (caustics kept)");
+          break;
+        }
+  }
   // Our own element: <integrator type="NAME"> <param val="..."/> ... </integrator>.
   if (pugi::xml_node in = rs.child("integrator")) {
     IntegratorSpec& spec = scene->integrator;

@@ -131,9 +131,18 @@ int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* r
     fourier::CoeffsD coeffs;  // maxN
   };
   std::vector<LightC> lights;
-  for (size_t i = 0; i < scene.lights.size(); ++i) {
+  // Emitters: the lights, then the emission of materials that no light represents (Hydra's
+  // <emission> without light_id: the emissive backdrops of the corpus's furnace scenes).
+  std::vector<std::pair<const SpectralParam*, std::string>> emitters;
+  for (size_t i = 0; i < scene.lights.size(); ++i)
+    emitters.emplace_back(&scene.lights[i]->emission(), scene.lights[i]->typeName() + " light #" + std::to_string(i));
+  for (size_t m = 0; m < scene.materials.size(); ++m)
+    if (scene.materials[m])
+      if (const SpectralParam* e = scene.materials[m]->emission())
+        emitters.emplace_back(e, "emission of '" + (m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m)) + "'");
+  for (const auto& [emission, emitterName] : emitters) {
     std::vector<Candidate> cs;
-    spectraOf(scene.lights[i]->emission(), scene.lights[i]->typeName() + " light #" + std::to_string(i), cs);
+    spectraOf(*emission, emitterName, cs);
     for (Candidate& c : cs) {
       fourier::XYZ x = cm.xyzOfGrid(c.grid.data());
       if (!(x.y > 0)) continue;  // black: no colour to preserve

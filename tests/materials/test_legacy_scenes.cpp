@@ -150,13 +150,14 @@ struct GenScene {
                     std::to_string(camZ) + "</position><look_at>0 0 0</look_at><up>0 1 0</up></camera></cam_lib>\n"
                     "<render_lib><render_settings type=\"HydraModern\" id=\"0\"><width>24</width><height>24</height>"
                     "<trace_depth>" + std::to_string(depth) + "</trace_depth><diff_trace_depth>" + std::to_string(depth) +
-                    "</diff_trace_depth><maxRaysPerPixel>16</maxRaysPerPixel></render_settings></render_lib>\n"
+                    "</diff_trace_depth><maxRaysPerPixel>16</maxRaysPerPixel>" + extraSettings + "</render_settings></render_lib>\n"
                     "<scenes><scene id=\"0\" name=\"s\">" + remaps + inst;
     if (sky > 0) s += "<instance_light id=\"0\" light_id=\"0\" matrix=\"1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\"/>";
     s += extraInstances + "</scene></scenes>\n";
     return s;
   }
   std::string extraInstances;
+  std::string extraSettings;  // more <render_settings> children
 
   std::unique_ptr<Scene> load(bool strict = false) {
     const std::string x = xml();
@@ -744,6 +745,26 @@ TEST(LegacyScenes, LeniencyWithHydraMaterial) {
     } catch (const Error& e) {
       EXPECT_EQ(std::string(e.what()).rfind("vfs/scene.xml:" + std::to_string(line) + ": ", 0), 0u) << e.what();
     }
+  }
+  {  // transparent shadows with caustics off (HydraCore2) are not implemented: one located warning
+     // for a glass under method_caustic none, none for pathtracing or without glass
+    for (const char* method : {"none", "pathtracing"})
+      for (bool glass : {true, false}) {
+        GenScene g;
+        g.objects.push_back({sphereMesh(1.0f, 8, 16),
+                             withId(mat(glass ? R"(<transparency><color val="1 1 1"/><glossiness val="1"/><ior val="1.5"/></transparency>)"
+                                              : R"(<diffuse><color val="0.5 0.5 0.5"/></diffuse>)"),
+                                    0)});
+        g.extraSettings = std::string("\n<method_caustic>") + method + "</method_caustic>";
+        auto s = g.load();
+        const bool warn = glass && std::string(method) == "none";
+        ASSERT_EQ(s->warnings.size(), warn ? 1u : 0u) << method << " " << glass;
+        if (warn) {
+          EXPECT_NE(s->warnings[0].message.find("transparent"), std::string::npos) << s->warnings[0].message;
+          EXPECT_EQ(s->warnings[0].str().rfind("vfs/scene.xml:", 0), 0u) << s->warnings[0].str();
+          EXPECT_THROW(g.load(true), Error);
+        }
+      }
   }
   {  // emission cast_gi 0 is implemented (EmissionCastGIZeroIsNotSeenAfterADiffuseBounce): no warning
     GenScene g;
