@@ -255,7 +255,9 @@ const std::vector<MaterialCase>& materialCases() {
        kHydraBase + R"(<emission><color val="5 5 5"/><multiplier val="2"/></emission>)",
        {kHydraBase + R"(<emission><color val="5 5 5"/><multiplier val="-1"/></emission>)"}},
       {"hydra_material", "emission/cast_gi", "`emission/cast_gi`", kHydraBase + R"(<emission><color val="5 5 5"/></emission>)",
-       kHydraBase + R"(<emission><color val="5 5 5"/><cast_gi val="0"/></emission>)", {}},
+       kHydraBase + R"(<emission><color val="5 5 5"/><cast_gi val="0"/></emission>)", {}, Expect::NoEffect},
+      // (cast_gi 0 only hides the emission from paths that bounced diffusely first: the single convex
+      // object here lights nothing that the camera sees; tested in tests/materials/test_legacy_scenes.cpp)
       // docs/MATERIALS_TRANSPORT.md
       {"dielectric", "int_ior", "<int_ior/>", "", R"(<int_ior val="1.9"/>)", {R"(<int_ior val="0"/>)", R"(<int_ior val="-1"/>)"}},
       {"dielectric", "ext_ior", "<ext_ior/>", "", R"(<ext_ior val="1.3"/>)", {R"(<ext_ior val="0"/>)"}},
