@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -812,6 +813,12 @@ struct Gltf {
     stack.pop_back();
   }
 
+  static std::string gnum(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+  }
+
   void punctualLight(const LightPlacement& p) {
     const tinygltf::Light& l = model.lights[p.light];
     const std::string who = "light " + std::to_string(p.light) + quote(l.name);
@@ -820,10 +827,15 @@ struct Gltf {
     Vec3 c(1.0f);
     if (!l.color.empty()) {
       if (l.color.size() != 3) error(who + ": color must have 3 numbers");
+      for (double v : l.color)  // (a double beyond the float range does not convert)
+        if (!(std::fabs(v) <= std::numeric_limits<float>::max())) error(who + ": color must be non-negative numbers");
       c = Vec3(float(l.color[0]), float(l.color[1]), float(l.color[2]));
     }
     if (!std::isfinite(c.x + c.y + c.z) || !(std::min({c.x, c.y, c.z}) >= 0)) error(who + ": color must be non-negative numbers");
-    if (!(l.intensity >= 0) || !std::isfinite(l.intensity)) error(who + ": intensity must be a non-negative number");
+    if (!(l.intensity >= 0) || !(l.intensity <= std::numeric_limits<float>::max()))
+      error(who + ": intensity must be a non-negative number within the single-precision range, got " + gnum(l.intensity));
+    // KHR_lights_punctual: range, when defined, must be > 0 (tinygltf leaves 0 when it is absent).
+    if (!(l.range >= 0) || !std::isfinite(l.range)) error(who + ": range must be a positive number, got " + gnum(l.range));
     if (l.range > 0) warn(who + ": range is ignored (inverse-square falloff without a cut-off)");
     // glTF lights shine along local -Z; Hydra's point/directional lights along local -Y: the light
     // matrix is node-world x (rotation +90 deg about X), which takes -Y to -Z.

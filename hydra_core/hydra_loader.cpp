@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "procedural_texture.h"
+#include "scene_bounds.h"
 #include "spectral_texture.h"
 #include "vsgf.h"
 
@@ -283,6 +284,7 @@ struct Loader {
   };
   std::vector<LightInst> lightInsts;
   void buildLights();
+  std::vector<SourceLoc> lightLocs;  // per scene->lights entry: its lights_lib node
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -1077,6 +1079,7 @@ void Loader::buildLights() {
     std::string vis = n.attribute("visible").as_string("1");
     light->setVisible(!(vis == "0" || vis == "false"));
     scene->lights.push_back(std::move(light));
+    lightLocs.push_back(loc);
   }
 }
 
@@ -1236,22 +1239,7 @@ std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions
   L.loadRender();
 
   // Scene bounds for directional and environment lights.
-  Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  auto grow = [&](const Vec3& p) {
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-  };
-  for (const Instance& inst : scene->instances)
-    for (const Vec3& p : scene->meshes[inst.mesh].positions) grow(inst.matrix.point(p));
-  for (const auto& l : scene->lights)
-    if (const auto* t = l->triangles())
-      for (const Triangle& tr : *t) grow(tr.p0), grow(tr.p1), grow(tr.p2);
-  Vec3 center(0.0f);
-  float radius = 1;
-  if (lo.x <= hi.x) {
-    center = (lo + hi) * 0.5f;
-    radius = std::max(1e-3f, length(hi - lo) * 0.5f);
-  }
-  for (auto& l : scene->lights) l->preprocess(center, radius);
+  preprocessLightsWithBounds(*scene, SourceLoc{path, 0}, L.lightLocs);
   scene->warnings = L.diag.warnings();
   return scene;
 }

@@ -14,7 +14,9 @@
 #include <memory>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 
 #include "color.h"
@@ -158,9 +160,111 @@ std::string oneLine(std::string s) {
   return out;
 }
 
+namespace {
+
+// OpenEXR allocates what a header declares before it reads it (an attribute's value, the chunk
+// offset table): a crafted header of a few hundred bytes can ask for gigabytes. The header is walked
+// here first, and every declared size must fit in the rest of the file.
+class ExrHeaderCheck {
+ public:
+  ExrHeaderCheck(std::istream& in, uint64_t fileSize, const std::string& path, const SourceLoc& loc)
+      : in_(in), size_(fileSize), path_(path), loc_(loc) {}
+
+  void run() {
+    uint32_t magic = u32(), version = u32();
+    (void)magic;
+    const bool tiled = version & 0x200, longNames = version & 0x400, multipart = version & 0x1000;
+    maxName_ = longNames ? 255 : 31;
+    for (int part = 0;; ++part) {
+      uint64_t chunks = 0;
+      int64_t ymin = 0, ymax = -1;
+      int compression = 0;
+      bool any = false;
+      for (;;) {
+        std::string name = cstr("attribute name");
+        if (name.empty()) break;
+        any = true;
+        std::string type = cstr("attribute type");
+        const int32_t n = int32_t(u32());
+        if (n < 0 || uint64_t(n) > size_ - pos_)
+          bad("header attribute '" + name + "' (" + type + ") declares " + std::to_string(n) + " bytes, but only " +
+              std::to_string(size_ - pos_) + " bytes of the file are left");
+        if (name == "dataWindow" && type == "box2i" && n == 16) {
+          u32();
+          ymin = int32_t(u32());
+          u32();
+          ymax = int32_t(u32());
+        } else if (name == "compression" && n == 1) {
+          compression = byte();
+        } else if (name == "chunkCount" && n == 4) {
+          chunks = u32();
+        } else {
+          skip(uint64_t(n));
+        }
+      }
+      if (!multipart) {
+        // The offset table of a single-part scanline image: one 8-byte offset per block of lines.
+        static const int kLines[10] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
+        if (!tiled && chunks == 0 && ymax >= ymin && compression >= 0 && compression < 10)
+          chunks = uint64_t((ymax - ymin + 1 + kLines[compression] - 1) / kLines[compression]);
+        if (chunks * 8 > size_ - pos_)
+          bad("the header declares " + std::to_string(chunks) + " chunks, but the file (" + std::to_string(size_) +
+              " bytes) cannot hold their offset table (truncated file or a damaged header)");
+        return;
+      }
+      if (!any) return;  // an empty header ends the list of parts
+      (void)part;
+    }
+  }
+
+ private:
+  [[noreturn]] void bad(const std::string& what) { fail(loc_, path_ + ": " + what); }
+  int byte() {
+    const int c = in_.get();
+    if (c == std::char_traits<char>::eof()) bad("the EXR header is truncated");
+    ++pos_;
+    return c;
+  }
+  uint32_t u32() {
+    uint32_t v = 0;
+    for (int k = 0; k < 4; ++k) v |= uint32_t(byte()) << (8 * k);
+    return v;
+  }
+  std::string cstr(const char* what) {
+    std::string s;
+    for (int c; (c = byte()) != 0;) {
+      if (int(s.size()) >= maxName_)
+        bad(std::string("the EXR header has an ") + what + " longer than " + std::to_string(maxName_) + " bytes");
+      s += char(c);
+    }
+    return s;
+  }
+  void skip(uint64_t n) {
+    in_.seekg(std::streamoff(n), std::ios::cur);
+    pos_ += n;
+    if (!in_) bad("the EXR header is truncated");
+  }
+
+  std::istream& in_;
+  uint64_t size_, pos_ = 0;
+  int maxName_ = 31;
+  const std::string& path_;
+  const SourceLoc& loc_;
+};
+
+}  // namespace
+
 void checkImageFile(const std::string& path, const SourceLoc& loc) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail(loc, path + ": is a folder, not an image file");
+  // An OpenEXR file (by its magic number, whatever its name): its header's sizes must fit the file.
+  std::ifstream in(path, std::ios::binary);
+  char magic[4] = {};
+  if (!in.read(magic, 4) || std::memcmp(magic, "\x76\x2f\x31\x01", 4) != 0) return;
+  const uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return;
+  in.seekg(0);
+  ExrHeaderCheck(in, uint64_t(size), path, loc).run();
 }
 
 std::vector<float> readPixels(OIIO::ImageInput& in, const std::string& path, const SourceLoc& loc) {

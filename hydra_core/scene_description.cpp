@@ -4,6 +4,7 @@
 // <texture> child multiplies), the same number parsing (strtod, then float), so that a description
 // built directly and one written and read back as Hydra XML make identical plugins.
 #include "scene_description.h"
+#include "scene_bounds.h"
 
 #include <pugixml.hpp>
 
@@ -384,22 +385,9 @@ std::unique_ptr<Scene> buildScene(SceneDescription desc, const std::string& dir)
   scene->integrator = desc.integrator;
 
   // Scene bounds for directional and environment lights (as the Hydra loader computes them).
-  Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  auto grow = [&](const Vec3& p) {
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-  };
-  for (const Instance& inst : scene->instances)
-    for (const Vec3& p : scene->meshes[size_t(inst.mesh)].positions) grow(inst.matrix.point(p));
-  for (const auto& l : scene->lights)
-    if (const auto* t = l->triangles())
-      for (const Triangle& tr : *t) grow(tr.p0), grow(tr.p1), grow(tr.p2);
-  Vec3 center(0.0f);
-  float radius = 1;
-  if (lo.x <= hi.x) {
-    center = (lo + hi) * 0.5f;
-    radius = std::max(1e-3f, length(hi - lo) * 0.5f);
-  }
-  for (auto& l : scene->lights) l->preprocess(center, radius);
+  std::vector<SourceLoc> lightLocs;
+  for (const LightDef& L : desc.lights) lightLocs.push_back({desc.path + " (light '" + L.name + "')", 0});
+  preprocessLightsWithBounds(*scene, fileLoc, lightLocs);
   return scene;
 }
 

@@ -174,6 +174,11 @@ std::vector<std::string> spectralChannelNames(const std::vector<double>& lambdas
 }
 
 bool hasSpectralChannels(const std::string& path) {
+  try {
+    checkImageFile(path);  // a damaged header is reported when the texture is read
+  } catch (const Error&) {
+    return false;
+  }
   QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
   if (!in) OIIO::geterror();  // clear it: the loader reports the file when it reads it

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -294,4 +295,59 @@ TEST_F(RenderControlTest, MemoryEstimateRefusesTooLargeRenders) {
 #endif
   // What fits renders.
   EXPECT_EQ(run("-width 16 -height 16 -spp 1 --max-memory 1G --quiet -out ok.exr").status, 0);
+}
+
+// `merge` never damages its output: a merge that fails on its third input (a mismatched size, a
+// truncated file, a sample range given twice, a missing file) leaves the earlier -out file byte for
+// byte as it was and no temporary file beside it; a merge that succeeds replaces it.
+TEST_F(RenderControlTest, FailedMergeLeavesThePreviousOutputUntouched) {
+  const std::string small = " -width 8 -height 6 --quiet";
+  ASSERT_EQ(run("-out a.exr --spp-range 0:2" + small).status, 0);
+  ASSERT_EQ(run("-out b.exr --spp-range 2:4" + small).status, 0);
+  ASSERT_EQ(run("-out c.exr --spp-range 4:6" + small).status, 0);
+  ASSERT_EQ(run("-out size.exr --spp-range 4:6 -width 9 -height 6 --quiet").status, 0);
+  const std::string full = slurp(dir_ / "c.exr");
+  ASSERT_GT(full.size(), 64u);
+  std::ofstream(dir_ / "truncated.exr", std::ios::binary) << full.substr(0, full.size() * 2 / 3);
+  const std::string kf = " -in " + kScene2 + " -integrator fourier -D write_coefficients=true -D coefficients=6" + small;
+  ASSERT_EQ(run("-out f0.exr --spp-range 0:1" + kf).status, 0);
+  ASSERT_EQ(run("-out f1.exr --spp-range 1:2" + kf).status, 0);
+  ASSERT_EQ(run("-out f2.exr --spp-range 2:3 -D coefficients=7" + kf).status, 0);
+  // The earlier results, made by merges that succeed.
+  ASSERT_EQ(run("merge a.exr b.exr -out out.exr").status, 0);
+  ASSERT_EQ(run("merge f0.coeffs.exr f1.coeffs.exr -out out.coeffs.exr").status, 0);
+  const std::string before = slurp(dir_ / "out.exr"), beforeCoeffs = slurp(dir_ / "out.coeffs.exr");
+  ASSERT_FALSE(before.empty());
+  ASSERT_FALSE(beforeCoeffs.empty());
+  auto listing = [&] {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_))
+      if (e.path().filename() != "stdout.txt" && e.path().filename() != "stderr.txt") names.insert(e.path().filename().string());
+    return names;
+  };
+  const std::set<std::string> files = listing();
+  struct Case {
+    std::string inputs, out, say;
+  };
+  const std::vector<Case> cases = {
+      {"a.exr b.exr size.exr", "out.exr", "9x6"},
+      {"a.exr b.exr truncated.exr", "out.exr", "truncated.exr"},
+      {"a.exr b.exr a.exr", "out.exr", "twice"},
+      {"a.exr b.exr missing.exr", "out.exr", "missing.exr"},
+      {"f0.coeffs.exr f1.coeffs.exr f2.coeffs.exr", "out.coeffs.exr", "M+1"},
+  };
+  for (const Case& c : cases) {
+    Result r = run("merge " + c.inputs + " -out " + c.out);
+    EXPECT_EQ(r.status, 1) << c.inputs << ": " << r.err;
+    EXPECT_NE(r.err.find(c.say), std::string::npos) << c.inputs << ": '" << c.say << "' in " << r.err;
+    EXPECT_EQ(slurp(dir_ / "out.exr"), before) << c.inputs << ": the earlier out.exr changed";
+    EXPECT_EQ(slurp(dir_ / "out.coeffs.exr"), beforeCoeffs) << c.inputs << ": the earlier out.coeffs.exr changed";
+    EXPECT_EQ(listing(), files) << c.inputs << ": files were added or removed";
+  }
+  // A merge that succeeds replaces the file (6 samples instead of 4) and leaves nothing else.
+  Result ok = run("merge a.exr b.exr c.exr -out out.exr");
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  EXPECT_NE(slurp(dir_ / "out.exr"), before);
+  EXPECT_EQ(*attribute(hf::readImage((dir_ / "out.exr").string()), "hydra_fourier:spp"), "6");
+  EXPECT_EQ(listing(), files);
 }

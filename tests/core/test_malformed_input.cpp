@@ -579,6 +579,26 @@ TEST_F(MalformedInput, CoefficientExrWithAbsurdDataWindow) {
   patchExrDataWindow(dir_ / "in.coeffs.exr", 1999999999, 0);
   expectFails("convert in.coeffs.exr out.png", "in.coeffs.exr: cannot open image", "", "out.png");
 }
+// OpenEXR allocates what the header declares before reading it (fuzz_exr_coeffs, fuzz_spectral_exr):
+// an attribute larger than the file, or an offset table the file cannot hold, is refused first.
+TEST_F(MalformedInput, CoefficientExrAttributeLargerThanTheFile) {
+  writeRawExr(dir_ / "in.coeffs.exr", 2, 2, {"c0", "c1", "c2"}, std::vector<float>(12, 0.25f));
+  std::string b = slurp(dir_ / "in.coeffs.exr");
+  const std::string key("compression\0compression\0", 24);
+  const size_t at = b.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const int32_t huge = 1900000000;
+  std::memcpy(&b[at + key.size()], &huge, 4);
+  spit(dir_ / "in.coeffs.exr", b);
+  expectFails("convert in.coeffs.exr out.png", "in.coeffs.exr: header attribute 'compression'", "declares 1900000000 bytes",
+              "out.png");
+}
+TEST_F(MalformedInput, CoefficientExrOffsetTableBeyondTheFile) {
+  writeRawExr(dir_ / "in.coeffs.exr", 2, 2, {"c0", "c1", "c2"}, std::vector<float>(12, 0.25f));
+  patchExrDataWindow(dir_ / "in.coeffs.exr", 1, 1999999999);
+  expectFails("convert in.coeffs.exr out.png", "in.coeffs.exr: the header declares", "cannot hold their offset table",
+              "out.png");
+}
 TEST_F(MalformedInput, CoefficientExrIsAFolder) {
   fs::create_directories(dir_ / "in.coeffs.exr");
   expectFails("convert in.coeffs.exr out.png", "in.coeffs.exr: is a folder", "", "out.png");
@@ -626,6 +646,27 @@ TEST_F(MalformedInput, GltfExternalBufferIsADevice) {
   spit(dir_ / "in.gltf", g);
   fs::copy_file(kGltfData / "textured_box.png", dir_ / "textured_box.png");
   expectFails("-in in.gltf -out out.png --quiet", "in.gltf: ", "is not a regular file", "out.png");
+}
+
+// Light values and scene sizes beyond what single precision holds (fuzz_gltf found the scale case:
+// the default environment's power, ~ radius^2, overflowed).
+TEST_F(MalformedInput, GltfLightsAndScaleOutOfRange) {
+  struct Case {
+    std::string from, to, where, what;
+  };
+  const std::vector<Case> cases = {
+      {"\"intensity\": 3.0", "\"intensity\": -1", "in.gltf: light 0 'bulb'", "intensity must be a non-negative number"},
+      {"\"intensity\": 3.0", "\"intensity\": 1e300", "in.gltf: light 0 'bulb'", "within the single-precision range"},
+      {"\"intensity\": 3.0", "\"intensity\": 3.0, \"range\": -2", "in.gltf: light 0 'bulb'", "range must be a positive number"},
+      {"\"name\": \"floor\",", "\"name\": \"floor\", \"scale\": [1e30, 1e30, 1e30],", "in.gltf: ", "coordinates up to 1e18"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.to);
+    std::string g = slurp(kGltfData / "hierarchy.gltf");
+    replaceOnce(g, c.from, c.to);
+    spit(dir_ / "in.gltf", g);
+    expectFails("-in in.gltf -out out.png --quiet", c.where, c.what, "out.png");
+  }
 }
 
 // ---- files that change between `validate` and the render
