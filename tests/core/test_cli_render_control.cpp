@@ -309,9 +309,9 @@ TEST_F(RenderControlTest, FailedMergeLeavesThePreviousOutputUntouched) {
   const std::string full = slurp(dir_ / "c.exr");
   ASSERT_GT(full.size(), 64u);
   std::ofstream(dir_ / "truncated.exr", std::ios::binary) << full.substr(0, full.size() * 2 / 3);
-  const std::string kf = " -in " + kScene2 + " -integrator fourier -D write_coefficients=true -D coefficients=6" + small;
-  ASSERT_EQ(run("-out f0.exr --spp-range 0:1" + kf).status, 0);
-  ASSERT_EQ(run("-out f1.exr --spp-range 1:2" + kf).status, 0);
+  const std::string kf = " -in " + kScene2 + " -integrator fourier -D write_coefficients=true" + small;
+  ASSERT_EQ(run("-out f0.exr --spp-range 0:1 -D coefficients=6" + kf).status, 0);
+  ASSERT_EQ(run("-out f1.exr --spp-range 1:2 -D coefficients=6" + kf).status, 0);
   ASSERT_EQ(run("-out f2.exr --spp-range 2:3 -D coefficients=7" + kf).status, 0);
   // The earlier results, made by merges that succeed.
   ASSERT_EQ(run("merge a.exr b.exr -out out.exr").status, 0);
@@ -340,14 +340,14 @@ TEST_F(RenderControlTest, FailedMergeLeavesThePreviousOutputUntouched) {
     Result r = run("merge " + c.inputs + " -out " + c.out);
     EXPECT_EQ(r.status, 1) << c.inputs << ": " << r.err;
     EXPECT_NE(r.err.find(c.say), std::string::npos) << c.inputs << ": '" << c.say << "' in " << r.err;
-    EXPECT_EQ(slurp(dir_ / "out.exr"), before) << c.inputs << ": the earlier out.exr changed";
-    EXPECT_EQ(slurp(dir_ / "out.coeffs.exr"), beforeCoeffs) << c.inputs << ": the earlier out.coeffs.exr changed";
+    EXPECT_TRUE(slurp(dir_ / "out.exr") == before) << c.inputs << ": the earlier out.exr changed";
+    EXPECT_TRUE(slurp(dir_ / "out.coeffs.exr") == beforeCoeffs) << c.inputs << ": the earlier out.coeffs.exr changed";
     EXPECT_EQ(listing(), files) << c.inputs << ": files were added or removed";
   }
   // A merge that succeeds replaces the file (6 samples instead of 4) and leaves nothing else.
   Result ok = run("merge a.exr b.exr c.exr -out out.exr");
   ASSERT_EQ(ok.status, 0) << ok.err;
-  EXPECT_NE(slurp(dir_ / "out.exr"), before);
+  EXPECT_FALSE(slurp(dir_ / "out.exr") == before);
   EXPECT_EQ(*attribute(hf::readImage((dir_ / "out.exr").string()), "hydra_fourier:spp"), "6");
   EXPECT_EQ(listing(), files);
 }
