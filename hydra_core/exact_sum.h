@@ -22,25 +22,33 @@ constexpr int kFixedFractionBits = 64;
 constexpr int kFixedMaxExponent = 38;  // |sample| <= 2^38
 
 // The fixed-point value of a finite float (exact, truncated or clamped as described above).
+// Branch-free: v = m·2^s with m the 24-bit significand and s = max(e, 1) − 86 ∈ [−85, 168]; m is
+// placed at bit 103 of an unsigned 128-bit word and shifted right by 103 − s (capped at 127, which
+// gives 0 since m < 2^24): exact for s ≥ 0 and the truncation toward zero for s < 0 (bits below
+// 2^-64 dropped). Clamped (|v| ≥ 2^38) and NaN/Inf cases are selects, the sign a conditional negation.
 inline FixedSum toFixed(float v) {
+  using U = unsigned __int128;
   uint32_t bits;
   std::memcpy(&bits, &v, 4);
   const int e = int((bits >> 23) & 0xFF);  // biased exponent
-  if (e == 0xFF) return 0;                 // NaN/Inf: callers reject those before
-  uint32_t m = bits & 0x7FFFFFu;
-  if (e != 0) m |= 0x800000u;
-  // v = m * 2^(e' - 150) with e' = max(e, 1); fixed = m * 2^(e' - 150 + 64) = m * 2^(e' - 86).
-  const int shift = (e == 0 ? 1 : e) - 86;
-  FixedSum f;
-  if (e >= 127 + kFixedMaxExponent) {
-    f = FixedSum(1) << (kFixedMaxExponent + kFixedFractionBits);
-  } else if (shift >= 0) {
-    f = FixedSum(m) << shift;
-  } else {
-    f = -shift >= 32 ? FixedSum(0) : FixedSum(m >> -shift);
-  }
-  return (bits >> 31) ? -f : f;
+  const uint32_t m = (bits & 0x7FFFFFu) | (e != 0 ? 0x800000u : 0u);
+  const int s = (e == 0 ? 1 : e) - 86;
+  const int cnt = 103 - s < 127 ? 103 - s : 127;  // >= 103 - 78 = 25 when not clamped
+  U f = (U(m) << 103) >> (cnt < 0 ? 0 : cnt);
+  f = e >= 127 + kFixedMaxExponent ? U(1) << (kFixedMaxExponent + kFixedFractionBits) : f;
+  f = e == 0xFF ? U(0) : f;  // NaN/Inf: callers reject those before
+  const U neg = U(0) - U(bits >> 31);  // all ones for a negative float
+  return FixedSum((f ^ neg) - neg);
 }
+
+// sums[c] += toFixed(v[c]) for c < n (exactly the scalar sums; an AVX2 version four channels at a
+// time where the CPU has AVX2 and HF_SIMD does not ask for the baseline; exact_sum.cpp).
+void addFixed(FixedSum* sums, const float* v, int n);
+// Which addFixed runs: "avx2" or "scalar".
+const char* addFixedLevel();
+// One addFixed version by name ("scalar", "avx2"), or nullptr where this CPU cannot run it (tests).
+using AddFixedFn = void (*)(FixedSum* sums, const float* v, int n);
+AddFixedFn addFixedKernel(const char* level);
 
 // The value of a fixed-point sum, rounded to the nearest double.
 inline double fixedToDouble(FixedSum s) { return std::ldexp(double(s), -kFixedFractionBits); }

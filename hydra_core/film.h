@@ -27,8 +27,7 @@ class SampleFilm {
   }
   // Adds one sample (C finite floats) to a pixel.
   void add(size_t pixel, const float* v) {
-    FixedSum* s = &sum_[pixel * c_];
-    for (int c = 0; c < c_; ++c) s[c] += toFixed(v[c]);
+    addFixed(&sum_[pixel * c_], v, c_);
     ++count_[pixel];
   }
   void addRejected(size_t pixel) { ++count_[pixel]; }  // a dropped (non-finite) sample counts as black

@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
+#include <string>
 
 #include "hydra_core/error.h"
 #include "hydra_core/exact_sum.h"
@@ -152,4 +155,84 @@ TEST(SampleFilm, SumLayerRoundTripsAndRefusesDamageByName) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("'hf_sum.G.4'"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+// The conversion as first written (branches per case): the reference the branch-free toFixed and
+// the vector addFixed must reproduce bit for bit.
+FixedSum toFixedReference(float v) {
+  uint32_t bits;
+  std::memcpy(&bits, &v, 4);
+  const int e = int((bits >> 23) & 0xFF);
+  if (e == 0xFF) return 0;
+  uint32_t m = bits & 0x7FFFFFu;
+  if (e != 0) m |= 0x800000u;
+  const int shift = (e == 0 ? 1 : e) - 86;
+  FixedSum f;
+  if (e >= 127 + kFixedMaxExponent) f = FixedSum(1) << (kFixedMaxExponent + kFixedFractionBits);
+  else if (shift >= 0) f = FixedSum(m) << shift;
+  else f = -shift >= 32 ? FixedSum(0) : FixedSum(m >> -shift);
+  return (bits >> 31) ? -f : f;
+}
+// Random bit patterns (every exponent, NaN/Inf and denormals included) and the edge values.
+std::vector<float> anyFloats(size_t n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<float> v;
+  for (float x : {0.0f, -0.0f, 1.0f, -1.0f, std::ldexp(1.0f, -64), -std::ldexp(1.0f, -64), std::ldexp(1.0f, -41),
+                  std::ldexp(1.0f, -40), std::ldexp(1.0f, 37), std::ldexp(1.99f, 37), std::ldexp(1.0f, 38),
+                  -std::ldexp(1.0f, 38), std::ldexp(1.0f, 40), std::numeric_limits<float>::denorm_min(),
+                  std::numeric_limits<float>::min(), -std::numeric_limits<float>::max(),
+                  std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()})
+    v.push_back(x);
+  while (v.size() < n) {
+    uint32_t b = rng();
+    float x;
+    std::memcpy(&x, &b, 4);
+    v.push_back(x);
+  }
+  return v;
+}
+}  // namespace
+
+TEST(ExactSum, BranchFreeConversionEqualsTheReferenceForEveryKindOfFloat) {
+  for (float v : anyFloats(200000, 5)) ASSERT_TRUE(toFixed(v) == toFixedReference(v)) << v;
+  // Every exponent with a few significands and both signs.
+  for (uint32_t e = 0; e < 256; ++e)
+    for (uint32_t m : {0u, 1u, 0x400000u, 0x7FFFFFu, 0x123457u})
+      for (uint32_t sgn : {0u, 1u}) {
+        const uint32_t b = (sgn << 31) | (e << 23) | m;
+        float x;
+        std::memcpy(&x, &b, 4);
+        ASSERT_TRUE(toFixed(x) == toFixedReference(x)) << std::hex << b;
+      }
+}
+
+TEST(ExactSum, VectorAccumulationEqualsTheScalarSumsOnEveryLevel) {
+  const std::vector<float> v = anyFloats(64 * 400, 6);
+  std::mt19937_64 rng(7);
+  int levels = 0;
+  for (const char* level : {"scalar", "avx2"}) {
+    const AddFixedFn fn = addFixedKernel(level);
+    if (!fn) continue;  // this CPU cannot run it
+    ++levels;
+    for (int trial = 0; trial < 400; ++trial) {
+      const int n = 1 + trial % 64;
+      const float* x = &v[size_t(trial) * 64];
+      std::vector<FixedSum> got(static_cast<size_t>(n)), want(static_cast<size_t>(n));
+      for (int c = 0; c < n; ++c) {  // start sums that carry and borrow across the 64-bit halves
+        FixedSum s = (FixedSum(int64_t(rng())) << 64) | FixedSum(uint64_t(rng()));
+        if (trial % 4 == 1) s = FixedSum(uint64_t(~0ull - (rng() & 0xFFFF)));  // just below a carry
+        if (trial % 4 == 2) s = FixedSum(rng() & 0xFFFF);                        // just above a borrow
+        if (trial % 4 == 0) s >>= int(rng() % 32);
+        got[size_t(c)] = want[size_t(c)] = s;
+      }
+      fn(got.data(), x, n);
+      for (int c = 0; c < n; ++c) want[size_t(c)] += toFixedReference(x[c]);
+      for (int c = 0; c < n; ++c) ASSERT_TRUE(got[size_t(c)] == want[size_t(c)]) << level << " n " << n << " c " << c << " v " << x[c];
+    }
+  }
+  EXPECT_GE(levels, 1);
+  EXPECT_TRUE(addFixedKernel("no-such-level") == nullptr);
+  const std::string used = addFixedLevel();
+  EXPECT_TRUE(used == "scalar" || used == "avx2") << used;
 }
