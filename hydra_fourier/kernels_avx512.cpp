@@ -25,6 +25,7 @@ constexpr Idx16 makeAbs16() {  // v[d][i] = |i − d|
 }
 constexpr Idx16 kAbs16 = makeAbs16();
 alignas(64) constexpr int kRev16[16] = {15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0};
+alignas(64) constexpr int kRevShift16[16] = {0, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1};  // lane i: 16 − i
 
 HF_INLINE __m512i idx(const int* p) { return _mm512_load_si512(reinterpret_cast<const void*>(p)); }
 // vpermps; written as the merge-masked form with an all-ones mask because GCC 12's plain
@@ -99,9 +100,42 @@ struct ProductAvx512 {
     finish(p, acc, std::make_integer_sequence<int, V>{});
   }
 };
+// N <= 16 (one vector): both operand slices are lane shifts of registers, so a column costs no
+// load but the broadcast of a_j and no index vector or mask. With E = (El, B) the 32 lanes
+// E[16 + t] = b_t, E[16 − t] = b_t (El = B mirrored, lane 0 zero), lo_j = E[16 + k − j] is
+// valignd(B, El, 16 − j) and hi_j = b_{k+j} (zero from N on: B's lanes past N are zero) is
+// valignd(0, B, j). Four accumulators (FMA latency), summed as a tree.
+template <int N>
+struct ProductAvx512Small {
+  static constexpr int M = N - 1;
+  template <int J>
+  static HF_INLINE void column(const float* a, __m512i B, __m512i El, __m512 (&acc)[4]) {
+    const __m512i z = _mm512_setzero_si512();
+    // (merge-masked forms with all-ones masks: GCC 12's plain valignd trips -Wuninitialized, see permute)
+    const __m512 lo = _mm512_castsi512_ps(_mm512_mask_alignr_epi32(B, __mmask16(0xFFFF), B, El, 16 - J));
+    const __m512 hi = _mm512_castsi512_ps(_mm512_mask_alignr_epi32(B, __mmask16(0xFFFF), z, B, J));
+    acc[J % 4] = _mm512_fmadd_ps(_mm512_set1_ps(a[J]), _mm512_add_ps(lo, hi), acc[J % 4]);
+  }
+  template <int... Js>
+  static HF_INLINE void columns(const float* a, __m512i B, __m512i El, __m512 (&acc)[4], std::integer_sequence<int, Js...>) {
+    (column<Js + 1>(a, B, El, acc), ...);
+  }
+  static void run(const float* a, const float* b, float* p) {
+    const __m512 B0 = _mm512_maskz_loadu_ps(lanes(N), b);
+    const __m512 Elf = _mm512_maskz_permutexvar_ps(__mmask16(0xFFFE), idx(kRevShift16), B0);
+    const __m512i B = _mm512_castps_si512(B0), El = _mm512_castps_si512(Elf);
+    __m512 acc[4] = {_mm512_mul_ps(_mm512_set1_ps(a[0]), B0), _mm512_setzero_ps(), _mm512_setzero_ps(),
+                     _mm512_setzero_ps()};
+    columns(a, B, El, acc, std::make_integer_sequence<int, M>{});
+    const __m512 s = _mm512_add_ps(_mm512_add_ps(acc[0], acc[1]), _mm512_add_ps(acc[2], acc[3]));
+    if constexpr (N == 16) _mm512_storeu_ps(p, s);
+    else _mm512_mask_storeu_ps(p, lanes(N), s);
+  }
+};
 template <int N>
 void productKernel(const float* a, const float* b, float* p) {
-  ProductAvx512<N>::run(a, b, p);
+  if constexpr (N <= 16) ProductAvx512Small<N>::run(a, b, p);
+  else ProductAvx512<N>::run(a, b, p);
 }
 
 // ------------------------------------------------------------------ linear kernels (masked tails)
