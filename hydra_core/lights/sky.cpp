@@ -1,9 +1,13 @@
 // Hydra sky light (type="sky"): an environment of radiance emission() · multiplier, constant or
-// textured (<intensity><color val><texture id type="texref" .../></color>...). Lat-long mapping:
-//   θ = acos(dir.y) (0 = up, +Y), φ = atan2(dir.z, dir.x) in [0, 2π),  uv = (φ / 2π, θ / π)
-// (texture row 0 = the zenith). Sampling: uniform over the sphere for a constant sky; for a
-// texture with an identity texref matrix, proportional to max(R,G,B) · sin θ per texel (floored
-// at 10 % of the mean so that every direction keeps a non-zero pdf). pdf() of evalEscape and of
+// textured (<intensity><color val><texture id type="texref" .../></color>...). Lat-long mapping,
+// HydraCore2's sphereMapTo2DTexCoord:
+//   θ = acos(−dir.y) (0 = down, −Y), φ = atan2(dir.x, dir.z) in [0, 2π),  uv = (φ / 2π, θ / π)
+// on the texels as stored (HydraAPI's .image4ub/.image4f chunks hold the picture bottom row first,
+// so row 0 is the nadir and the picture stands upright); u = 0 looks along +Z, u = ¼ along +X.
+// The texref matrix then maps uv as for any texture (a u offset turns the sky about +Y).
+// Sampling: uniform over the sphere for a constant sky; for a texture whose texref matrix is the
+// identity or a pure translation (with wrap addressing), proportional to max(R,G,B) · sin θ per
+// texel (floored at 10 % of the mean so that every direction keeps a non-zero pdf). pdf() of evalEscape and of
 // sample() are the same function. <back><texture id/></back> is stored for camera rays
 // (backTexture()); visible="0" hides the sky from camera rays (Light::visible()).
 #include <algorithm>
@@ -32,8 +36,14 @@ class SkyLight : public Light {
     const SpectralParam& em = emission();
     if (em.hasTexture()) {
       const TextureRef& r = em.texture();
-      const float id[6] = {1, 0, 0, 0, 1, 0};
-      if (r.texture && std::equal(r.matrix, r.matrix + 6, id)) buildDistribution(*r.texture);
+      // identity or a pure translation: the texel grid, shifted, is the direction grid
+      const bool shiftOnly = r.matrix[0] == 1 && r.matrix[1] == 0 && r.matrix[3] == 0 && r.matrix[4] == 1;
+      const bool wraps = (r.matrix[2] == 0 || r.modeU == AddressMode::Wrap) && (r.matrix[5] == 0 || r.modeV == AddressMode::Wrap);
+      if (r.texture && shiftOnly && wraps && std::isfinite(r.matrix[2]) && std::isfinite(r.matrix[5])) {
+        du_ = r.matrix[2] - std::floor(r.matrix[2]);
+        dv_ = r.matrix[5] - std::floor(r.matrix[5]);
+        buildDistribution(*r.texture);
+      }
     }
   }
 
@@ -43,8 +53,8 @@ class SkyLight : public Light {
 
   static Vec2 dirToUv(const Vec3& d, float* sinTheta) {
     float y = clampv(d.y, -1.0f, 1.0f);
-    float theta = std::acos(y);
-    float phi = std::atan2(d.z, d.x);
+    float theta = std::acos(-y);
+    float phi = std::atan2(d.x, d.z);
     if (phi < 0) phi += 2 * kPi;
     if (sinTheta) *sinTheta = std::sqrt(std::max(0.0f, 1 - y * y));
     return {phi / (2 * kPi), theta / kPi};
@@ -53,14 +63,15 @@ class SkyLight : public Light {
     float theta = uv.y * kPi, phi = uv.x * 2 * kPi;
     float st = std::sin(theta);
     if (sinTheta) *sinTheta = st;
-    return {st * std::cos(phi), std::cos(theta), st * std::sin(phi)};
+    return {st * std::sin(phi), -std::cos(theta), st * std::cos(phi)};
   }
 
   float pdfDir(const Vec3& dir, Vec2 uv, float sinTheta) const {
     if (rows_.empty()) return 1 / (4 * kPi);
     if (!(sinTheta > 0)) return 0;
-    int x = std::min(w_ - 1, std::max(0, int(uv.x * w_)));
-    int y = std::min(h_ - 1, std::max(0, int(uv.y * h_)));
+    Vec2 t = toTexel(uv);
+    int x = std::min(w_ - 1, std::max(0, int(t.x * w_)));
+    int y = std::min(h_ - 1, std::max(0, int(t.y * h_)));
     float p = func_[size_t(y) * w_ + x] / total_ * float(w_) * float(h_);  // density in uv
     return p / (2 * kPi * kPi * sinTheta);
   }
@@ -87,7 +98,7 @@ class SkyLight : public Light {
     float fy, fx;
     int y = pick(rows_, u.y, fy);
     int x = pick(cols_[y], u.x, fx);
-    Vec2 uv{(x + std::min(fx, 0.99999f)) / w_, (y + std::min(fy, 0.99999f)) / h_};
+    Vec2 uv = fromTexel({(x + std::min(fx, 0.99999f)) / w_, (y + std::min(fy, 0.99999f)) / h_});
     s.wi = uvToDir(uv, nullptr);
     // The pdf goes through the same direction -> uv mapping as evalEscape(), so that both agree
     // exactly even where rounding moves the direction across a texel border.
@@ -113,6 +124,11 @@ class SkyLight : public Light {
   }
 
  private:
+  // direction uv <-> texture uv (the texref translation, wrapped into [0, 1))
+  static float wrap01(float a) { return a - std::floor(a); }
+  Vec2 toTexel(Vec2 uv) const { return {wrap01(uv.x + du_), wrap01(uv.y + dv_)}; }
+  Vec2 fromTexel(Vec2 t) const { return {wrap01(t.x - du_), wrap01(t.y - dv_)}; }
+
   void buildDistribution(const Texture& t) {
     w_ = t.width();
     h_ = t.height();
@@ -132,10 +148,11 @@ class SkyLight : public Light {
     cols_.assign(h_, {});
     total_ = 0;
     for (int y = 0; y < h_; ++y) {
-      float st = std::sin(kPi * (y + 0.5f) / h_);
       auto& c = cols_[y];
       c.assign(1, 0.0);
       for (int x = 0; x < w_; ++x) {
+        // sin θ of the direction whose (shifted) uv falls at this texel's centre
+        float st = std::sin(kPi * fromTexel({(x + 0.5f) / w_, (y + 0.5f) / h_}).y);
         float& f = func_[size_t(y) * w_ + x];
         f = std::max(f, floor) * st;
         c.push_back(c.back() + f);
@@ -146,6 +163,7 @@ class SkyLight : public Light {
     if (!(total_ > 0)) rows_.clear();
   }
 
+  float du_ = 0, dv_ = 0;  // texref translation of the sampled texture
   float mult_ = 1;
   float radius_ = 1;
   bool hasBack_ = false;

@@ -372,7 +372,7 @@ TEST_F(LightTest, SkyConstantAndTextured) {
   Vec2 uv;
   EXPECT_FLOAT_EQ(S.evalEscape({0, 1, 0}, &uv, &pdf), 2.0f);
   EXPECT_NEAR(pdf, 1 / (4 * kPi), 1e-7f);
-  EXPECT_NEAR(uv.y, 0.0f, 1e-6f);  // zenith = row 0
+  EXPECT_NEAR(uv.y, 1.0f, 1e-6f);  // zenith = the last row (HydraCore2: row 0 = the nadir)
   LightSample ls;
   ASSERT_TRUE(S.sample({0, 0, 0}, {0.3f, 0.6f}, ls));
   EXPECT_NEAR(ls.pdf, 1 / (4 * kPi), 1e-7f);
@@ -415,6 +415,65 @@ TEST_F(LightTest, SkyConstantAndTextured) {
   EXPECT_LT(poles, n / 1000);
   EXPECT_NEAR(invPdf / (n - poles), 4 * kPi, 0.05 * 4 * kPi);
   EXPECT_GT(bright, n / 4);  // the bright texel is sampled far more often than 1/8
+}
+
+// HydraCore2's lat-long convention (sphereMapTo2DTexCoord): u = atan2(x, z) / 2π, v = acos(−y) / π
+// on the texels as stored; a texref u offset turns the sky about +Y, and the importance sampling
+// follows the translated texture (the bright texel is sampled most; pdfs consistent).
+TEST_F(LightTest, SkyLatLongFollowsHydraCore2AndItsTexrefShift) {
+  auto c = load(sceneWithLight(R"(<light id="0" name="env" type="sky"><intensity><color val="1 1 1"/><multiplier val="1"/></intensity></light>)"));
+  const Light& S = *c->lights[0];
+  Vec2 uv;
+  float pdf;
+  S.evalEscape({0, 0, 1}, &uv, &pdf);
+  EXPECT_NEAR(uv.x, 0.0f, 1e-6f);
+  EXPECT_NEAR(uv.y, 0.5f, 1e-6f);
+  S.evalEscape({1, 0, 0}, &uv, &pdf);
+  EXPECT_NEAR(uv.x, 0.25f, 1e-6f);
+  S.evalEscape({0, 0, -1}, &uv, &pdf);
+  EXPECT_NEAR(uv.x, 0.5f, 1e-6f);
+  S.evalEscape({0.0f, -0.8f, 0.6f}, &uv, &pdf);  // below the horizon: v < ½
+  EXPECT_NEAR(uv.y, std::acos(0.8f) / kPi, 1e-5f);
+
+  // 4 x 2 texture, one bright texel (x = 1, y = 1: the upper hemisphere, u in [¼, ½) of the
+  // texture); texref u offset −0.25: the direction uv u in [½, ¾) looks it up, i.e. −Z .. −X.
+  std::string img(8 + 4 * 2 * 4, '\0');
+  int32_t wh[2] = {4, 2};
+  std::memcpy(&img[0], wh, 8);
+  for (int i = 0; i < 8; ++i) img[8 + 4 * i] = img[8 + 4 * i + 1] = img[8 + 4 * i + 2] = char(i == 5 ? 255 : 10), img[8 + 4 * i + 3] = char(255);
+  vfs.files["vfs/sky.image4ub"] = img;
+  auto t = load(sceneWithLight(R"(<light id="0" name="env" type="sky"><intensity><color val="1 1 1">
+      <texture id="0" type="texref" matrix="1 0 0 -0.25 0 1 0 0 0 0 1 0 0 0 0 1"/></color><multiplier val="1"/></intensity></light>)",
+                               "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1",
+                               R"(<texture id="0" name="sky" loc="sky.image4ub" offset="8" width="4" height="2"/>)"));
+  const Light& T = *t->lights[0];
+  float rgb[3];
+  T.evalEscape(normalize(Vec3(-0.5f, 0.70710678f, -0.5f)), &uv, &pdf);  // u = 5/8, v = 3/4: that texel's centre
+  T.emission().eval(uv, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, rgb);
+  EXPECT_GT(rgb[0], 0.99f);
+  const float pdfBright = pdf;
+  T.evalEscape(normalize(Vec3(0.5f, 0.70710678f, 0.5f)), &uv, &pdf);  // u = 1/8: texel x = 3 (dim)
+  T.emission().eval(uv, SpectralQuery{SpectralQuery::RGB, nullptr, 3}, rgb);
+  EXPECT_LT(rgb[0], 0.01f);
+  EXPECT_GT(pdfBright, 5 * pdf);  // sampled according to the shifted texture
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> U(0, 1);
+  double integ = 0;
+  int bright = 0, n = 40000, ok = 0;
+  for (int i = 0; i < n; ++i) {
+    float z = 1 - 2 * U(rng), r = std::sqrt(std::max(0.0f, 1 - z * z)), ph = 2 * kPi * U(rng);
+    T.evalEscape({r * std::cos(ph), z, r * std::sin(ph)}, &uv, &pdf);
+    integ += 4 * kPi * pdf;
+    LightSample s;
+    if (!T.sample({0, 0, 0}, {U(rng), U(rng)}, s)) continue;
+    ++ok;
+    float p2;
+    T.evalEscape(s.wi, &uv, &p2);
+    EXPECT_NEAR(p2, s.pdf, 1e-3f * s.pdf);
+    bright += s.wi.y > 0 && s.wi.z < 0 && s.wi.x < 0;
+  }
+  EXPECT_NEAR(integ / n, 1.0, 0.03);
+  EXPECT_GT(bright, ok / 2);
 }
 
 // Each spot angle must be in (0, 360]: a negative falloff_angle was accepted (only the larger of the
