@@ -375,7 +375,7 @@ TextureRef ElementReader::textureRef(pugi::xml_node t, float gammaOverride) {
   // Every attribute of a texref is read: a misspelt one is an error, not a silent default.
   static const std::vector<std::string> kTexrefAttributes = {"id",          "type",        "matrix",
                                                              "addressing_mode_u", "addressing_mode_v",
-                                                             "input_gamma", "input_alpha"};
+                                                             "input_gamma", "input_alpha", "filter"};
   for (pugi::xml_attribute a : t.attributes())
     if (std::find(kTexrefAttributes.begin(), kTexrefAttributes.end(), a.name()) == kTexrefAttributes.end())
       fail(loc, "unknown attribute '" + std::string(a.name()) + "' of <texture>; it reads: " + joinNames(kTexrefAttributes));
@@ -411,6 +411,11 @@ TextureRef ElementReader::textureRef(pugi::xml_node t, float gammaOverride) {
   if (alpha != "alpha" && alpha != "rgb" && alpha != "luminance" && !alpha.empty())
     fail(loc, "input_alpha must be alpha, rgb or luminance, got '" + alpha + "'");
   r.alphaFromRGB = (alpha == "rgb" || alpha == "luminance");
+  // filter (HydraCore2): "point" / "nearest" = the nearest texel; anything else reads bilinearly
+  const std::string filter = t.attribute("filter").as_string("bilinear");
+  if (filter != "point" && filter != "nearest" && filter != "bilinear" && filter != "linear" && !filter.empty())
+    fail(loc, "filter must be point, nearest, bilinear or linear, got '" + filter + "'");
+  r.nearest = (filter == "point" || filter == "nearest");
   return r;
 }
 

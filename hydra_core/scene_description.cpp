@@ -224,6 +224,8 @@ TextureRef NodeReader::textureRef(const ParamNode& t, float gammaOverride) const
   r.modeV = mode("addressing_mode_v");
   const std::string* alpha = t.attr("input_alpha");
   r.alphaFromRGB = alpha && (*alpha == "rgb" || *alpha == "luminance");
+  const std::string* filter = t.attr("filter");
+  r.nearest = filter && (*filter == "point" || *filter == "nearest");
   return r;
 }
 

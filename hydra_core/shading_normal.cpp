@@ -23,7 +23,7 @@ NormalPerturbation NormalPerturbation::normalMap(const TextureRef& tex) {
 
 namespace {
 float heightAt(const TextureRef& r, Vec2 t) {
-  Vec4 v = r.texture->sample(t, r.modeU, r.modeV);
+  Vec4 v = r.texture->sample(t, r.modeU, r.modeV, r.nearest);
   return std::max(v.x, std::max(v.y, v.z));
 }
 }  // namespace
@@ -38,7 +38,7 @@ Vec3 NormalPerturbation::tangentSpaceNormal(Vec2 uv) const {
     const float hv = (heightAt(tex_, {t.x, t.y + dv}) - heightAt(tex_, {t.x, t.y - dv})) / (2 * dv);
     n = Vec3(-slopeU_ * hu, -slopeV_ * hv, 1.0f);
   } else {
-    Vec4 c = tex_.texture->sample(t, tex_.modeU, tex_.modeV);
+    Vec4 c = tex_.texture->sample(t, tex_.modeU, tex_.modeV, tex_.nearest);
     n = Vec3((2 * c.x - 1) * scale, (2 * c.y - 1) * scale, unsignedZ ? c.z : 2 * c.z - 1);
     if (invertX) n.x = -n.x;
     if (invertY) n.y = -n.y;

@@ -10,7 +10,8 @@
 //    ∫ D65 ȳ, so a constant-1 reflectance is (1,1,1)), Illuminant as spectrumToXYZ(f) -> sRGB.
 //    Negative sRGB components (out-of-gamut spectra) are clamped to 0.
 //  * Texture: the RGB domain multiplies by the texel rgb, the Wavelengths domain by
-//    rgbToSpectrum(texel rgb, Albedo).eval(λ). A procedural texture's value (evaluated at the
+//    rgbToSpectrum(texel rgb, texelUsage()).eval(λ) (Albedo: clamped to [0, 1]; emission and
+//    other unbounded parameters: Unbounded, so HDR texels above 1 are kept). A procedural texture's value (evaluated at the
 //    TexturePoint) is used like a texel.
 //  * Spectral texture (TextureRef::spectral): the Wavelengths domain multiplies by the texel
 //    spectrum (bilinear in space, linear in λ between bands); the RGB domain by the precomputed
@@ -183,14 +184,15 @@ void SpectralParam::eval(const TexturePoint& tp, const SpectralQuery& q, float* 
     float tv[64];
     for (int i0 = 0; i0 < q.n; i0 += 64) {
       const int m = std::min(64, q.n - i0);
-      texture_.spectral->sample(texture_.transform(uv), texture_.modeU, texture_.modeV, q.lambda + i0, m, tv);
+      texture_.spectral->sample(texture_.transform(uv), texture_.modeU, texture_.modeV, q.lambda + i0, m, tv,
+                                texture_.nearest);
       for (int i = 0; i < m; ++i) out[i0 + i] *= tv[i];
     }
     return;
   }
   if (hasTexture_) {
     Vec4 t = texture_.sample(tp);
-    RGBSpectrum ts = rgbToSpectrum(Vec3(t.x, t.y, t.z), RGBUsage::Albedo);
+    RGBSpectrum ts = rgbToSpectrum(Vec3(t.x, t.y, t.z), texelUsage());
     for (int i = 0; i < q.n; ++i) out[i] *= ts.eval(q.lambda[i]);
   }
 }

@@ -45,6 +45,9 @@ class SpectralParam {
   const Vec3& rgbValue() const { return rgb_; }
   const RGBSpectrum& rgbSpectrum() const { return rgbSpec_; }
   RGBUsage usage() const { return usage_; }
+  // How a texel's RGB is upsampled: Albedo (clamped to [0, 1]) for reflectances, Unbounded for
+  // emission and other unbounded quantities (an HDR sky texture keeps its texels above 1).
+  RGBUsage texelUsage() const { return usage_ == RGBUsage::Albedo ? RGBUsage::Albedo : RGBUsage::Unbounded; }
   const TabulatedSpectrum* tabulated() const { return spec_.get(); }
   float scale() const { return scale_; }
   bool hasTexture() const { return hasTexture_; }

@@ -110,8 +110,9 @@ float SpectralTexture::texelValue(int x, int y, float lambda) const {
   return t == 0.0f ? b[i] : b[i] + t * (b[i + 1] - b[i]);
 }
 
-void SpectralTexture::sample(Vec2 uv, AddressMode mu, AddressMode mv, const float* lambda, int n, float* out) const {
-  BilinearTaps tp = bilinearTaps(uv, w_, h_, mu, mv);
+void SpectralTexture::sample(Vec2 uv, AddressMode mu, AddressMode mv, const float* lambda, int n, float* out,
+                             bool nearest) const {
+  BilinearTaps tp = bilinearTaps(uv, w_, h_, mu, mv, nearest);
   const float* a = texelBands(tp.x0, tp.y0);
   const float* b = texelBands(tp.x1, tp.y0);
   const float* c = texelBands(tp.x0, tp.y1);

@@ -39,7 +39,8 @@ class SpectralTexture {
   // One texel's spectrum at λ (piecewise linear, ends held).
   float texelValue(int x, int y, float lambda) const;
   // Bilinear-in-space lookup at n wavelengths (texture-space uv, as Texture::sample).
-  void sample(Vec2 uv, AddressMode mu, AddressMode mv, const float* lambda, int n, float* out) const;
+  void sample(Vec2 uv, AddressMode mu, AddressMode mv, const float* lambda, int n, float* out,
+              bool nearest = false) const;
   // Linear sRGB (reflectance under D65, negative components clamped to 0), alpha 1.
   const std::shared_ptr<const Texture>& rgbImage() const { return rgb_; }
   // The band stack as held in memory (W×H×B floats).

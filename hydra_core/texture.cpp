@@ -24,8 +24,8 @@ Texture::Texture(int w, int h, std::vector<Vec4> texels, std::string name)
     fail(name_ + ": texture has " + std::to_string(texels_.size()) + " texels, expected " + std::to_string(size_t(w) * h));
 }
 
-Vec4 Texture::sample(Vec2 uv, AddressMode mu, AddressMode mv) const {
-  BilinearTaps t = bilinearTaps(uv, w_, h_, mu, mv);
+Vec4 Texture::sample(Vec2 uv, AddressMode mu, AddressMode mv, bool nearest) const {
+  BilinearTaps t = bilinearTaps(uv, w_, h_, mu, mv, nearest);
   const Vec4 a = texel(t.x0, t.y0), b = texel(t.x1, t.y0), c = texel(t.x0, t.y1), d = texel(t.x1, t.y1);
   auto mix = [&](float pa, float pb, float pc, float pd) {
     float top = pa + t.fx * (pb - pa), bot = pc + t.fx * (pd - pc);

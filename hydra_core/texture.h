@@ -79,7 +79,8 @@ class Texture {
   const std::string& name() const { return name_; }
   Vec4 texel(int x, int y) const { return texels_[size_t(y) * w_ + x]; }
   // Bilinear; uv in texture space (v down as in Hydra: row 0 at v = 0).
-  Vec4 sample(Vec2 uv, AddressMode mu = AddressMode::Wrap, AddressMode mv = AddressMode::Wrap) const;
+  Vec4 sample(Vec2 uv, AddressMode mu = AddressMode::Wrap, AddressMode mv = AddressMode::Wrap,
+              bool nearest = false) const;
   size_t memoryBytes() const { return texels_.size() * sizeof(Vec4); }
 
  private:
@@ -105,8 +106,10 @@ inline int applyAddress(int i, int n, AddressMode m) {
     default: return ((i % n) + n) % n;
   }
 }
-inline BilinearTaps bilinearTaps(Vec2 uv, int w, int h, AddressMode mu, AddressMode mv) {
-  float x = uv.x * float(w) - 0.5f, y = uv.y * float(h) - 0.5f;
+// nearest (HydraAPI texref filter="point"): the one texel containing uv, weights 0.
+inline BilinearTaps bilinearTaps(Vec2 uv, int w, int h, AddressMode mu, AddressMode mv, bool nearest = false) {
+  const float half = nearest ? 0.0f : 0.5f;
+  float x = uv.x * float(w) - half, y = uv.y * float(h) - half;
   if (!std::isfinite(x)) x = 0;
   if (!std::isfinite(y)) y = 0;
   float fx0 = std::floor(x), fy0 = std::floor(y);
@@ -115,8 +118,8 @@ inline BilinearTaps bilinearTaps(Vec2 uv, int w, int h, AddressMode mu, AddressM
   fy0 = clampv(fy0, -1e8f, 1e8f);
   int ix = int(fx0), iy = int(fy0);
   BilinearTaps t;
-  t.fx = clampv(x - fx0, 0.0f, 1.0f);
-  t.fy = clampv(y - fy0, 0.0f, 1.0f);
+  t.fx = nearest ? 0.0f : clampv(x - fx0, 0.0f, 1.0f);
+  t.fy = nearest ? 0.0f : clampv(y - fy0, 0.0f, 1.0f);
   t.x0 = applyAddress(ix, w, mu);
   t.x1 = applyAddress(ix + 1, w, mu);
   t.y0 = applyAddress(iy, h, mv);
@@ -131,6 +134,7 @@ struct TextureRef {
   AddressMode modeU = AddressMode::Wrap, modeV = AddressMode::Wrap;
   float inputGamma = 2.2f;  // texels decoded with this gamma at load (1 = already linear)
   bool alphaFromRGB = false;
+  bool nearest = false;  // filter="point" / "nearest": no bilinear blend (HydraCore2 TEX_POINT_SAM)
   // Set for spectral textures (textures_lib entries with S0.<λ>nm channels or type="spectral_bands"):
   // the wavelength and coefficient domains read it; `texture` is then its linear-sRGB image.
   std::shared_ptr<const SpectralTexture> spectral;
@@ -145,7 +149,7 @@ struct TextureRef {
   Vec4 sample(Vec2 uv) const {
     if (procedural) return procedural->eval(TexturePoint(uv));
     Vec2 t{matrix[0] * uv.x + matrix[1] * uv.y + matrix[2], matrix[3] * uv.x + matrix[4] * uv.y + matrix[5]};
-    return texture->sample(t, modeU, modeV);
+    return texture->sample(t, modeU, modeV, nearest);
   }
   // At a hit: images at tp.uv, procedural textures from the whole point.
   Vec4 sample(const TexturePoint& tp) const { return procedural ? procedural->eval(tp) : sample(tp.uv); }

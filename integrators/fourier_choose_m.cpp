@@ -99,7 +99,7 @@ void spectraOf(const SpectralParam& sp, const std::string& name, std::vector<Can
     return;
   }
   for (const Vec3& rgb : distinctTexels(tr.texture.get())) {
-    RGBSpectrum up = rgbToSpectrum(rgb, RGBUsage::Albedo);
+    RGBSpectrum up = rgbToSpectrum(rgb, sp.texelUsage());
     char b[96];
     std::snprintf(b, sizeof b, " (texture '%s' texel rgb %.3g %.3g %.3g)", tr.texture->name().c_str(), rgb.x, rgb.y,
                   rgb.z);
@@ -131,9 +131,18 @@ int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* r
     fourier::CoeffsD coeffs;  // maxN
   };
   std::vector<LightC> lights;
-  for (size_t i = 0; i < scene.lights.size(); ++i) {
+  // Emitters: every light, and every material with an emission of its own (a Hydra <emission>
+  // that no light represents is still seen by rays: a furnace's emissive background).
+  std::vector<std::pair<const SpectralParam*, std::string>> emitters;
+  for (size_t i = 0; i < scene.lights.size(); ++i)
+    emitters.emplace_back(&scene.lights[i]->emission(), scene.lights[i]->typeName() + " light #" + std::to_string(i));
+  for (size_t m = 0; m < scene.materials.size(); ++m)
+    if (const SpectralParam* e = scene.materials[m]->emission())
+      emitters.emplace_back(e, "'" + (m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m)) +
+                                   "' emission");
+  for (const auto& em : emitters) {
     std::vector<Candidate> cs;
-    spectraOf(scene.lights[i]->emission(), scene.lights[i]->typeName() + " light #" + std::to_string(i), cs);
+    spectraOf(*em.first, em.second, cs);
     for (Candidate& c : cs) {
       fourier::XYZ x = cm.xyzOfGrid(c.grid.data());
       if (!(x.y > 0)) continue;  // black: no colour to preserve

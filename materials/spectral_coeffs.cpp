@@ -68,7 +68,7 @@ CoeffParam::CoeffParam(const SpectralParam& p, int n) : n_(n) {
       uint64_t key = (uint64_t(r) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(g) * 0xC2B2AE3D27D4EB4Full) ^ (uint64_t(b) << 1);
       auto it = cache.find(key);
       if (it == cache.end()) {
-        RGBSpectrum up = rgbToSpectrum(Vec3(c.x, c.y, c.z), RGBUsage::Albedo);
+        RGBSpectrum up = rgbToSpectrum(Vec3(c.x, c.y, c.z), p.texelUsage());
         double v[fourier::kGridCount];
         for (int i = 0; i < fourier::kGridCount; ++i) v[i] = baseGrid[i] * up.eval(float(fourier::kLambdaMin + i));
         fourier::CoeffsD cd = fourier::projectGrid(v, n);
@@ -132,7 +132,7 @@ void CoeffParam::projectSpectralTexture(const SpectralParam& p, int n) {
 void CoeffParam::evalTexture(Vec2 uv, fourier::Coeffs& out) const {
   Vec2 t{tex_.matrix[0] * uv.x + tex_.matrix[1] * uv.y + tex_.matrix[2],
          tex_.matrix[3] * uv.x + tex_.matrix[4] * uv.y + tex_.matrix[5]};
-  BilinearTaps b = bilinearTaps(t, w_, h_, tex_.modeU, tex_.modeV);
+  BilinearTaps b = bilinearTaps(t, w_, h_, tex_.modeU, tex_.modeV, tex_.nearest);
   const float* c00 = &planes_[(size_t(b.y0) * w_ + b.x0) * n_];
   const float* c10 = &planes_[(size_t(b.y0) * w_ + b.x1) * n_];
   const float* c01 = &planes_[(size_t(b.y1) * w_ + b.x0) * n_];

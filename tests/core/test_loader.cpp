@@ -697,6 +697,24 @@ TEST_F(LoaderTest, TexrefAttributesAreChecked) {
   expectError(vfs, scene(R"(addressing_mod_u="clamp")"), {"unknown attribute 'addressing_mod_u'", "addressing_mod_u"});
   EXPECT_NE(vfs.error(scene(R"(addressing_mod_u="clamp")")).find("addressing_mode_u"), std::string::npos);
   expectError(vfs, scene(R"(input_alpha="blue")"), {"input_alpha must be alpha, rgb or luminance", "input_alpha"});
+  // filter (the 3ds Max exporter writes filter="point"): nearest texel; a bad value is an error
+  EXPECT_NO_THROW(vfs.load(scene(R"(filter="point")")));
+  EXPECT_NO_THROW(vfs.load(scene(R"(filter="bilinear")")));
+  expectError(vfs, scene(R"(filter="pointy")"), {"filter must be point, nearest, bilinear or linear", "pointy"});
+}
+
+// filter="point": the texel containing uv (no blend with its neighbours); bilinear otherwise.
+TEST(TextureFilter, PointFilterReadsTheNearestTexel) {
+  Texture t(2, 1, {Vec4(0, 0, 0, 1), Vec4(1, 1, 1, 1)}, "two");
+  TextureRef r;
+  r.texture = std::make_shared<Texture>(t);
+  EXPECT_NEAR(r.sample(Vec2(0.45f, 0.5f)).x, 0.4f, 1e-5f);  // bilinear between the texel centres ¼ and ¾
+  r.nearest = true;
+  EXPECT_EQ(r.sample(Vec2(0.45f, 0.5f)).x, 0.0f);
+  EXPECT_EQ(r.sample(Vec2(0.55f, 0.5f)).x, 1.0f);
+  EXPECT_EQ(r.sample(Vec2(1.05f, 0.5f)).x, 0.0f);  // wrap
+  r.modeU = AddressMode::Clamp;
+  EXPECT_EQ(r.sample(Vec2(1.05f, 0.5f)).x, 1.0f);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <map>
 
 #include "hydra_core/hydra_loader.h"
+#include "hydra_core/image_metrics.h"
 #include "hydra_core/integrator.h"
 #include "hydra_core/opacity.h"
 #include "hydra_core/scene.h"
@@ -276,6 +277,39 @@ TEST(LegacyScenes, FurnaceEveryLobeAtMostOneLosslessGlassExactlyOne) {
       EXPECT_LE(v, c.hi) << c.name << " " << integ;
     }
   }
+}
+
+// A furnace whose background is an emissive hydra_material that no light represents (the corpus's
+// furnaces: <emission> with cast_gi 0 and a black sky): the automatic M must count that emission
+// as a light spectrum. It saw no light at all and chose M+1 = 2, which turned the grey background
+// 5.8 dE76 away from spec32; now the background (camera rays on the emitter: no noise) agrees.
+TEST(LegacyScenes, AutomaticMCountsEmissiveMaterials) {
+  GenScene g;
+  g.sky = 0;
+  g.objects.push_back({sphereMesh(1.0f), withId(mat(R"(<diffuse brdf_type="lambert"><color val="0.8 0.8 0.8"/></diffuse>)"), 0)});
+  g.objects.push_back({sphereMesh(12.0f, 12, 24),
+                       withId(mat(R"(<emission><color val="0.5 0.5 0.5"/><cast_gi val="0"/></emission>)"), 1)});
+  auto scene = g.load();
+  auto run = [&](const std::string& integrator, std::string* describe) {
+    auto integ = IntegratorRegistry::instance().create("integrator", integrator, SourceLoc{"test", 0}, ParamSet{});
+    RenderOptions opt;
+    opt.width = opt.height = 24;
+    opt.spp = 4;
+    integ->prepare(*scene, opt);
+    integ->render(*scene, opt);
+    if (describe) *describe = integ->describe();
+    return integ->image();
+  };
+  std::string d;
+  const Image f = run("fourier", &d);
+  const Image s = run("spec32", nullptr);
+  EXPECT_EQ(d.find("M+1 = 2 "), std::string::npos) << d;
+  CropRect corner;
+  corner.enabled = true;
+  corner.x1 = corner.y1 = 3;  // background only
+  const double de = compareImages(f, s, corner).meanDeltaE;
+  std::cout << d << "\nbackground fourier vs spec32: dE76 " << de << "\n";
+  EXPECT_LT(de, 1.0);
 }
 
 // ---------------------------------------------------------------------------------------------
