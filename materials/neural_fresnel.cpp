@@ -356,10 +356,13 @@ NeuralFresnelNetwork NeuralFresnelNetwork::fromBytes(const std::string& bytes) {
   return n;
 }
 
-void NeuralFresnelNetwork::prepare() { ev_.build(net, coefficients); }
+void NeuralFresnelNetwork::prepare() {
+  ev_.build(net, coefficients);
+  for (int i = 0; i < net.inputs() && i < 8; ++i) loF_[i] = float(inLo[i]), hiF_[i] = float(inHi[i]);
+}
 
 void NeuralFresnelNetwork::clampInputs(float* x) const {
-  for (int i = 0; i < net.inputs(); ++i) x[i] = std::clamp(x[i], float(inLo[i]), float(inHi[i]));
+  for (int i = 0; i < net.inputs(); ++i) x[i] = std::clamp(x[i], loF_[i], hiF_[i]);
 }
 
 void NeuralFresnelNetwork::eval(int block, const float* x, float* out) const {
@@ -467,10 +470,11 @@ std::shared_ptr<const NeuralFresnelNetwork> loadNeuralFresnel(MaterialInput& in,
 }
 
 void neuralFresnelCoeffs(const NeuralFresnelNetwork& net, int block, const float* x, int n, fourier::Coeffs& out) {
-  alignas(32) float buf[fourier::kMaxCoeffs + 4];
-  net.eval(block, x, buf);
-  out.resize(n);
-  for (int k = 0; k < n; ++k) out.c[k] = buf[k];
+  // Straight into out.c (68 aligned floats hold the padded group); then the padding invariant
+  // beyond n (n may be below the network's M+1).
+  net.eval(block, x, out.c);
+  out.n = n;
+  out.zeroTail();
 }
 
 void neuralFresnelChannels(const NeuralFresnelNetwork& net, int block, const float* x, const float* lambdas, int count,
