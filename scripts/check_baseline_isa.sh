@@ -8,12 +8,20 @@
 #  3. the two kernel objects define no global or weak symbol besides fillKernelsAvx2/Avx512, so no
 #     inline function compiled with -mavx* can be picked by the linker for baseline code;
 #  4. in bin/hydra-fourier every function containing a VEX/EVEX instruction has internal linkage
-#     in hf::fourier's anonymous namespace (the kernels themselves).
+#     in hf::fourier's anonymous namespace (the kernels themselves), or is one of the
+#     function-level dispatched kernels below.
+# Function-level dispatch: hydra_core (which may not use hydra_fourier's kernel table) has one
+# kernel compiled with __attribute__((target("avx2"))) in hydra_core/exact_sum.cpp, chosen by
+# __builtin_cpu_supports. Such an object may hold VEX code only in functions of an anonymous
+# namespace whose names end in Avx2 or Avx512 (the attribute applies to that function alone, so
+# no inline or template copy in the object is compiled for the wider ISA).
 # Exit 0 when all hold; 1 with the offenders listed. Not x86-64: nothing to check (exit 0).
 set -euo pipefail
 B=${1:-build}
 [[ $(uname -m) == x86_64 ]] || { echo "check_baseline_isa: not x86-64, nothing to check"; exit 0; }
 fail=0
+fnlevel_objs='*/hydra_core.dir/exact_sum.cpp.o'
+fnlevel_fns='hf::\(anonymous namespace\)::[A-Za-z0-9_]*(Avx2|Avx512)\('
 vex='^[ ]*[0-9a-f]+:[ 	]+(v[a-z0-9]+|k[a-z]+[bwdq])[ 	].*%([xyz]mm[0-9]+|k[0-7])'
 # 1. compile flags
 wide_rules=$(awk '/^build .*\.o:/{o=$2; sub(/:$/, "", o)} /^[ ]+FLAGS = .*-m(avx|fma|arch)/{print o}' "$B/build.ninja" | sort -u)
@@ -28,6 +36,14 @@ done
 nobj=0
 while IFS= read -r -d '' o; do
   case "$o" in */kernels_avx2.cpp.o|*/kernels_avx512.cpp.o|*/_deps/*|*/CMakeFiles/3.*) continue ;; esac
+  # shellcheck disable=SC2053
+  if [[ $o == $fnlevel_objs ]]; then
+    badfn=$(objdump -d -C --no-show-raw-insn "$o" |
+            awk -v re="$vex" '/^[0-9a-f]+ <.*>:$/{fn=$0} $0 ~ re {c[fn]++} END{for (f in c) print f}' |
+            grep -vE "$fnlevel_fns" || true)
+    if [[ -n "$badfn" ]]; then echo "FAIL: $o: VEX/EVEX code outside its dispatched *Avx2/*Avx512 functions:"; echo "$badfn" | head; fail=1; fi
+    continue
+  fi
   nobj=$((nobj + 1))
   n=$(objdump -d --no-show-raw-insn "$o" | grep -cE "$vex" || true)
   if [[ $n != 0 ]]; then
@@ -48,7 +64,7 @@ exe="$B/tools/hydra-fourier"
 if [[ -x "$exe" ]]; then
   bad=$(objdump -d -C --no-show-raw-insn "$exe" |
         awk -v re="$vex" '/^[0-9a-f]+ <.*>:$/{fn=$0} $0 ~ re {c[fn]++} END{for (f in c) print f}' |
-        grep -v 'hf::fourier::(anonymous namespace)::' || true)
+        grep -v 'hf::fourier::(anonymous namespace)::' | grep -vE "$fnlevel_fns" || true)
   nfn=$(objdump -d -C --no-show-raw-insn "$exe" |
         awk -v re="$vex" '/^[0-9a-f]+ <.*>:$/{fn=$0} $0 ~ re {c[fn]++} END{n=0; for (f in c) n++; print n}')
   if [[ -n "$bad" ]]; then echo "FAIL: $exe: VEX/EVEX code outside the kernels:"; echo "$bad" | head -20; fail=1; fi
@@ -56,5 +72,5 @@ if [[ -x "$exe" ]]; then
 else
   echo "check_baseline_isa: $exe not built (objects checked only)"
 fi
-[[ $fail == 0 ]] && echo "check_baseline_isa: OK (baseline x86-64 outside hydra_fourier/kernels_avx2.cpp, kernels_avx512.cpp)"
+[[ $fail == 0 ]] && echo "check_baseline_isa: OK (baseline x86-64 outside hydra_fourier/kernels_avx2.cpp, kernels_avx512.cpp and the dispatched *Avx2 functions of hydra_core/exact_sum.cpp)"
 exit $fail
