@@ -408,113 +408,91 @@ TEST_F(LoaderTest, MalformedXmlLineNumber) {
   EXPECT_EQ(e.rfind("vfs/scene.xml:" + std::to_string(lineOf(xml, "</notbroken>")) + ":", 0), 0u) << e;
 }
 
+// One library of the minimal scene replaced by a broken one, and the error it must give.
+struct BrokenLibrary {
+  std::string SceneText::*library;
+  std::string text;
+  ErrorCase error;
+};
+void expectErrors(test::Vfs& vfs, const std::vector<BrokenLibrary>& cases) {
+  for (const BrokenLibrary& c : cases) {
+    SCOPED_TRACE(c.error.what);
+    SceneText t;
+    t.*c.library = c.text;
+    expectError(vfs, t.str(), c.error);
+  }
+}
+// materials_lib with the one material m0 of type loader_test_mat whose children are `body` (on
+// the next line).
+std::string materialM0(const std::string& body) {
+  return "<materials_lib><material id=\"0\" name=\"m0\" type=\"loader_test_mat\">\n      " + body +
+         "</material></materials_lib>";
+}
+// scenes with one scene whose children are `body` (on the next line).
+std::string sceneWith(const std::string& body) { return "<scenes><scene id=\"0\">\n      " + body + "</scene></scenes>"; }
+
 TEST_F(LoaderTest, DanglingIds) {
-  {
-    SceneText t;
-    t.scenes = R"(<scenes><scene id="0">
-      <instance id="0" mesh_id="3" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"/></scene></scenes>)";
-    expectError(vfs, t.str(), {"mesh_id 3 is not in geometry_lib", "mesh_id=\"3\""});
-  }
-  {
-    SceneText t;
-    t.scenes = R"(<scenes><scene id="0">
-      <instance id="0" mesh_id="0" rmap_id="2" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"/></scene></scenes>)";
-    expectError(vfs, t.str(), {"rmap_id 2 is not in remap_lists", "rmap_id=\"2\""});
-  }
+  expectErrors(vfs, {
+      {&SceneText::scenes, sceneWith(R"(<instance id="0" mesh_id="3" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"/>)"),
+       {"mesh_id 3 is not in geometry_lib", "mesh_id=\"3\""}},
+      {&SceneText::scenes,
+       sceneWith(R"(<instance id="0" mesh_id="0" rmap_id="2" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"/>)"),
+       {"rmap_id 2 is not in remap_lists", "rmap_id=\"2\""}},
+  });
   {
     vfs.files["vfs/quad.vsgf"] = writeVsgf(test::quadMesh(0, 6));
     SceneText t;
     expectError(vfs, t.str(), {"uses material id 6 which is not in materials_lib", "mesh_id=\"0\""});
     vfs.files["vfs/quad.vsgf"] = writeVsgf(test::quadMesh());
   }
-  {
-    SceneText t;
-    t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat">
-      <reflectance val="1"><spectrum id="9" type="ref"/></reflectance></material></materials_lib>)";
-    expectError(vfs, t.str(), {"spectrum id 9 is not in spectra_lib", "<spectrum id=\"9\""});
-  }
-  {
-    SceneText t;
-    t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat">
-      <reflectance val="1"><texture id="4" type="texref"/></reflectance></material></materials_lib>)";
-    expectError(vfs, t.str(), {"texture id 4 is not in textures_lib", "<texture id=\"4\""});
-  }
-  {
-    SceneText t;
-    t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat">
-      <ref id="5"/></material></materials_lib>)";
-    expectError(vfs, t.str(), {"material id 5 is not in materials_lib", "<ref id=\"5\""});
-  }
-  {
-    SceneText t;
-    t.scenes = R"(<scenes><scene id="0">
-      <instance_light id="0" light_id="4" matrix="1 0 0 0 0 1 0 3 0 0 1 0 0 0 0 1"/></scene></scenes>)";
-    expectError(vfs, t.str(), {"light_id 4 is not in lights_lib", "light_id=\"4\""});
-  }
-  {
-    SceneText t;
-    t.scenes = R"(<scenes><scene id="0">
-      <instance id="0" mesh_id="0" light_id="2" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"/></scene></scenes>)";
-    expectError(vfs, t.str(), {"light_id 2 is not in lights_lib", "light_id=\"2\""});
-  }
-  {
-    SceneText t;
-    t.scenes = R"(<scenes><scene id="0"><remap_lists>
-      <remap_list id="0" size="2" val="0 77"/></remap_lists></scene></scenes>)";
-    expectError(vfs, t.str(), {"maps to material id 77", "val=\"0 77\""});
-  }
+  expectErrors(vfs, {
+      {&SceneText::materials, materialM0(R"(<reflectance val="1"><spectrum id="9" type="ref"/></reflectance>)"),
+       {"spectrum id 9 is not in spectra_lib", "<spectrum id=\"9\""}},
+      {&SceneText::materials, materialM0(R"(<reflectance val="1"><texture id="4" type="texref"/></reflectance>)"),
+       {"texture id 4 is not in textures_lib", "<texture id=\"4\""}},
+      {&SceneText::materials, materialM0(R"(<ref id="5"/>)"),
+       {"material id 5 is not in materials_lib", "<ref id=\"5\""}},
+      {&SceneText::scenes, sceneWith(R"(<instance_light id="0" light_id="4" matrix="1 0 0 0 0 1 0 3 0 0 1 0 0 0 0 1"/>)"),
+       {"light_id 4 is not in lights_lib", "light_id=\"4\""}},
+      {&SceneText::scenes,
+       sceneWith(R"(<instance id="0" mesh_id="0" light_id="2" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"/>)"),
+       {"light_id 2 is not in lights_lib", "light_id=\"2\""}},
+      {&SceneText::scenes, R"(<scenes><scene id="0"><remap_lists>
+      <remap_list id="0" size="2" val="0 77"/></remap_lists></scene></scenes>)",
+       {"maps to material id 77", "val=\"0 77\""}},
+  });
 }
 
 TEST_F(LoaderTest, MissingFiles) {
-  {
-    SceneText t;
-    t.geometry = R"(<geometry_lib>
-      <mesh id="0" name="quad" type="vsgf" loc="nope.vsgf"/></geometry_lib>)";
-    expectError(vfs, t.str(), {"nope.vsgf' not found", "nope.vsgf"});
-  }
-  {
-    SceneText t;
-    t.spectra = R"(<spectra_lib>
-      <spectrum id="0" name="x" loc="spd/missing.spd"/></spectra_lib>)";
-    expectError(vfs, t.str(), {"missing.spd' not found", "missing.spd"});
-  }
+  expectErrors(vfs, {
+      {&SceneText::geometry, R"(<geometry_lib>
+      <mesh id="0" name="quad" type="vsgf" loc="nope.vsgf"/></geometry_lib>)",
+       {"nope.vsgf' not found", "nope.vsgf"}},
+      {&SceneText::spectra, R"(<spectra_lib>
+      <spectrum id="0" name="x" loc="spd/missing.spd"/></spectra_lib>)",
+       {"missing.spd' not found", "missing.spd"}},
+  });
   {
     SceneText t;
     t.textures = R"(<textures_lib>
       <texture id="0" name="x" loc="missing.image4ub" offset="8"/></textures_lib>)";
     EXPECT_EQ(vfs.error(t.str()), "");  // unused: never read
-    t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat">
-      <reflectance val="1"><texture id="0" type="texref"/></reflectance></material></materials_lib>)";
+    t.materials = materialM0(R"(<reflectance val="1"><texture id="0" type="texref"/></reflectance>)");
     expectError(vfs, t.str(), {"missing.image4ub' not found", "missing.image4ub"});
   }
   EXPECT_THROW(loadHydraScene("/definitely/not/here.xml", {}), Error);
 }
 
 TEST_F(LoaderTest, BadNumbers) {
-  {
-    SceneText t;
-    t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat">
-      <alpha val="0.x5"/></material></materials_lib>)";
-    expectError(vfs, t.str(), {"bad number '0.x5'", "0.x5"});
-  }
-  {
-    SceneText t;
-    t.scenes = R"(<scenes><scene id="0">
-      <instance id="0" mesh_id="0" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0"/></scene></scenes>)";
-    expectError(vfs, t.str(), {"must have 16 numbers", "<instance"});
-  }
-  {
-    SceneText t;
-    t.render = R"(<render_lib><render_settings id="0">
-      <width>6x4</width></render_settings></render_lib>)";
-    expectError(vfs, t.str(), {"bad integer '6x4'", "<width>"});
-  }
-  {
-    SceneText t;
-    t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat">
-      <alpha val="1e60"/></material></materials_lib>)";
-    expectError(vfs, t.str(), {"out of the float range", "1e60"});
-  }
+  expectErrors(vfs, {
+      {&SceneText::materials, materialM0(R"(<alpha val="0.x5"/>)"), {"bad number '0.x5'", "0.x5"}},
+      {&SceneText::scenes, sceneWith(R"(<instance id="0" mesh_id="0" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0"/>)"),
+       {"must have 16 numbers", "<instance"}},
+      {&SceneText::render, R"(<render_lib><render_settings id="0">
+      <width>6x4</width></render_settings></render_lib>)",
+       {"bad integer '6x4'", "<width>"}},
+      {&SceneText::materials, materialM0(R"(<alpha val="1e60"/>)"), {"out of the float range", "1e60"}},
+  });
   for (const char* v : {"1e-60", "1.5e-42", "3.0e38", "-2.5E+37", "+0.5", ".25"}) {  // tiny and huge are fine
     SceneText t;
     t.materials = std::string(R"(<materials_lib><material id="0" name="m0" type="loader_test_mat"><alpha val=")") + v +
