@@ -11,17 +11,14 @@
 #include "hydra_core/image.h"
 #include "hydra_core/output_files.h"
 #include "hydra_core/image_metrics.h"
+#include "tests/core/temp_dir.h"
 
 using namespace hf;
 namespace fs = std::filesystem;
 
 namespace {
 fs::path tmpDir() {
-  static fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("hf_test_image_" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = test::processTempDir("hf_test_image");
   return d;
 }
 std::string slurp(const std::string& p) {

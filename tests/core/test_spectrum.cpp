@@ -8,17 +8,14 @@
 #include <fstream>
 
 #include "hydra_core/spectrum.h"
+#include "tests/core/temp_dir.h"
 
 using namespace hf;
 namespace fs = std::filesystem;
 
 namespace {
 fs::path tmpDir() {
-  static fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("hf_test_spectrum_" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = test::processTempDir("hf_test_spectrum");
   return d;
 }
 std::string writeFile(const std::string& name, const std::string& text) {

@@ -10,17 +10,14 @@
 #include "hydra_core/image.h"
 #include "hydra_core/spectral_param.h"
 #include "hydra_core/texture.h"
+#include "tests/core/temp_dir.h"
 
 using namespace hf;
 namespace fs = std::filesystem;
 
 namespace {
 fs::path tmpDir() {
-  static fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("hf_test_texture_" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = test::processTempDir("hf_test_texture");
   return d;
 }
 std::string writeBytes(const std::string& name, const std::vector<unsigned char>& b) {
