@@ -34,6 +34,20 @@ struct QuietLog {
   ~QuietLog() { setTextureMemoryLog([](const std::string& s) { std::cerr << s << "\n"; }); }
 };
 
+// A reference to the spectral texture t (its RGB image for the RGB domains).
+TextureRef spectralRef(const std::shared_ptr<const SpectralTexture>& t) {
+  TextureRef ref;
+  ref.texture = t->rgbImage();
+  ref.spectral = t;
+  return ref;
+}
+// The constant v times the texture of ref.
+SpectralParam texturedConstant(float v, const TextureRef& ref) {
+  SpectralParam p = SpectralParam::constant(v);
+  p.setTexture(ref);
+  return p;
+}
+
 void writeExr(const std::string& path, int w, int h, const std::vector<std::string>& names, const std::vector<float>& px) {
   auto out = OIIO::ImageOutput::create(path);
   ASSERT_TRUE(out);
@@ -164,12 +178,9 @@ TEST(SpectralTexture, BandInterpolationAndBilinearLookup) {
     EXPECT_NEAR(out[k], m, 1e-6f) << k;
   }
   // SpectralParam: wavelength domain = base × texel spectrum; RGB domain = base × sRGB image.
-  TextureRef ref;
-  ref.texture = t->rgbImage();
-  ref.spectral = t;
+  TextureRef ref = spectralRef(t);
   ref.modeU = ref.modeV = AddressMode::Clamp;
-  SpectralParam p = SpectralParam::constant(0.5f);
-  p.setTexture(ref);
+  SpectralParam p = texturedConstant(0.5f, ref);
   SpectralQuery q;
   q.domain = SpectralQuery::Wavelengths;
   q.lambda = lam;
@@ -237,11 +248,8 @@ TEST(SpectralTexture, ChartTexelsAndPatchColour) {
 TEST(SpectralTexture, CoefficientFormIsProjectTabulatedOfBands) {
   QuietLog quiet;
   auto t = loadSpectralEXR(test::scenePath(kChart), {});
-  TextureRef ref;
-  ref.texture = t->rgbImage();
-  ref.spectral = t;
-  SpectralParam p = SpectralParam::constant(1.0f);
-  p.setTexture(ref);
+  const TextureRef ref = spectralRef(t);
+  SpectralParam p = texturedConstant(1.0f, ref);
   std::vector<double> lam(t->lambdas().begin(), t->lambdas().end());
   for (int n : {8, 16, 32}) {
     CoeffParam cp(p, n);
@@ -279,11 +287,8 @@ TEST(SpectralTexture, MemoryLineIsReported) {
   std::vector<std::string> lines;
   setTextureMemoryLog([&](const std::string& s) { lines.push_back(s); });
   auto t = loadSpectralEXR(test::scenePath(kChart), {});
-  TextureRef ref;
-  ref.texture = t->rgbImage();
-  ref.spectral = t;
-  SpectralParam p = SpectralParam::constant(1.0f);
-  p.setTexture(ref);
+  const TextureRef ref = spectralRef(t);
+  SpectralParam p = texturedConstant(1.0f, ref);
   CoeffParam a(p, 16), b(p, 16);  // once per texture and count
   setTextureMemoryLog(nullptr);
   ASSERT_EQ(lines.size(), 1u);
