@@ -428,16 +428,9 @@ SpectralParam ElementReader::readSpectral(const std::string& path, const Spectra
     // The spectrum replaces the value (HydraCore3's spectral mode); the val is only the RGB stand-in
     // of RGB-mode renderers and is not used here.
     p = SpectralParam::spectrum(L_.spectrum(L_.intAttr(spec, "id", " (a spectrum id of spectra_lib)"), L_.x.loc(spec)), 1.0f, usage);
-  } else if (v.empty()) {
-    if (!tex) return def;
-    p = usage == RGBUsage::Illuminant ? SpectralParam::rgb(Vec3(1.0f), usage) : SpectralParam::constant(1.0f);
-  } else if (v.size() == 1) {
-    // A single number: a flat spectrum; for emission a grey of the RGB white (D65-shaped) so that
-    // RGB and spectral renders agree on "white".
-    p = usage == RGBUsage::Illuminant ? SpectralParam::rgb(Vec3(v[0]), usage) : SpectralParam::constant(v[0]);
-  } else if (v.size() == 3 || v.size() == 4) {
-    p = SpectralParam::rgb({v[0], v[1], v[2]}, usage);
-  } else {
+  } else if (v.empty() && !tex) {
+    return def;
+  } else if (!SpectralParam::fromNumbers(v, usage, p)) {
     fail(L_.x.loc(n), "'" + path + "' must be 1, 3 or 4 numbers, got " + std::to_string(v.size()));
   }
   if (tex) {
@@ -448,18 +441,8 @@ SpectralParam ElementReader::readSpectral(const std::string& path, const Spectra
 }
 
 std::shared_ptr<const Texture> ElementReader::readTexture(const std::string& path) {
-  read_.push_back(path + "/texture");
-  pugi::xml_node n = find(path);
-  if (!n) return nullptr;
-  markUsed(n);
-  // <texture .../> itself, an element that is itself a texref (HydraCore2's
-  // <anisotropy><texture_rot id type="texref"/>), or the <texture> child of a parameter.
-  const bool isRef = n.name() == std::string("texture") ||
-                     (n.attribute("id") && std::string(n.attribute("type").value()).rfind("texref", 0) == 0);
-  pugi::xml_node t = isRef ? n : n.child("texture");
-  if (!t) return nullptr;
-  markSubtree(t);
-  return textureRef(t).texture;
+  TextureRef t;
+  return readTextureRef(path, t, 0.0f) ? t.texture : nullptr;
 }
 
 bool ElementReader::readTextureRef(const std::string& path, TextureRef& out, float gammaOverride) {

@@ -155,14 +155,8 @@ class NodeReader {
     const ParamNode* tex = n->child("texture");
     auto v = values(*n, path);
     SpectralParam p;
-    if (v.empty()) {
-      if (!tex) return def;
-      p = usage == RGBUsage::Illuminant ? SpectralParam::rgb(Vec3(1.0f), usage) : SpectralParam::constant(1.0f);
-    } else if (v.size() == 1) {
-      p = usage == RGBUsage::Illuminant ? SpectralParam::rgb(Vec3(v[0]), usage) : SpectralParam::constant(v[0]);
-    } else if (v.size() == 3 || v.size() == 4) {
-      p = SpectralParam::rgb({v[0], v[1], v[2]}, usage);
-    } else {
+    if (v.empty() && !tex) return def;
+    if (!SpectralParam::fromNumbers(v, usage, p)) {
       fail(loc_, "'" + path + "' must be 1, 3 or 4 numbers, got " + std::to_string(v.size()));
     }
     if (tex) p.setTexture(textureRef(*tex));

@@ -59,6 +59,18 @@ SpectralParam SpectralParam::constant(float v) {
   return p;
 }
 
+bool SpectralParam::fromNumbers(const std::vector<float>& v, RGBUsage usage, SpectralParam& out) {
+  if (v.size() <= 1) {
+    const float x = v.empty() ? 1.0f : v[0];
+    out = usage == RGBUsage::Illuminant ? rgb(Vec3(x), usage) : constant(x);
+  } else if (v.size() == 3 || v.size() == 4) {
+    out = rgb({v[0], v[1], v[2]}, usage);
+  } else {
+    return false;
+  }
+  return true;
+}
+
 SpectralParam SpectralParam::rgb(const Vec3& linearRGB, RGBUsage usage) {
   SpectralParam p;
   p.kind_ = Kind::RGB;

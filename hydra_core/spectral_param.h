@@ -5,6 +5,7 @@
 // coefficients) can project it once at load time.
 #pragma once
 #include <memory>
+#include <vector>
 
 #include "color.h"
 #include "spectrum.h"
@@ -37,6 +38,11 @@ class SpectralParam {
   // (constant 1 -> (1,1,1)), Illuminant as an emitted radiance (spectrumToXYZ).
   static SpectralParam spectrum(std::shared_ptr<const TabulatedSpectrum> s, float scale = 1.0f,
                                 RGBUsage usage = RGBUsage::Albedo);
+  // A parameter given as the numbers of a scene element (its val): none (the factor 1 under a
+  // texture of its own), one (a flat spectrum; for emission a grey of the RGB white, D65-shaped, so
+  // that RGB and spectral renders agree on "white") or three or four (an RGB colour; a fourth number
+  // is ignored). False, out untouched, for any other count.
+  static bool fromNumbers(const std::vector<float>& v, RGBUsage usage, SpectralParam& out);
   void setTexture(const TextureRef& t);  // also caches the texture's mean texel (for average())
   void setScale(float s);                // recomputes baseRGB()
 
