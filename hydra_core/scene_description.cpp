@@ -217,12 +217,11 @@ TextureRef NodeReader::textureRef(const ParamNode& t, float gammaOverride) const
   return r;
 }
 
-class NodeMaterialInput : public MaterialInput, public NodeReader {
+// What MaterialInput and LightInput read alike from a node.
+template <class Input>
+class NodeInput : public Input, public NodeReader {
  public:
-  NodeMaterialInput(Builder& B, const MaterialDef& m, SourceLoc loc) : NodeReader(B, m.node, std::move(loc)), m_(m) {}
-  int id() const override { return m_.id; }
-  const std::string& name() const override { return m_.name; }
-  SourceLoc loc() const override { return loc_; }
+  using NodeReader::NodeReader;
   SourceLoc loc(const std::string& path) const override { return locOf(path); }
   bool has(const std::string& path) const override { return hasPath(path); }
   float getFloat(const std::string& path, float def) override { return readFloat(path, def); }
@@ -233,48 +232,42 @@ class NodeMaterialInput : public MaterialInput, public NodeReader {
   SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) override {
     return readSpectral(path, def, usage);
   }
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    B_.diag.unsupported(loc_, kind, what);
+  }
+};
+
+class NodeMaterialInput : public NodeInput<MaterialInput> {
+ public:
+  NodeMaterialInput(Builder& B, const MaterialDef& m, SourceLoc loc) : NodeInput(B, m.node, std::move(loc)), m_(m) {}
+  int id() const override { return m_.id; }
+  const std::string& name() const override { return m_.name; }
+  using NodeInput::loc;
+  SourceLoc loc() const override { return loc_; }
   bool getTexture(const std::string& path, TextureRef& out, float gamma) override { return readTextureRef(path, out, gamma); }
   const Material* getMaterial(const std::string& path) override {
     fail(loc_, "material '" + m_.name + "': references to other materials (" + path + ") are not supported here");
-  }
-  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
-    B_.diag.unsupported(loc_, kind, what);
   }
 
  private:
   const MaterialDef& m_;
 };
 
-class NodeLightInput : public LightInput, public NodeReader {
+class NodeLightInput : public NodeInput<LightInput> {
  public:
   NodeLightInput(Builder& B, const LightDef& l, int id, SourceLoc loc, std::vector<Triangle> tris)
-      : NodeReader(B, l.node, std::move(loc)), l_(l), id_(id), tris_(std::move(tris)) {}
+      : NodeInput(B, l.node, std::move(loc)), l_(l), id_(id), tris_(std::move(tris)) {}
   int id() const override { return id_; }
   const std::string& name() const override { return l_.name; }
-  SourceLoc loc(const std::string& path) const override { return locOf(path); }
-  bool has(const std::string& path) const override { return hasPath(path); }
-  float getFloat(const std::string& path, float def) override { return readFloat(path, def); }
-  Vec3 getVec3(const std::string& path, const Vec3& def) override { return readVec3(path, def); }
-  std::string getAttr(const std::string& path, const std::string& attr, const std::string& def) override {
-    return readAttr(path, attr, def);
-  }
-  SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) override {
-    return readSpectral(path, def, usage);
-  }
   std::shared_ptr<const Texture> getTexture(const std::string& path) override {
-    const ParamNode* n = root_.find(path);
-    if (!n) return nullptr;
-    const ParamNode* t = n->name == "texture" ? n : n->child("texture");
-    return t ? textureRef(*t).texture : nullptr;
+    TextureRef t;
+    return readTextureRef(path, t, 0.0f) ? t.texture : nullptr;
   }
   const Mat4& matrix() const override { return l_.matrix; }
   std::vector<Triangle> meshTriangles() const override { return tris_; }
   std::string resolvePath(const std::string& loc) const override { return loc; }
   std::string readFile(const std::string& loc) const override {
     fail(loc_, "light '" + l_.name + "': file references (" + loc + ") are not supported here");
-  }
-  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
-    B_.diag.unsupported(loc_, kind, what);
   }
 
  private:
