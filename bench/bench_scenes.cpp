@@ -22,17 +22,14 @@
 #include <map>
 #include <sstream>
 
-#include "hydra_core/hydra_loader.h"
+#include "bench_common.h"
 #include "hydra_core/image_metrics.h"
-#include "hydra_core/integrator.h"
 #include "hydra_fourier/simd.h"
 
 using namespace hf;
 
-struct Config {
-  std::string label, integrator;
-  std::map<std::string, std::string> params;
-};
+using bench::Config;
+using bench::meanColour;
 
 struct Result {
   double seconds = 0, meanDE = 0, maxDE = 0, psnr = 0, rmse = 0;
@@ -40,41 +37,12 @@ struct Result {
   std::string description;
 };
 
-static std::string gScene, gSceneDir;
+static bench::SceneOptions gOpt{"bench", std::string(HF_SOURCE_DIR) + "/scenes/fourier/scene2_peaks.xml", "",
+                                "out/bench_scenes", 128, 128, 64, 4096};
 
-static Image render(const Config& c, int W, int H, int spp, uint64_t seed, double* seconds, std::string* desc) {
-  LoadOptions lo;
-  lo.sceneDir = gSceneDir;
-  auto scene = loadHydraScene(gScene, lo);
-  ParamSet ps;
-  for (const auto& [k, v] : c.params) ps.set(k, v, SourceLoc{"bench", 0});
-  auto integ = IntegratorRegistry::instance().create("integrator", c.integrator, SourceLoc{"bench", 0}, ps);
-  ps.checkUnused("integrator");
-  RenderOptions opt;
-  opt.width = W;
-  opt.height = H;
-  opt.spp = spp;
-  opt.seed = seed;
-  auto t0 = std::chrono::steady_clock::now();
-  integ->prepare(*scene, opt);
-  RenderStats st = integ->render(*scene, opt);
-  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  (void)st;
-  if (desc) *desc = integ->describe();
-  return integ->image();
-}
-
-static Vec3 meanColour(const Image& img) {
-  double s[3] = {0, 0, 0};
-  for (int i = 0; i < img.width * img.height; ++i)
-    for (int c = 0; c < 3; ++c) s[c] += img.data[size_t(i) * img.channels + c];
-  double n = double(img.width) * img.height;
-  return Vec3(float(s[0] / n), float(s[1] / n), float(s[2] / n));
-}
-
-static Result measure(const Config& c, const Image& ref, int W, int H, int spp, uint64_t seed) {
+static Result measure(const Config& c, const Image& ref, int spp, uint64_t seed) {
   Result r;
-  Image img = render(c, W, H, spp, seed, &r.seconds, &r.description);
+  Image img = bench::render(gOpt, c, spp, seed, &r.seconds, &r.description);
   CompareResult cr = compareImages(img, ref, CropRect{});
   r.meanDE = cr.meanDeltaE;
   r.maxDE = cr.maxDeltaE;
@@ -86,21 +54,14 @@ static Result measure(const Config& c, const Image& ref, int W, int H, int spp, 
 }
 
 int main(int argc, char** argv) {
-  std::string out = "out/bench_scenes", experiments = "table,spp,m";
-  int W = 128, H = 128, spp = 64, refSpp = 4096, repeats = 1;
+  std::string experiments = "table,spp,m";
+  int repeats = 1;
   std::string coeffs = "0";  // fourier M+1 for the table and spp sweep (0 = automatic)
-  gScene = std::string(HF_SOURCE_DIR) + "/scenes/fourier/scene2_peaks.xml";
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() { return std::string(i + 1 < argc ? argv[++i] : ""); };
-    if (a == "--scene") gScene = next();
-    else if (a == "--scn-dir") gSceneDir = next();
-    else if (a == "--out") out = next();
-    else if (a == "--width") W = std::stoi(next());
-    else if (a == "--height") H = std::stoi(next());
-    else if (a == "--spp") spp = std::stoi(next());
-    else if (a == "--ref-spp") refSpp = std::stoi(next());
-    else if (a == "--repeats") repeats = std::stoi(next());
+    if (gOpt.parse(a, next)) continue;
+    if (a == "--repeats") repeats = std::stoi(next());
     else if (a == "--experiments") experiments = next();
     else if (a == "--coefficients") coeffs = next();
     else {
@@ -108,6 +69,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  const std::string& out = gOpt.out;
+  const int W = gOpt.width, H = gOpt.height, spp = gOpt.spp, refSpp = gOpt.refSpp;
   std::filesystem::create_directories(out);
   if (experiments == "speed") {
     // Time only, no reference. Round-robin repetitions so that a change of machine load hits
@@ -126,7 +89,7 @@ int main(int argc, char** argv) {
     for (int r = 0; r < std::max(1, repeats); ++r)
       for (size_t i = 0; i < cfgs.size(); ++i) {
         double sec = 0;
-        render(cfgs[i], W, H, spp, 1, &sec, &desc[i]);
+        bench::render(gOpt, cfgs[i], spp, 1, &sec, &desc[i]);
         t[i].push_back(sec);
       }
     auto median = [](std::vector<double> v) {
@@ -134,7 +97,7 @@ int main(int argc, char** argv) {
       const size_t m = v.size() / 2;
       return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
     };
-    std::printf("scene %s, %dx%d, %d spp, %d repetitions, kernels %s\n", gScene.c_str(), W, H, spp,
+    std::printf("scene %s, %dx%d, %d spp, %d repetitions, kernels %s\n", gOpt.scene.c_str(), W, H, spp,
                 std::max(1, repeats), fourier::kernelSummary().c_str());
     std::printf("%-38s %9s %9s  %s\n", "config", "median s", "min s", "description");
     std::ofstream csv(out + "/speed.csv");
@@ -161,12 +124,12 @@ int main(int argc, char** argv) {
     std::printf("reference: %s (cached)\n", refPath.c_str());
   } else {
     double sec = 0;
-    ref = render({"ref", "spec32", {}}, W, H, refSpp, 987654321ull, &sec, nullptr);
+    ref = bench::render(gOpt, {"ref", "spec32", {}}, refSpp, 987654321ull, &sec);
     writeImage(refPath, ref);
     std::printf("reference: spec32 %d spp in %.1f s -> %s\n", refSpp, sec, refPath.c_str());
     // Its own noise: a second reference with another seed at a quarter of the spp, scaled by 1/2.
     double sec2 = 0;
-    Image ref2 = render({"ref", "spec32", {}}, W, H, refSpp / 4, 123456789ull, &sec2, nullptr);
+    Image ref2 = bench::render(gOpt, {"ref", "spec32", {}}, refSpp / 4, 123456789ull, &sec2);
     CompareResult cr = compareImages(ref2, ref, CropRect{});
     std::printf("reference noise: a %d-spp spec32 render differs from it by mean dE %.4f, PSNR %.2f dB; "
                 "the reference itself is about half as noisy\n", refSpp / 4, cr.meanDeltaE, cr.psnr);
@@ -187,7 +150,7 @@ int main(int argc, char** argv) {
     for (const Config& c : cfgs) {
       Result best;
       for (int r = 0; r < repeats; ++r) {
-        Result x = measure(c, ref, W, H, spp, 1);
+        Result x = measure(c, ref, spp, 1);
         if (r == 0 || x.seconds < best.seconds) best = x;
       }
       std::printf("%-30s %8.3f %9.4f %8.2f %8.4f   %+6.2f%% %+6.2f%% %+6.2f%%\n", c.label.c_str(), best.seconds,
@@ -207,7 +170,7 @@ int main(int argc, char** argv) {
     std::printf("\n%-10s %6s %8s %9s %8s\n", "config", "spp", "time s", "mean dE", "PSNR");
     for (const Config& c : cfgs)
       for (int s = 1; s <= 256; s *= 2) {
-        Result x = measure(c, ref, W, H, s, 1);
+        Result x = measure(c, ref, s, 1);
         std::printf("%-10s %6d %8.3f %9.4f %8.2f\n", c.label.c_str(), s, x.seconds, x.meanDE, x.psnr);
         csv << c.label << "," << s << "," << x.seconds << "," << x.meanDE << "," << x.psnr << "\n";
       }
@@ -217,7 +180,7 @@ int main(int argc, char** argv) {
     csv << "coefficients,seconds,mean_dE,psnr,mean_dev_r,mean_dev_g,mean_dev_b\n";
     std::printf("\n%6s %8s %9s %8s %22s\n", "M+1", "time s", "mean dE", "PSNR", "mean colour dev (RGB)");
     for (int n : {4, 6, 8, 12, 16, 24, 32}) {
-      Result x = measure({"fourier", "fourier", {{"coefficients", std::to_string(n)}}}, ref, W, H, spp, 1);
+      Result x = measure({"fourier", "fourier", {{"coefficients", std::to_string(n)}}}, ref, spp, 1);
       std::printf("%6d %8.3f %9.4f %8.2f   %+6.2f%% %+6.2f%% %+6.2f%%\n", n, x.seconds, x.meanDE, x.psnr,
                   100 * x.meanDev[0], 100 * x.meanDev[1], 100 * x.meanDev[2]);
       csv << n << "," << x.seconds << "," << x.meanDE << "," << x.psnr << "," << x.meanDev[0] << "," << x.meanDev[1]

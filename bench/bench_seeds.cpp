@@ -26,39 +26,21 @@
 #include <sstream>
 #include <vector>
 
+#include "bench_common.h"
 #include "hydra_core/color.h"
-#include "hydra_core/hydra_loader.h"
 #include "hydra_core/image_metrics.h"
-#include "hydra_core/integrator.h"
 
 using namespace hf;
 
 namespace {
 
-struct Config {
-  std::string label, integrator;
-  std::vector<std::pair<std::string, std::string>> params;
-};
+using bench::Config;
+using bench::meanColour;
 
-std::string gScene, gSceneDir;
+bench::SceneOptions gOpt{"bench_seeds", "", "", "out/bench_seeds", 64, 64, 64, 4096};
 
-Image render(const Config& c, int W, int H, int spp, uint64_t seed, std::string* desc) {
-  LoadOptions lo;
-  lo.sceneDir = gSceneDir;
-  auto scene = loadHydraScene(gScene, lo);
-  ParamSet ps;
-  for (const auto& [k, v] : c.params) ps.set(k, v, SourceLoc{"bench_seeds", 0});
-  auto integ = IntegratorRegistry::instance().create("integrator", c.integrator, SourceLoc{"bench_seeds", 0}, ps);
-  ps.checkUnused("integrator");
-  RenderOptions opt;
-  opt.width = W;
-  opt.height = H;
-  opt.spp = spp;
-  opt.seed = seed;
-  integ->prepare(*scene, opt);
-  integ->render(*scene, opt);
-  if (desc) *desc = integ->describe();
-  return integ->image();
+Image render(const Config& c, int spp, uint64_t seed, std::string* desc) {
+  return bench::render(gOpt, c, spp, seed, nullptr, desc);
 }
 
 Config parseConfig(const std::string& s) {
@@ -86,14 +68,6 @@ Config parseConfig(const std::string& s) {
     c.params.emplace_back(item.substr(0, e), item.substr(e + 1));
   }
   return c;
-}
-
-Vec3 meanColour(const Image& img) {
-  double s[3] = {0, 0, 0};
-  for (int i = 0; i < img.width * img.height; ++i)
-    for (int c = 0; c < 3; ++c) s[c] += img.data[size_t(i) * img.channels + c];
-  double n = double(img.width) * img.height;
-  return Vec3(float(s[0] / n), float(s[1] / n), float(s[2] / n));
 }
 
 // Block means: 4 values per block (R, G, B, Y).
@@ -162,20 +136,13 @@ Vec3 labNoise(const std::vector<Image>& imgs) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string out = "out/bench_seeds";
-  int W = 64, H = 64, spp = 64, seeds = 8, refSpp = 4096, B = 8;
+  int seeds = 8, B = 8;
   std::vector<Config> cfgs;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() { return std::string(i + 1 < argc ? argv[++i] : ""); };
-    if (a == "--scene") gScene = next();
-    else if (a == "--scn-dir") gSceneDir = next();
-    else if (a == "--out") out = next();
-    else if (a == "--width") W = std::stoi(next());
-    else if (a == "--height") H = std::stoi(next());
-    else if (a == "--spp") spp = std::stoi(next());
-    else if (a == "--seeds") seeds = std::stoi(next());
-    else if (a == "--ref-spp") refSpp = std::stoi(next());
+    if (gOpt.parse(a, next)) continue;
+    if (a == "--seeds") seeds = std::stoi(next());
     else if (a == "--block") B = std::stoi(next());
     else if (a == "--config") cfgs.push_back(parseConfig(next()));
     else {
@@ -183,22 +150,24 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (gScene.empty() || cfgs.empty() || seeds < 2) {
+  const std::string& out = gOpt.out;
+  const int W = gOpt.width, H = gOpt.height, spp = gOpt.spp, refSpp = gOpt.refSpp;
+  if (gOpt.scene.empty() || cfgs.empty() || seeds < 2) {
     std::fprintf(stderr, "usage: bench_seeds --scene S.xml --config LABEL=INTEGRATOR[,p=v...] ... (--seeds >= 2)\n");
     return 2;
   }
   std::filesystem::create_directories(out);
-  std::string stem = std::filesystem::path(gScene).stem().string();
+  std::string stem = std::filesystem::path(gOpt.scene).stem().string();
   std::string refPath = out + "/reference_" + stem + "_spec32_" + std::to_string(W) + "x" + std::to_string(H) + "_" +
                         std::to_string(refSpp) + "spp.exr";
   Image ref;
   if (std::filesystem::exists(refPath)) {
     ref = readImage(refPath);
   } else {
-    ref = render({"ref", "spec32", {}}, W, H, refSpp, 987654321ull, nullptr);
+    ref = render({"ref", "spec32", {}}, refSpp, 987654321ull, nullptr);
     writeImage(refPath, ref);
   }
-  std::printf("scene %s, %dx%d, %d spp, seeds 1..%d, reference spec32 %d spp (%s), blocks %dx%d\n", gScene.c_str(), W, H,
+  std::printf("scene %s, %dx%d, %d spp, seeds 1..%d, reference spec32 %d spp (%s), blocks %dx%d\n", gOpt.scene.c_str(), W, H,
               spp, seeds, refSpp, refPath.c_str(), B, B);
   const Vec3 refMean = meanColour(ref);
   std::ofstream csv(out + "/seeds.csv");
@@ -212,7 +181,7 @@ int main(int argc, char** argv) {
     std::vector<Vec3> dev;
     std::string desc;
     for (int s = 1; s <= seeds; ++s) {
-      imgs.push_back(render(c, W, H, spp, uint64_t(s), s == 1 ? &desc : nullptr));
+      imgs.push_back(render(c, spp, uint64_t(s), s == 1 ? &desc : nullptr));
       de.push_back(compareImages(imgs.back(), ref, CropRect{}).meanDeltaE);
       Vec3 m = meanColour(imgs.back());
       dev.push_back(Vec3(m.x / refMean.x - 1, m.y / refMean.y - 1, m.z / refMean.z - 1));
