@@ -78,20 +78,9 @@ bool Beckmann::sampleReflection(const Vec3& wo, Vec2 u, Vec3& wi) const {
 
 namespace {
 
-class BeckmannLobe final : public GlossyLobe {
+class BeckmannLobe final : public MicrofacetGlossyLobe<BeckmannLobe> {
  public:
-  float eval(const GlossyParams& p, const Vec3& wo, const Vec3& wi) const override {
-    return dist(p).reflectionTerm(wo, wi);
-  }
-  float pdf(const GlossyParams& p, const Vec3& wo, const Vec3& wi) const override {
-    return dist(p).reflectionPdf(wo, wi);
-  }
-  bool sample(const GlossyParams& p, const Vec3& wo, Vec2 u, Vec3& wi) const override {
-    return dist(p).sampleReflection(wo, u, wi);
-  }
   bool anisotropic() const override { return true; }
-
- private:
   static Beckmann dist(const GlossyParams& p) {
     float ax, ay;
     legacy::beckmannAlphas(p.glossiness, p.anisotropy, ax, ay);

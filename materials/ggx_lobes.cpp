@@ -31,45 +31,30 @@ bool sampleGGX(const GGX& g, const Vec3& wo, Vec2 u, Vec3& wi) {
   return wi.z > 0;
 }
 
-class GGXLobe final : public GlossyLobe {
+// The GGX lobes' sampling: visible normals, reflections below the horizon rejected.
+template <class Derived>
+class GGXGlossyLobe : public MicrofacetGlossyLobe<Derived> {
  public:
-  float eval(const GlossyParams& p, const Vec3& wo, const Vec3& wi) const override {
-    return dist(p).reflectionTerm(wo, wi);
-  }
-  float pdf(const GlossyParams& p, const Vec3& wo, const Vec3& wi) const override {
-    return dist(p).reflectionPdf(wo, wi);
-  }
-  bool sample(const GlossyParams& p, const Vec3& wo, Vec2 u, Vec3& wi) const override {
-    return sampleGGX(dist(p), wo, u, wi);
-  }
+  static bool sampleReflection(const GGX& g, const Vec3& wo, Vec2 u, Vec3& wi) { return sampleGGX(g, wo, u, wi); }
+};
+
+class GGXLobe final : public GGXGlossyLobe<GGXLobe> {
+ public:
   float multiScatter(const GlossyParams& p, const Vec3& wo) const override {
     if (!p.energyFix) return 0.0f;
     const float E = ggxAlbedo(wo.z, 1.0f - std::clamp(p.glossiness, 0.0f, 1.0f));
     return E > 1e-6f ? (1.0f - E) / E : 0.0f;
   }
   bool hasEnergyFix() const override { return true; }
-
- private:
   static GGX dist(const GlossyParams& p) {
     const float a = legacy::ggxAlpha(p.glossiness);
     return sharpGGX(a, a);
   }
 };
 
-class TRGGXLobe final : public GlossyLobe {
+class TRGGXLobe final : public GGXGlossyLobe<TRGGXLobe> {
  public:
-  float eval(const GlossyParams& p, const Vec3& wo, const Vec3& wi) const override {
-    return dist(p).reflectionTerm(wo, wi);
-  }
-  float pdf(const GlossyParams& p, const Vec3& wo, const Vec3& wi) const override {
-    return dist(p).reflectionPdf(wo, wi);
-  }
-  bool sample(const GlossyParams& p, const Vec3& wo, Vec2 u, Vec3& wi) const override {
-    return sampleGGX(dist(p), wo, u, wi);
-  }
   bool anisotropic() const override { return true; }
-
- private:
   static GGX dist(const GlossyParams& p) {
     float ax, ay;
     legacy::beckmannAlphas(p.glossiness, p.anisotropy, ax, ay);

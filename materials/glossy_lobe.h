@@ -43,6 +43,27 @@ class GlossyLobe {
   virtual bool hasEnergyFix() const { return false; }
 };
 
+// A lobe that is one microfacet distribution (microfacet.h's GGX, beckmann.h's Beckmann), whose
+// reflectionTerm and reflectionPdf are eval and pdf. Derived gives `static Dist dist(const
+// GlossyParams&)`, and may replace sampleReflection (by default Dist::sampleReflection).
+template <class Derived>
+class MicrofacetGlossyLobe : public GlossyLobe {
+ public:
+  float eval(const GlossyParams& p, const Vec3& wo, const Vec3& wi) const override {
+    return Derived::dist(p).reflectionTerm(wo, wi);
+  }
+  float pdf(const GlossyParams& p, const Vec3& wo, const Vec3& wi) const override {
+    return Derived::dist(p).reflectionPdf(wo, wi);
+  }
+  bool sample(const GlossyParams& p, const Vec3& wo, Vec2 u, Vec3& wi) const override {
+    return Derived::sampleReflection(Derived::dist(p), wo, u, wi);
+  }
+  template <class Dist>
+  static bool sampleReflection(const Dist& d, const Vec3& wo, Vec2 u, Vec3& wi) {
+    return d.sampleReflection(wo, u, wi);
+  }
+};
+
 using GlossyLobeRegistry = Registry<GlossyLobe>;
 #define HF_REGISTER_GLOSSY_LOBE(CLASS, NAME, DESC) HF_REGISTER(::hf::GlossyLobeRegistry, CLASS, NAME, DESC)
 
