@@ -25,6 +25,44 @@ bool refractAbout(const Vec3& w, const Vec3& m, float etap, Vec3& t) {
   t = normalize(-w / etap + m * (c / etap - cosT));
   return true;
 }
+
+// What eval and pdf share: wo and wi mirrored to wo's side (o, i), the relative index etap, and
+// which term applies: the reflection under total internal reflection (i above, and the half vector
+// cannot refract), or the refraction through the generalised half vector m (m.z > 0, o·m > 0 > i·m).
+struct PairGeometry {
+  enum Kind { None, Reflection, Refraction } kind = None;
+  Vec3 o, i, m;
+  float etap = 1, om = 0, im = 0;
+};
+inline PairGeometry pairGeometry(const Vec3& wo, const Vec3& wi, float eta) {
+  PairGeometry g;
+  if (!(wo.z != 0) || !(wi.z != 0)) return g;
+  const float sgn = wo.z > 0 ? 1.0f : -1.0f;
+  g.o = Vec3(wo.x, wo.y, wo.z * sgn);
+  g.i = Vec3(wi.x, wi.y, wi.z * sgn);
+  g.etap = wo.z > 0 ? eta : 1.0f / eta;
+  const Vec3 &o = g.o, &i = g.i;
+  const float etap = g.etap;
+  if (i.z > 0) {  // TIR reflection part: only where the half vector cannot refract
+    const Vec3 m = halfVector(o, i);
+    const float om = dot(o, m);
+    if (!(om > 0) || (1.0f - om * om) / (etap * etap) < 1.0f) return g;
+    g.kind = PairGeometry::Reflection;
+    return g;
+  }
+  Vec3 m = o + i * etap;
+  const float l = length(m);
+  if (!(l > 1e-9f)) return g;
+  m = m / l;
+  if (m.z < 0) m = -m;
+  const float om = dot(o, m), im = dot(i, m);
+  if (!(om > 0) || !(im < 0)) return g;
+  g.kind = PairGeometry::Refraction;
+  g.m = m;
+  g.om = om;
+  g.im = im;
+  return g;
+}
 }  // namespace
 
 bool RoughTransmission::smoothSample(const Vec3& wo, float eta, Sample& s) {
@@ -77,48 +115,23 @@ bool RoughTransmission::sample(const Vec3& wo, Vec2 u, Sample& s) const {
 
 float RoughTransmission::eval(const Vec3& wo, const Vec3& wi, bool* refracted) const {
   if (refracted) *refracted = wo.z * wi.z < 0;
-  if (smooth() || !(wo.z != 0) || !(wi.z != 0)) return 0.0f;
-  const float sgn = wo.z > 0 ? 1.0f : -1.0f;
-  const Vec3 o(wo.x, wo.y, wo.z * sgn), i(wi.x, wi.y, wi.z * sgn);
-  const float etap = wo.z > 0 ? eta_ : 1.0f / eta_;
-  if (i.z > 0) {  // TIR reflection part: only where the half vector cannot refract
-    const Vec3 m = halfVector(o, i);
-    const float om = dot(o, m);
-    if (!(om > 0) || (1.0f - om * om) / (etap * etap) < 1.0f) return 0.0f;
-    return ggx_.reflectionTerm(o, i);
-  }
-  Vec3 m = o + i * etap;
-  const float l = length(m);
-  if (!(l > 1e-9f)) return 0.0f;
-  m = m / l;
-  if (m.z < 0) m = -m;
-  const float om = dot(o, m), im = dot(i, m);
-  if (!(om > 0) || !(im < 0)) return 0.0f;
-  const float den = im + om / etap;
-  const float v = ggx_.D(m) * ggx_.G2(o, i) * std::abs(im) * om / (o.z * den * den) / (etap * etap);
+  if (smooth()) return 0.0f;
+  const PairGeometry g = pairGeometry(wo, wi, eta_);
+  if (g.kind == PairGeometry::Reflection) return ggx_.reflectionTerm(g.o, g.i);
+  if (g.kind != PairGeometry::Refraction) return 0.0f;
+  const float den = g.im + g.om / g.etap;
+  const float v =
+      ggx_.D(g.m) * ggx_.G2(g.o, g.i) * std::abs(g.im) * g.om / (g.o.z * den * den) / (g.etap * g.etap);
   return std::isfinite(v) && v > 0 ? v : 0.0f;
 }
 
 float RoughTransmission::pdf(const Vec3& wo, const Vec3& wi) const {
-  if (smooth() || !(wo.z != 0) || !(wi.z != 0)) return 0.0f;
-  const float sgn = wo.z > 0 ? 1.0f : -1.0f;
-  const Vec3 o(wo.x, wo.y, wo.z * sgn), i(wi.x, wi.y, wi.z * sgn);
-  const float etap = wo.z > 0 ? eta_ : 1.0f / eta_;
-  if (i.z > 0) {
-    const Vec3 m = halfVector(o, i);
-    const float om = dot(o, m);
-    if (!(om > 0) || (1.0f - om * om) / (etap * etap) < 1.0f) return 0.0f;
-    return ggx_.reflectionPdf(o, i);
-  }
-  Vec3 m = o + i * etap;
-  const float l = length(m);
-  if (!(l > 1e-9f)) return 0.0f;
-  m = m / l;
-  if (m.z < 0) m = -m;
-  const float om = dot(o, m), im = dot(i, m);
-  if (!(om > 0) || !(im < 0)) return 0.0f;
-  const float den = im + om / etap;
-  const float v = ggx_.visibleNormalPdf(o, m) * std::abs(im) / (den * den);
+  if (smooth()) return 0.0f;
+  const PairGeometry g = pairGeometry(wo, wi, eta_);
+  if (g.kind == PairGeometry::Reflection) return ggx_.reflectionPdf(g.o, g.i);
+  if (g.kind != PairGeometry::Refraction) return 0.0f;
+  const float den = g.im + g.om / g.etap;
+  const float v = ggx_.visibleNormalPdf(g.o, g.m) * std::abs(g.im) / (den * den);
   return std::isfinite(v) && v > 0 ? v : 0.0f;
 }
 
