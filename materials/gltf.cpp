@@ -163,9 +163,8 @@ class Gltf final : public Material, public CoefficientMaterial {
   bool sample(const ShadingContext& sc, const Vec3& wo, float uc, Vec2 u, float heroLambda,
               BSDFSample& s) const override {
     Frame f;
-    if (!twoSidedFrame(sc, wo, f)) return false;
-    Vec3 lo = f.toLocal(wo);
-    if (!(lo.z > 0)) return false;
+    Vec3 lo;
+    if (!twoSidedLocal(sc, wo, f, lo)) return false;
     Point P = point(sc);
     const float pt = transProbability(P, lo.z);
     s.eta = 1;

@@ -87,9 +87,8 @@ class Plastic final : public Material, public CoefficientMaterial {
   bool sample(const ShadingContext& sc, const Vec3& wo, float uc, Vec2 u, float heroLambda,
               BSDFSample& s) const override {
     Frame f;
-    if (!twoSidedFrame(sc, wo, f)) return false;
-    Vec3 lo = f.toLocal(wo);
-    if (!(lo.z > 0)) return false;
+    Vec3 lo;
+    if (!twoSidedLocal(sc, wo, f, lo)) return false;
     return coated::sample(ggx_, true, f, lo, uc, u, coatProbability(lo.z), kLobeCoat, kLobeBase, s);
   }
 

@@ -150,9 +150,8 @@ class RoughConductor final : public Material, public CoefficientMaterial, public
   bool sample(const ShadingContext& sc, const Vec3& wo, float uc, Vec2 u, float heroLambda,
               BSDFSample& s) const override {
     Frame f;
-    if (!twoSidedFrame(sc, wo, f)) return false;
-    Vec3 lo = f.toLocal(wo);
-    if (!(lo.z > 0)) return false;
+    Vec3 lo;
+    if (!twoSidedLocal(sc, wo, f, lo)) return false;
     s.lobe = 0;
     s.eta = 1;
     s.wavelengthDependentDirection = false;

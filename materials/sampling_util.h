@@ -97,6 +97,13 @@ inline bool twoSidedFrame(const ShadingContext& sc, const Vec3& wo, Frame& f) {
   return true;
 }
 
+// twoSidedFrame, and wo in it (lo): false also where wo is not above the surface in that frame.
+inline bool twoSidedLocal(const ShadingContext& sc, const Vec3& wo, Frame& f, Vec3& lo) {
+  if (!twoSidedFrame(sc, wo, f)) return false;
+  lo = f.toLocal(wo);
+  return lo.z > 0;
+}
+
 // Cosine-weighted hemisphere sampling: hf::sampleCosineHemisphere (hydra_core/sampler.h).
 inline float cosineHemispherePdf(float cosTheta) { return cosTheta > 0 ? cosTheta * kInvPi : 0.0f; }
 
