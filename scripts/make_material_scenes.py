@@ -32,18 +32,7 @@ ALPHA = 0.15
 
 
 def conductor(sc, mid, name, eta_id, k_id):
-    sc.materials.append(
-        f'  <material id="{mid}" name="{name}" type="rough_conductor">\n'
-        f'    <bsdf type="ggx" />\n'
-        f'    <alpha val="{ALPHA:g}" />\n'
-        f'    <fresnel type="exact" />\n'
-        f'    <eta val="1">\n'
-        f'      <spectrum id="{eta_id}" type="ref" />\n'
-        f'    </eta>\n'
-        f'    <k val="1">\n'
-        f'      <spectrum id="{k_id}" type="ref" />\n'
-        f'    </k>\n'
-        f'  </material>')
+    sc.rough_conductor(mid, name, eta_id, k_id, ALPHA, fresnel="exact")
 
 
 def main():

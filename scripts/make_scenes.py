@@ -173,11 +173,14 @@ class SceneXML:
             f'    </reflectance>\n'
             f'  </material>')
 
-    def rough_conductor(self, mid, name, eta_id, k_id, alpha):
+    def rough_conductor(self, mid, name, eta_id, k_id, alpha, fresnel=None):
+        """A GGX conductor with tabulated eta and k; fresnel: a <fresnel type> (None: the default)."""
+        fresnel_line = f'    <fresnel type="{fresnel}" />\n' if fresnel else ''
         self.materials.append(
             f'  <material id="{mid}" name="{name}" type="rough_conductor">\n'
             f'    <bsdf type="ggx" />\n'
             f'    <alpha val="{alpha:g}" />\n'
+            f'{fresnel_line}'
             f'    <eta val="1">\n'
             f'      <spectrum id="{eta_id}" type="ref" />\n'
             f'    </eta>\n'
