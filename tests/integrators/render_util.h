@@ -3,6 +3,7 @@
 #pragma once
 #include <cmath>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "hydra_core/color.h"
@@ -20,6 +21,45 @@ struct RenderResult {
   std::string description;
 };
 
+inline RenderOptions renderOptions(int w, int h, int spp, uint64_t seed = 1) {
+  RenderOptions opt;
+  opt.width = w;
+  opt.height = h;
+  opt.spp = spp;
+  opt.seed = seed;
+  return opt;
+}
+
+// A scene of the source tree (path relative to it), loaded with default options.
+inline std::unique_ptr<Scene> loadScene(const std::string& relPath) {
+  LoadOptions lo;
+  return loadHydraScene(scenePath(relPath), lo);
+}
+
+// A registered integrator with parameters, every one of which it must read.
+inline std::unique_ptr<Integrator> makeIntegrator(const std::string& integrator,
+                                                  const std::map<std::string, std::string>& params) {
+  ParamSet ps;
+  for (const auto& [k, v] : params) ps.set(k, v, SourceLoc{"test", 0});
+  auto integ = IntegratorRegistry::instance().create("integrator", integrator, SourceLoc{"test", 0}, ps);
+  ps.checkUnused("integrator '" + integrator + "'");
+  return integ;
+}
+
+// Renders a loaded scene.
+inline RenderResult renderLoaded(const Scene& scene, const std::string& integrator,
+                                 const std::map<std::string, std::string>& params, int w, int h, int spp,
+                                 uint64_t seed = 1) {
+  auto integ = makeIntegrator(integrator, params);
+  const RenderOptions opt = renderOptions(w, h, spp, seed);
+  integ->prepare(scene, opt);
+  RenderResult r;
+  r.stats = integ->render(scene, opt);
+  r.image = integ->image();
+  r.description = integ->describe();
+  return r;
+}
+
 // Renders a scene file (absolute path; absSceneDir = base of its relative paths, empty = its folder).
 inline RenderResult renderFile(const std::string& absPath, const std::string& absSceneDir, const std::string& integrator,
                                const std::map<std::string, std::string>& params, int w, int h, int spp,
@@ -27,21 +67,7 @@ inline RenderResult renderFile(const std::string& absPath, const std::string& ab
   LoadOptions lo;
   lo.sceneDir = absSceneDir;
   auto scene = loadHydraScene(absPath, lo);
-  ParamSet ps;
-  for (const auto& [k, v] : params) ps.set(k, v, SourceLoc{"test", 0});
-  auto integ = IntegratorRegistry::instance().create("integrator", integrator, SourceLoc{"test", 0}, ps);
-  ps.checkUnused("integrator '" + integrator + "'");
-  RenderOptions opt;
-  opt.width = w;
-  opt.height = h;
-  opt.spp = spp;
-  opt.seed = seed;
-  integ->prepare(*scene, opt);
-  RenderResult r;
-  r.stats = integ->render(*scene, opt);
-  r.image = integ->image();
-  r.description = integ->describe();
-  return r;
+  return renderLoaded(*scene, integrator, params, w, h, spp, seed);
 }
 
 // The same for a path relative to the source tree (sceneDir relative too).

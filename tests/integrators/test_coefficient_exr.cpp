@@ -105,13 +105,8 @@ TEST(CoefficientExr, ChannelNamesSortAlphabeticallyAsNumerically) {
 TEST(CoefficientExr, RenderWriteConvertRoundTripIsBitIdenticalForEveryMAndMethod) {
   TempDir dir("roundtrip");
   setTextureMemoryLog(nullptr);
-  LoadOptions lo;
-  auto scene = loadHydraScene(test::scenePath("scenes/fourier/scene2_peaks.xml"), lo);
-  RenderOptions opt;
-  opt.width = 5;
-  opt.height = 4;
-  opt.spp = 2;
-  opt.seed = 3;
+  auto scene = test::loadScene("scenes/fourier/scene2_peaks.xml");
+  const RenderOptions opt = test::renderOptions(5, 4, 2, 3);
   int checked = 0;
   for (int n = 1; n <= fourier::kMaxCoeffs; ++n)
     for (const char* method : {"zeroth", "series", "lut", "mese"}) {

@@ -22,14 +22,6 @@ using namespace hf::test;
 
 namespace {
 
-std::unique_ptr<Integrator> makeIntegrator(const std::string& type, const std::map<std::string, std::string>& params) {
-  ParamSet ps;
-  for (const auto& [k, v] : params) ps.set(k, v, SourceLoc{"test", 0});
-  auto integ = IntegratorRegistry::instance().create("integrator", type, SourceLoc{"test", 0}, ps);
-  ps.checkUnused("test");
-  return integ;
-}
-
 // The counts of the "mese ..." summary line: {total, exact, shrunk, fallback, empty}.
 struct Counts {
   unsigned long long total = 0, exact = 0, shrunk = 0, fallback = 0, empty = 0;

@@ -13,16 +13,7 @@ namespace {
 
 Image render(test::Vfs& vfs, const std::string& xml, const std::string& integ, int spp = 16) {
   auto scene = vfs.load(xml);
-  ParamSet ps;
-  auto in = IntegratorRegistry::instance().create("integrator", integ, SourceLoc{"test", 0}, ps);
-  RenderOptions opt;
-  opt.width = 24;
-  opt.height = 24;
-  opt.spp = spp;
-  opt.seed = 4;
-  in->prepare(*scene, opt);
-  in->render(*scene, opt);
-  return in->image();
+  return test::renderLoaded(*scene, integ, {}, 24, 24, spp, 4).image;
 }
 
 double maxY(const Image& img, int y0, int y1) {

@@ -30,13 +30,7 @@ const std::vector<Config> kConfigs = {
     {"fourier_rgb", "fourier", {{"coefficients", "12"}, {"framebuffer", "rgb"}}},
 };
 
-std::unique_ptr<Integrator> make(const Config& c) {
-  ParamSet ps;
-  for (const auto& [k, v] : c.params) ps.set(k, v, SourceLoc{"test", 0});
-  auto integ = IntegratorRegistry::instance().create("integrator", c.integrator, SourceLoc{"test", 0}, ps);
-  ps.checkUnused("test");
-  return integ;
-}
+std::unique_ptr<Integrator> make(const Config& c) { return test::makeIntegrator(c.integrator, c.params); }
 
 // Renders samples [0, N) in the given passes (sizes) with `threads` threads.
 Image renderPasses(const Scene& scene, const Config& c, const std::vector<uint32_t>& passes, int threads,
@@ -63,13 +57,8 @@ Image renderPasses(const Scene& scene, const Config& c, const std::vector<uint32
 }  // namespace
 
 TEST(Progressive, ImageDoesNotDependOnPassesOrThreads) {
-  LoadOptions lo;
-  auto scene = loadHydraScene(test::scenePath("scenes/fourier/scene1_lamps.xml"), lo);
-  RenderOptions opt;
-  opt.width = 20;
-  opt.height = 14;
-  opt.spp = 16;
-  opt.seed = 9;
+  auto scene = test::loadScene("scenes/fourier/scene1_lamps.xml");
+  const RenderOptions opt = test::renderOptions(20, 14, 16, 9);
   for (const Config& c : kConfigs) {
     const Image ref = renderPasses(*scene, c, {16}, 2, opt);
     double energy = 0;
@@ -89,13 +78,8 @@ TEST(Progressive, ImageDoesNotDependOnPassesOrThreads) {
 }
 
 TEST(Progressive, RangesRenderedSeparatelyAddUpToTheWholeFilm) {
-  LoadOptions lo;
-  auto scene = loadHydraScene(test::scenePath("scenes/fourier/scene2_peaks.xml"), lo);
-  RenderOptions opt;
-  opt.width = 12;
-  opt.height = 10;
-  opt.spp = 12;
-  opt.seed = 4;
+  auto scene = test::loadScene("scenes/fourier/scene2_peaks.xml");
+  const RenderOptions opt = test::renderOptions(12, 10, 12, 4);
   for (const Config& c : kConfigs) {
     if (std::string(c.name) == "fourier_coefficients") continue;  // its film is checked through the coefficient EXR
     auto whole = make(c);

@@ -36,18 +36,7 @@ std::unique_ptr<Scene> load(const std::string& absPath, const std::string& xml =
 
 Image render(const Scene& scene, const std::string& integrator, const Params& params, int w, int h, int spp,
              uint64_t seed) {
-  ParamSet ps;
-  for (const auto& [k, v] : params) ps.set(k, v, SourceLoc{"test", 0});
-  auto integ = IntegratorRegistry::instance().create("integrator", integrator, SourceLoc{"test", 0}, ps);
-  ps.checkUnused("integrator '" + integrator + "'");
-  RenderOptions opt;
-  opt.width = w;
-  opt.height = h;
-  opt.spp = spp;
-  opt.seed = seed;
-  integ->prepare(scene, opt);
-  integ->render(scene, opt);
-  return integ->image();
+  return test::renderLoaded(scene, integrator, params, w, h, spp, seed).image;
 }
 
 // Region means (rx × ry blocks, 3 channels) of K renders with seeds seed0.., their mean over the

@@ -27,6 +27,7 @@
 #include "hydra_fourier/projection.h"
 #include "materials/coefficient_material.h"
 #include "tests/core/test_loader_util.h"
+#include "tests/integrators/render_util.h"
 #include "tests/materials/bsdf_test_util.h"
 
 namespace hf {
@@ -172,17 +173,9 @@ struct GenScene {
 const char* kIntegrators[] = {"spectral", "spec32", "fourier"};
 
 Image render(Scene& scene, const std::string& integrator, int spp, uint64_t seed = 7, int size = 24) {
-  ParamSet ps;
-  if (integrator == "fourier") ps.set("coefficients", "12", SourceLoc{"test", 0});
-  auto integ = IntegratorRegistry::instance().create("integrator", integrator, SourceLoc{"test", 0}, ps);
-  RenderOptions opt;
-  opt.width = size;
-  opt.height = size;
-  opt.spp = spp;
-  opt.seed = seed;
-  integ->prepare(scene, opt);
-  integ->render(scene, opt);
-  Image img = integ->image();
+  std::map<std::string, std::string> params;
+  if (integrator == "fourier") params["coefficients"] = "12";
+  Image img = test::renderLoaded(scene, integrator, params, size, size, spp, seed).image;
   for (float v : img.data) EXPECT_TRUE(std::isfinite(v));
   return img;
 }

@@ -13,6 +13,7 @@
 #include "hydra_core/hydra_loader.h"
 #include "hydra_core/integrator.h"
 #include "hydra_core/scene.h"
+#include "tests/integrators/render_util.h"
 
 namespace hf {
 namespace {
@@ -43,17 +44,7 @@ Vec3 renderCentre(const std::string& xml, const std::string& integrator, const s
     return std::nullopt;
   };
   auto scene = loadHydraScene(path, lo);
-  ParamSet ps;
-  for (const auto& [k, v] : params) ps.set(k, v, SourceLoc{"test", 0});
-  auto integ = IntegratorRegistry::instance().create("integrator", integrator, SourceLoc{"test", 0}, ps);
-  RenderOptions opt;
-  opt.width = 24;
-  opt.height = 24;
-  opt.spp = spp;
-  opt.seed = 3;
-  integ->prepare(*scene, opt);
-  integ->render(*scene, opt);
-  Image img = integ->image();
+  const Image img = test::renderLoaded(*scene, integrator, params, 24, 24, spp, 3).image;
   double s[3] = {0, 0, 0};
   int cnt = 0;
   for (int y = 8; y < 16; ++y)
