@@ -66,6 +66,17 @@ const std::vector<std::string> kIntegrators = {"rgb", "spectral", "spec32", "fou
 const std::vector<std::string> kFiles = {"textured_box.gltf", "multi_primitive.gltf", "hierarchy.gltf",
                                          "emissive_quad.gltf", "embedded.glb", "transmission.gltf"};
 
+// The mean channel value over the pixels of a 32x32 render within 9 pixels of its centre (the
+// furnace sphere).
+double sphereMean(const hf::Image& img) {
+  double sphere = 0;
+  int n = 0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x)
+      if ((x - 15.5) * (x - 15.5) + (y - 15.5) * (y - 15.5) < 9 * 9) sphere += meanChannel(img, x, y, x + 1, y + 1), ++n;
+  return sphere / n;
+}
+
 }  // namespace
 
 TEST(Gltf, TexturedBox) {
@@ -266,12 +277,7 @@ TEST(Gltf, FurnaceOfTheGltfMaterialFromAGltfFile) {
     hf::Image img = renderScene(*s, integ, 32, 32, 64);
     ASSERT_TRUE(finiteImage(img));
     double centre = meanChannel(img, 12, 12, 20, 20), corner = meanChannel(img, 0, 0, 3, 3);
-    double sphere = 0;
-    int n = 0;
-    for (int y = 0; y < 32; ++y)
-      for (int x = 0; x < 32; ++x)
-        if ((x - 15.5) * (x - 15.5) + (y - 15.5) * (y - 15.5) < 9 * 9) sphere += meanChannel(img, x, y, x + 1, y + 1), ++n;
-    sphere /= n;
+    const double sphere = sphereMean(img);
     EXPECT_GT(centre, 0.85) << integ;
     EXPECT_LT(centre, 1.01) << integ;
     EXPECT_GT(sphere, 0.85) << integ;
@@ -291,12 +297,7 @@ TEST(Gltf, FurnaceOfTransmissionFromAGltfFile) {
   for (const auto& integ : kIntegrators) {
     hf::Image img = renderScene(*s, integ, 32, 32, 64, {{"max_depth", "12"}});
     ASSERT_TRUE(finiteImage(img));
-    double sphere = 0;
-    int n = 0;
-    for (int y = 0; y < 32; ++y)
-      for (int x = 0; x < 32; ++x)
-        if ((x - 15.5) * (x - 15.5) + (y - 15.5) * (y - 15.5) < 9 * 9) sphere += meanChannel(img, x, y, x + 1, y + 1), ++n;
-    sphere /= n;
+    const double sphere = sphereMean(img);
     EXPECT_GT(sphere, 0.9) << integ;
     EXPECT_LT(sphere, 1.03) << integ;
   }
