@@ -235,9 +235,11 @@ struct CVRep {
   }
 };
 
-class SpectralCVIntegrator : public PathIntegratorBase {
+// The wavelength integrators' film and progressive passes (hydra_core/wavelength_integrator.h),
+// with the α statistics and the α blocks of its own.
+class SpectralCVIntegrator : public WavelengthIntegrator<CVRep> {
  public:
-  explicit SpectralCVIntegrator(const ParamSet& p) : PathIntegratorBase(p), setup_(fourierParams(p)) {
+  explicit SpectralCVIntegrator(const ParamSet& p) : WavelengthIntegrator(p), setup_(fourierParams(p)) {
     rep_.set = cv::parseSet(p.getEnum("wavelength_sampler", {"uniform", "stratified", "hero"}, "stratified"));
     rep_.C = p.getInt("wavelength_count", 8);
     if (rep_.C < 1 || rep_.C > cv::kMaxWavelengths)
@@ -278,10 +280,8 @@ class SpectralCVIntegrator : public PathIntegratorBase {
     prepareSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
-  bool progressive() const override { return true; }
   void startFilm(const RenderOptions& opt) override {
-    film_.resize(opt.width, opt.height);
-    rep_.film = &film_;
+    WavelengthIntegrator::startFilm(opt);
     rep_.tilesX = (opt.width + tile_ - 1) / tile_;
     tilesY_ = (opt.height + tile_ - 1) / tile_;
     height_ = opt.height;
@@ -318,15 +318,8 @@ class SpectralCVIntegrator : public PathIntegratorBase {
     st.prepareSeconds = prepareSeconds_;
     return st;
   }
-  Image image() const override { return film_.image(exposure_); }
-  const SampleFilm* film() const override { return &film_; }
-  std::vector<std::string> filmChannels() const override { return {"R", "G", "B"}; }
-  float filmScale() const override { return exposure_; }
   void estimateMemory(const Scene& scene, const RenderOptions& opt, MemoryEstimate& out) const override {
-    PathIntegratorBase::estimateMemory(scene, opt, out);
-    out.push_back({"framebuffer " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
-                       " RGB (exact 128-bit sums + counts)",
-                   SampleFilm::bytesFor(opt.width, opt.height, 3)});
+    WavelengthIntegrator::estimateMemory(scene, opt, out);
     if (estimate_)
       out.push_back({"control-variate statistics per pixel (13 doubles)",
                      uint64_t(opt.width) * opt.height * sizeof(cv::AlphaStats)});
@@ -395,8 +388,6 @@ class SpectralCVIntegrator : public PathIntegratorBase {
   }
 
   FourierSetup setup_;
-  CVRep rep_;
-  RGBFilm film_;
   float alpha_ = 1, alphaMin_ = 0, alphaMax_ = 2;
   bool estimate_ = false, exactEmission_ = true;
   int tile_ = 16, tilesY_ = 1, height_ = 0;
