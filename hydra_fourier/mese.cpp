@@ -77,6 +77,20 @@ bool levinsonDurbin(const double* t, int n, double* a, double* E) {
   *E = e;
   return true;
 }
+
+// The first step of the shrink ladder that accept(step) takes: 0, or else the step found by
+// bisection (acceptance grows with the step), which the caller tries again (accept's state is that
+// of the last step tried).
+template <class Accept>
+int firstAcceptedStep(const Accept& accept) {
+  if (accept(0)) return 0;
+  int lo = 0, hi = kShrinkSteps - 1;
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    (accept(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
 }  // namespace
 
 bool levinsonBiased(cd* t, cd* q, int n, double maxD) { return levinsonImpl(t, q, n, maxD); }
@@ -100,18 +114,10 @@ void Mese::prepare(const CoeffsD& c) {
     for (int k = 1; k < n_; ++k) t[k] = (1.0 - b) * (c.c[k] / c0_);
     return levinsonDurbin(t, n_, a_, &e);
   };
-  // The first accepted step of the ladder, by bisection (acceptance grows with β: the Toeplitz
-  // matrix moves toward the identity); the last step (β = 1) is always accepted.
-  int i = 0;
-  if (!accept(0)) {
-    int lo = 0, hi = kShrinkSteps - 1;
-    while (hi - lo > 1) {
-      const int mid = (lo + hi) / 2;
-      (accept(mid) ? hi : lo) = mid;
-    }
-    i = hi;
-    if (!accept(i)) return;  // cannot happen (β = 1 gives t = e₀); stay safe
-  }
+  // The first accepted step of the ladder (acceptance grows with β: the Toeplitz matrix moves
+  // toward the identity); the last step (β = 1) is always accepted.
+  const int i = firstAcceptedStep(accept);
+  if (i != 0 && !accept(i)) return;  // cannot happen (β = 1 gives t = e₀); stay safe
   beta_ = shrinkStep(i);
   if (beta_ >= kMaxMeseShrink) return;  // the uniform spectrum: no information left, linear fallback
   e_ = e;
@@ -223,21 +229,13 @@ void BoundedMese::prepare(const CoeffsD& c) {
     for (int k = 1; k < n; ++k) s.c[k] = (1.0 - b) * c.c[k];
     return tryPrepare(s);
   };
-  // As Mese::prepare: the first accepted step of the ladder by bisection; β = 1 (the constant c₀)
-  // means the linear fallback.
-  int i = 0;
-  if (!accept(0)) {
-    int lo = 0, hi = kShrinkSteps - 1;
-    while (hi - lo > 1) {
-      const int mid = (lo + hi) / 2;
-      (accept(mid) ? hi : lo) = mid;
-    }
-    i = hi;
-    if (shrinkStep(i) >= kMaxMeseShrink || !accept(i)) {
-      beta_ = 1;
-      outcome_ = MeseOutcome::Fallback;
-      return;
-    }
+  // As Mese::prepare: the first accepted step of the ladder; β = 1 (the constant c₀) means the
+  // linear fallback.
+  const int i = firstAcceptedStep(accept);
+  if (i != 0 && (shrinkStep(i) >= kMaxMeseShrink || !accept(i))) {
+    beta_ = 1;
+    outcome_ = MeseOutcome::Fallback;
+    return;
   }
   beta_ = shrinkStep(i);
   outcome_ = beta_ == 0 ? MeseOutcome::Exact : MeseOutcome::Shrunk;
