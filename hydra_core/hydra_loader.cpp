@@ -489,12 +489,13 @@ void ElementReader::finish(const std::string& what) const {
 // ---------------------------------------------------------------------------------------------
 // MaterialInput / LightInput implementations
 
-class MaterialInputImpl : public MaterialInput, public ElementReader {
+// What MaterialInput and LightInput read alike from their element.
+template <class Input>
+class ElementInput : public Input, public ElementReader {
  public:
-  MaterialInputImpl(Loader& L, pugi::xml_node n, int id) : ElementReader(L, n), id_(id), name_(n.attribute("name").value()) {}
+  ElementInput(Loader& L, pugi::xml_node n, int id) : ElementReader(L, n), id_(id), name_(n.attribute("name").value()) {}
   int id() const override { return id_; }
   const std::string& name() const override { return name_; }
-  SourceLoc loc() const override { return L_.x.loc(root_); }
   SourceLoc loc(const std::string& path) const override { return locOf(path); }
   bool has(const std::string& path) const override { return bool(find(path)); }
   float getFloat(const std::string& path, float def) override { return readFloat(path, def); }
@@ -505,6 +506,22 @@ class MaterialInputImpl : public MaterialInput, public ElementReader {
   SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) override {
     return readSpectral(path, def, usage);
   }
+  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
+    L_.diag.unsupported(locOf(path), kind, what);
+  }
+  std::string resolvePath(const std::string& loc) const override { return L_.resolve(loc); }
+  std::string readFile(const std::string& loc) const override { return L_.read(L_.resolve(loc), L_.x.loc(root_)); }
+
+ protected:
+  int id_;
+  std::string name_;
+};
+
+class MaterialInputImpl : public ElementInput<MaterialInput> {
+ public:
+  using ElementInput::ElementInput;
+  using ElementInput::loc;
+  SourceLoc loc() const override { return L_.x.loc(root_); }
   bool getTexture(const std::string& path, TextureRef& out, float gamma) override {
     return readTextureRef(path, out, gamma);
   }
@@ -520,47 +537,17 @@ class MaterialInputImpl : public MaterialInput, public ElementReader {
     markSubtree(n);
     return L_.material(L_.intAttr(n, "id", " (a material id)"), L_.x.loc(n));
   }
-  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
-    L_.diag.unsupported(locOf(path), kind, what);
-  }
-  std::string resolvePath(const std::string& loc) const override { return L_.resolve(loc); }
-  std::string readFile(const std::string& loc) const override { return L_.read(L_.resolve(loc), L_.x.loc(root_)); }
-
- private:
-  int id_;
-  std::string name_;
 };
 
-class LightInputImpl : public LightInput, public ElementReader {
+class LightInputImpl : public ElementInput<LightInput> {
  public:
   LightInputImpl(Loader& L, pugi::xml_node n, int id, const Mat4& m, std::vector<Triangle> tris)
-      : ElementReader(L, n), id_(id), name_(n.attribute("name").value()), m_(m), tris_(std::move(tris)) {}
-  int id() const override { return id_; }
-  const std::string& name() const override { return name_; }
-  SourceLoc loc(const std::string& path) const override { return locOf(path); }
-  bool has(const std::string& path) const override { return bool(find(path)); }
-  float getFloat(const std::string& path, float def) override { return readFloat(path, def); }
-  Vec3 getVec3(const std::string& path, const Vec3& def) override { return readVec3(path, def); }
-  std::string getAttr(const std::string& path, const std::string& attr, const std::string& def) override {
-    return readAttr(path, attr, def);
-  }
-  SpectralParam getSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) override {
-    return readSpectral(path, def, usage);
-  }
+      : ElementInput(L, n, id), m_(m), tris_(std::move(tris)) {}
   std::shared_ptr<const Texture> getTexture(const std::string& path) override { return readTexture(path); }
   const Mat4& matrix() const override { return m_; }
   std::vector<Triangle> meshTriangles() const override { return tris_; }
-  std::string resolvePath(const std::string& loc) const override { return L_.resolve(loc); }
-  std::string readFile(const std::string& loc) const override {
-    return L_.read(L_.resolve(loc), L_.x.loc(root_));
-  }
-  void unsupported(const std::string& path, const std::string& kind, const std::string& what) override {
-    L_.diag.unsupported(locOf(path), kind, what);
-  }
 
  private:
-  int id_;
-  std::string name_;
   Mat4 m_;
   std::vector<Triangle> tris_;
 };
