@@ -32,6 +32,22 @@ std::unique_ptr<Material> make(const std::string& type, const Setup& s) {
   EXPECT_TRUE(in.unused().empty()) << type << ": unused parameter " << (in.unused().empty() ? "" : in.unused()[0]);
   return m;
 }
+// The mean over N samples (seeded rng) of value / pdf at 550 nm, transmitted ones times η² (the
+// radiance scaling undone): 1 for a lossless material.
+double meanWeightEtaUndone(const Material& m, const ShadingContext& sc, const Vec3& wo, uint64_t seed, int N) {
+  test::Rng rng(seed);
+  double sum = 0;
+  for (int i = 0; i < N; ++i) {
+    BSDFSample s;
+    if (!m.sample(sc, wo, rng.uniform(), rng.uniform2(), 550.0f, s)) continue;
+    float v, l = 550;
+    m.eval(sc, wo, s.wi, &s, SpectralQuery{SpectralQuery::Wavelengths, &l, 1}, &v);
+    double w = v / s.pdf;
+    if (s.flags & kTransmission) w *= double(s.eta) * s.eta;
+    sum += w;
+  }
+  return sum / N;
+}
 std::string errorOf(const std::string& type, const Setup& s) {
   try {
     make(type, s);
@@ -232,20 +248,7 @@ TEST(TransportDielectric, EnergyWithEtaUndone) {
   ShadingContext sc = test::makeContext();
   for (float cosO : {0.9f, 0.3f, -0.9f, -0.3f}) {
     Vec3 wo = test::dirFrom(sc, cosO, 0.1f);
-    test::Rng rng(3);
-    double sum = 0;
-    const int N = 20000;
-    for (int i = 0; i < N; ++i) {
-      BSDFSample s;
-      if (!m->sample(sc, wo, rng.uniform(), rng.uniform2(), 550.0f, s)) continue;
-      float v;
-      float l = 550;
-      m->eval(sc, wo, s.wi, &s, SpectralQuery{SpectralQuery::Wavelengths, &l, 1}, &v);
-      double w = v / s.pdf;
-      if (s.flags & kTransmission) w *= double(s.eta) * s.eta;
-      sum += w;
-    }
-    EXPECT_NEAR(sum / N, 1.0, 1e-5) << cosO;
+    EXPECT_NEAR(meanWeightEtaUndone(*m, sc, wo, 3, 20000), 1.0, 1e-5) << cosO;
   }
 }
 
@@ -498,19 +501,7 @@ TEST(TransportThinFilm, TransparentConservesEnergy) {
   ShadingContext sc = test::makeContext();
   for (float cosO : {0.9f, 0.4f, -0.9f, -0.5f}) {
     Vec3 wo = test::dirFrom(sc, cosO, 0.2f);
-    test::Rng rng(4);
-    double sum = 0;
-    const int N = 20000;
-    for (int i = 0; i < N; ++i) {
-      BSDFSample s;
-      if (!m->sample(sc, wo, rng.uniform(), rng.uniform2(), 550.0f, s)) continue;
-      float v, l = 550;
-      m->eval(sc, wo, s.wi, &s, SpectralQuery{SpectralQuery::Wavelengths, &l, 1}, &v);
-      double w = v / s.pdf;
-      if (s.flags & kTransmission) w *= double(s.eta) * s.eta;
-      sum += w;
-    }
-    EXPECT_NEAR(sum / N, 1.0, 1e-4) << cosO;  // lossless film: R + T = 1
+    EXPECT_NEAR(meanWeightEtaUndone(*m, sc, wo, 4, 20000), 1.0, 1e-4) << cosO;  // lossless film: R + T = 1
   }
   auto* cm = dynamic_cast<CoefficientMaterial*>(m.get());
   cm->prepareCoefficients(12);
