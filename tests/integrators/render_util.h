@@ -1,9 +1,13 @@
 // Helpers for scene-level tests: load a scene from scenes/, render it small with a named
 // integrator and parameters, and summarise images.
 #pragma once
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "hydra_core/color.h"
@@ -76,6 +80,41 @@ inline RenderResult renderScene(const std::string& relPath, const std::string& i
                                 uint64_t seed = 1, const std::string& sceneDir = "") {
   return renderFile(scenePath(relPath), sceneDir.empty() ? std::string() : scenePath(sceneDir), integrator, params, w,
                     h, spp, seed);
+}
+
+// The text of a file of the source tree (path relative to it).
+inline std::string sourceText(const std::string& relPath) {
+  std::ifstream f(scenePath(relPath), std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Scene XML with the content of its materials_lib replaced by `materials`, and `extraSpectra`
+// added at the end of its spectra_lib.
+inline std::string withMaterials(std::string xml, const std::string& materials, const std::string& extraSpectra = "") {
+  const size_t a = xml.find("<materials_lib>"), b = xml.find("</materials_lib>");
+  if (a == std::string::npos || b == std::string::npos) {
+    ADD_FAILURE() << "no materials_lib in the scene";
+    return xml;
+  }
+  xml = xml.substr(0, a) + "<materials_lib>" + materials + xml.substr(b);
+  if (!extraSpectra.empty()) {
+    const size_t e = xml.find("</spectra_lib>");
+    xml = xml.substr(0, e) + extraSpectra + xml.substr(e);
+  }
+  return xml;
+}
+
+// The dispersive flint glass of the dispersion tests: int_ior the spectrum id 1, 1.70 at 360 nm to
+// 1.57 at 830 nm.
+inline const char* const kFlintMaterial =
+    R"(<material id="0" name="flint" type="dielectric"><int_ior val="1.6"><spectrum id="1" type="ref"/></int_ior></material>)";
+inline const char* const kFlintIorSpectrum = R"(<spectrum id="1" name="flint_ior" value="360 1.70 500 1.62 830 1.57"/>)";
+
+// The white furnace (scenes/fourier/furnace.xml) with a sphere of that flint glass.
+inline std::string dispersiveFurnace() {
+  return withMaterials(sourceText("scenes/fourier/furnace.xml"), kFlintMaterial, kFlintIorSpectrum);
 }
 
 // Mean linear-sRGB colour over a pixel rectangle [x0,x1) x [y0,y1).

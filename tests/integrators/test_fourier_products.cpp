@@ -187,14 +187,7 @@ TEST(FourierProducts, ManyLightsTexturedSkyAndDispersion) {
   }
   {
     // A dispersive glass sphere: paths collapse to their hero wavelength after the first refraction.
-    std::string g = f;
-    const size_t a = g.find("<materials_lib>"), b = g.find("</materials_lib>");
-    g = g.substr(0, a) +
-        "<materials_lib><material id=\"0\" name=\"flint\" type=\"dielectric\"><int_ior val=\"1.6\"><spectrum id=\"1\" "
-        "type=\"ref\"/></int_ior></material>" +
-        g.substr(b);
-    const size_t e = g.find("</spectra_lib>");
-    g = g.substr(0, e) + "<spectrum id=\"1\" name=\"flint_ior\" value=\"360 1.70 500 1.62 830 1.57\"/>" + g.substr(e);
+    const std::string g = test::withMaterials(f, test::kFlintMaterial, test::kFlintIorSpectrum);
     expectSameImage("scenes/fourier/furnace.xml", "", g, {{"coefficients", "12"}, {"max_depth", "4"}},
                     "dispersive glass");
   }

@@ -156,18 +156,7 @@ TEST(SpectralCV, RemovesColourNoiseOnPeakedChart) {
 TEST(SpectralCV, DispersionStaysUnbiased) {
   // A dispersive flint sphere in the white furnace (cf. test_transport_furnace.cpp): paths through
   // it collapse to the direction wavelength.
-  std::ifstream f(std::string(HF_SOURCE_DIR) + "/scenes/fourier/furnace.xml");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  std::string s = ss.str();
-  const size_t a = s.find("<materials_lib>"), b = s.find("</materials_lib>");
-  ASSERT_NE(a, std::string::npos);
-  s = s.substr(0, a) +
-      "<materials_lib><material id=\"0\" name=\"flint\" type=\"dielectric\"><int_ior val=\"1.6\">"
-      "<spectrum id=\"1\" type=\"ref\"/></int_ior></material>" +
-      s.substr(b);
-  const size_t e = s.find("</spectra_lib>");
-  s = s.substr(0, e) + "<spectrum id=\"1\" name=\"flint_ior\" value=\"360 1.70 500 1.62 830 1.57\"/>" + s.substr(e);
+  const std::string s = test::dispersiveFurnace();
   auto scene = load(std::string(HF_SOURCE_DIR) + "/scenes/fourier/cv_dispersion_virtual.xml", s);
   const int W = 16, H = 16, spp = 8;
   Estimate ref = estimate(*scene, "spec32", {}, W, H, spp, kSeeds, 1000, 2, 2);

@@ -18,19 +18,8 @@
 namespace hf {
 namespace {
 
-std::string furnaceWith(const std::string& material, const std::string& extraSpectra = "") {
-  std::ifstream f(std::string(HF_SOURCE_DIR) + "/scenes/fourier/furnace.xml");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  std::string s = ss.str();
-  size_t a = s.find("<materials_lib>"), b = s.find("</materials_lib>");
-  EXPECT_NE(a, std::string::npos);
-  s = s.substr(0, a) + "<materials_lib>" + material + s.substr(b);
-  if (!extraSpectra.empty()) {
-    size_t e = s.find("</spectra_lib>");
-    s = s.substr(0, e) + extraSpectra + s.substr(e);
-  }
-  return s;
+std::string furnaceWith(const std::string& material) {
+  return test::withMaterials(test::sourceText("scenes/fourier/furnace.xml"), material);
 }
 
 // Mean linear RGB of the central pixels (inside the sphere's silhouette) divided by that of the
@@ -67,9 +56,6 @@ Vec3 renderCentre(const std::string& xml, const std::string& integrator, const s
 }
 
 const char* kGlass = R"(<material id="0" name="glass" type="dielectric"><int_ior val="1.5"/><ext_ior val="1"/></material>)";
-const char* kDispersive =
-    R"(<material id="0" name="flint" type="dielectric"><int_ior val="1.6"><spectrum id="1" type="ref"/></int_ior></material>)";
-const char* kDispersionSpectrum = R"(<spectrum id="1" name="flint_ior" value="360 1.70 500 1.62 830 1.57"/>)";
 const char* kBubble = R"(<material id="0" name="bubble" type="thin_film"><alpha val="0.0001"/><eta val="1.5"/><k val="0"/>
   <transparent val="1"/><layers><layer><thickness val="450"/><eta val="1.33"/></layer></layers></material>)";
 
@@ -86,7 +72,7 @@ TEST(TransportRender, LosslessObjectsVanishInTheFurnace) {
     double tol;
   };
   std::vector<Mat> mats = {{"glass", furnaceWith(kGlass), 0.02},
-                           {"dispersive glass", furnaceWith(kDispersive, kDispersionSpectrum), 0.03},
+                           {"dispersive glass", test::dispersiveFurnace(), 0.03},
                            {"thin-film bubble", furnaceWith(kBubble), 0.02}};
   for (const auto& m : mats)
     for (const auto& r : runs) {
