@@ -126,20 +126,21 @@ std::vector<std::string> OutputFiles::commit() {
       if (::link(f.target.c_str(), backup.c_str()) != 0) {
         fs::copy_file(f.target, backup, fs::copy_options::overwrite_existing, ec);
         if (ec) {
-          std::string why = ec.message();
+          // abandon() clears files_ (f with it): the message is made first.
+          const std::string msg = f.target + ": cannot keep a backup of the file while replacing it: " + ec.message();
           rollback();
           abandon();
-          fail(f.target + ": cannot keep a backup of the file while replacing it: " + why);
+          fail(msg);
         }
       }
     }
     fs::rename(f.tmp, f.target, ec);
     if (ec) {
-      std::string why = ec.message();
+      const std::string msg = f.target + ": cannot replace the file: " + ec.message();
       if (!backup.empty()) removeQuietly(backup);
       rollback();
       abandon();
-      fail(f.target + ": cannot replace the file: " + why);
+      fail(msg);
     }
     done.push_back({f.target, backup});
     targets.push_back(f.target);

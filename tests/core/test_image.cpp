@@ -233,7 +233,15 @@ TEST(OutputFiles, AllOrNothing) {
     o.addImage(a, ramp(8, 8, 3));
     o.addImage((d / "late.exr").string(), ramp(8, 8, 3));
     fs::create_directories(d / "late.exr" / "child");
-    EXPECT_THROW(o.commit(), Error);
+    // The message names the target that could not be replaced (it is made before the set is
+    // discarded: a use after free under the sanitizer build before).
+    try {
+      o.commit();
+      ADD_FAILURE() << "the commit must fail";
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find((d / "late.exr").string() + ": cannot replace the file: "), std::string::npos) << m;
+    }
   }
   unchanged();
   // Success replaces all.
