@@ -370,8 +370,10 @@ class ThinFilm final : public Material, public CoefficientMaterial, public Neura
         for (int j = 0; j < count; ++j) tp[j] = gt[size_t(i) * count + j];
         if (count > 2) tp[top] = d;
         AiryResult r = airyOf(l, c, &gm[size_t(i) * count], tp, count);
+        // One output per table built: the reflectance, and the transmittance only where the film
+        // is transparent (buildMany's buffer holds one value per table).
         out[0] = r.R;
-        out[1] = r.T;
+        if (transparent_) out[1] = r.T;
       };
       AngleThicknessTable* tabs[2] = {outside ? &rExt_ : &rInt_, outside ? &tExt_ : &tInt_};
       AngleThicknessTable::buildMany(tabs, transparent_ ? 2 : 1, fn, n, dMin, dMax, K);

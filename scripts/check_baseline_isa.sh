@@ -56,7 +56,12 @@ done < <(find "$B" -name '*.o' -print0)
 for k in avx2 avx512; do
   o=$(find "$B" -name "kernels_$k.cpp.o" | head -1)
   [[ -n "$o" ]] || { echo "FAIL: kernels_$k.cpp.o not built"; fail=1; continue; }
-  extra=$(nm -C --defined-only "$o" | awk '$2 ~ /^[A-Z]$/ || $2 ~ /^[uvw]$/' | grep -v "fillKernels" || true)
+  # DW.ref.__gxx_personality_v0 (type V) is a weak data word holding the address of the C++
+  # exception personality routine, emitted by objects with exception landing pads (the sanitizer
+  # build's instrumentation adds them): data, no code, so whichever copy the linker keeps brings no
+  # wide instruction into baseline code.
+  extra=$(nm -C --defined-only "$o" | awk '$2 ~ /^[A-Z]$/ || $2 ~ /^[uvw]$/' | grep -v "fillKernels" |
+          grep -v -E '^[0-9a-f]+ V DW\.ref\.__gxx_personality_v0$' || true)
   if [[ -n "$extra" ]]; then echo "FAIL: $o defines global/weak symbols:"; echo "$extra" | head; fail=1; fi
 done
 # 4. the executable

@@ -233,14 +233,15 @@ TEST(OutputFiles, AllOrNothing) {
     o.addImage(a, ramp(8, 8, 3));
     o.addImage((d / "late.exr").string(), ramp(8, 8, 3));
     fs::create_directories(d / "late.exr" / "child");
-    // The message names the target that could not be replaced (it is made before the set is
-    // discarded: a use after free under the sanitizer build before).
+    // The message names the target that could not be replaced (a folder now: its backup link or
+    // copy fails first); it is made before the set is discarded (a use after free before, found by
+    // the sanitizer build).
     try {
       o.commit();
       ADD_FAILURE() << "the commit must fail";
     } catch (const Error& e) {
       const std::string m = e.what();
-      EXPECT_NE(m.find((d / "late.exr").string() + ": cannot replace the file: "), std::string::npos) << m;
+      EXPECT_EQ(m.rfind((d / "late.exr").string() + ": cannot ", 0), 0u) << m;
     }
   }
   unchanged();
