@@ -21,7 +21,9 @@ constexpr int kSimdLevelCount = 3;
 // weights sit in one 64-byte aligned float buffer `data`; offsets count floats:
 //   hidden layer l (0 ≤ l < hiddenLayers): W^T at data + wOff[l], [rows][width[l]] row-major
 //     (rows = inputs for l = 0, width[l−1] after), b at data + bOff[l], [width[l]];
-//     a_l = sin(W_l a_{l−1} + b_l) (the input normalisation is folded into layer 0);
+//     a_l = sin(π (W_l a_{l−1} + b_l)): the stored hidden-layer weights and biases are the network's
+//     divided by π (the kernels reduce u − round(u) exactly; the input normalisation is folded
+//     into layer 0);
 //   output layer, group g: W^T at data + outW + g·width[H−1]·groupPad, [width[H−1]][groupPad],
 //     b at data + outB + g·groupPad, [groupPad]; out = W a_H + b (denormalisation folded in).
 // width[l] is a multiple of kSineMlpLanes (16) and ≤ 128; padded rows/columns and biases are zero;
@@ -36,6 +38,7 @@ struct SineMlpPlan {
   int width[kSineMlpMaxLayers];
   int wOff[kSineMlpMaxLayers], bOff[kSineMlpMaxLayers];
   int outW, outB, groupPad;
+  float inLo[8], inHi[8];  // the raw inputs are clamped to [inLo, inHi] first (SineMlpEvaluator::setInputClamp)
 };
 
 struct KernelTable {
@@ -59,7 +62,7 @@ struct KernelTable {
   // Trapezoid projection on the 1 nm grid in double: out[k] = Σ_i v[i] cosT[i*64 + k] for k < n,
   // i = 0..count-1 (v already weighted; cosT rows of 64 doubles).
   void (*projectRows)(const double* v, int count, const double* cosT, int n, double* out);
-  // Sine-MLP forward pass (SineMlpPlan above): reads x[0..inputs), writes exactly
+  // Sine-MLP forward pass (SineMlpPlan above): reads x[0..inputs) (clamped to the plan's range), writes exactly
   // out[0..groupPad) of group `group` (the padded entries are 0); out 16-byte aligned.
   void (*sineMlpForward)(const SineMlpPlan* plan, const float* x, int group, float* out);
   // out[i] = sin(in[i]) for i < n, n a multiple of 8 (in may equal out): range reduction by π

@@ -213,153 +213,50 @@ void projectRowsK(const double* v, int count, const double* cosT, int n, double*
 }
 
 // ------------------------------------------------------------------ sine-MLP forward pass
-// (kernel_table.h: SineMlpPlan). 8 lanes with FMA.
-//
-// sin x: k = round(x/π), r = x − kπ with π split in two floats and each step one FMA
-// (Cody–Waite; the first step is exact, the dropped tail of π is 3.4e-15·k), sin x = (−1)^k p(r), p the odd degree-9 near-minimax
-// fit of sin on [−π/2, π/2] (|p − sin| < 5e-9 in exact arithmetic, ~1e-7 evaluated in float).
-HF_INLINE __m256 sinMlp8(__m256 x) {
-  const __m256 kf = _mm256_round_ps(_mm256_mul_ps(x, _mm256_set1_ps(0.318309886f)),
-                                    _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-  __m256 r = _mm256_fnmadd_ps(kf, _mm256_set1_ps(3.14159274e+00f), x);
-  r = _mm256_fnmadd_ps(kf, _mm256_set1_ps(-8.74227766e-08f), r);
-  // Estrin's scheme (shorter dependency chain than Horner; a single evaluation is latency bound):
-  // p = r + r³ ((c3 + c5 r²) + r⁴ (c7 + c9 r²)).
-  const __m256 r2 = _mm256_mul_ps(r, r);
-  const __m256 r4 = _mm256_mul_ps(r2, r2);
-  const __m256 r3 = _mm256_mul_ps(r, r2);
-  const __m256 lo = _mm256_fmadd_ps(_mm256_set1_ps(8.333017118e-03f), r2, _mm256_set1_ps(-1.666665673e-01f));
-  const __m256 hi = _mm256_fmadd_ps(_mm256_set1_ps(2.600054586e-06f), r2, _mm256_set1_ps(-1.980661473e-04f));
-  const __m256 p = _mm256_fmadd_ps(r3, _mm256_fmadd_ps(r4, hi, lo), r);
-  const __m256i sign = _mm256_slli_epi32(_mm256_cvtps_epi32(kf), 31);
-  return _mm256_xor_ps(p, _mm256_castsi256_ps(sign));
-}
-
-// acc = b + Σ_i W[i·N ..] in[i] for N = 8·V8 + 4·V4 columns (V4 ∈ {0, 1}: one xmm at the end),
-// over P independent partial sums (FMA latency).
-template <int N, int P>
-HF_INLINE void mlpAccumulate(const float* __restrict W, const float* __restrict b, const float* __restrict in, int nin,
-                             __m256* acc, __m128* tail) {
-  constexpr int V = N / 8;
-  constexpr bool T = N % 8 != 0;
-  __m256 part[P][V > 0 ? V : 1];
-  __m128 pt[P];
-#pragma GCC unroll 16
-  for (int v = 0; v < V; ++v) {
-    part[0][v] = _mm256_loadu_ps(b + 8 * v);
-#pragma GCC unroll 4
-    for (int q = 1; q < P; ++q) part[q][v] = _mm256_setzero_ps();
+// (kernel_table.h: SineMlpPlan; the code is sine_mlp_kernel.inc). 8 lanes with FMA; a partial
+// packet (an output group of 4 mod 8 coefficients) is one xmm.
+struct MlpVec {
+  using R = __m256;
+  static constexpr int L = 8;
+  static HF_INLINE R load(const float* p) { return _mm256_load_ps(p); }
+  static HF_INLINE R loadu(const float* p) { return _mm256_loadu_ps(p); }
+  static HF_INLINE R set1(float v) { return _mm256_set1_ps(v); }
+  static HF_INLINE R bcast(const float* p) { return _mm256_broadcast_ss(p); }
+  template <int n>
+  static HF_INLINE R loadN(const float* p) {
+    static_assert(n == 4);
+    return _mm256_zextps128_ps256(_mm_loadu_ps(p));
   }
-  if constexpr (T) {
-    pt[0] = _mm_loadu_ps(b + 8 * V);
-#pragma GCC unroll 4
-    for (int q = 1; q < P; ++q) pt[q] = _mm_setzero_ps();
+  template <int n>
+  static HF_INLINE void storeN(float* p, R x) {
+    static_assert(n == 4);
+    _mm_storeu_ps(p, _mm256_castps256_ps128(x));
   }
-  int i = 0;
-  for (; i + P <= nin; i += P) {
-#pragma GCC unroll 4
-    for (int q = 0; q < P; ++q) {
-      const __m256 x = _mm256_broadcast_ss(in + i + q);
-      const float* w = W + (i + q) * N;
-#pragma GCC unroll 16
-      for (int v = 0; v < V; ++v) part[q][v] = _mm256_fmadd_ps(_mm256_loadu_ps(w + 8 * v), x, part[q][v]);
-      if constexpr (T) pt[q] = _mm_fmadd_ps(_mm_loadu_ps(w + 8 * V), _mm256_castps256_ps128(x), pt[q]);
-    }
+  static HF_INLINE void store(float* p, R x) { _mm256_store_ps(p, x); }
+  static HF_INLINE void storeu(float* p, R x) { _mm256_storeu_ps(p, x); }
+  static HF_INLINE R add(R a, R b) { return _mm256_add_ps(a, b); }
+  static HF_INLINE R sub(R a, R b) { return _mm256_sub_ps(a, b); }
+  static HF_INLINE R mul(R a, R b) { return _mm256_mul_ps(a, b); }
+  static HF_INLINE R fma(R a, R b, R c) { return _mm256_fmadd_ps(a, b, c); }
+  // Parity of k = round(u) as the sign bit (k < 2^31).
+  static HF_INLINE __m256i parity(R kf) { return _mm256_slli_epi32(_mm256_cvtps_epi32(kf), 31); }
+  static HF_INLINE __m256i reducePi(R u, R& f) {
+    const R kf = _mm256_round_ps(u, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    f = _mm256_sub_ps(u, kf);
+    return parity(kf);
   }
-  // The rest (fewer than P rows, e.g. all of a 3-input first layer): one row per partial sum.
-#pragma GCC unroll 4
-  for (int q = 0; q < P - 1; ++q) {
-    if (i + q < nin) {
-      const __m256 x = _mm256_broadcast_ss(in + i + q);
-      const float* w = W + (i + q) * N;
-#pragma GCC unroll 16
-      for (int v = 0; v < V; ++v) part[q][v] = _mm256_fmadd_ps(_mm256_loadu_ps(w + 8 * v), x, part[q][v]);
-      if constexpr (T) pt[q] = _mm_fmadd_ps(_mm_loadu_ps(w + 8 * V), _mm256_castps256_ps128(x), pt[q]);
-    }
+  // r = x − kπ, π = float(π) + its remainder, each step one FMA (the first exact; the dropped tail
+  // of π is 3.4e-15·k).
+  static HF_INLINE __m256i reduceRad(R x, R& r) {
+    const R kf = _mm256_round_ps(_mm256_mul_ps(x, _mm256_set1_ps(0.318309886f)), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    r = _mm256_fnmadd_ps(kf, _mm256_set1_ps(3.14159274e+00f), x);
+    r = _mm256_fnmadd_ps(kf, _mm256_set1_ps(-8.74227766e-08f), r);
+    return parity(kf);
   }
-  // Pairwise sum of the partial sums (a tree: log2 P additions deep).
-#pragma GCC unroll 16
-  for (int v = 0; v < V; ++v) {
-    if constexpr (P == 4)
-      acc[v] = _mm256_add_ps(_mm256_add_ps(part[0][v], part[1][v]), _mm256_add_ps(part[2][v], part[3][v]));
-    else if constexpr (P == 2)
-      acc[v] = _mm256_add_ps(part[0][v], part[1][v]);
-    else
-      acc[v] = part[0][v];
-  }
-  if constexpr (T) {
-    if constexpr (P == 4)
-      *tail = _mm_add_ps(_mm_add_ps(pt[0], pt[1]), _mm_add_ps(pt[2], pt[3]));
-    else if constexpr (P == 2)
-      *tail = _mm_add_ps(pt[0], pt[1]);
-    else
-      *tail = pt[0];
-  }
-}
-
-template <int N>  // N a multiple of 16
-HF_INLINE void mlpSineLayer(const float* W, const float* b, const float* in, int nin, float* out) {
-  constexpr int V = N / 8;
-  __m256 acc[V];
-  mlpAccumulate<N, (V >= 8 ? 1 : V >= 4 ? 2 : 4)>(W, b, in, nin, acc, nullptr);
-#pragma GCC unroll 16
-  for (int v = 0; v < V; ++v) _mm256_store_ps(out + 8 * v, sinMlp8(acc[v]));
-}
-
-template <int N>  // N a multiple of 4
-void mlpLinearLayer(const float* W, const float* b, const float* in, int nin, float* out) {
-  constexpr int V = N / 8;
-  __m256 acc[V > 0 ? V : 1];
-  __m128 tail;
-  mlpAccumulate<N, (V >= 4 ? 2 : 4)>(W, b, in, nin, acc, &tail);
-#pragma GCC unroll 16
-  for (int v = 0; v < V; ++v) _mm256_storeu_ps(out + 8 * v, acc[v]);
-  if constexpr (N % 8 != 0) _mm_store_ps(out + 8 * V, tail);
-}
-
-using MlpLayerFn = void (*)(const float*, const float*, const float*, int, float*);
-template <int... Q>
-constexpr MlpLayerFn kMlpSine[] = {&mlpSineLayer<kSineMlpLanes * (Q + 1)>...};
-template <int... Q>
-constexpr MlpLayerFn kMlpLinear[] = {&mlpLinearLayer<4 * (Q + 1)>...};
-template <int... Q>
-constexpr const MlpLayerFn* sineTable(std::integer_sequence<int, Q...>) { return kMlpSine<Q...>; }
-template <int... Q>
-constexpr const MlpLayerFn* linearTable(std::integer_sequence<int, Q...>) { return kMlpLinear<Q...>; }
-
-// Two hidden layers of common widths in one function: the layers inline, the second one's row
-// count is a constant (its loop unrolls), no calls between the layers.
-template <int W0, int W1>
-void sineMlpForward2(const SineMlpPlan* p, const float* x, int group, float* out, MlpLayerFn linear) {
-  alignas(64) float a0[W0], a1[W1];
-  mlpSineLayer<W0>(p->data + p->wOff[0], p->data + p->bOff[0], x, p->inputs, a0);
-  mlpSineLayer<W1>(p->data + p->wOff[1], p->data + p->bOff[1], a0, W0, a1);
-  linear(p->data + p->outW + group * W1 * p->groupPad, p->data + p->outB + group * p->groupPad, a1, W1, out);
-}
-
-void sineMlpForwardK(const SineMlpPlan* p, const float* x, int group, float* out) {
-  static constexpr const MlpLayerFn* sine = sineTable(std::make_integer_sequence<int, kSineMlpMaxWidth / kSineMlpLanes>{});
-  static constexpr const MlpLayerFn* linear = linearTable(std::make_integer_sequence<int, 16>{});
-  if (p->hiddenLayers == 2 && p->width[0] == p->width[1]) {
-    if (p->width[0] == 16) return sineMlpForward2<16, 16>(p, x, group, out, linear[p->groupPad / 4 - 1]);
-    if (p->width[0] == 32) return sineMlpForward2<32, 32>(p, x, group, out, linear[p->groupPad / 4 - 1]);
-  }
-  alignas(64) float buf[2][kSineMlpMaxWidth];
-  const float* in = x;
-  int nin = p->inputs;
-  for (int l = 0; l < p->hiddenLayers; ++l) {
-    float* dst = buf[l & 1];
-    sine[p->width[l] / kSineMlpLanes - 1](p->data + p->wOff[l], p->data + p->bOff[l], in, nin, dst);
-    in = dst;
-    nin = p->width[l];
-  }
-  linear[p->groupPad / 4 - 1](p->data + p->outW + group * nin * p->groupPad, p->data + p->outB + group * p->groupPad, in,
-                              nin, out);
-}
-
-void sineMlpSinK(const float* in, float* out, int n) {
-  for (int i = 0; i + 8 <= n; i += 8) _mm256_storeu_ps(out + i, sinMlp8(_mm256_loadu_ps(in + i)));
-}
+  static HF_INLINE R flip(R p, __m256i s) { return _mm256_xor_ps(p, _mm256_castsi256_ps(s)); }
+};
+#define HF_SINE_MLP_KERNEL_LEVEL avx2
+#include "sine_mlp_kernel.inc"
 
 template <int... Q>
 void fillProducts(KernelTable& t, std::integer_sequence<int, Q...>) {

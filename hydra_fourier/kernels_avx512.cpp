@@ -218,142 +218,53 @@ void projectRowsK(const double* v, int count, const double* cosT, int n, double*
 }
 
 // ------------------------------------------------------------------ sine-MLP forward pass
-// (kernel_table.h: SineMlpPlan). 16 lanes with FMA; the output layer's last packet is masked.
-// The sine is that of kernels_avx2.cpp in 16 lanes (round, two-part Cody–Waite reduction by FMA,
-// odd degree-9 polynomial).
-HF_INLINE __m512 sinMlp16(__m512 x) {
+// (kernel_table.h: SineMlpPlan; the code is sine_mlp_kernel.inc). 16 lanes with FMA; a partial
+// packet (an output group of fewer than 16 coefficients) is masked.
+struct MlpVec {
+  using R = __m512;
+  static constexpr int L = 16;
+  static HF_INLINE R load(const float* p) { return _mm512_load_ps(p); }
+  static HF_INLINE R loadu(const float* p) { return _mm512_loadu_ps(p); }
+  static HF_INLINE R set1(float v) { return _mm512_set1_ps(v); }
+  static HF_INLINE R bcast(const float* p) { return _mm512_set1_ps(*p); }
+  template <int n>
+  static HF_INLINE R loadN(const float* p) {
+    return _mm512_maskz_loadu_ps(__mmask16((1u << n) - 1), p);
+  }
+  template <int n>
+  static HF_INLINE void storeN(float* p, R x) {
+    _mm512_mask_storeu_ps(p, __mmask16((1u << n) - 1), x);
+  }
+  static HF_INLINE void store(float* p, R x) { _mm512_store_ps(p, x); }
+  static HF_INLINE void storeu(float* p, R x) { _mm512_storeu_ps(p, x); }
+  static HF_INLINE R add(R a, R b) { return _mm512_add_ps(a, b); }
+  static HF_INLINE R sub(R a, R b) { return _mm512_sub_ps(a, b); }
+  static HF_INLINE R mul(R a, R b) { return _mm512_mul_ps(a, b); }
+  static HF_INLINE R fma(R a, R b, R c) { return _mm512_fmadd_ps(a, b, c); }
   // Merge-masked forms with all-ones masks: the plain ones trip GCC 12's -Wuninitialized (see permute).
-  const __m512 xq = _mm512_mul_ps(x, _mm512_set1_ps(0.318309886f));
-  const __m512 kf = _mm512_mask_roundscale_ps(xq, __mmask16(0xFFFF), xq, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-  __m512 r = _mm512_fnmadd_ps(kf, _mm512_set1_ps(3.14159274e+00f), x);
-  r = _mm512_fnmadd_ps(kf, _mm512_set1_ps(-8.74227766e-08f), r);
-  // Estrin's scheme (shorter dependency chain than Horner; a single evaluation is latency bound):
-  // p = r + r³ ((c3 + c5 r²) + r⁴ (c7 + c9 r²)).
-  const __m512 r2 = _mm512_mul_ps(r, r);
-  const __m512 r4 = _mm512_mul_ps(r2, r2);
-  const __m512 r3 = _mm512_mul_ps(r, r2);
-  const __m512 lo = _mm512_fmadd_ps(_mm512_set1_ps(8.333017118e-03f), r2, _mm512_set1_ps(-1.666665673e-01f));
-  const __m512 hi = _mm512_fmadd_ps(_mm512_set1_ps(2.600054586e-06f), r2, _mm512_set1_ps(-1.980661473e-04f));
-  const __m512 p = _mm512_fmadd_ps(r3, _mm512_fmadd_ps(r4, hi, lo), r);
-  const __m512i ki = _mm512_mask_cvtps_epi32(_mm512_castps_si512(kf), __mmask16(0xFFFF), kf);
-  const __m512i sign = _mm512_mask_slli_epi32(ki, __mmask16(0xFFFF), ki, 31);
-  return _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(p), sign));
-}
-
-// acc = b + Σ_i W[i·N ..] in[i] for N columns in V = ⌈N/16⌉ packets (the last one masked when N is
-// not a multiple of 16), over P independent partial sums (FMA latency).
-template <int N, int P>
-HF_INLINE void mlpAccumulate(const float* __restrict W, const float* __restrict b, const float* __restrict in, int nin,
-                             __m512* acc) {
-  constexpr int V = (N + 15) / 16;
-  constexpr __mmask16 kLast = N % 16 == 0 ? __mmask16(0xFFFF) : __mmask16((1u << (N % 16)) - 1);
-  __m512 part[P][V];
-#pragma GCC unroll 8
-  for (int v = 0; v < V; ++v) {
-    part[0][v] = _mm512_maskz_loadu_ps(v == V - 1 ? kLast : __mmask16(0xFFFF), b + 16 * v);
-#pragma GCC unroll 4
-    for (int q = 1; q < P; ++q) part[q][v] = _mm512_setzero_ps();
+  static HF_INLINE R roundInt(R x) {
+    return _mm512_mask_roundscale_ps(x, __mmask16(0xFFFF), x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
   }
-  int i = 0;
-  for (; i + P <= nin; i += P) {
-#pragma GCC unroll 4
-    for (int q = 0; q < P; ++q) {
-      const __m512 x = _mm512_set1_ps(in[i + q]);
-      const float* w = W + (i + q) * N;
-#pragma GCC unroll 8
-      for (int v = 0; v < V; ++v)
-        part[q][v] = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(v == V - 1 ? kLast : __mmask16(0xFFFF), w + 16 * v), x,
-                                     part[q][v]);
-    }
+  static HF_INLINE __m512i parity(R kf) {  // parity of k = round(u) as the sign bit
+    const __m512i ki = _mm512_mask_cvtps_epi32(_mm512_castps_si512(kf), __mmask16(0xFFFF), kf);
+    return _mm512_mask_slli_epi32(ki, __mmask16(0xFFFF), ki, 31);
   }
-  // The rest (fewer than P rows, e.g. all of a 3-input first layer): one row per partial sum.
-#pragma GCC unroll 4
-  for (int q = 0; q < P - 1; ++q) {
-    if (i + q < nin) {
-      const __m512 x = _mm512_set1_ps(in[i + q]);
-      const float* w = W + (i + q) * N;
-#pragma GCC unroll 8
-      for (int v = 0; v < V; ++v)
-        part[q][v] = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(v == V - 1 ? kLast : __mmask16(0xFFFF), w + 16 * v), x,
-                                     part[q][v]);
-    }
+  static HF_INLINE __m512i reducePi(R u, R& f) {
+    const R kf = roundInt(u);
+    f = _mm512_sub_ps(u, kf);
+    return parity(kf);
   }
-  // Pairwise sum of the partial sums (a tree: log2 P additions deep).
-#pragma GCC unroll 8
-  for (int v = 0; v < V; ++v) {
-    if constexpr (P == 4)
-      acc[v] = _mm512_add_ps(_mm512_add_ps(part[0][v], part[1][v]), _mm512_add_ps(part[2][v], part[3][v]));
-    else if constexpr (P == 2)
-      acc[v] = _mm512_add_ps(part[0][v], part[1][v]);
-    else
-      acc[v] = part[0][v];
+  // r = x − kπ as in kernels_avx2.cpp (two FMA steps, the first exact).
+  static HF_INLINE __m512i reduceRad(R x, R& r) {
+    const R kf = roundInt(_mm512_mul_ps(x, _mm512_set1_ps(0.318309886f)));
+    r = _mm512_fnmadd_ps(kf, _mm512_set1_ps(3.14159274e+00f), x);
+    r = _mm512_fnmadd_ps(kf, _mm512_set1_ps(-8.74227766e-08f), r);
+    return parity(kf);
   }
-}
-
-template <int N>  // N a multiple of 16
-HF_INLINE void mlpSineLayer(const float* W, const float* b, const float* in, int nin, float* out) {
-  constexpr int V = N / 16;
-  __m512 acc[V];
-  mlpAccumulate<N, (V >= 4 ? 2 : 4)>(W, b, in, nin, acc);
-#pragma GCC unroll 8
-  for (int v = 0; v < V; ++v) _mm512_store_ps(out + 16 * v, sinMlp16(acc[v]));
-}
-
-template <int N>  // N a multiple of 4
-void mlpLinearLayer(const float* W, const float* b, const float* in, int nin, float* out) {
-  constexpr int V = (N + 15) / 16;
-  constexpr __mmask16 kLast = N % 16 == 0 ? __mmask16(0xFFFF) : __mmask16((1u << (N % 16)) - 1);
-  __m512 acc[V];
-  mlpAccumulate<N, (V >= 4 ? 2 : 4)>(W, b, in, nin, acc);
-#pragma GCC unroll 8
-  for (int v = 0; v < V; ++v) _mm512_mask_storeu_ps(out + 16 * v, v == V - 1 ? kLast : __mmask16(0xFFFF), acc[v]);
-}
-
-using MlpLayerFn = void (*)(const float*, const float*, const float*, int, float*);
-template <int... Q>
-constexpr MlpLayerFn kMlpSine[] = {&mlpSineLayer<kSineMlpLanes * (Q + 1)>...};
-template <int... Q>
-constexpr MlpLayerFn kMlpLinear[] = {&mlpLinearLayer<4 * (Q + 1)>...};
-template <int... Q>
-constexpr const MlpLayerFn* sineTable(std::integer_sequence<int, Q...>) { return kMlpSine<Q...>; }
-template <int... Q>
-constexpr const MlpLayerFn* linearTable(std::integer_sequence<int, Q...>) { return kMlpLinear<Q...>; }
-
-// Two hidden layers of common widths in one function: the layers inline, the second one's row
-// count is a constant (its loop unrolls), no calls between the layers.
-template <int W0, int W1>
-void sineMlpForward2(const SineMlpPlan* p, const float* x, int group, float* out, MlpLayerFn linear) {
-  alignas(64) float a0[W0], a1[W1];
-  mlpSineLayer<W0>(p->data + p->wOff[0], p->data + p->bOff[0], x, p->inputs, a0);
-  mlpSineLayer<W1>(p->data + p->wOff[1], p->data + p->bOff[1], a0, W0, a1);
-  linear(p->data + p->outW + group * W1 * p->groupPad, p->data + p->outB + group * p->groupPad, a1, W1, out);
-}
-
-void sineMlpForwardK(const SineMlpPlan* p, const float* x, int group, float* out) {
-  static constexpr const MlpLayerFn* sine = sineTable(std::make_integer_sequence<int, kSineMlpMaxWidth / kSineMlpLanes>{});
-  static constexpr const MlpLayerFn* linear = linearTable(std::make_integer_sequence<int, 16>{});
-  if (p->hiddenLayers == 2 && p->width[0] == p->width[1]) {
-    if (p->width[0] == 16) return sineMlpForward2<16, 16>(p, x, group, out, linear[p->groupPad / 4 - 1]);
-    if (p->width[0] == 32) return sineMlpForward2<32, 32>(p, x, group, out, linear[p->groupPad / 4 - 1]);
-  }
-  alignas(64) float buf[2][kSineMlpMaxWidth];
-  const float* in = x;
-  int nin = p->inputs;
-  for (int l = 0; l < p->hiddenLayers; ++l) {
-    float* dst = buf[l & 1];
-    sine[p->width[l] / kSineMlpLanes - 1](p->data + p->wOff[l], p->data + p->bOff[l], in, nin, dst);
-    in = dst;
-    nin = p->width[l];
-  }
-  linear[p->groupPad / 4 - 1](p->data + p->outW + group * nin * p->groupPad, p->data + p->outB + group * p->groupPad, in,
-                              nin, out);
-}
-
-void sineMlpSinK(const float* in, float* out, int n) {
-  int i = 0;
-  for (; i + 16 <= n; i += 16) _mm512_storeu_ps(out + i, sinMlp16(_mm512_loadu_ps(in + i)));
-  if (i < n) _mm512_mask_storeu_ps(out + i, __mmask16(0xFF), sinMlp16(_mm512_maskz_loadu_ps(__mmask16(0xFF), in + i)));
-}
+  static HF_INLINE R flip(R p, __m512i s) { return _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(p), s)); }
+};
+#define HF_SINE_MLP_KERNEL_LEVEL avx512
+#include "sine_mlp_kernel.inc"
 
 template <int... Q>
 void fillProducts(KernelTable& t, std::integer_sequence<int, Q...>) {

@@ -193,163 +193,90 @@ void projectRowsK(const double* v, int count, const double* cosT, int n, double*
 }
 #endif
 
-#if defined(__SSE2__)
 // ------------------------------------------------------------------ sine-MLP forward pass
-// (kernel_table.h: SineMlpPlan). Baseline form: 4 lanes, no FMA.
-//
-// sin x: k = round(x/π) (the 1.5·2^23 trick: exact for |x/π| < 2^22), r = x − kπ with π split
-// in two floats (Cody–Waite; k·PA is exact for |k| < 2^16, so r − k·PB carries the only
-// rounding), sin x = (−1)^k p(r), p the odd degree-9 near-minimax fit of sin on [−π/2, π/2]
-// (|p − sin| < 5e-9 in exact arithmetic, < 1.2e-7 evaluated in float).
-HF_INLINE __m128 sinMlp4(__m128 x) {
-  const __m128 magic = _mm_set1_ps(12582912.0f);
-  const __m128 kf = _mm_sub_ps(_mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(0.318309873f)), magic), magic);
-  __m128 r = _mm_sub_ps(x, _mm_mul_ps(kf, _mm_set1_ps(3.140625f)));
-  r = _mm_sub_ps(r, _mm_mul_ps(kf, _mm_set1_ps(9.67653589793e-4f)));
-  const __m128 r2 = _mm_mul_ps(r, r);
-  __m128 p = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(2.600054586e-06f), r2), _mm_set1_ps(-1.980661473e-04f));
-  p = _mm_add_ps(_mm_mul_ps(p, r2), _mm_set1_ps(8.333017118e-03f));
-  p = _mm_add_ps(_mm_mul_ps(p, r2), _mm_set1_ps(-1.666665673e-01f));
-  p = _mm_add_ps(r, _mm_mul_ps(_mm_mul_ps(r, r2), p));
-  const __m128i sign = _mm_slli_epi32(_mm_cvttps_epi32(kf), 31);
-  return _mm_xor_ps(p, _mm_castsi128_ps(sign));
-}
-
-// acc[v] (+)= Σ_i W[i·N + 4v..] in[i] over P independent partial sums (add latency), V = N/4.
-template <int N, int P>
-HF_INLINE void mlpAccumulate(const float* __restrict W, const float* __restrict b, const float* __restrict in, int nin,
-                             __m128* acc) {
-  constexpr int V = N / 4;
-  __m128 part[P][V];
-#pragma GCC unroll 32
-  for (int v = 0; v < V; ++v) {
-    part[0][v] = _mm_load_ps(b + 4 * v);
-#pragma GCC unroll 4
-    for (int q = 1; q < P; ++q) part[q][v] = _mm_setzero_ps();
-  }
-  int i = 0;
-  for (; i + P <= nin; i += P) {
-#pragma GCC unroll 4
-    for (int q = 0; q < P; ++q) {
-      const __m128 x = _mm_set1_ps(in[i + q]);
-      const float* w = W + (i + q) * N;
-#pragma GCC unroll 32
-      for (int v = 0; v < V; ++v) part[q][v] = _mm_add_ps(part[q][v], _mm_mul_ps(_mm_load_ps(w + 4 * v), x));
-    }
-  }
-  for (; i < nin; ++i) {
-    const __m128 x = _mm_set1_ps(in[i]);
-    const float* w = W + i * N;
-#pragma GCC unroll 32
-    for (int v = 0; v < V; ++v) part[0][v] = _mm_add_ps(part[0][v], _mm_mul_ps(_mm_load_ps(w + 4 * v), x));
-  }
-#pragma GCC unroll 32
-  for (int v = 0; v < V; ++v) {
-    __m128 a = part[0][v];
-#pragma GCC unroll 4
-    for (int q = 1; q < P; ++q) a = _mm_add_ps(a, part[q][v]);
-    acc[v] = a;
-  }
-}
-
-template <int N>
-HF_INLINE void mlpSineLayer(const float* W, const float* b, const float* in, int nin, float* out) {
-  constexpr int V = N / 4;
-  __m128 acc[V];
-  mlpAccumulate<N, (V >= 8 ? 1 : 2)>(W, b, in, nin, acc);
-#pragma GCC unroll 32
-  for (int v = 0; v < V; ++v) _mm_store_ps(out + 4 * v, sinMlp4(acc[v]));
-}
-
-template <int N>
-void mlpLinearLayer(const float* W, const float* b, const float* in, int nin, float* out) {
-  constexpr int V = N / 4;
-  __m128 acc[V];
-  mlpAccumulate<N, (V >= 8 ? 1 : V >= 4 ? 2 : 4)>(W, b, in, nin, acc);
-#pragma GCC unroll 16
-  for (int v = 0; v < V; ++v) _mm_store_ps(out + 4 * v, acc[v]);
-}
-
-#else  // no SSE2: plain C++, the same arithmetic
-HF_INLINE float sinMlp1(float x) {
-  const float kf = (x * 0.318309873f + 12582912.0f) - 12582912.0f;
-  float r = x - kf * 3.140625f;
-  r = r - kf * 9.67653589793e-4f;
-  const float r2 = r * r;
-  float p = 2.600054586e-06f * r2 - 1.980661473e-04f;
-  p = p * r2 + 8.333017118e-03f;
-  p = p * r2 - 1.666665673e-01f;
-  p = r + r * r2 * p;
-  return (static_cast<long>(kf) & 1) ? -p : p;
-}
-template <int N>
-HF_INLINE void mlpSineLayer(const float* W, const float* b, const float* in, int nin, float* out) {
-  for (int o = 0; o < N; ++o) {
-    float a = b[o];
-    for (int i = 0; i < nin; ++i) a += W[i * N + o] * in[i];
-    out[o] = sinMlp1(a);
-  }
-}
-template <int N>
-void mlpLinearLayer(const float* W, const float* b, const float* in, int nin, float* out) {
-  for (int o = 0; o < N; ++o) {
-    float a = b[o];
-    for (int i = 0; i < nin; ++i) a += W[i * N + o] * in[i];
-    out[o] = a;
-  }
-}
-HF_INLINE void sinMlpBlock(const float* in, float* out, int n) {
-  for (int i = 0; i < n; ++i) out[i] = sinMlp1(in[i]);
-}
-#endif
-
-using MlpLayerFn = void (*)(const float*, const float*, const float*, int, float*);
-template <int... Q>
-constexpr MlpLayerFn kMlpSine[] = {&mlpSineLayer<kSineMlpLanes * (Q + 1)>...};
-template <int... Q>
-constexpr MlpLayerFn kMlpLinear[] = {&mlpLinearLayer<4 * (Q + 1)>...};
-template <int... Q>
-constexpr const MlpLayerFn* sineTable(std::integer_sequence<int, Q...>) { return kMlpSine<Q...>; }
-template <int... Q>
-constexpr const MlpLayerFn* linearTable(std::integer_sequence<int, Q...>) { return kMlpLinear<Q...>; }
-
-// Two hidden layers of common widths in one function: the layers inline, the second one's row
-// count is a constant (its loop unrolls), no calls between the layers.
-template <int W0, int W1>
-void sineMlpForward2(const SineMlpPlan* p, const float* x, int group, float* out, MlpLayerFn linear) {
-  alignas(64) float a0[W0], a1[W1];
-  mlpSineLayer<W0>(p->data + p->wOff[0], p->data + p->bOff[0], x, p->inputs, a0);
-  mlpSineLayer<W1>(p->data + p->wOff[1], p->data + p->bOff[1], a0, W0, a1);
-  linear(p->data + p->outW + group * W1 * p->groupPad, p->data + p->outB + group * p->groupPad, a1, W1, out);
-}
-
-void sineMlpForwardK(const SineMlpPlan* p, const float* x, int group, float* out) {
-  static constexpr const MlpLayerFn* sine = sineTable(std::make_integer_sequence<int, kSineMlpMaxWidth / kSineMlpLanes>{});
-  static constexpr const MlpLayerFn* linear = linearTable(std::make_integer_sequence<int, 16>{});
-  if (p->hiddenLayers == 2 && p->width[0] == p->width[1]) {
-    if (p->width[0] == 16) return sineMlpForward2<16, 16>(p, x, group, out, linear[p->groupPad / 4 - 1]);
-    if (p->width[0] == 32) return sineMlpForward2<32, 32>(p, x, group, out, linear[p->groupPad / 4 - 1]);
-  }
-  alignas(64) float buf[2][kSineMlpMaxWidth];
-  const float* in = x;
-  int nin = p->inputs;
-  for (int l = 0; l < p->hiddenLayers; ++l) {
-    float* dst = buf[l & 1];
-    sine[p->width[l] / kSineMlpLanes - 1](p->data + p->wOff[l], p->data + p->bOff[l], in, nin, dst);
-    in = dst;
-    nin = p->width[l];
-  }
-  linear[p->groupPad / 4 - 1](p->data + p->outW + group * nin * p->groupPad, p->data + p->outB + group * p->groupPad, in,
-                              nin, out);
-}
-
-void sineMlpSinK(const float* in, float* out, int n) {
+// (kernel_table.h: SineMlpPlan; the code is sine_mlp_kernel.inc). Baseline form: 4 lanes, no
+// FMA (fma is a multiply and an add), round(u) by the 1.5·2^23 trick (exact for |u| < 2^22; the
+// parity is then the low bit of u + 1.5·2^23).
 #if defined(__SSE2__)
-  for (int i = 0; i + 4 <= n; i += 4) _mm_storeu_ps(out + i, sinMlp4(_mm_loadu_ps(in + i)));
-#else
-  sinMlpBlock(in, out, n);
+struct MlpVec {
+  using R = __m128;
+  static constexpr int L = 4;
+  static HF_INLINE R load(const float* p) { return _mm_load_ps(p); }
+  static HF_INLINE R loadu(const float* p) { return _mm_loadu_ps(p); }
+  static HF_INLINE R set1(float v) { return _mm_set1_ps(v); }
+  static HF_INLINE R bcast(const float* p) { return _mm_load1_ps(p); }
+  template <int n>
+  static HF_INLINE R loadN(const float*) {
+    static_assert(n < 0, "4 lanes: no partial packets");
+    return _mm_setzero_ps();
+  }
+  template <int n>
+  static HF_INLINE void storeN(float*, R) {
+    static_assert(n < 0, "4 lanes: no partial packets");
+  }
+  static HF_INLINE void store(float* p, R x) { _mm_store_ps(p, x); }
+  static HF_INLINE void storeu(float* p, R x) { _mm_storeu_ps(p, x); }
+  static HF_INLINE R add(R a, R b) { return _mm_add_ps(a, b); }
+  static HF_INLINE R sub(R a, R b) { return _mm_sub_ps(a, b); }
+  static HF_INLINE R mul(R a, R b) { return _mm_mul_ps(a, b); }
+  static HF_INLINE R fma(R a, R b, R c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
+  static HF_INLINE __m128i reducePi(R u, R& f) {
+    const R magic = _mm_set1_ps(12582912.0f);
+    const R t = _mm_add_ps(u, magic);
+    f = _mm_sub_ps(u, _mm_sub_ps(t, magic));
+    return _mm_slli_epi32(_mm_castps_si128(t), 31);
+  }
+  // r = x − kπ with π = 3.140625 + 9.67653589793e-4 (k·3.140625 exact for |k| < 2^16, so r − k·PB
+  // carries the only rounding).
+  static HF_INLINE __m128i reduceRad(R x, R& r) {
+    const R magic = _mm_set1_ps(12582912.0f);
+    const R t = _mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(0.318309873f)), magic);
+    const R kf = _mm_sub_ps(t, magic);
+    r = _mm_sub_ps(x, _mm_mul_ps(kf, _mm_set1_ps(3.140625f)));
+    r = _mm_sub_ps(r, _mm_mul_ps(kf, _mm_set1_ps(9.67653589793e-4f)));
+    return _mm_slli_epi32(_mm_castps_si128(t), 31);
+  }
+  static HF_INLINE R flip(R p, __m128i s) { return _mm_xor_ps(p, _mm_castsi128_ps(s)); }
+};
+#else  // no SSE2: plain C++, the same arithmetic, one lane
+struct MlpVec {
+  using R = float;
+  static constexpr int L = 1;
+  static HF_INLINE R load(const float* p) { return *p; }
+  static HF_INLINE R loadu(const float* p) { return *p; }
+  static HF_INLINE R set1(float v) { return v; }
+  static HF_INLINE R bcast(const float* p) { return *p; }
+  template <int n>
+  static HF_INLINE R loadN(const float*) {
+    static_assert(n < 0, "1 lane: no partial packets");
+    return 0;
+  }
+  template <int n>
+  static HF_INLINE void storeN(float*, R) {
+    static_assert(n < 0, "1 lane: no partial packets");
+  }
+  static HF_INLINE void store(float* p, R x) { *p = x; }
+  static HF_INLINE void storeu(float* p, R x) { *p = x; }
+  static HF_INLINE R add(R a, R b) { return a + b; }
+  static HF_INLINE R sub(R a, R b) { return a - b; }
+  static HF_INLINE R mul(R a, R b) { return a * b; }
+  static HF_INLINE R fma(R a, R b, R c) { return a * b + c; }
+  static HF_INLINE bool reducePi(R u, R& f) {
+    const float kf = (u + 12582912.0f) - 12582912.0f;
+    f = u - kf;
+    return (static_cast<long>(kf) & 1) != 0;
+  }
+  static HF_INLINE bool reduceRad(R x, R& r) {
+    const float kf = (x * 0.318309873f + 12582912.0f) - 12582912.0f;
+    r = x - kf * 3.140625f;
+    r = r - kf * 9.67653589793e-4f;
+    return (static_cast<long>(kf) & 1) != 0;
+  }
+  static HF_INLINE R flip(R p, bool odd) { return odd ? -p : p; }
+};
 #endif
-}
+#define HF_SINE_MLP_KERNEL_LEVEL sse2
+#include "sine_mlp_kernel.inc"
 
 template <int... Q>
 void fillProducts(KernelTable& t, std::integer_sequence<int, Q...>) {

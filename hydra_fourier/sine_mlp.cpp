@@ -7,6 +7,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdlib>
+#include <cfloat>
 #include <cstring>
 #include <new>
 #include <stdexcept>
@@ -236,7 +237,10 @@ void SineMlpEvaluator::build(const SineMlp& net, int groupSize) {
   float* d = data_.get();
   std::memset(d, 0, sizeof(float) * off);
   // Hidden layers; the input normalisation folds into layer 0:
-  //   W x' + b = (W·diag(s)) x + (b − W·diag(s)·offset).
+  //   W x' + b = (W·diag(s)) x + (b − W·diag(s)·offset),
+  // and every hidden layer is stored divided by π: the kernels evaluate sin(π u) with u = (W a + b)/π,
+  // whose reduction u − round(u) is exact (no multiply by 1/π, no Cody–Waite steps on the chain).
+  constexpr double kInvPi = 0.318309886183790671537767526745;
   for (int l = 0; l < H; ++l) {
     const int in = net.layerIn(l), out = net.layerOut(l);
     const double* w = net.W(l);
@@ -251,9 +255,9 @@ void SineMlpEvaluator::build(const SineMlp& net, int groupSize) {
           v *= net.inScale[i];
           bias -= v * net.inOffset[i];
         }
-        wt[size_t(i) * width_[l] + o] = float(v);
+        wt[size_t(i) * width_[l] + o] = float(v * kInvPi);
       }
-      bt[o] = float(bias);
+      bt[o] = float(bias * kInvPi);
     }
   }
   // Output layer; the output denormalisation folds in: out = offset + s (W a + b).
@@ -280,7 +284,12 @@ void SineMlpEvaluator::build(const SineMlp& net, int groupSize) {
   plan_.outW = int(outW_);
   plan_.outB = int(outB_);
   plan_.groupPad = gsPad_;
+  for (int i = 0; i < 8; ++i) plan_.inLo[i] = -FLT_MAX, plan_.inHi[i] = FLT_MAX;
   forward_ = kernels().sineMlpForward;
+}
+
+void SineMlpEvaluator::setInputClamp(const float* lo, const float* hi) {
+  for (int i = 0; i < in_; ++i) plan_.inLo[i] = lo[i], plan_.inHi[i] = hi[i];
 }
 
 void SineMlpEvaluator::eval(const float* x, int group, float* out) const {

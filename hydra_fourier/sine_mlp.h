@@ -118,11 +118,15 @@ class SineMlpEvaluator {
   // outputs = groups × groupSize; groupSize 1..64; inputs 1..8; 1..8 hidden layers of width ≤ 128.
   // Takes the forward-pass kernel of the SIMD level in use (simd.h: kernels()).
   void build(const SineMlp& net, int groupSize);
+  // The forward pass clamps input i to [lo[i], hi[i]] (raw units) before anything else; build()
+  // sets ±FLT_MAX (no clamping).
+  void setInputClamp(const float* lo, const float* hi);
   bool empty() const { return in_ == 0; }
   int inputs() const { return in_; }
   int groupSize() const { return gs_; }
   int groups() const { return groups_; }
-  // out[0 .. groupSize) = outputs [group·groupSize, (group+1)·groupSize) at the raw input x;
+  // out[0 .. groupSize) = outputs [group·groupSize, (group+1)·groupSize) at the raw input x
+  // (clamped, setInputClamp);
   // out must be 16-byte aligned and hold paddedGroupSize() floats (multiple of 4); the padded
   // entries are written as 0, nothing beyond them is written.
   void eval(const float* x, int group, float* out) const;

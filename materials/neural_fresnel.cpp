@@ -359,18 +359,14 @@ NeuralFresnelNetwork NeuralFresnelNetwork::fromBytes(const std::string& bytes) {
 void NeuralFresnelNetwork::prepare() {
   ev_.build(net, coefficients);
   for (int i = 0; i < net.inputs() && i < 8; ++i) loF_[i] = float(inLo[i]), hiF_[i] = float(inHi[i]);
+  ev_.setInputClamp(loF_, hiF_);  // the forward pass clamps (no copy and store/reload here)
 }
 
 void NeuralFresnelNetwork::clampInputs(float* x) const {
   for (int i = 0; i < net.inputs(); ++i) x[i] = std::clamp(x[i], loF_[i], hiF_[i]);
 }
 
-void NeuralFresnelNetwork::eval(int block, const float* x, float* out) const {
-  float xc[4];
-  for (int i = 0; i < net.inputs(); ++i) xc[i] = x[i];
-  clampInputs(xc);
-  ev_.eval(xc, block, out);
-}
+void NeuralFresnelNetwork::eval(int block, const float* x, float* out) const { ev_.eval(x, block, out); }
 
 void NeuralFresnelNetwork::evalReference(const double* x, double* out) const {
   double xc[4];
@@ -474,7 +470,12 @@ void neuralFresnelCoeffs(const NeuralFresnelNetwork& net, int block, const float
   // beyond n (n may be below the network's M+1).
   net.eval(block, x, out.c);
   out.n = n;
-  out.zeroTail();
+  if (n == net.coefficients) {  // the pass zeroed [n, paddedSize(n)); four more zeros, one store
+    float* t = out.c + net.evaluator().paddedGroupSize();
+    t[0] = t[1] = t[2] = t[3] = 0.0f;
+  } else {
+    out.zeroTail();
+  }
 }
 
 void neuralFresnelChannels(const NeuralFresnelNetwork& net, int block, const float* x, const float* lambdas, int count,

@@ -48,6 +48,14 @@ def human(b):
         b /= 1000.0
 
 
+def save(fig, out, name, docs):
+    """Writes OUT/NAME and, with docs, the small committed copy DOCS/neural_fresnel_NAME (72 dpi)."""
+    fig.tight_layout()
+    for path, dpi in [(os.path.join(out, name), None)] + ([(os.path.join(docs, "neural_fresnel_" + name), 72)] if docs else []):
+        fig.savefig(path, **({"dpi": dpi} if dpi else {}))
+        print(f"wrote {path}")
+
+
 def figure(out, docs=None):
     """docs: also save small copies (72 dpi) as DOCS/neural_fresnel_fig3.png, neural_fresnel_fig3_domain.png."""
     import matplotlib
@@ -77,13 +85,7 @@ def figure(out, docs=None):
     fig.colorbar(im, ax=axes[4], fraction=0.046)
     fig.suptitle(f"Soap film (eta 1.33, air both sides), R(theta, lambda) at d = {d} nm; "
                  f"M+1 = {summary[1]['coefficients']}; memory: 4 blocks (R, T from both sides)", fontsize=10)
-    fig.tight_layout()
-    p = os.path.join(out, "fig3.png")
-    fig.savefig(p)
-    print(f"wrote {p}")
-    if docs:
-        fig.savefig(os.path.join(docs, "neural_fresnel_fig3.png"), dpi=72)
-        print(f"wrote {os.path.join(docs, 'neural_fresnel_fig3.png')}")
+    save(fig, out, "fig3.png", docs)
 
     et = np.loadtxt(os.path.join(out, "fig3_domain_table_rms.csv"), delimiter=",")
     en = np.loadtxt(os.path.join(out, "fig3_domain_network_rms.csv"), delimiter=",")
@@ -97,13 +99,7 @@ def figure(out, docs=None):
         ax.set_xlabel("angle (deg)")
     axes[0].set_ylabel("film thickness (nm)")
     fig.colorbar(im, ax=axes[2], fraction=0.046)
-    fig.tight_layout()
-    p = os.path.join(out, "fig3_domain.png")
-    fig.savefig(p)
-    print(f"wrote {p}")
-    if docs:
-        fig.savefig(os.path.join(docs, "neural_fresnel_fig3_domain.png"), dpi=72)
-        print(f"wrote {os.path.join(docs, 'neural_fresnel_fig3_domain.png')}")
+    save(fig, out, "fig3_domain.png", docs)
     return summary
 
 
