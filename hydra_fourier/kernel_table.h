@@ -68,6 +68,9 @@ struct KernelTable {
   // out[i] = sin(in[i]) for i < n, n a multiple of 8 (in may equal out): range reduction by π
   // (Cody–Waite) and an odd degree-9 polynomial; |error| < 2e-7 for |x| ≤ 100 (sine_mlp.h).
   void (*sineMlpSin)(const float* in, float* out, int n);
+  // out[i] = sin(π in[i]) for i < n, n a multiple of 8 (in may equal out), |in| < 2^22: the
+  // activation of sineMlpForward (exact reduction u − round(u), odd degree-9 polynomial in it).
+  void (*sineMlpSinPi)(const float* in, float* out, int n);
 };
 
 // Filled by the per-ISA translation units (compiled with their own flags). Callers must only use a

@@ -277,6 +277,7 @@ void fillKernelsAvx2(KernelTable& t) {
   t.projectRows = &projectRowsK;
   t.sineMlpForward = &sineMlpForwardK;
   t.sineMlpSin = &sineMlpSinK;
+  t.sineMlpSinPi = &sineMlpSinPiK;
 }
 
 }  // namespace hf::fourier

@@ -285,6 +285,7 @@ void fillKernelsAvx512(KernelTable& t) {
   t.projectRows = &projectRowsK;
   t.sineMlpForward = &sineMlpForwardK;
   t.sineMlpSin = &sineMlpSinK;
+  t.sineMlpSinPi = &sineMlpSinPiK;
 }
 
 }  // namespace hf::fourier

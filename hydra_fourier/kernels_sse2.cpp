@@ -297,6 +297,7 @@ void fillKernelsSse2(KernelTable& t) {
   t.projectRows = &projectRowsK;
   t.sineMlpForward = &sineMlpForwardK;
   t.sineMlpSin = &sineMlpSinK;
+  t.sineMlpSinPi = &sineMlpSinPiK;
 }
 
 }  // namespace hf::fourier

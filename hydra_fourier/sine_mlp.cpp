@@ -194,6 +194,8 @@ void sineMlpSin(const float* in, float* out, int n) { kernels().sineMlpSin(in, o
 
 void sineMlpSinAt(const KernelTable& k, const float* in, float* out, int n) { k.sineMlpSin(in, out, n); }
 
+void sineMlpSinPiAt(const KernelTable& k, const float* in, float* out, int n) { k.sineMlpSinPi(in, out, n); }
+
 void SineMlpEvaluator::Free::operator()(float* p) const { ::operator delete[](p, std::align_val_t(64)); }
 
 void SineMlpEvaluator::build(const SineMlp& net, int groupSize) {

@@ -23,11 +23,13 @@
 //                   kernel of the SIMD dispatch (simd.h; kernel_table.h: sineMlpForward): SSE2 (the
 //                   x86-64 baseline, 4 lanes), AVX2+FMA (8 lanes) or AVX-512 (16 lanes, masked
 //                   output packet), chosen once at run time and capped by HF_SIMD.
-// The sine (sineMlpSin, the same polynomial at every level): k = round(x/π), r = x − kπ
-// (Cody–Waite: two float parts of π at SSE2, three with FMA), sin x = (−1)^k p(r) with p the odd
-// degree-9 near-minimax polynomial on [−π/2, π/2]. Measured |error| against sin in double of the
-// same float argument (tests/materials/test_neural_fresnel.cpp): < 3e-7 for |x| ≤ π, < 5e-7 for
-// |x| ≤ 200 at every level; the shipped networks' pre-activations stay within |x| < 60.
+// The activation (sineMlpSinPi): the hidden layers are stored divided by π, so the kernels evaluate
+// sin(π u) = (−1)^k p(u − k), k = round(u), the reduction exact; p the odd degree-9 near-minimax
+// polynomial of sin(πf) on [−1/2, 1/2]; |error| < 3e-7 for |u| ≤ 64 at every level. The series
+// sine (sineMlpSin): k = round(x/π), r = x − kπ (Cody–Waite), sin x = (−1)^k p(r), p the odd
+// degree-9 fit on [−π/2, π/2]; < 3e-7 for |x| ≤ π, < 5e-7 for |x| ≤ 200 (tests/materials/
+// test_neural_fresnel.cpp). The forward pass itself is hydra_fourier/sine_mlp_kernel.inc, compiled
+// once per level.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -154,5 +156,8 @@ class SineMlpEvaluator {
 // the SIMD level in use, or with a given level's table (tests: the accuracy bound at each level).
 void sineMlpSin(const float* in, float* out, int n);
 void sineMlpSinAt(const KernelTable& k, const float* in, float* out, int n);
+// sin(π u), the activation of the forward pass (the hidden layers are stored divided by π), with a
+// given level's table (tests).
+void sineMlpSinPiAt(const KernelTable& k, const float* in, float* out, int n);
 
 }  // namespace hf::fourier

@@ -249,3 +249,13 @@ void sineMlpSinT(const float* in, float* out, int n) {
   }
 }
 void sineMlpSinK(const float* in, float* out, int n) { sineMlpSinT(in, out, n); }
+
+template <int Lanes = kL>
+void sineMlpSinPiT(const float* in, float* out, int n) {
+  int i = 0;
+  for (; i + kL <= n; i += kL) MlpVec::storeu(out + i, sinPi(MlpVec::loadu(in + i)));
+  if constexpr (Lanes > 8) {
+    if (i < n) MlpVec::template storeN<8>(out + i, sinPi(MlpVec::template loadN<8>(in + i)));
+  }
+}
+void sineMlpSinPiK(const float* in, float* out, int n) { sineMlpSinPiT(in, out, n); }

@@ -81,7 +81,11 @@ TEST(SineMlp, VectorisedForwardPassMatchesScalarReferenceAtEverySimdLevel) {
   // layer, 1 and 8 inputs, group sizes whose padding is 0 or not a multiple of 8/16.
   const std::vector<Case> cases = {{3, {16, 16}, 12, 4}, {3, {13, 21}, 10, 3}, {3, {32, 32, 7}, 10, 3},
                                    {1, {16, 16}, 12, 1}, {2, {128}, 64, 1},    {8, {40, 24}, 1, 5},
-                                   {3, {48, 48}, 20, 2}, {3, {64, 64}, 16, 2}};
+                                   {3, {48, 48}, 20, 2}, {3, {64, 64}, 16, 2},
+                                   // the compile-time forms (2 equal hidden layers of 16 or 32, 1 or 3
+                                   // inputs, group padding 4..16), each group size
+                                   {1, {32, 32}, 4, 2},  {3, {32, 32}, 16, 2},  {3, {16, 16}, 7, 2},
+                                   {1, {16, 16}, 16, 1}, {3, {16, 16}, 3, 3}};
   const auto levels = runnableLevels();
   ASSERT_GE(levels.size(), 1u);
   std::mt19937 rng(11);
@@ -164,6 +168,23 @@ TEST(SineMlp, VectorisedSineIsAccurateAtEverySimdLevel) {
     worst = 0;
     for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(double(y[i]) - std::sin(double(x[i]))));
     EXPECT_LT(worst, 3e-7) << k->name << ": |x| <= 3.2";
+  }
+}
+
+// The forward pass's activation: sin(π u), the hidden layers being stored divided by π. Its
+// reduction u − round(u) is exact, so the bound holds over the whole range.
+TEST(SineMlp, VectorisedSinPiIsAccurateAtEverySimdLevel) {
+  std::vector<float> u(8192), y(8192);
+  for (const fo::KernelTable* k : runnableLevels()) {
+    for (int range : {1, 64}) {
+      for (size_t i = 0; i < u.size(); ++i) u[i] = float(range) * (-1.0f + 2.0f * float(i) / float(u.size()));
+      u[0] = 0.0f, u[1] = -0.0f, u[2] = 0.5f, u[3] = -0.5f, u[4] = 0.49999997f, u[5] = 1.0f, u[6] = -63.5f;
+      fo::sineMlpSinPiAt(*k, u.data(), y.data(), int(u.size()));
+      double worst = 0;
+      for (size_t i = 0; i < u.size(); ++i)
+        worst = std::max(worst, std::abs(double(y[i]) - std::sin(3.14159265358979323846 * double(u[i]))));
+      EXPECT_LT(worst, 3e-7) << k->name << ": |u| <= " << range;
+    }
   }
 }
 
