@@ -9,6 +9,9 @@
 //                unless --coefficients), repetitions interleaved round-robin; prints the median
 //                and minimum per configuration and the median ratios fourier/spec32 and
 //                fourier/spectral; writes speed.csv. The SIMD level is the process's (HF_SIMD).
+//                The time is prepare() + render() (load excluded); prepare() alone is printed
+//                beside it. [--configs spectral,spec32,fourier-zeroth-coefficients] runs only
+//                those configurations (labels as printed; a ratio of a missing one is nan).
 //
 // Writes CSV files into --out (table.csv, spp.csv, m.csv) and the reference EXR (cached: reused
 // if it exists with the same size and spp). Every configuration renders the same scene, same
@@ -16,6 +19,7 @@
 // (hydra_core/image_metrics.h) plus the relative deviation of the image's mean colour per channel.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -42,7 +46,8 @@ struct Result {
 
 static std::string gScene, gSceneDir;
 
-static Image render(const Config& c, int W, int H, int spp, uint64_t seed, double* seconds, std::string* desc) {
+static Image render(const Config& c, int W, int H, int spp, uint64_t seed, double* seconds, std::string* desc,
+                    double* prepareSeconds = nullptr) {
   LoadOptions lo;
   lo.sceneDir = gSceneDir;
   auto scene = loadHydraScene(gScene, lo);
@@ -57,8 +62,10 @@ static Image render(const Config& c, int W, int H, int spp, uint64_t seed, doubl
   opt.seed = seed;
   auto t0 = std::chrono::steady_clock::now();
   integ->prepare(*scene, opt);
+  auto t1 = std::chrono::steady_clock::now();
   RenderStats st = integ->render(*scene, opt);
   *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (prepareSeconds) *prepareSeconds = std::chrono::duration<double>(t1 - t0).count();
   (void)st;
   if (desc) *desc = integ->describe();
   return integ->image();
@@ -89,6 +96,7 @@ int main(int argc, char** argv) {
   std::string out = "out/bench_scenes", experiments = "table,spp,m";
   int W = 128, H = 128, spp = 64, refSpp = 4096, repeats = 1;
   std::string coeffs = "0";  // fourier M+1 for the table and spp sweep (0 = automatic)
+  std::string onlyConfigs;   // speed: ",label,label," of the configurations to run (empty: all)
   gScene = std::string(HF_SOURCE_DIR) + "/scenes/fourier/scene2_peaks.xml";
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -103,6 +111,7 @@ int main(int argc, char** argv) {
     else if (a == "--repeats") repeats = std::stoi(next());
     else if (a == "--experiments") experiments = next();
     else if (a == "--coefficients") coeffs = next();
+    else if (a == "--configs") onlyConfigs = "," + next() + ",";
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -121,30 +130,35 @@ int main(int argc, char** argv) {
         {"fourier-series-rgb", "fourier", {{"coefficients", coeffs}, {"framebuffer", "rgb"}, {"color", "series"}}},
         {"fourier-lut-rgb", "fourier", {{"coefficients", coeffs}, {"framebuffer", "rgb"}, {"color", "lut"}}},
     };
-    std::vector<std::vector<double>> t(cfgs.size());
+    std::vector<std::vector<double>> t(cfgs.size()), tp(cfgs.size());
     std::vector<std::string> desc(cfgs.size());
+    auto wanted = [&](size_t i) { return onlyConfigs.empty() || onlyConfigs.find("," + cfgs[i].label + ",") != std::string::npos; };
     for (int r = 0; r < std::max(1, repeats); ++r)
       for (size_t i = 0; i < cfgs.size(); ++i) {
-        double sec = 0;
-        render(cfgs[i], W, H, spp, 1, &sec, &desc[i]);
+        if (!wanted(i)) continue;
+        double sec = 0, prep = 0;
+        render(cfgs[i], W, H, spp, 1, &sec, &desc[i], &prep);
         t[i].push_back(sec);
+        tp[i].push_back(prep);
       }
     auto median = [](std::vector<double> v) {
+      if (v.empty()) return std::nan("");
       std::sort(v.begin(), v.end());
       const size_t m = v.size() / 2;
       return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
     };
     std::printf("scene %s, %dx%d, %d spp, %d repetitions, kernels %s\n", gScene.c_str(), W, H, spp,
                 std::max(1, repeats), fourier::kernelSummary().c_str());
-    std::printf("%-38s %9s %9s  %s\n", "config", "median s", "min s", "description");
+    std::printf("%-38s %9s %9s %10s  %s\n", "config", "median s", "min s", "prepare s", "description");
     std::ofstream csv(out + "/speed.csv");
-    csv << "config,median_seconds,min_seconds,repeats,kernels,description\n";
+    csv << "config,median_seconds,min_seconds,median_prepare_seconds,repeats,kernels,description\n";
     std::vector<double> med(cfgs.size());
     for (size_t i = 0; i < cfgs.size(); ++i) {
       med[i] = median(t[i]);
-      const double mn = *std::min_element(t[i].begin(), t[i].end());
-      std::printf("%-38s %9.3f %9.3f  %s\n", cfgs[i].label.c_str(), med[i], mn, desc[i].c_str());
-      csv << cfgs[i].label << "," << med[i] << "," << mn << "," << t[i].size() << ",\""
+      if (t[i].empty()) continue;
+      const double mn = *std::min_element(t[i].begin(), t[i].end()), mp = median(tp[i]);
+      std::printf("%-38s %9.3f %9.3f %10.4f  %s\n", cfgs[i].label.c_str(), med[i], mn, mp, desc[i].c_str());
+      csv << cfgs[i].label << "," << med[i] << "," << mn << "," << mp << "," << t[i].size() << ",\""
           << fourier::kernelSummary() << "\",\"" << desc[i] << "\"\n";
     }
     std::printf("fourier/spec32 %.3f  fourier/spectral %.3f  unfolded/spec32 %.3f  "

@@ -5,6 +5,8 @@
 // max(c₀, max_i f_M(λ_i)), never below the mean c₀ (the true maximum over the range is ≥ c₀).
 // Cost: kPoints · n multiply-adds (vectorised across the points).
 #pragma once
+#include <emmintrin.h>
+
 #include <vector>
 
 #include "coeffs.h"
@@ -24,7 +26,41 @@ class SeriesMaxProbe {
   }
   int size() const { return n_; }
   // max(c₀, max_i f_M(λ_i)); c.n must equal size() (smaller c.n reads zero padding only up to it).
+  // SSE2 (the x86-64 baseline, so every dispatch level gives the same bits): the 32 partial sums
+  // are 8 vectors of 4, accumulated in the order of maxScalar (k ascending, multiply then add), and
+  // the maximum is a tree of maxps instead of a 32-step dependent chain. max is exact and
+  // _mm_max_ps(x, m) = (x > m ? x : m) per lane, so the result is maxScalar's bit for bit (NaN
+  // partial sums are skipped as there; tests/fourier/test_series_max.cpp).
   float max(const Coeffs& c) const {
+    const int n = std::min(c.n, n_);
+    static_assert(kPoints == 32, "the vector layout below holds 32 points");
+    __m128 a0 = _mm_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0, a7 = a0;
+    const float* row = table_.data();
+    for (int k = 0; k < n; ++k, row += kPoints) {
+      const __m128 w = _mm_set1_ps(c.c[k]);
+      a0 = _mm_add_ps(a0, _mm_mul_ps(w, _mm_loadu_ps(row + 0)));
+      a1 = _mm_add_ps(a1, _mm_mul_ps(w, _mm_loadu_ps(row + 4)));
+      a2 = _mm_add_ps(a2, _mm_mul_ps(w, _mm_loadu_ps(row + 8)));
+      a3 = _mm_add_ps(a3, _mm_mul_ps(w, _mm_loadu_ps(row + 12)));
+      a4 = _mm_add_ps(a4, _mm_mul_ps(w, _mm_loadu_ps(row + 16)));
+      a5 = _mm_add_ps(a5, _mm_mul_ps(w, _mm_loadu_ps(row + 20)));
+      a6 = _mm_add_ps(a6, _mm_mul_ps(w, _mm_loadu_ps(row + 24)));
+      a7 = _mm_add_ps(a7, _mm_mul_ps(w, _mm_loadu_ps(row + 28)));
+    }
+    const __m128 m0 = _mm_set1_ps(c.c[0]);
+    // Every lane of every step keeps m's value unless the partial sum is larger (never a NaN).
+    __m128 m = _mm_max_ps(_mm_max_ps(_mm_max_ps(a0, m0), _mm_max_ps(a1, m0)),
+                          _mm_max_ps(_mm_max_ps(a2, m0), _mm_max_ps(a3, m0)));
+    m = _mm_max_ps(m, _mm_max_ps(_mm_max_ps(_mm_max_ps(a4, m0), _mm_max_ps(a5, m0)),
+                                 _mm_max_ps(_mm_max_ps(a6, m0), _mm_max_ps(a7, m0))));
+    alignas(16) float v[4];
+    _mm_store_ps(v, m);
+    float r = c.c[0];
+    for (float x : v) r = x > r ? x : r;
+    return r;
+  }
+  // The plain loop (the reference of the tests).
+  float maxScalar(const Coeffs& c) const {
     alignas(32) float acc[kPoints] = {};
     const int n = std::min(c.n, n_);
     for (int k = 0; k < n; ++k) {

@@ -81,7 +81,8 @@ struct FourierRep {
     p.fold.reset();
   }
   void setOne(Spec& a, const Path&) const {
-    a.c = fourier::Coeffs::constant(n, 1.0f);
+    a.c.resize(n);  // (in place: no temporary and no copy of the whole 68-float storage)
+    a.c.c[0] = 1.0f;
     a.scale = 1.0f, a.emitter = -1, a.constant = true;
   }
   void setZero(Spec& a, const Path&) const {
@@ -154,8 +155,8 @@ struct FourierRep {
     const float w = b.scale * s;
     if (a.constant) {  // (a₀, 0, ...)·b = a₀·b
       const float a0 = a.c.c[0];
-      a.c = b.c;
-      fourier::scaleInPlace(a.c, a0 * w);
+      a.c.n = b.c.n;
+      kernelsScale(a.c, b.c, a0 * w);  // = copy then scale in place, without the full-storage copy
       a.constant = b.constant;
       return;
     }

@@ -17,6 +17,7 @@
 // Wavelength-domain lookups of a textured parameter interpolate RGB before upsampling, the
 // coefficient domain interpolates spectra: the two differ only inside texels of differing colour.
 #pragma once
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -38,7 +39,10 @@ class CoeffParam {
   // At a hit (a ShadingContext): procedural textures read the whole point.
   void eval(const TexturePoint& tp, fourier::Coeffs& out) const {
     if (!textured_) {
-      out = base_;
+      // n and the entries up to the padding (all that is ever read, coeffs.h), not the whole
+      // 68-float storage: this runs at every BSDF evaluation.
+      out.n = base_.n;
+      std::memcpy(out.c, base_.c, sizeof(float) * size_t(fourier::paddedSize(base_.n) + 4));
       return;
     }
     if (tex_.procedural)
