@@ -16,6 +16,9 @@
 #include <cstring>
 #include <type_traits>
 #include <vector>
+
+#include <emmintrin.h>
+
 #include "simd.h"
 
 namespace hf::fourier {
@@ -63,11 +66,18 @@ struct BasicCoeffs {
   void resize(int size) {
     assert(size >= 1 && size <= kMaxCoeffs);
     n = size;
-    std::memset(c, 0, sizeof(T) * (paddedSize(size) + 4));
+    zeroGroups(0, paddedSize(size) + 4);
   }
   // Re-establishes the invariant after c[n..) was written (e.g. by a padded-width kernel).
   void zeroTail() {
-    for (int k = n; k < paddedSize(n) + 4; ++k) c[k] = T(0);
+    const int p = paddedSize(n);
+    if constexpr (std::is_same_v<T, float>) {
+      // [n, n+4) and [p, p+4) cover [n, p+4) (p - n <= 3) and lie inside it.
+      _mm_storeu_ps(c + n, _mm_setzero_ps());
+      _mm_storeu_ps(c + p, _mm_setzero_ps());
+    } else {
+      for (int k = n; k < p + 4; ++k) c[k] = T(0);
+    }
   }
   int size() const { return n; }
   int degree() const { return n - 1; }  // M
@@ -80,6 +90,42 @@ struct BasicCoeffs {
     for (int k = 0; k < n; ++k)
       if (!std::isfinite(c[k])) return false;
     return true;
+  }
+  // c[from..to) = 0 for from, to multiples of 4, as 16-byte stores in line: these run
+  // several times per path sample, where a call of the library's memset (which the compiler makes
+  // of a plain zeroing loop) costs more than the stores themselves.
+  // (The empty asm hides the address's progression, so that the loop stays a loop of stores.)
+  void zeroGroups(int from, int to) {
+    if constexpr (std::is_same_v<T, float>) {
+      for (int k = from; k < to; k += 4) {
+        float* q = c + k;
+        asm("" : "+r"(q));
+        _mm_storeu_ps(q, _mm_setzero_ps());
+      }
+    } else if constexpr (std::is_same_v<T, double>) {
+      for (int k = from; k < to; k += 2) {
+        double* q = c + k;
+        asm("" : "+r"(q));
+        _mm_storeu_pd(q, _mm_setzero_pd());
+      }
+    } else {
+      for (int k = from; k < to; ++k) c[k] = T(0);
+    }
+  }
+  // *this = o, copying n and the entries up to o's padding (all that is ever read), not the whole
+  // storage; in line like zeroGroups.
+  void assignPadded(const BasicCoeffs& o) {
+    n = o.n;
+    const int to = paddedSize(o.n) + 4;
+    if constexpr (std::is_same_v<T, float>) {
+      for (int k = 0; k < to; k += 4) {
+        float* q = c + k;
+        asm("" : "+r"(q));
+        _mm_storeu_ps(q, _mm_loadu_ps(o.c + k));
+      }
+    } else {
+      for (int k = 0; k < to; ++k) c[k] = o.c[k];
+    }
   }
   template <class U>
   BasicCoeffs<U> cast() const {

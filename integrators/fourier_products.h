@@ -15,6 +15,8 @@
 // The coefficient framebuffer receives the same sums in another order of additions: the same image
 // to rounding (tests/integrators/test_fourier_products.cpp).
 #pragma once
+#include <emmintrin.h>
+
 #include <cstring>
 
 #include "hydra_fourier/coeffs.h"
@@ -47,18 +49,32 @@ struct ProductFolding {
   // product(a, b), from the memo when the operands are bit for bit the last ones.
   const fourier::Coeffs& product(const fourier::Coeffs& a, const fourier::Coeffs& b) {
     const int np = fourier::paddedSize(a.n);
-    const size_t bytes = sizeof(float) * size_t(np);
-    if (memoValid && memoA.n == a.n && b.n == a.n && std::memcmp(memoA.c, a.c, bytes) == 0 &&
-        std::memcmp(memoB.c, b.c, bytes) == 0)
+    if (memoValid && memoA.n == a.n && b.n == a.n && sameBits(memoA.c, a.c, np) && sameBits(memoB.c, b.c, np))
       return memoP;
     fourier::productInto(a, b, memoP);
-    const size_t copy = sizeof(float) * size_t(np + 4);
-    std::memcpy(memoA.c, a.c, copy);
-    std::memcpy(memoB.c, b.c, copy);
+    copyGroups(memoA.c, a.c, np + 4);
+    copyGroups(memoB.c, b.c, np + 4);
     memoA.n = a.n;
     memoB.n = b.n;
     memoValid = b.n == a.n;
     return memoP;
+  }
+  // The bitwise comparison and copy of whole groups of 4 floats (memcmp == 0 and memcpy), in line:
+  // a library call costs more than these few vectors (several times per path sample).
+  static bool sameBits(const float* a, const float* b, int count4) {
+    for (int k = 0; k < count4; k += 4) {
+      const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + k));
+      const __m128i y = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + k));
+      if (_mm_movemask_epi8(_mm_cmpeq_epi32(x, y)) != 0xFFFF) return false;
+    }
+    return true;
+  }
+  static void copyGroups(float* dst, const float* src, int count4) {
+    for (int k = 0; k < count4; k += 4) {
+      float* q = dst + k;
+      asm("" : "+r"(q));  // (keeps it a loop: the compiler would make a memcpy call of it)
+      _mm_storeu_ps(q, _mm_loadu_ps(src + k));
+    }
   }
   // Index of the slot of emitter e, or -1.
   int find(int e) const {

@@ -306,7 +306,7 @@ struct FourierRep {
     }
     fourier::Coeffs total;
     if (p.fold.used > 0) {
-      total = *L;
+      total.assignPadded(*L);
       fourier::Coeffs prod;
       for (int i = 0; i < p.fold.used; ++i) {
         fourier::productInto(p.fold.weight[i], emitters[size_t(p.fold.emitter[i])].base(), prod);

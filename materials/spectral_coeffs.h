@@ -17,7 +17,6 @@
 // Wavelength-domain lookups of a textured parameter interpolate RGB before upsampling, the
 // coefficient domain interpolates spectra: the two differ only inside texels of differing colour.
 #pragma once
-#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -41,8 +40,7 @@ class CoeffParam {
     if (!textured_) {
       // n and the entries up to the padding (all that is ever read, coeffs.h), not the whole
       // 68-float storage: this runs at every BSDF evaluation.
-      out.n = base_.n;
-      std::memcpy(out.c, base_.c, sizeof(float) * size_t(fourier::paddedSize(base_.n) + 4));
+      out.assignPadded(base_);
       return;
     }
     if (tex_.procedural)

@@ -6,12 +6,14 @@
 # Run on an idle machine after scripts/build.sh (on the shared development machine:
 #   /work/bin/hf-lock bash scripts/bench_fourier_speed.sh).
 #   scripts/bench_fourier_speed.sh [OUT=out/speed] [REPEATS=5] [SIZES="128 256"]
+# Environment: SCENES="scene2_peaks" (a subset of the two scenes, e.g. to split the run into
+# shorter chunks on a shared machine), KERNELS=0 (skip the kernel micro-benchmarks).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-out/speed}; R=${2:-5}; SIZES=${3:-128 256}
 B=${HF_BUILD_DIR:-build}
 mkdir -p "$OUT"
-for s in scene2_peaks scene3_fl10_rgb_led; do
+for s in ${SCENES:-scene2_peaks scene3_fl10_rgb_led}; do
   for w in $SIZES; do
     for lvl in sse2 auto; do
       echo "== $s ${w}x${w} 64 spp HF_SIMD=$lvl"
@@ -20,6 +22,7 @@ for s in scene2_peaks scene3_fl10_rgb_led; do
     done
   done
 done
+[[ ${KERNELS:-1} == 0 ]] && exit 0
 echo "== kernels per dispatch level (ns per call)"
 "$B/bench/bench_fourier" --benchmark_filter='Level|LinearColor' --benchmark_repetitions=3 --benchmark_min_time=0.1 \
   --benchmark_report_aggregates_only=true --benchmark_out="$OUT/kernels.json" --benchmark_out_format=json |
