@@ -39,9 +39,10 @@ struct SceneOptions {
 };
 
 // Loads the scene and renders it with configuration c at the options' size. *seconds (if given):
-// the time of prepare + render, without loading; *desc (if given): the integrator's description.
+// the time of prepare + render, without loading; *desc (if given): the integrator's description;
+// *prepareSeconds (if given): prepare() alone.
 inline Image render(const SceneOptions& o, const Config& c, int spp, uint64_t seed, double* seconds = nullptr,
-                    std::string* desc = nullptr) {
+                    std::string* desc = nullptr, double* prepareSeconds = nullptr) {
   LoadOptions lo;
   lo.sceneDir = o.sceneDir;
   auto scene = loadHydraScene(o.scene, lo);
@@ -56,7 +57,9 @@ inline Image render(const SceneOptions& o, const Config& c, int spp, uint64_t se
   opt.seed = seed;
   auto t0 = std::chrono::steady_clock::now();
   integ->prepare(*scene, opt);
+  const auto t1 = std::chrono::steady_clock::now();
   integ->render(*scene, opt);
+  if (prepareSeconds) *prepareSeconds = std::chrono::duration<double>(t1 - t0).count();
   if (seconds) *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (desc) *desc = integ->describe();
   return integ->image();

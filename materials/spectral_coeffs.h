@@ -38,7 +38,9 @@ class CoeffParam {
   // At a hit (a ShadingContext): procedural textures read the whole point.
   void eval(const TexturePoint& tp, fourier::Coeffs& out) const {
     if (!textured_) {
-      out = base_;
+      // n and the entries up to the padding (all that is ever read, coeffs.h), not the whole
+      // 68-float storage: this runs at every BSDF evaluation.
+      out.assignPadded(base_);
       return;
     }
     if (tex_.procedural)
