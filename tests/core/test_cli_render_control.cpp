@@ -227,15 +227,28 @@ TEST_F(RenderControlTest, SecondSignalExitsAtOnceLeavingThePreviousFile) {
   // A first pass (1 spp of 2048x2048 on one thread) of seconds: both signals arrive during it.
   pid_t pid = start("-width 2048 -height 2048 -spp 16000000 --threads 1 --quiet -out keep.exr");
   ASSERT_GT(pid, 0);
+  // Signal only once the renderer catches SIGINT (SigCgt in /proc: on a loaded machine the start-up
+  // can take longer than any fixed sleep, and a signal before the handler kills the process).
+  auto catchesSigint = [&]() {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1;
+    return 0ull;
+  };
+  for (int i = 0; i < 600 && !catchesSigint(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(catchesSigint()) << slurp(dir_ / "bg_err.txt");
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   kill(pid, SIGINT);
-  // Standard signals do not queue: signal again until the process is gone.
+  // The first signal is taken (its message) before the second is sent; standard signals do not
+  // queue, so signal again until the process is gone.
+  for (int i = 0; i < 400 && slurp(dir_ / "bg_err.txt").find("interrupt again") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   int status = -1;
   for (int i = 0; i < 200 && status < 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
     int s = 0;
     if (waitpid(pid, &s, WNOHANG) == pid) status = WIFEXITED(s) ? WEXITSTATUS(s) : 128 + WTERMSIG(s);
     else kill(pid, SIGINT);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   if (status < 0) status = finish(pid);
   const std::string err = slurp(dir_ / "bg_err.txt");
