@@ -56,19 +56,30 @@ inline bool printableLine(const std::string& m) {
   return printableMessage(head) == head && printableMessage(m.substr(k)) == m.substr(k);
 }
 
+// A message that starts with "<file>:" for one of `files`.
+inline bool namesOneOf(const std::string& m, const std::vector<std::string>& files) {
+  for (const std::string& f : files) {
+    const std::string p = printableMessage(f) + ":";
+    if (!f.empty() && m.compare(0, p.size(), p) == 0) return true;
+  }
+  return false;
+}
+
 // A rejection must be one located line of sane length: non-empty, no control characters, starting
-// with `where` (the file, or for a scene the folder of the scene and the files it references).
-inline void checkMessage(Outcome& o, const std::string& where) {
+// with `where` (the file, or for a scene the folder of the scene) or with "<file>:" for one of the
+// files the reader read (`read`: a scene's referenced files, wherever the scene says they are).
+inline void checkMessage(Outcome& o, const std::string& where, const std::vector<std::string>& read = {}) {
   if (o.accepted) return;
   const std::string w = printableMessage(where);
   if (o.error.empty()) o.violation = "empty error message";
   else if (!printableLine(o.error)) o.violation = "error message has control characters or bad UTF-8: " + o.error;
-  else if (o.error.compare(0, w.size(), w) != 0) o.violation = "error message does not start with '" + w + "': " + o.error;
+  else if (o.error.compare(0, w.size(), w) != 0 && !namesOneOf(o.error, read))
+    o.violation = "error message does not start with '" + w + "': " + o.error;
   else if (o.error.size() > 4100) o.violation = "error message of " + std::to_string(o.error.size()) + " bytes: " + o.error.substr(0, 300);
 }
 
 template <class F>
-Outcome guarded(const std::string& where, F&& f) {
+Outcome guarded(const std::string& where, F&& f, const std::vector<std::string>* read = nullptr) {
   Outcome o;
   try {
     o.violation = f();
@@ -76,7 +87,7 @@ Outcome guarded(const std::string& where, F&& f) {
   } catch (const Error& e) {
     o.error = e.what();
   }
-  checkMessage(o, where);
+  checkMessage(o, where, read ? *read : std::vector<std::string>{});
   return o;
 }
 
@@ -191,6 +202,8 @@ inline const std::map<std::string, std::string>& sceneFiles() {
 // (a virtual file system, so a fuzzed scene reads the real meshes, spectra, textures and IES
 // profiles). The scene's folder is <fuzz>/cornell unless the file starts with the comment
 // "<!--hf-fuzz-root:FOLDER-->" (FOLDER relative to scenes/; the seed corpus carries it).
+// A path outside <fuzz> (an absolute loc="/x.spd") reads as an empty file: the loader's message may
+// then name that file (where the damage is: "/x.spd:1: ..."), as it would for a damaged file on disk.
 inline Outcome sceneXml(const std::string& bytes) {
   std::string root = "cornell";
   const std::string tag = "<!--hf-fuzz-root:";
@@ -199,6 +212,7 @@ inline Outcome sceneXml(const std::string& bytes) {
     if (e != std::string::npos && e - tag.size() < 200) root = bytes.substr(tag.size(), e - tag.size());
   }
   const std::string file = "<fuzz>/" + root + "/fuzzed_scene.xml";
+  std::vector<std::string> read;  // the paths served outside <fuzz>
   return detail::guarded("<fuzz>/", [&]() -> std::string {
     LoadOptions opt;
     opt.sceneDir = "<fuzz>/" + root;
@@ -208,10 +222,11 @@ inline Outcome sceneXml(const std::string& bytes) {
       auto it = files.find(p);
       if (it != files.end()) return it->second;
       if (p.rfind("<fuzz>", 0) == 0) return std::nullopt;  // not a shipped file: "not found" from the disk
+      read.push_back(p);
       return std::string();  // never read the real disk (a fuzzed path may name anything): an empty file
     };
     return detail::checkScene(*loadHydraScene(file, opt));
-  });
+  }, &read);
 }
 
 inline Outcome vsgf(const std::string& bytes) {

@@ -189,15 +189,35 @@ class ExrHeaderCheck {
         if (n < 0 || uint64_t(n) > size_ - pos_)
           bad("header attribute '" + name + "' (" + type + ") declares " + std::to_string(n) + " bytes, but only " +
               std::to_string(size_ - pos_) + " bytes of the file are left");
-        if (name == "dataWindow" && type == "box2i" && n == 16) {
+        // OpenEXR reads a value of a fixed-size type, and a channel list, by its own layout, not by
+        // the declared size: a size that disagrees would put the two walks at different places in
+        // the file (and OpenEXR's would go on to allocate what garbage declares). Refused.
+        if (const int want = fixedValueSize(type); want > 0 && n != want)
+          bad("header attribute '" + name + "' (" + type + ") declares " + std::to_string(n) +
+              " bytes, but a " + type + " value is " + std::to_string(want) + " bytes");
+        if (name == "dataWindow" && type == "box2i") {
           u32();
           ymin = int32_t(u32());
           u32();
           ymax = int32_t(u32());
-        } else if (name == "compression" && n == 1) {
+        } else if (name == "compression" && type == "compression") {
           compression = byte();
-        } else if (name == "chunkCount" && n == 4) {
+        } else if (name == "chunkCount" && type == "int") {
           chunks = u32();
+        } else if (type == "chlist") {
+          channelList(name, uint64_t(n));
+        } else if (type == "stringvector") {
+          stringVector(name, uint64_t(n));
+        } else if (type == "floatvector" && n % 4) {
+          bad("header attribute '" + name + "' (floatvector) declares " + std::to_string(n) +
+              " bytes, not a whole number of floats");
+        } else if (type == "preview") {
+          if (n < 8) bad("header attribute '" + name + "' (preview) declares " + std::to_string(n) + " bytes, less than its 8-byte size");
+          const uint64_t w = u32(), h = u32();
+          if ((uint64_t(n) - 8) % 4 || w * h != (uint64_t(n) - 8) / 4)  // w * h < 2^64
+            bad("header attribute '" + name + "' (preview) of " + std::to_string(w) + "x" + std::to_string(h) +
+                " pixels declares " + std::to_string(n) + " bytes");
+          skip(uint64_t(n) - 8);
         } else {
           skip(uint64_t(n));
         }
@@ -218,6 +238,50 @@ class ExrHeaderCheck {
   }
 
  private:
+  // The value size of OpenEXR's fixed-size attribute types (0: variable or not a known type).
+  static int fixedValueSize(const std::string& t) {
+    static const std::pair<const char*, int> kSizes[] = {
+        {"box2i", 16},   {"box2f", 16},    {"chromaticities", 32}, {"compression", 1}, {"double", 8},
+        {"envmap", 1},   {"float", 4},     {"int", 4},             {"keycode", 28},    {"lineOrder", 1},
+        {"m33f", 36},    {"m33d", 72},     {"m44f", 64},           {"m44d", 128},      {"rational", 8},
+        {"tiledesc", 9}, {"timecode", 8},  {"v2i", 8},             {"v2f", 8},         {"v2d", 16},
+        {"v3i", 12},     {"v3f", 12},      {"v3d", 24},            {"deepImageState", 1}};
+    for (const auto& [name, size] : kSizes)
+      if (t == name) return size;
+    return 0;
+  }
+  // A channel list as OpenEXR reads it (names and 16-byte records up to an empty name): it must
+  // take exactly the declared size.
+  void channelList(const std::string& name, uint64_t n) {
+    const uint64_t start = pos_;
+    for (;;) {
+      std::string channel;
+      for (int c; (c = byte()) != 0;) {
+        if (channel.size() >= 255) bad("header attribute '" + name + "' (chlist) has a channel name longer than 255 bytes");
+        channel += char(c);
+      }
+      if (channel.empty()) break;
+      skip(16);
+      if (pos_ - start > n) break;
+    }
+    if (pos_ - start != n)
+      bad("header attribute '" + name + "' (chlist) declares " + std::to_string(n) + " bytes, but its channel list " +
+          (pos_ - start > n ? "runs past them" : "takes " + std::to_string(pos_ - start)));
+  }
+  // A string vector: 4-byte lengths and strings, each inside the declared size.
+  void stringVector(const std::string& name, uint64_t n) {
+    uint64_t used = 0;
+    while (used < n) {
+      if (n - used < 4) bad("header attribute '" + name + "' (stringvector) ends inside a string length");
+      const int32_t len = int32_t(u32());
+      used += 4;
+      if (len < 0 || uint64_t(len) > n - used)
+        bad("header attribute '" + name + "' (stringvector) holds a string of " + std::to_string(len) + " bytes, but only " +
+            std::to_string(n - used) + " bytes of the attribute are left");
+      skip(uint64_t(len));
+      used += uint64_t(len);
+    }
+  }
   [[noreturn]] void bad(const std::string& what) { fail(loc_, path_ + ": " + what); }
   int byte() {
     const int c = in_.get();

@@ -157,6 +157,17 @@ TEST(FuzzRegressions, ContractRejectsUnlocatedMessages) {
   o.error = "file.spd:3: bad number";
   hf::fuzz::detail::checkMessage(o, "file.spd");
   EXPECT_EQ(o.violation, "");
+  // A scene's message may name a file the loader read outside the scene folder ("/x.spd:1: ..."),
+  // but no other file, and not a prefix of the read one without its ':'.
+  o = {};
+  o.error = "/x.spd:1: spectrum file has no samples";
+  hf::fuzz::detail::checkMessage(o, "<fuzz>/", {"/x.spd"});
+  EXPECT_EQ(o.violation, "");
+  hf::fuzz::detail::checkMessage(o, "<fuzz>/", {"/y.spd", "/x.sp"});
+  EXPECT_NE(o.violation, "");
+  o.violation.clear();
+  hf::fuzz::detail::checkMessage(o, "<fuzz>/");
+  EXPECT_NE(o.violation, "");
   // hf::Error keeps messages on one printable line.
   hf::Error e("a\nb\xff\xc3\xa9");
   EXPECT_EQ(std::string(e.what()), "a\\x0ab\\xff\xc3\xa9");
