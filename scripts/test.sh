@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Setup + build + the whole test suite (what .ci/run calls), then, as root, the Slurm test, then the
-# whole suite again under ASan + UBSan + LSan in its own build folder (scripts/test_sanitizers.sh,
-# build-asan/; about 30 min on a 2-core machine, see docs/ROBUSTNESS.md).
+# Setup + build + the whole test suite (what .ci/run calls), then, as root, the Slurm test; with
+# HF_SANITIZERS=1 also the whole suite again under ASan + UBSan + LSan in its own build folder
+# (scripts/test_sanitizers.sh, build-asan/; about 33 min more on a 2-core machine, docs/ROBUSTNESS.md).
 #   HF_SKIP_SLURM=1        leave the Slurm test out
-#   HF_SKIP_SANITIZERS=1   leave the sanitizer build and suite out
+#   HF_SANITIZERS=1        add the sanitizer build and suite (not yet in CI: see docs/ROBUSTNESS.md)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -21,8 +21,8 @@ else
   bash scripts/slurm/test_local_cluster.sh "${HF_BUILD_DIR:-build}/tools/hydra-fourier"
 fi
 # The sanitizer build of the whole suite (its own build folder, never ./build).
-if [[ "${HF_SKIP_SANITIZERS:-}" == 1 ]]; then
-  echo "test.sh: HF_SKIP_SANITIZERS=1: the sanitizer suite (scripts/test_sanitizers.sh) is left out"
+if [[ "${HF_SANITIZERS:-}" != 1 ]]; then
+  echo "test.sh: the sanitizer suite is a separate command: bash scripts/test_sanitizers.sh (or HF_SANITIZERS=1)"
 else
   bash scripts/test_sanitizers.sh
 fi
