@@ -262,6 +262,7 @@ struct Loader {
   void prepareTexture(int id, TexEntry& e);
   std::shared_ptr<const Texture> texture(int id, float gamma, const SourceLoc& where);
   TextureRef proceduralRef(int id, pugi::xml_node texref);
+  uint32_t proceduralRefs = 0;  // procedural references created so far (their stream keys)
 
   void loadSpectra();
   void indexTextures();
@@ -708,7 +709,8 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
 // elements (<ao …/>), as a ProceduralInput (procedural_texture.h).
 class ProceduralInputImpl : public ProceduralInput {
  public:
-  ProceduralInputImpl(Loader& L, pugi::xml_node ref, std::string file) : L_(L), ref_(ref), file_(std::move(file)) {
+  ProceduralInputImpl(Loader& L, pugi::xml_node ref, std::string file, uint64_t streamKey)
+      : L_(L), ref_(ref), file_(std::move(file)), streamKey_(streamKey) {
     for (auto a : ref.children("arg")) {
       std::string nm = a.attribute("name").value();
       if (nm.empty()) fail(L_.x.loc(a), "procedural texture argument <arg> needs a 'name' attribute");
@@ -748,6 +750,7 @@ class ProceduralInputImpl : public ProceduralInput {
     return a ? std::string(a.value()) : def;
   }
   void unsupported(const std::string& kind, const std::string& what) override { L_.diag.unsupported(loc(), kind, what); }
+  uint64_t streamKey() const override { return streamKey_; }
   // Unread arguments: a warning (another version of the exporter's file); unknown elements: errors.
   void finish() {
     for (auto& [nm, a] : args_)
@@ -769,6 +772,7 @@ class ProceduralInputImpl : public ProceduralInput {
   std::string file_;
   std::map<std::string, pugi::xml_node> args_;
   std::set<std::string> read_, readElems_;
+  uint64_t streamKey_;
 };
 
 // Procedural textures (type="proc"): the exporter writes its C source beside the scene
@@ -792,7 +796,9 @@ TextureRef Loader::proceduralRef(int id, pugi::xml_node texref) {
                          joinNames(reg.names()) + "); the parameter is rendered untextured (its own value)");
     return TextureRef{};
   }
-  ProceduralInputImpl in(*this, texref, base);
+  // The stream key: textures_lib id and the ordinal of this reference (the loader reads the file
+  // in one fixed order), never an address (procedural_texture.h).
+  ProceduralInputImpl in(*this, texref, base, (uint64_t(uint32_t(id)) << 32) | uint64_t(proceduralRefs++));
   TextureRef r;
   r.procedural = std::shared_ptr<const ProceduralTexture>(reg.create("procedural texture", stem, x.loc(texref), in));
   in.finish();

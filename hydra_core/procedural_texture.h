@@ -39,6 +39,12 @@ class ProceduralInput {
   virtual std::string getAttr(const std::string& elem, const std::string& attr, const std::string& def) = 0;
   // A recognised feature this plugin does not implement (a located warning; error under --strict).
   virtual void unsupported(const std::string& kind, const std::string& whatIsDoneInstead) = 0;
+  // A key of this reference that is a function of the scene file alone (the textures_lib id and
+  // the reference's ordinal among the file's procedural references), distinct for the references
+  // of one scene: the stream of a texture's random numbers (AmbOcc's rays). Never key random
+  // numbers by an address (`this`): addresses change from run to run (ASLR) and between loads,
+  // and the image for a seed must not.
+  virtual uint64_t streamKey() const = 0;
 };
 
 using ProceduralRegistry = Registry<ProceduralTexture, ProceduralInput&>;

@@ -5,7 +5,9 @@
 // "corner") or −n_s (any other value: "down", "edge", "both" — as HydraCore2's ray kernel reads
 // it), of length <ao length="…"/>, that hit nothing (local="1": only hits on the same instance
 // count). HydraCore2 computes the same 4-ray estimate once per hit; here too: the rays use the
-// hit's seed (TexturePoint::seed) and the value is memoised for the hit, so every lookup at one
+// hit's seed (TexturePoint::seed) and the reference's stream key (ProceduralInput::streamKey: two
+// AO textures at one hit trace independent rays; a function of the scene file, so the image for a
+// seed is the same in every run), and the value is memoised for the hit, so every lookup at one
 // hit (sample, eval, pdf of a blend) agrees. Without ray queries (a uv-only lookup, e.g. a light
 // power estimate) ao = 1 (unoccluded). A texture under <ao> (scaling the ray length) is not
 // implemented: a warning, the length is used unscaled.
@@ -27,6 +29,7 @@ class AmbientOcclusion final : public ProceduralTexture {
     texHit_ = in.getTexture("texHit");
     texMiss_ = in.getTexture("texMiss");
     power_ = in.getFloats("falloffPower", {1.0f})[0];
+    stream_ = in.streamKey();
     if (!std::isfinite(power_) || power_ < 0) fail(in.loc(), "AmbOcc: falloffPower must be >= 0");
     if (in.hasElement("ao")) {
       const std::string len = in.getAttr("ao", "length", "0");
@@ -58,7 +61,7 @@ class AmbientOcclusion final : public ProceduralTexture {
     // offset along the geometric normal on the side of the rays
     const Vec3 ng = dot(tp.ng, n) >= 0 ? tp.ng : -tp.ng;
     const Vec3 o = tp.p + ng * (2e-4f * scale);
-    Sampler rng(tp.seed, reinterpret_cast<uintptr_t>(this), 0);
+    Sampler rng(tp.seed, stream_, 0);
     int misses = 0;
     for (int i = 0; i < kRays; ++i) {
       const Vec3 d = f.toWorld(sampleCosineHemisphere(rng.next2D()));
@@ -84,6 +87,7 @@ class AmbientOcclusion final : public ProceduralTexture {
   Vec3 hit_, miss_;
   TextureRef texHit_, texMiss_;
   float power_ = 1, length_ = 0;
+  uint64_t stream_ = 0;  // ProceduralInput::streamKey
   bool local_ = false, up_ = true;
 };
 
