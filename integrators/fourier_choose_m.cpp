@@ -5,20 +5,20 @@
 // reflectance-like spectrum of every material (CoefficientMaterial::spectralParams), where a
 // textured parameter contributes the spectrum of every distinct texel: base(λ) × the upsampled
 // texel RGB (as CoeffParam projects it), or base(λ) × the texel's band spectrum for spectral
-// textures. The smallest n in 2..max_coefficients for which all of them are within target_de
-// (CIE76, CIELAB relative to the light's own white; products as the first bounce computes them:
+// textures (a procedural texture, which has no texels: base(λ) × its upsampled mean colour).
+// The smallest n in 2..max_coefficients for which all of them are within target_de (CIE76, CIELAB relative to the light's own white; products as the first bounce computes them:
 // truncated product of the projections) is chosen.
 //
-// Efficiency: each texture's distinct texels are collected once (cache by texture; RGB texels
-// quantised to 1/64 per channel, spectral texels by their exact bands) and capped at
-// kMaxTexelSpectra per texture (a uniform subsample of the distinct ones beyond that). Every
+// Efficiency: each texture's distinct texels are collected once per choice (TexelCache, for this
+// one scene; never a process-wide cache keyed by addresses, which a later scene's texture can
+// reuse; RGB texels quantised to 1/64 per channel, spectral texels by their exact bands) and
+// capped at kMaxTexelSpectra per texture (a uniform subsample of the distinct ones beyond that). Every
 // candidate is projected once at max_coefficients (the first n coefficients are its projection at
 // n), its exact colour is computed once, and for each n the pairs are tried hardest-first (the
 // pair that failed last is moved to the front) so that a failing n costs a few products.
 #include <algorithm>
 #include <cstring>
 #include <map>
-#include <mutex>
 #include <unordered_map>
 
 #include "hydra_core/color.h"
@@ -40,11 +40,16 @@ double deltaERelative(const fourier::XYZ& a, const fourier::XYZ& b, const fourie
   return fourier::deltaE76(fourier::xyzToLab(a, white), fourier::xyzToLab(b, white));
 }
 
+// The distinct texels of the textures of one scene, collected once per chooseSize call (the
+// textures are alive for the whole call, so their addresses identify them).
+struct TexelCache {
+  std::map<const Texture*, std::vector<Vec3>> rgb;
+  std::map<const SpectralTexture*, std::vector<std::pair<int, int>>> spectral;
+};
+
 // Distinct texels of an RGB texture (quantised to 1/64; the first texel of each cell represents it).
-const std::vector<Vec3>& distinctTexels(const Texture* t) {
-  static std::mutex m;
-  static std::map<const Texture*, std::vector<Vec3>> cache;
-  std::lock_guard<std::mutex> g(m);
+const std::vector<Vec3>& distinctTexels(const Texture* t, TexelCache& tc) {
+  auto& cache = tc.rgb;
   auto it = cache.find(t);
   if (it != cache.end()) return it->second;
   std::unordered_map<uint32_t, Vec3> cells;
@@ -59,10 +64,8 @@ const std::vector<Vec3>& distinctTexels(const Texture* t) {
 }
 
 // Distinct texels of a spectral texture: (x, y) of one texel per distinct band spectrum.
-const std::vector<std::pair<int, int>>& distinctTexels(const SpectralTexture* t) {
-  static std::mutex m;
-  static std::map<const SpectralTexture*, std::vector<std::pair<int, int>>> cache;
-  std::lock_guard<std::mutex> g(m);
+const std::vector<std::pair<int, int>>& distinctTexels(const SpectralTexture* t, TexelCache& tc) {
+  auto& cache = tc.spectral;
   auto it = cache.find(t);
   if (it != cache.end()) return it->second;
   std::unordered_map<std::string, std::pair<int, int>> seen;
@@ -79,7 +82,7 @@ const std::vector<std::pair<int, int>>& distinctTexels(const SpectralTexture* t)
 }
 
 // Every spectrum a SpectralParam can produce (its base, or base × each distinct texel).
-void spectraOf(const SpectralParam& sp, const std::string& name, std::vector<Candidate>& out) {
+void spectraOf(const SpectralParam& sp, const std::string& name, std::vector<Candidate>& out, TexelCache& tc) {
   std::vector<double> base(fourier::kGridCount);
   for (int i = 0; i < fourier::kGridCount; ++i) base[i] = sp.evalBase(float(fourier::kLambdaMin + i));
   if (!sp.hasTexture()) {
@@ -89,7 +92,7 @@ void spectraOf(const SpectralParam& sp, const std::string& name, std::vector<Can
   const TextureRef& tr = sp.texture();
   if (tr.spectral) {
     const SpectralTexture& st = *tr.spectral;
-    for (auto [x, y] : distinctTexels(&st)) {
+    for (auto [x, y] : distinctTexels(&st, tc)) {
       Candidate c{name + " (spectral texture '" + st.name() + "' texel " + std::to_string(x) + "," +
                       std::to_string(y) + ")",
                   base};
@@ -98,7 +101,15 @@ void spectraOf(const SpectralParam& sp, const std::string& name, std::vector<Can
     }
     return;
   }
-  for (const Vec3& rgb : distinctTexels(tr.texture.get())) {
+  if (tr.procedural) {  // no texels (AmbOcc, falloff, …): base × its representative mean colour
+    const Vec4 m = tr.procedural->average();
+    RGBSpectrum up = rgbToSpectrum(Vec3(m.x, m.y, m.z), RGBUsage::Albedo);
+    Candidate c{name + " (procedural texture " + tr.procedural->typeName() + ", its mean)", base};
+    for (int i = 0; i < fourier::kGridCount; ++i) c.grid[i] *= up.eval(float(fourier::kLambdaMin + i));
+    out.push_back(std::move(c));
+    return;
+  }
+  for (const Vec3& rgb : distinctTexels(tr.texture.get(), tc)) {
     RGBSpectrum up = rgbToSpectrum(rgb, RGBUsage::Albedo);
     char b[96];
     std::snprintf(b, sizeof b, " (texture '%s' texel rgb %.3g %.3g %.3g)", tr.texture->name().c_str(), rgb.x, rgb.y,
@@ -119,6 +130,7 @@ fourier::CoeffsD firstN(const fourier::CoeffsD& c, int n) {
 
 int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* reason) const {
   const auto& cm = cieMatcher();
+  TexelCache texels;
   // A material whose coefficient form has a fixed size (a neural Fresnel network's M+1) caps the choice.
   int maxN = maxCoefficients;
   for (const auto& m : scene.materials)
@@ -142,7 +154,7 @@ int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* r
         emitters.emplace_back(e, "emission of '" + (m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m)) + "'");
   for (const auto& [emission, emitterName] : emitters) {
     std::vector<Candidate> cs;
-    spectraOf(*emission, emitterName, cs);
+    spectraOf(*emission, emitterName, cs, texels);
     for (Candidate& c : cs) {
       fourier::XYZ x = cm.xyzOfGrid(c.grid.data());
       if (!(x.y > 0)) continue;  // black: no colour to preserve
@@ -158,7 +170,7 @@ int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* r
     auto* cmat = dynamic_cast<const CoefficientMaterial*>(scene.materials[m].get());
     if (!cmat) continue;
     const std::string name = "'" + (m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m)) + "'";
-    for (const SpectralParam& sp : cmat->spectralParams()) spectraOf(sp, name, refl);
+    for (const SpectralParam& sp : cmat->spectralParams()) spectraOf(sp, name, refl, texels);
   }
   std::vector<fourier::CoeffsD> reflC;
   reflC.reserve(refl.size());
