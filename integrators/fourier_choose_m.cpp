@@ -6,7 +6,8 @@
 // textured parameter contributes the spectrum of every distinct texel: base(λ) × the upsampled
 // texel RGB (as CoeffParam projects it), or base(λ) × the texel's band spectrum for spectral
 // textures (a procedural texture, which has no texels: base(λ) × its upsampled mean colour).
-// The smallest n in 2..max_coefficients for which all of them are within target_de (CIE76, CIELAB relative to the light's own white; products as the first bounce computes them:
+// The smallest n in 2..max_coefficients for which all of them are within target_de (CIE76,
+// CIELAB relative to the light's own white; products as the first bounce computes them:
 // truncated product of the projections) is chosen.
 //
 // Efficiency: each texture's distinct texels are collected once per choice (TexelCache, for this
