@@ -52,8 +52,9 @@ inline Vec3 barycentricError(const Vec3& p0, const Vec3& p1, const Vec3& p2, flo
 
 // Origin of a ray leaving the point p (error bound pErr) of a surface with geometric normal n
 // (unit) in direction w: p moved along ±n by the projection of the error box onto n, then
-// rounded away from p.
-inline Vec3 offsetRayOrigin(const Vec3& p, const Vec3& pErr, const Vec3& n, const Vec3& w) {
+// rounded away from p. (Always in line: GCC kept it out of line in the larger path-tracer
+// instantiations, where a call per ray costs more than its few instructions.)
+[[gnu::always_inline]] inline Vec3 offsetRayOrigin(const Vec3& p, const Vec3& pErr, const Vec3& n, const Vec3& w) {
   float d = std::abs(n.x) * pErr.x + std::abs(n.y) * pErr.y + std::abs(n.z) * pErr.z;
   Vec3 offset = n * d;
   if (dot(w, n) < 0) offset = -offset;

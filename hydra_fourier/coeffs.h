@@ -87,9 +87,21 @@ struct BasicCoeffs {
   const T* data() const { return c; }
   T mean() const { return c[0]; }
   bool allFinite() const {
-    for (int k = 0; k < n; ++k)
-      if (!std::isfinite(c[k])) return false;
-    return true;
+    if constexpr (std::is_same_v<T, float>) {
+      // Whole groups of 4 (x·0 is 0 exactly when x is finite), then the last n mod 4 entries:
+      // c[0..n) only, as before (the padding is not looked at).
+      const __m128 z = _mm_setzero_ps();
+      __m128 ok = _mm_castsi128_ps(_mm_set1_epi32(-1));
+      const int whole = n & ~3;
+      for (int k = 0; k < whole; k += 4) ok = _mm_and_ps(ok, _mm_cmpeq_ps(_mm_mul_ps(_mm_loadu_ps(c + k), z), z));
+      bool fin = _mm_movemask_ps(ok) == 0xF;
+      for (int k = whole; k < n; ++k) fin = fin && std::isfinite(c[k]);
+      return fin;
+    } else {
+      for (int k = 0; k < n; ++k)
+        if (!std::isfinite(c[k])) return false;
+      return true;
+    }
   }
   // c[from..to) = 0 for from, to multiples of 4, as 16-byte stores in line: these run
   // several times per path sample, where a call of the library's memset (which the compiler makes

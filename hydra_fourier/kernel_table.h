@@ -71,6 +71,11 @@ struct KernelTable {
   // out[i] = sin(π in[i]) for i < n, n a multiple of 8 (in may equal out), |in| < 2^22: the
   // activation of sineMlpForward (exact reduction u − round(u), odd degree-9 polynomial in it).
   void (*sineMlpSinPi)(const float* in, float* out, int n);
+  // The maximum of the 32 stratum values of a series (SeriesMaxProbe::max, the Russian-roulette
+  // value): acc[i] = Σ_{k<n} c[k]·table[32k + i] in that order, each step a multiplication then an
+  // addition (never fused, so every level gives the same bits), then max(c[0], acc[i]) by the
+  // tree of series_max.h. nullptr where the inline SSE2 code of series_max.h is the kernel.
+  float (*seriesMax32)(const float* table, const float* c, int n);
 };
 
 // Filled by the per-ISA translation units (compiled with their own flags). Callers must only use a

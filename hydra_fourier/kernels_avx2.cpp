@@ -257,6 +257,7 @@ struct MlpVec {
 };
 #define HF_SINE_MLP_KERNEL_LEVEL avx2
 #include "sine_mlp_kernel.inc"
+#include "series_max_kernel.inc"
 
 template <int... Q>
 void fillProducts(KernelTable& t, std::integer_sequence<int, Q...>) {
@@ -278,6 +279,7 @@ void fillKernelsAvx2(KernelTable& t) {
   t.sineMlpForward = &sineMlpForwardK;
   t.sineMlpSin = &sineMlpSinK;
   t.sineMlpSinPi = &sineMlpSinPiK;
+  t.seriesMax32 = &seriesMax32K;
 }
 
 }  // namespace hf::fourier

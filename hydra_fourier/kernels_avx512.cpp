@@ -265,6 +265,7 @@ struct MlpVec {
 };
 #define HF_SINE_MLP_KERNEL_LEVEL avx512
 #include "sine_mlp_kernel.inc"
+#include "series_max_kernel.inc"
 
 template <int... Q>
 void fillProducts(KernelTable& t, std::integer_sequence<int, Q...>) {
@@ -286,6 +287,7 @@ void fillKernelsAvx512(KernelTable& t) {
   t.sineMlpForward = &sineMlpForwardK;
   t.sineMlpSin = &sineMlpSinK;
   t.sineMlpSinPi = &sineMlpSinPiK;
+  t.seriesMax32 = &seriesMax32K;
 }
 
 }  // namespace hf::fourier

@@ -298,6 +298,7 @@ void fillKernelsSse2(KernelTable& t) {
   t.sineMlpForward = &sineMlpForwardK;
   t.sineMlpSin = &sineMlpSinK;
   t.sineMlpSinPi = &sineMlpSinPiK;
+  t.seriesMax32 = nullptr;  // inline in series_max.h (no call)
 }
 
 }  // namespace hf::fourier

@@ -17,7 +17,7 @@ class SeriesMaxProbe {
  public:
   static constexpr int kPoints = 32;
   SeriesMaxProbe() = default;
-  explicit SeriesMaxProbe(int n) : n_(n), table_(size_t(n) * kPoints) {
+  explicit SeriesMaxProbe(int n) : n_(n), table_(size_t(n) * kPoints), wide_(kernels().seriesMax32) {
     for (int k = 0; k < n; ++k)
       for (int i = 0; i < kPoints; ++i) {
         const double l = kLambdaMin + kLambdaRange * (i + 0.5) / kPoints;
@@ -25,13 +25,20 @@ class SeriesMaxProbe {
       }
   }
   int size() const { return n_; }
+  const float* table() const { return table_.data(); }  // row k (32 floats): ω_k cos(kφ(λ_i))
+  // The selected level's kernel (KernelTable::seriesMax32: AVX2 and AVX-512, four 8-point
+  // vectors, the same operations in the same order) or the SSE2 code below in line; same bits.
+  float max(const Coeffs& c) const {
+    if (wide_) return wide_(table_.data(), c.c, std::min(c.n, n_));
+    return maxSse2(c);
+  }
   // max(c₀, max_i f_M(λ_i)); c.n must equal size() (smaller c.n reads zero padding only up to it).
   // SSE2 (the x86-64 baseline, so every dispatch level gives the same bits): the 32 partial sums
   // are 8 vectors of 4, accumulated in the order of maxScalar (k ascending, multiply then add), and
   // the maximum is a tree of maxps instead of a 32-step dependent chain. max is exact and
   // _mm_max_ps(x, m) = (x > m ? x : m) per lane, so the result is maxScalar's bit for bit (NaN
   // partial sums are skipped as there; tests/fourier/test_series_max.cpp).
-  float max(const Coeffs& c) const {
+  float maxSse2(const Coeffs& c) const {
     const int n = std::min(c.n, n_);
     static_assert(kPoints == 32, "the vector layout below holds 32 points");
     __m128 a0 = _mm_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0, a7 = a0;
@@ -76,6 +83,7 @@ class SeriesMaxProbe {
  private:
   int n_ = 0;
   std::vector<float> table_;  // row k: ω_k cos(kφ(λ_i)), ω₀ = 1, ω_k = 2
+  float (*wide_)(const float*, const float*, int) = nullptr;  // kernels().seriesMax32 (nullptr: SSE2 in line)
 };
 
 }  // namespace hf::fourier
