@@ -87,7 +87,7 @@ inline uint32_t hashSeed(uint64_t seed, size_t pixel, uint32_t s, uint32_t bounc
 // An area light sample is a surface point: the segment ends just before it, at t = 1, and the
 // sampled triangle is ignored by Accel::occluded. Other finite lights (point, spot, IES) are no
 // geometry: the ray ends at their position. Directional and sky lights: unbounded.
-inline Ray shadowRay(const SurfaceHit& hit, const LightSample& ls) {
+[[gnu::always_inline]] inline Ray shadowRay(const SurfaceHit& hit, const LightSample& ls) {  // (in line: see offsetRayOrigin)
   Ray r;
   r.tmin = 0;
   if (ls.triangle >= 0) {

@@ -69,7 +69,17 @@ const KernelTable* kernelsFor(SimdLevel level) {
       case SimdLevel::Sse2: fillKernelsSse2(tables[l]); break;
 #if defined(HF_FOURIER_WIDE_KERNELS)
       case SimdLevel::Avx2: fillKernelsAvx2(tables[l]); break;
-      case SimdLevel::Avx512: fillKernelsAvx512(tables[l]); break;
+      case SimdLevel::Avx512:
+        fillKernelsAvx512(tables[l]);
+        // addScaled and scaled run on vectors of 4..64 floats, a few times per bounce: the AVX2
+        // loops (whole 8-lane stores, one blend) beat the masked 512-bit loads and stores at every
+        // size up to 32 and tie at 64 (docs/FOURIER_PROFILE.md, kernel table); both use FMA, so
+        // the results are the same.
+        if (const KernelTable* a = kernelsFor(SimdLevel::Avx2)) {
+          tables[l].addScaled = a->addScaled;
+          tables[l].scaled = a->scaled;
+        }
+        break;
 #else
       default: break;
 #endif
