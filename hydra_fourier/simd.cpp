@@ -144,7 +144,8 @@ std::string cpuFeatureReport() {
   r += std::string("in use        ") + simdLevelName(s.level) + " (kernels " + kernels().name + ")\n";
   if (!s.note.empty()) r += "note          " + s.note + "\n";
   r += "kernels       truncated product (M+1 = 1..64), addScaled, scale, zeroth-coefficient / linear-method "
-       "colour (3 dot products), coefficient-texture bilinear blend, 1 nm grid projection\n";
+       "colour (3 dot products), coefficient-texture bilinear blend, 1 nm grid projection, Russian-roulette "
+       "series maximum (avx2 / avx512; sse2 in line)\n";
   return r;
 }
 
