@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Setup + build + the whole test suite (what .ci/run calls), then, as root, the Slurm test; with
-# HF_SANITIZERS=1 also the whole suite again under ASan + UBSan + LSan in its own build folder
-# (scripts/test_sanitizers.sh, build-asan/; about 33 min more on a 2-core machine, docs/ROBUSTNESS.md).
+# Setup + build + the whole test suite (what .ci/run calls), then, as root, the Slurm test, then the
+# whole suite again under ASan + UBSan + LSan in its own build folder (scripts/test_sanitizers.sh,
+# build-asan/; about 36 min more on a 2-core machine from a clean clone, docs/ROBUSTNESS.md).
 #   HF_SKIP_SLURM=1        leave the Slurm test out
-#   HF_SANITIZERS=1        add the sanitizer build and suite (not yet in CI: see docs/ROBUSTNESS.md)
+#   HF_SKIP_SANITIZERS=1   leave the sanitizer build and suite out (HF_SANITIZERS=0 does the same)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -21,8 +21,8 @@ else
   bash scripts/slurm/test_local_cluster.sh "${HF_BUILD_DIR:-build}/tools/hydra-fourier"
 fi
 # The sanitizer build of the whole suite (its own build folder, never ./build).
-if [[ "${HF_SANITIZERS:-}" != 1 ]]; then
-  echo "test.sh: the sanitizer suite is a separate command: bash scripts/test_sanitizers.sh (or HF_SANITIZERS=1)"
+if [[ "${HF_SKIP_SANITIZERS:-}" == 1 || "${HF_SANITIZERS:-}" == 0 ]]; then
+  echo "test.sh: HF_SKIP_SANITIZERS=1 (or HF_SANITIZERS=0): the sanitizer suite is left out (bash scripts/test_sanitizers.sh runs it)"
 else
   bash scripts/test_sanitizers.sh
 fi

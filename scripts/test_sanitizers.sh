@@ -13,9 +13,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 B=${HF_ASAN_BUILD_DIR:-build-asan}
+# ccache when it is installed (a clean clone without it builds cold, about 18 min at -j2); the
+# sanitizer flags are part of ccache's hash, so these objects never mix with ./build's.
 if [ ! -f "$B/build.ninja" ]; then
   LAUNCH=()
-  [ -n "${CCACHE_DIR:-}" ] && command -v ccache >/dev/null &&
+  command -v ccache >/dev/null &&
     LAUNCH=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
   cmake -S . -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${LAUNCH[@]}" \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g" \
@@ -25,7 +27,7 @@ export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:exitcode=86:strict_string_ch
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$ROOT/scripts/sanitizers/ubsan.supp"
 export LSAN_OPTIONS="suppressions=$ROOT/scripts/sanitizers/lsan.supp:print_suppressions=0"
 start=$(date +%s)
-cmake --build "$B"
+cmake --build "$B" -j"${HF_ASAN_JOBS:-$(nproc)}"
 built=$(date +%s)
 cd "$B"
 set +e
