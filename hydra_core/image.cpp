@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <memory>
@@ -177,9 +178,10 @@ class ExrHeaderCheck {
     maxName_ = longNames ? 255 : 31;
     for (int part = 0;; ++part) {
       uint64_t chunks = 0;
-      int64_t ymin = 0, ymax = -1;
+      int64_t xmin = 0, xmax = -1, ymin = 0, ymax = -1;
       int compression = 0;
-      bool any = false;
+      bool any = false, deep = false;
+      channels_.clear();
       for (;;) {
         std::string name = cstr("attribute name");
         if (name.empty()) break;
@@ -196,9 +198,9 @@ class ExrHeaderCheck {
           bad("header attribute '" + name + "' (" + type + ") declares " + std::to_string(n) +
               " bytes, but a " + type + " value is " + std::to_string(want) + " bytes");
         if (name == "dataWindow" && type == "box2i") {
-          u32();
+          xmin = int32_t(u32());
           ymin = int32_t(u32());
-          u32();
+          xmax = int32_t(u32());
           ymax = int32_t(u32());
         } else if (name == "compression" && type == "compression") {
           compression = byte();
@@ -206,6 +208,10 @@ class ExrHeaderCheck {
           chunks = u32();
         } else if (type == "chlist") {
           channelList(name, uint64_t(n));
+        } else if (name == "type" && type == "string") {
+          std::string value;
+          for (int32_t k = 0; k < n; ++k) value += char(byte());
+          deep = value.rfind("deep", 0) == 0;
         } else if (type == "stringvector") {
           stringVector(name, uint64_t(n));
         } else if (type == "floatvector" && n % 4) {
@@ -230,9 +236,11 @@ class ExrHeaderCheck {
         if (chunks * 8 > size_ - pos_)
           bad("the header declares " + std::to_string(chunks) + " chunks, but the file (" + std::to_string(size_) +
               " bytes) cannot hold their offset table (truncated file or a damaged header)");
+        if (!deep) pixelData(xmin, xmax, ymin, ymax, compression);
         return;
       }
       if (!any) return;  // an empty header ends the list of parts
+      if (!deep) pixelData(xmin, xmax, ymin, ymax, compression);
       (void)part;
     }
   }
@@ -250,8 +258,32 @@ class ExrHeaderCheck {
       if (t == name) return size;
     return 0;
   }
+  // The pixel data a part's header declares must fit in the rest of the file at the best ratio its
+  // compression can reach (OpenEXR sizes its line and chunk buffers from the header: a header of a
+  // 948-byte file that declares 3276803x257 pixels made it allocate about 2 GB before it found no
+  // data). Generous bounds: none 1, RLE 64 (two bytes for a run of 128), ZIP/ZIPS/PXR24 deflate's
+  // 1032 (twice, for the margin), B44/B44A 32 bytes of 16 pixels in 3 (64), PIZ and DWAA/DWAB
+  // 65536 (their Huffman run codes and the DC-only blocks of DWA stay far below that).
+  void pixelData(int64_t xmin, int64_t xmax, int64_t ymin, int64_t ymax, int compression) {
+    static const double kRatio[10] = {1, 64, 2064, 2064, 65536, 2064, 64, 64, 65536, 65536};
+    if (xmax < xmin || ymax < ymin || compression < 0 || compression >= 10 || channels_.empty()) return;
+    const double w = double(xmax - xmin + 1), h = double(ymax - ymin + 1);
+    double bytes = 0;  // a lower bound: whole subsampled pixels only
+    for (const Channel& c : channels_)
+      bytes += std::floor(w / std::max(1, c.xSampling)) * std::floor(h / std::max(1, c.ySampling)) * c.bytes;
+    const double left = double(size_ - pos_);
+    if (bytes > left * kRatio[compression]) {
+      static const char* kNames[10] = {"none", "RLE", "ZIPS", "ZIP", "PIZ", "PXR24", "B44", "B44A", "DWAA", "DWAB"};
+      char b[320];
+      std::snprintf(b, sizeof b,
+                    "the header declares %.0fx%.0f pixels of %zu channels (%.0f MiB of pixel data), more than the %.0f bytes "
+                    "left in the file can hold with %s compression (truncated file or a damaged header)",
+                    w, h, channels_.size(), bytes / 1048576.0, left, kNames[compression]);
+      bad(b);
+    }
+  }
   // A channel list as OpenEXR reads it (names and 16-byte records up to an empty name): it must
-  // take exactly the declared size.
+  // take exactly the declared size. The pixel type and sampling of each channel are kept.
   void channelList(const std::string& name, uint64_t n) {
     const uint64_t start = pos_;
     for (;;) {
@@ -261,7 +293,10 @@ class ExrHeaderCheck {
         channel += char(c);
       }
       if (channel.empty()) break;
-      skip(16);
+      const int32_t pixelType = int32_t(u32());
+      u32();  // pLinear and reserved bytes
+      const int32_t xs = int32_t(u32()), ys = int32_t(u32());
+      if (name == "channels") channels_.push_back({pixelType == 1 ? 2 : 4, xs, ys});  // HALF 2 bytes; UINT, FLOAT 4
       if (pos_ - start > n) break;
     }
     if (pos_ - start != n)
@@ -309,7 +344,11 @@ class ExrHeaderCheck {
     if (!in_) bad("the EXR header is truncated");
   }
 
+  struct Channel {
+    int bytes, xSampling, ySampling;
+  };
   std::istream& in_;
+  std::vector<Channel> channels_;
   uint64_t size_, pos_ = 0;
   int maxName_ = 31;
   const std::string& path_;

@@ -463,11 +463,11 @@ const std::vector<Defect> kOiioTextureCases = {
      line("loc=\"tex.png\""), "tex.png"},
     {"ExrTextureWithAbsurdDataWindow",
      both(exrWithDataWindow("tex.exr", {"R", "G", "B"}, 0.5f, 999999999, 0), textureLoc("tex.exr\"")),
-     line("loc=\"tex.exr\""), "cannot open image"},
+     line("loc=\"tex.exr\""), "pixels of 3 channels (11444 MiB of pixel data), more than the"},
     {"SpectralExrWithAbsurdDataWindow",
      both(exrWithDataWindow("bands.exr", {"S0.400nm", "S0.500nm", "S0.600nm"}, 0.5f, 999999999, 0),
           textureLoc("bands.exr\" type=\"spectral\"")),
-     line("loc=\"bands.exr\""), "cannot open spectral image"},
+     line("loc=\"bands.exr\""), "bytes left in the file can hold with"},
 };
 
 // hydra-fourier convert in.coeffs.exr out.png
@@ -491,8 +491,8 @@ const std::vector<Defect> kCoefficientExrCases = {
           patchFile("in.coeffs.exr", truncateTo(2, 3))),
      "in.coeffs.exr", "", kConvert},
     {"CoefficientExrWithAbsurdDataWindow",
-     exrWithDataWindow("in.coeffs.exr", coefficientNames(3), 0.25f, 1999999999, 0), "in.coeffs.exr: cannot open image",
-     "", kConvert},
+     exrWithDataWindow("in.coeffs.exr", coefficientNames(3), 0.25f, 1999999999, 0), "in.coeffs.exr: the header declares",
+     "pixels of 3 channels", kConvert},
     // OpenEXR allocates what the header declares before reading it (fuzz_exr_coeffs,
     // fuzz_spectral_exr): an attribute larger than the file, or an offset table the file cannot
     // hold, is refused first.
