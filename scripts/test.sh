@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Setup + build + the whole test suite (what .ci/run calls), then, as root, the Slurm test, then the
 # whole suite again under ASan + UBSan + LSan in its own build folder (scripts/test_sanitizers.sh,
-# build-asan/; about 36 min more on a 2-core machine from a clean clone, docs/ROBUSTNESS.md).
+# build-asan/; about 37 min more on a 2-core machine from a clean clone, docs/ROBUSTNESS.md).
 #   HF_SKIP_SLURM=1        leave the Slurm test out
 #   HF_SKIP_SANITIZERS=1   leave the sanitizer build and suite out (HF_SANITIZERS=0 does the same)
 set -euo pipefail
