@@ -22,6 +22,8 @@
 # Prints one line per scene and integrator (identical / DIFFERENT with the first differing value /
 # does not load / failed) and a summary; exit status 1 when any pair differs or a render fails.
 set -euo pipefail
+# shellcheck source=scripts/corpus_common.sh
+source "$(dirname "$0")/corpus_common.sh"
 
 one_scene() {
   local scene=$1 xml=$2 sd=$3 w=$4 h=$5 integ a b res
@@ -83,28 +85,19 @@ while [ $# -gt 0 ]; do
   shift
 done
 [ -n "$DIR" ] || usage
-[ -d "$DIR/3dsMaxTests" ] && DIR="$DIR/3dsMaxTests"
-[ -d "$DIR/Reference" ] || { echo "check_corpus_determinism.sh: $DIR has no Reference/ folder (give HydraAPI-tests or its 3dsMaxTests)" >&2; exit 1; }
-[ -x "$BIN" ] || { echo "check_corpus_determinism.sh: $BIN is not built (bash scripts/build.sh)" >&2; exit 1; }
+DIR=$(corpus_dir check_corpus_determinism.sh "$DIR" "$BIN")
 BIN=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
-DIR=$(cd "$DIR" && pwd)
 mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
 LOCK=${HF_LOCK:-}
-png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{printf "%d %d\n", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'; }
 
 report="$OUT/report.tsv"
 : >"$report"
-for scenedir in "$DIR"/*/; do
-  scene=$(basename "$scenedir")
+mapfile -t scenes < <(corpus_scenes "$DIR" "$ONLY")
+for scene in "${scenes[@]}"; do
+  scenedir="$DIR/$scene/"
   xml="$scenedir/statex_00001.xml"
   ref="$DIR/Reference/$scene.png"
-  [ -f "$xml" ] && [ -f "$ref" ] || continue
-  if [ -n "$ONLY" ]; then
-    keep=0
-    for p in $ONLY; do case "$scene" in "$p"*) keep=1 ;; esac; done
-    [ $keep = 1 ] || continue
-  fi
   sd="$OUT/$scene"
   mkdir -p "$sd"
   read -r rw rh < <(png_size "$ref")

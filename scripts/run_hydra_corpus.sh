@@ -30,6 +30,8 @@
 # The table goes to stdout and <out>/report.md, with a sentence per scene outside the bound from
 # scripts/hydra_corpus_notes.tsv (scene prefix <TAB> sentence) where one is written.
 set -euo pipefail
+# shellcheck source=scripts/corpus_common.sh
+source "$(dirname "$0")/corpus_common.sh"
 
 # One scene: validation, the renders, the comparisons (run under $LOCK as one command).
 run_scene() {
@@ -102,28 +104,18 @@ while [ $# -gt 0 ]; do
   shift
 done
 [ -n "$DIR" ] || usage
-[ -d "$DIR/3dsMaxTests" ] && DIR="$DIR/3dsMaxTests"
-[ -d "$DIR/Reference" ] || { echo "run_hydra_corpus.sh: $DIR has no Reference/ folder (give HydraAPI-tests or its 3dsMaxTests)" >&2; exit 1; }
-[ -x "$BIN" ] || { echo "run_hydra_corpus.sh: $BIN is not built (bash scripts/build.sh)" >&2; exit 1; }
-DIR=$(cd "$DIR" && pwd)
+DIR=$(corpus_dir run_hydra_corpus.sh "$DIR" "$BIN")
 mkdir -p "$OUT/sheets"
 OUT=$(cd "$OUT" && pwd)
 LOCK=${HF_LOCK:-}
 
-# PNG size from the IHDR chunk (no image library needed).
-png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{printf "%d %d\n", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'; }
 
-for scenedir in "$DIR"/*/; do
+mapfile -t scenes < <(corpus_scenes "$DIR" "$ONLY")
+for scene in "${scenes[@]}"; do
   [ "$REPORT_ONLY" = 1 ] && break
-  scene=$(basename "$scenedir")
+  scenedir="$DIR/$scene/"
   xml="$scenedir/statex_00001.xml"
   ref="$DIR/Reference/$scene.png"
-  [ -f "$xml" ] && [ -f "$ref" ] || continue
-  if [ -n "$ONLY" ]; then
-    keep=0
-    for p in $ONLY; do case "$scene" in "$p"*) keep=1 ;; esac; done
-    [ $keep = 1 ] || continue
-  fi
   sd="$OUT/$scene"
   mkdir -p "$sd"
   read -r rw rh < <(png_size "$ref")
