@@ -138,8 +138,22 @@ void productKernel(const float* a, const float* b, float* p) {
   else ProductAvx512<N>::run(a, b, p);
 }
 
-// ------------------------------------------------------------------ linear kernels
-// addScaled and scaled are not here: this level uses the AVX2 loops (simd.cpp, kernelsFor).
+// ------------------------------------------------------------------ linear kernels (masked tails)
+void addScaledK(float* acc, const float* a, float s, int n) {
+  const __m512 vs = _mm512_set1_ps(s);
+  for (int k = 0; k < n; k += 16) {
+    const __mmask16 m = lanes(n - k);
+    const __m512 v = _mm512_fmadd_ps(vs, _mm512_maskz_loadu_ps(m, a + k), _mm512_maskz_loadu_ps(m, acc + k));
+    _mm512_mask_storeu_ps(acc + k, m, v);
+  }
+}
+void scaledK(float* out, const float* a, float s, int padded) {
+  const __m512 vs = _mm512_set1_ps(s);
+  for (int k = 0; k < padded; k += 16) {
+    const __mmask16 m = lanes(padded - k);
+    _mm512_mask_storeu_ps(out + k, m, _mm512_mul_ps(vs, _mm512_maskz_loadu_ps(m, a + k)));
+  }
+}
 HF_INLINE __m128 fold(__m512 v) {
   // (merge-masked extracts with all-ones masks: GCC 12's casts and plain extracts trip
   // -Wuninitialized, see permute)
@@ -265,6 +279,8 @@ void fillKernelsAvx512(KernelTable& t) {
   t.name = "avx512";
   t.product[0] = nullptr;
   fillProducts(t, std::make_integer_sequence<int, 16>{});
+  t.addScaled = &addScaledK;
+  t.scaled = &scaledK;
   t.dot3 = &dot3K;
   t.blend4 = &blend4K;
   t.projectRows = &projectRowsK;

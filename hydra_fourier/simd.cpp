@@ -73,10 +73,9 @@ const KernelTable* kernelsFor(SimdLevel level) {
         fillKernelsAvx512(tables[l]);
         // addScaled and scaled run on vectors of 4..64 floats, a few times per bounce: the AVX2
         // loops (whole 8-lane stores, one blend) beat the masked 512-bit loads and stores at every
-        // size up to 32 and tie at 64 (docs/FOURIER_PROFILE.md, kernel table), so this level has
-        // no 512-bit versions and takes AVX2's (both FMA).
-        {
-          const KernelTable* a = kernelsFor(SimdLevel::Avx2);  // AVX-512 here implies AVX2 + FMA
+        // size up to 32 and tie at 64 (docs/FOURIER_PROFILE.md, kernel table); both use FMA, so
+        // the results are the same.
+        if (const KernelTable* a = kernelsFor(SimdLevel::Avx2)) {
           tables[l].addScaled = a->addScaled;
           tables[l].scaled = a->scaled;
         }
