@@ -229,6 +229,21 @@ static void BM_ProductLevel(benchmark::State& st) {
 }
 BENCHMARK(BM_ProductLevel)->Apply(levelArgs);
 
+// The product with a prepared right operand (product_operand.h: the columns of b built once).
+static void BM_ProductOperandLevel(benchmark::State& st) {
+  const KernelTable* t = levelOrSkip(st);
+  if (!t) return;
+  const int n = int(st.range(1));
+  Coeffs a = spectrum(n, 0).cast<float>(), p(n);
+  const ProductOperand op(spectrum(n, 40).cast<float>());
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(a);
+    t->productColumns[paddedSize(n) >> 2](a.c, op.columns(), op.stride(), n, p.c);
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_ProductOperandLevel)->Apply(levelArgs);
+
 // Latency: each product depends on the previous one (throughput *= reflectance along a path).
 static void BM_ProductChainLevel(benchmark::State& st) {
   const KernelTable* t = levelOrSkip(st);

@@ -7,3 +7,4 @@
 #include "mese.h"        // Mese, BoundedMese, Levinson with biasing
 #include "framebuffer.h" // CoeffFramebuffer (planar)
 #include "series_max.h"  // SeriesMaxProbe (max of a series over fixed wavelengths: Russian roulette)
+#include "product_operand.h"  // ProductOperand (a fixed right operand of the product, prepared once)

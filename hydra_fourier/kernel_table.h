@@ -48,6 +48,12 @@ struct KernelTable {
   // a[0..4q) and b[0..4q+4), writes exactly p[0..4q) (entries from n on hold the product at the
   // padded size: the caller re-zeroes them, as product() does). p may not alias a or b.
   void (*product[17])(const float* a, const float* b, float* p);
+  // The same product with a prepared right operand (product_operand.h: the columns m_j of b, stride
+  // floats apart, 64-byte aligned, rows from n on zero, at least roundUp(n, 4) + 4 columns, those
+  // from n on zero): productColumns[q] for padded size 4q gives the bits of product[q] (up to the
+  // sign of a zero). Reads a[0..n+3) (padding invariant), writes p[0..roundUp(4q, lanes)) with
+  // every entry from n on zero (lanes: 4, 8 or 16 per level; p holds at least 68 floats).
+  void (*productColumns[17])(const float* a, const float* m, int stride, int n, float* p);
   // acc[k] += s·a[k] for k < n (entries >= n untouched).
   void (*addScaled)(float* acc, const float* a, float s, int n);
   // out[k] = s·a[k] for k < padded (the padding stays zero for finite s).

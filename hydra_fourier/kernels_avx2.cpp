@@ -103,8 +103,11 @@ struct ProductAvx2 {
       for (int v = 0; v < VYa; ++v) acc[r][v] = _mm256_setzero_ps();
       accx[r] = _mm_setzero_ps();
     }
-    for (int v = 0; v < VY; ++v) acc[0][v] = _mm256_mul_ps(a0, _mm256_loadu_ps(b + 8 * v));
-    if constexpr (kTail) accx[0] = _mm_mul_ps(_mm256_castps256_ps128(a0), _mm_loadu_ps(b + 8 * VY));
+    // a₀·b as an FMA with 0 (the same value as the product, up to the sign of a zero): a plain
+    // multiplication here could be contracted by the compiler (-ffp-contract) with the final sum
+    // when no column lands in set 0 (N ≤ R), which made the bits depend on the compiler's choice.
+    for (int v = 0; v < VY; ++v) acc[0][v] = _mm256_fmadd_ps(a0, _mm256_loadu_ps(b + 8 * v), _mm256_setzero_ps());
+    if constexpr (kTail) accx[0] = _mm_fmadd_ps(_mm256_castps256_ps128(a0), _mm_loadu_ps(b + 8 * VY), _mm_setzero_ps());
     columns(a, b, BY, BX, acc, accx, std::make_integer_sequence<int, M>{});
     for (int v = 0; v < VY; ++v) {
       __m256 s = acc[0][v];
@@ -257,6 +260,14 @@ struct MlpVec {
 };
 #define HF_SINE_MLP_KERNEL_LEVEL avx2
 #include "sine_mlp_kernel.inc"
+
+// The accumulator sets of ProductAvx2<N> (R by its number of 8- and 4-lane packets), summed in order.
+constexpr int productAccumulators(int N) {
+  const int V = N / 8 + (N % 8 != 0 ? 1 : 0);
+  return V <= 2 ? 4 : (V == 3 ? 3 : (V <= 6 ? 2 : 1));
+}
+constexpr bool productTreeSum(int) { return false; }
+#include "product_columns_kernel.inc"
 #include "series_max_kernel.inc"
 
 template <int... Q>
@@ -264,13 +275,15 @@ void fillProducts(KernelTable& t, std::integer_sequence<int, Q...>) {
   ((t.product[Q + 1] = &productKernel<4 * (Q + 1)>), ...);
 }
 
-}  // namespace
-
-void fillKernelsAvx2(KernelTable& t) {
+// The table fill in the anonymous namespace and out of line: the compiler may combine these
+// pointer stores into wide vector stores (it did), and only internal-linkage functions of this
+// object may hold wide instructions (scripts/check_baseline_isa.sh); the exported fill below is a call.
+__attribute__((noinline)) void fillTable(KernelTable& t) {
   t.level = SimdLevel::Avx2;
   t.name = "avx2+fma";
   t.product[0] = nullptr;
   fillProducts(t, std::make_integer_sequence<int, 16>{});
+  fillProductColumns(t, std::make_integer_sequence<int, 16>{});
   t.addScaled = &addScaledK;
   t.scaled = &scaledK;
   t.dot3 = &dot3K;
@@ -281,5 +294,9 @@ void fillKernelsAvx2(KernelTable& t) {
   t.sineMlpSinPi = &sineMlpSinPiK;
   t.seriesMax32 = &seriesMax32K;
 }
+
+}  // namespace
+
+void fillKernelsAvx2(KernelTable& t) { fillTable(t); }
 
 }  // namespace hf::fourier

@@ -77,7 +77,8 @@ struct ProductAvx512 {
   template <int... Vs>
   static HF_INLINE void init(const float* a, const float* b, Acc& acc, std::integer_sequence<int, Vs...>) {
     const __m512 a0 = _mm512_set1_ps(a[0]);
-    ((acc[0][Vs] = _mm512_mul_ps(a0, _mm512_maskz_loadu_ps(lanes(lanesOf(Vs)), b + 16 * Vs))), ...);
+    // (an FMA with 0, not a multiplication: see ProductAvx2::run in kernels_avx2.cpp)
+    ((acc[0][Vs] = _mm512_fmadd_ps(a0, _mm512_maskz_loadu_ps(lanes(lanesOf(Vs)), b + 16 * Vs), _mm512_setzero_ps())), ...);
   }
   template <int... Vs>
   static HF_INLINE void finish(float* p, Acc& acc, std::integer_sequence<int, Vs...>) {
@@ -124,8 +125,9 @@ struct ProductAvx512Small {
     const __m512 B0 = _mm512_maskz_loadu_ps(lanes(N), b);
     const __m512 Elf = _mm512_maskz_permutexvar_ps(__mmask16(0xFFFE), idx(kRevShift16), B0);
     const __m512i B = _mm512_castps_si512(B0), El = _mm512_castps_si512(Elf);
-    __m512 acc[4] = {_mm512_mul_ps(_mm512_set1_ps(a[0]), B0), _mm512_setzero_ps(), _mm512_setzero_ps(),
-                     _mm512_setzero_ps()};
+    // (a₀·b as an FMA with 0, not a multiplication: see ProductAvx2::run in kernels_avx2.cpp)
+    __m512 acc[4] = {_mm512_fmadd_ps(_mm512_set1_ps(a[0]), B0, _mm512_setzero_ps()), _mm512_setzero_ps(),
+                     _mm512_setzero_ps(), _mm512_setzero_ps()};
     columns(a, B, El, acc, std::make_integer_sequence<int, M>{});
     const __m512 s = _mm512_add_ps(_mm512_add_ps(acc[0], acc[1]), _mm512_add_ps(acc[2], acc[3]));
     if constexpr (N == 16) _mm512_storeu_ps(p, s);
@@ -265,6 +267,15 @@ struct MlpVec {
 };
 #define HF_SINE_MLP_KERNEL_LEVEL avx512
 #include "sine_mlp_kernel.inc"
+
+// The accumulators of productKernel<N>: ProductAvx512Small (N <= 16) has four, summed as a tree;
+// ProductAvx512 R sets by its number of 16-lane packets, summed in order.
+constexpr int productAccumulators(int N) {
+  const int V = (N + 15) / 16;
+  return N <= 16 ? 4 : (V <= 2 ? 4 : 2);
+}
+constexpr bool productTreeSum(int N) { return N <= 16; }
+#include "product_columns_kernel.inc"
 #include "series_max_kernel.inc"
 
 template <int... Q>
@@ -272,13 +283,15 @@ void fillProducts(KernelTable& t, std::integer_sequence<int, Q...>) {
   ((t.product[Q + 1] = &productKernel<4 * (Q + 1)>), ...);
 }
 
-}  // namespace
-
-void fillKernelsAvx512(KernelTable& t) {
+// The table fill in the anonymous namespace and out of line: the compiler may combine these
+// pointer stores into wide vector stores (it did), and only internal-linkage functions of this
+// object may hold wide instructions (scripts/check_baseline_isa.sh); the exported fill below is a call.
+__attribute__((noinline)) void fillTable(KernelTable& t) {
   t.level = SimdLevel::Avx512;
   t.name = "avx512";
   t.product[0] = nullptr;
   fillProducts(t, std::make_integer_sequence<int, 16>{});
+  fillProductColumns(t, std::make_integer_sequence<int, 16>{});
   t.addScaled = &addScaledK;
   t.scaled = &scaledK;
   t.dot3 = &dot3K;
@@ -289,5 +302,9 @@ void fillKernelsAvx512(KernelTable& t) {
   t.sineMlpSinPi = &sineMlpSinPiK;
   t.seriesMax32 = &seriesMax32K;
 }
+
+}  // namespace
+
+void fillKernelsAvx512(KernelTable& t) { fillTable(t); }
 
 }  // namespace hf::fourier

@@ -278,6 +278,19 @@ struct MlpVec {
 #define HF_SINE_MLP_KERNEL_LEVEL sse2
 #include "sine_mlp_kernel.inc"
 
+// The accumulator sets of productKernel<N> (ProductSse: R by its number of 4-lane packets; the
+// plain C++ form has one), summed in order.
+#if defined(__SSE2__)
+constexpr int productAccumulators(int N) {
+  const int V = N / 4;
+  return V == 1 ? 4 : (V <= 3 ? 3 : (V <= 4 ? 2 : 1));
+}
+#else
+constexpr int productAccumulators(int) { return 1; }
+#endif
+constexpr bool productTreeSum(int) { return false; }
+#include "product_columns_kernel.inc"
+
 template <int... Q>
 void fillProducts(KernelTable& t, std::integer_sequence<int, Q...>) {
   ((t.product[Q + 1] = &productKernel<4 * (Q + 1)>), ...);
@@ -290,6 +303,7 @@ void fillKernelsSse2(KernelTable& t) {
   t.name = "sse2";
   t.product[0] = nullptr;
   fillProducts(t, std::make_integer_sequence<int, 16>{});
+  fillProductColumns(t, std::make_integer_sequence<int, 16>{});
   t.addScaled = &addScaledK;
   t.scaled = &scaledK;
   t.dot3 = &dot3K;

@@ -89,6 +89,20 @@ void FourierSetup::prepareProductFolding(const Scene& scene, FourierRep& rep) co
   // and, for an RGB framebuffer, each untextured emitter's product folded into that matrix
   // (integrators/fourier_products.h).
   rep.foldProducts = foldProducts;
+  rep.materialOperands.assign(rep.materials.size(), fourier::ProductOperand());
+  rep.emitterOperands.assign(rep.emitters.size(), fourier::ProductOperand());
+  if (foldProducts) {
+    for (size_t m = 0; m < rep.materials.size(); ++m)
+      if (const fourier::Coeffs* s = rep.materials[m]->constantSpectrum(); s && s->n == rep.n)
+        rep.materialOperands[m] = fourier::ProductOperand(*s);
+    // (the splat multiplies by the emitters with a coefficient framebuffer or a non-linear colour;
+    // otherwise only when more lights than ProductFolding::kSlots meet on one path)
+    const bool splatProducts = coefficientBuffer || !fourier::isLinearMethod(method);
+    for (size_t i = 0; i < rep.emitters.size(); ++i)
+      if ((splatProducts || rep.emitters.size() > size_t(ProductFolding::kSlots)) && !rep.emitters[i].textured() &&
+          rep.emitters[i].base().n == rep.n)
+        rep.emitterOperands[i] = fourier::ProductOperand(rep.emitters[i].base());
+  }
   rep.emitterColor.clear();
   if (!fourier::isLinearMethod(method)) return;
   rep.color.linear = fourier::linearColor(cieMatcher(), method, rep.n, rep.color.lut);

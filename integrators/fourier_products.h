@@ -20,17 +20,21 @@
 #include <cstring>
 
 #include "hydra_fourier/coeffs.h"
+#include "hydra_fourier/product_operand.h"
 
 namespace hf {
 
 // A coefficient spectrum as the path tracer's Spec in the Fourier representation. Its value is
 // scale·c, or, when emitter >= 0, scale·(the untextured emission of that light), c not filled.
 // `constant`: c is a multiple of (1, 0, ..., 0).
+// `op`: when not null, c is op's operand bit for bit (a material's constant spectrum), and products
+// by it take the prepared operand (hydra_fourier/product_operand.h: the same bits).
 struct FourierSpec {
   fourier::Coeffs c;
   float scale = 1.0f;
   int emitter = -1;
   bool constant = false;
+  const fourier::ProductOperand* op = nullptr;
 };
 
 // The per-path state of the deferred emitters and the product memo.
@@ -46,12 +50,15 @@ struct ProductFolding {
     used = 0;
     memoValid = false;
   }
-  // product(a, b), from the memo when the operands are bit for bit the last ones.
-  const fourier::Coeffs& product(const fourier::Coeffs& a, const fourier::Coeffs& b) {
+  // product(a, b), from the memo when the operands are bit for bit the last ones; bOp (if not
+  // null) is b as a prepared operand.
+  const fourier::Coeffs& product(const fourier::Coeffs& a, const fourier::Coeffs& b,
+                                 const fourier::ProductOperand* bOp = nullptr) {
     const int np = fourier::paddedSize(a.n);
     if (memoValid && memoA.n == a.n && b.n == a.n && sameBits(memoA.c, a.c, np) && sameBits(memoB.c, b.c, np))
       return memoP;
-    fourier::productInto(a, b, memoP);
+    if (bOp) bOp->multiply(a, memoP);
+    else fourier::productInto(a, b, memoP);
     copyGroups(memoA.c, a.c, np + 4);
     copyGroups(memoB.c, b.c, np + 4);
     memoA.n = a.n;

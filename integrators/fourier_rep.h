@@ -65,6 +65,10 @@ struct FourierRep {
   // folded with the product by the light's (untextured) emission E; empty otherwise.
   std::vector<fourier::LinearColor> emitterColor;
   std::vector<CoeffParam> surfaceEmitters;            // by material index (emissive materials without a light)
+  // Prepared product operands (hydra_fourier/product_operand.h; folded products only, empty
+  // entries where there is none): materials with a constant spectrum, untextured emitters.
+  std::vector<fourier::ProductOperand> materialOperands;  // by material index
+  std::vector<fourier::ProductOperand> emitterOperands;   // by light index
   // Output: either a coefficient framebuffer (colour once at the end) or an RGB film fed with
   // per-sample colour.
   mutable SampleFilm* coeffFilm = nullptr;  // n channels: exact sums of the coefficients
@@ -83,14 +87,14 @@ struct FourierRep {
   void setOne(Spec& a, const Path&) const {
     a.c.resize(n);  // (in place: no temporary and no copy of the whole 68-float storage)
     a.c.c[0] = 1.0f;
-    a.scale = 1.0f, a.emitter = -1, a.constant = true;
+    a.scale = 1.0f, a.emitter = -1, a.constant = true, a.op = nullptr;
   }
   void setZero(Spec& a, const Path&) const {
     a.c.resize(n);
-    a.scale = 1.0f, a.emitter = -1, a.constant = true;
+    a.scale = 1.0f, a.emitter = -1, a.constant = true, a.op = nullptr;
   }
   void emission(int li, const Light& light, Vec2 uv, float w, const Path& p, Spec& out) const {
-    out.scale = 1.0f, out.emitter = -1, out.constant = false;
+    out.scale = 1.0f, out.emitter = -1, out.constant = false, out.op = nullptr;
     if (p.collapsed) {
       float v = 0;
       light.emission().eval(uv, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
@@ -111,7 +115,7 @@ struct FourierRep {
     for (int k = 0; k < fourier::paddedSize(n); ++k) out.c.c[k] *= w;
   }
   void surfaceEmission(int mi, const SpectralParam& e, Vec2 uv, const Path& p, Spec& out) const {
-    out.scale = 1.0f, out.emitter = -1, out.constant = false;
+    out.scale = 1.0f, out.emitter = -1, out.constant = false, out.op = nullptr;
     if (p.collapsed) {
       float v = 0;
       e.eval(uv, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
@@ -128,7 +132,7 @@ struct FourierRep {
   }
   bool bsdf(int mi, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
             const Path& p, Spec& out) const {
-    out.scale = 1.0f, out.emitter = -1, out.constant = false;
+    out.scale = 1.0f, out.emitter = -1, out.constant = false, out.op = nullptr;
     if (p.collapsed) {
       float v = 0;
       m.eval(sc, wo, wi, bs, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
@@ -136,7 +140,12 @@ struct FourierRep {
       out.constant = true;
       return v > 0;
     }
-    if (foldProducts) return materials[mi]->evalCoefficientsScaled(sc, wo, wi, bs, out.c, out.scale);
+    if (foldProducts) {
+      if (!materials[mi]->evalCoefficientsScaled(sc, wo, wi, bs, out.c, out.scale)) return false;
+      if (size_t(mi) < materialOperands.size() && !materialOperands[size_t(mi)].empty())
+        out.op = &materialOperands[size_t(mi)];  // out.c is its operand (constantSpectrum)
+      return true;
+    }
     return materials[mi]->evalCoefficients(sc, wo, wi, bs, out.c);
   }
   // a = a·b·s (a: the throughput, b: a BSDF value).
@@ -160,7 +169,7 @@ struct FourierRep {
       a.constant = b.constant;
       return;
     }
-    const fourier::Coeffs& prod = p.fold.product(a.c, b.c);  // shared with the NEE of this hit
+    const fourier::Coeffs& prod = p.fold.product(a.c, b.c, b.op);  // shared with the NEE of this hit
     a.c.n = n;
     kernelsScale(a.c, prod, w);
     a.constant = false;
@@ -198,7 +207,7 @@ struct FourierRep {
       addTimesEmission(acc, b.c, b.constant, c, a.c.c[0] * w, p);
       return;
     }
-    addTimesEmission(acc, p.fold.product(a.c, b.c), false, c, w, p);
+    addTimesEmission(acc, p.fold.product(a.c, b.c, b.op), false, c, w, p);
   }
   // The same operations on plain coefficient vectors, every product as written (no folding):
   // for integrators that embed this representation in their own (spectral_cv.cpp).
@@ -309,7 +318,7 @@ struct FourierRep {
       total.assignPadded(*L);
       fourier::Coeffs prod;
       for (int i = 0; i < p.fold.used; ++i) {
-        fourier::productInto(p.fold.weight[i], emitters[size_t(p.fold.emitter[i])].base(), prod);
+        emitterProduct(p.fold.emitter[i], p.fold.weight[i], prod);
         fourier::addScaled(total, prod, 1.0f);
       }
       L = &total;
@@ -327,6 +336,13 @@ struct FourierRep {
   }
 
  private:
+  // out = t·E_e (e an untextured emitter), through its prepared operand when it has one.
+  void emitterProduct(int e, const fourier::Coeffs& t, fourier::Coeffs& out) const {
+    if (size_t(e) < emitterOperands.size() && !emitterOperands[size_t(e)].empty())
+      emitterOperands[size_t(e)].multiply(t, out);
+    else
+      fourier::productInto(t, emitters[size_t(e)].base(), out);
+  }
   static void kernelsScale(fourier::Coeffs& out, const fourier::Coeffs& a, float s) {
     fourier::kernels().scaled(out.c, a.c, s, fourier::paddedSize(a.n));
     for (int k = fourier::paddedSize(a.n); k < fourier::paddedSize(a.n) + 4; ++k) out.c[k] = 0.0f;
@@ -363,7 +379,7 @@ struct FourierRep {
     if (f.used == ProductFolding::kSlots) {  // all slots busy: multiply out the last one
       i = ProductFolding::kSlots - 1;
       fourier::Coeffs prod;
-      fourier::productInto(f.weight[i], emitters[size_t(f.emitter[i])].base(), prod);
+      emitterProduct(f.emitter[i], f.weight[i], prod);
       fourier::addScaled(acc.c, prod, 1.0f);
     } else {
       i = f.used++;

@@ -36,6 +36,11 @@ class CoefficientMaterial {
     scale = 1.0f;
     return evalCoefficients(sc, wo, wi, s, spectrum);
   }
+  // The spectrum evalCoefficientsScaled gives at EVERY hit where it returns true, when it never
+  // changes (an untextured Lambert reflectance), else nullptr. A Fourier path then multiplies by it
+  // through a prepared operand (hydra_fourier/product_operand.h: the same bits, fewer operations).
+  // Valid after prepareCoefficients.
+  virtual const fourier::Coeffs* constantSpectrum() const { return nullptr; }
   // Memory of the coefficient-space data (tables, textures), for the log.
   virtual size_t coefficientMemoryBytes() const { return 0; }
   // One line describing the coefficient form (e.g. "exact Fresnel LUT 90x16").

@@ -59,6 +59,7 @@ class DiffuseMaterial final : public Material, public CoefficientMaterial {
     coeffR_.eval(sc, spectrum);
     return true;
   }
+  const fourier::Coeffs* constantSpectrum() const override { return coeffR_.textured() ? nullptr : &coeffR_.base(); }
   size_t coefficientMemoryBytes() const override { return coeffR_.memoryBytes(); }
   std::string coefficientDescription() const override { return "Lambert, projected reflectance"; }
   std::vector<SpectralParam> spectralParams() const override { return {lambert_.reflectance}; }
