@@ -219,11 +219,22 @@ void addScaled(BasicCoeffs<T>& acc, const BasicCoeffs<T>& a, T s) {
     for (int k = 0; k < a.n; ++k) acc.c[k] += s * a.c[k];
   }
 }
+// out[k] = s·a[k] for k < padded (a multiple of 4; out may be a): in line, 4 lanes at a time. A
+// multiplication rounds the same at every width, so no wider kernel is needed (a call through the
+// kernel table cost more than these few vectors).
+inline void scaledPadded(float* out, const float* a, float s, int padded) {
+  const __m128 vs = _mm_set1_ps(s);
+  for (int k = 0; k < padded; k += 4) {
+    float* q = out + k;
+    asm("" : "+r"(q));  // (keeps it a loop of 16-byte stores)
+    _mm_storeu_ps(q, _mm_mul_ps(vs, _mm_loadu_ps(a + k)));
+  }
+}
 // a *= s in place (the padding stays zero for finite s).
 template <class T>
 void scaleInPlace(BasicCoeffs<T>& a, T s) {
   if constexpr (std::is_same_v<T, float>) {
-    kernels().scaled(a.c, a.c, s, paddedSize(a.n));
+    scaledPadded(a.c, a.c, s, paddedSize(a.n));
   } else {
     for (int k = 0; k < paddedSize(a.n); ++k) a.c[k] *= s;
   }

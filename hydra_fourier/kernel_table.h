@@ -56,8 +56,6 @@ struct KernelTable {
   void (*productColumns[17])(const float* a, const float* m, int stride, int n, float* p);
   // acc[k] += s·a[k] for k < n (entries >= n untouched).
   void (*addScaled)(float* acc, const float* a, float s, int n);
-  // out[k] = s·a[k] for k < padded (the padding stays zero for finite s).
-  void (*scaled)(float* out, const float* a, float s, int padded);
   // Three dot products over n entries: out[r] = Σ_k w_r[k] c[k]; rows w_r have >= 64 readable
   // entries (c: padding invariant).
   void (*dot3)(const float* w0, const float* w1, const float* w2, const float* c, int n, float* out);

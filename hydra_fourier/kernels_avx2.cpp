@@ -140,12 +140,6 @@ void addScaledK(float* acc, const float* a, float s, int n) {
     _mm256_storeu_ps(acc + k, _mm256_blendv_ps(old, nw, _mm256_castsi256_ps(idx(kMask8.v[n - k]))));
   }
 }
-void scaledK(float* out, const float* a, float s, int padded) {
-  const __m256 vs = _mm256_set1_ps(s);
-  int k = 0;
-  for (; k + 8 <= padded; k += 8) _mm256_storeu_ps(out + k, _mm256_mul_ps(vs, _mm256_loadu_ps(a + k)));
-  if (k < padded) _mm_storeu_ps(out + k, _mm_mul_ps(_mm256_castps256_ps128(vs), _mm_loadu_ps(a + k)));
-}
 HF_INLINE __m128 fold(__m256 v) { return _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1)); }
 void dot3K(const float* w0, const float* w1, const float* w2, const float* c, int n, float* out) {
   __m256 ax = _mm256_setzero_ps(), ay = ax, az = ax;
@@ -285,7 +279,6 @@ __attribute__((noinline)) void fillTable(KernelTable& t) {
   fillProducts(t, std::make_integer_sequence<int, 16>{});
   fillProductColumns(t, std::make_integer_sequence<int, 16>{});
   t.addScaled = &addScaledK;
-  t.scaled = &scaledK;
   t.dot3 = &dot3K;
   t.blend4 = &blend4K;
   t.projectRows = &projectRowsK;

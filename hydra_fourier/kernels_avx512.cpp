@@ -141,21 +141,8 @@ void productKernel(const float* a, const float* b, float* p) {
 }
 
 // ------------------------------------------------------------------ linear kernels (masked tails)
-void addScaledK(float* acc, const float* a, float s, int n) {
-  const __m512 vs = _mm512_set1_ps(s);
-  for (int k = 0; k < n; k += 16) {
-    const __mmask16 m = lanes(n - k);
-    const __m512 v = _mm512_fmadd_ps(vs, _mm512_maskz_loadu_ps(m, a + k), _mm512_maskz_loadu_ps(m, acc + k));
-    _mm512_mask_storeu_ps(acc + k, m, v);
-  }
-}
-void scaledK(float* out, const float* a, float s, int padded) {
-  const __m512 vs = _mm512_set1_ps(s);
-  for (int k = 0; k < padded; k += 16) {
-    const __mmask16 m = lanes(padded - k);
-    _mm512_mask_storeu_ps(out + k, m, _mm512_mul_ps(vs, _mm512_maskz_loadu_ps(m, a + k)));
-  }
-}
+// (addScaled: the AVX2 kernel, set by simd.cpp; its whole 8-lane stores and one blend beat masked
+// 512-bit loads and stores on these 4..64-float vectors.)
 HF_INLINE __m128 fold(__m512 v) {
   // (merge-masked extracts with all-ones masks: GCC 12's casts and plain extracts trip
   // -Wuninitialized, see permute)
@@ -292,8 +279,7 @@ __attribute__((noinline)) void fillTable(KernelTable& t) {
   t.product[0] = nullptr;
   fillProducts(t, std::make_integer_sequence<int, 16>{});
   fillProductColumns(t, std::make_integer_sequence<int, 16>{});
-  t.addScaled = &addScaledK;
-  t.scaled = &scaledK;
+  t.addScaled = nullptr;  // simd.cpp: the AVX2 kernel
   t.dot3 = &dot3K;
   t.blend4 = &blend4K;
   t.projectRows = &projectRowsK;

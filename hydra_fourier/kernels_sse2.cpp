@@ -88,10 +88,6 @@ void addScaledK(float* acc, const float* a, float s, int n) {
     _mm_storeu_ps(acc + k, _mm_add_ps(_mm_loadu_ps(acc + k), _mm_mul_ps(vs, _mm_loadu_ps(a + k))));
   for (; k < n; ++k) acc[k] += s * a[k];
 }
-void scaledK(float* out, const float* a, float s, int padded) {
-  const __m128 vs = _mm_set1_ps(s);
-  for (int k = 0; k < padded; k += 4) _mm_storeu_ps(out + k, _mm_mul_ps(vs, _mm_loadu_ps(a + k)));
-}
 void dot3K(const float* w0, const float* w1, const float* w2, const float* c, int n, float* out) {
   const int np = (n + 3) & ~3;
   __m128 ax = _mm_setzero_ps(), ay = ax, az = ax;
@@ -170,9 +166,6 @@ void productKernel(const float* a, const float* b, float* p) {
 }
 void addScaledK(float* acc, const float* a, float s, int n) {
   for (int k = 0; k < n; ++k) acc[k] += s * a[k];
-}
-void scaledK(float* out, const float* a, float s, int padded) {
-  for (int k = 0; k < padded; ++k) out[k] = s * a[k];
 }
 void dot3K(const float* w0, const float* w1, const float* w2, const float* c, int n, float* out) {
   float x = 0, y = 0, z = 0;
@@ -305,7 +298,6 @@ void fillKernelsSse2(KernelTable& t) {
   fillProducts(t, std::make_integer_sequence<int, 16>{});
   fillProductColumns(t, std::make_integer_sequence<int, 16>{});
   t.addScaled = &addScaledK;
-  t.scaled = &scaledK;
   t.dot3 = &dot3K;
   t.blend4 = &blend4K;
   t.projectRows = &projectRowsK;

@@ -71,14 +71,11 @@ const KernelTable* kernelsFor(SimdLevel level) {
       case SimdLevel::Avx2: fillKernelsAvx2(tables[l]); break;
       case SimdLevel::Avx512:
         fillKernelsAvx512(tables[l]);
-        // addScaled and scaled run on vectors of 4..64 floats, a few times per bounce: the AVX2
-        // loops (whole 8-lane stores, one blend) beat the masked 512-bit loads and stores at every
-        // size up to 32 and tie at 64 (docs/FOURIER_PROFILE.md, kernel table); both use FMA, so
-        // the results are the same.
-        if (const KernelTable* a = kernelsFor(SimdLevel::Avx2)) {
-          tables[l].addScaled = a->addScaled;
-          tables[l].scaled = a->scaled;
-        }
+        // addScaled runs on vectors of 4..64 floats, a few times per bounce: the AVX2 loop (whole
+        // 8-lane stores, one blend) beat the masked 512-bit loads and stores at every size up to 32
+        // and tied at 64 (docs/FOURIER_PROFILE.md, kernel table), so the AVX-512 table has none of
+        // its own (an AVX-512 CPU of this level runs AVX2+FMA).
+        tables[l].addScaled = kernelsFor(SimdLevel::Avx2)->addScaled;
         break;
 #else
       default: break;
@@ -143,9 +140,10 @@ std::string cpuFeatureReport() {
   r += std::string("HF_SIMD       ") + (s.env.empty() ? "(unset: the best level)" : s.env) + "\n";
   r += std::string("in use        ") + simdLevelName(s.level) + " (kernels " + kernels().name + ")\n";
   if (!s.note.empty()) r += "note          " + s.note + "\n";
-  r += "kernels       truncated product (M+1 = 1..64), addScaled, scale, zeroth-coefficient / linear-method "
-       "colour (3 dot products), coefficient-texture bilinear blend, 1 nm grid projection, Russian-roulette "
-       "series maximum (avx2 / avx512; sse2 in line)\n";
+  r += "kernels       truncated product (M+1 = 1..64) and its prepared-operand form, addScaled (avx512: the "
+       "avx2 one), zeroth-coefficient / linear-method colour (3 dot products), coefficient-texture bilinear "
+       "blend, 1 nm grid projection, Russian-roulette series maximum (avx2 / avx512; sse2 in line); scaling "
+       "is in line (sse2) at every level\n";
   return r;
 }
 

@@ -185,6 +185,7 @@ struct FourierRep {
       Spec r;
       fourier::productInto(a.c, b.c, r.c);
       fourier::addScaled(acc.c, r.c, s);
+      acc.constant = false;
       return;
     }
     addTimesEmission(acc, a.c, a.constant, b, b.scale * s, p);
@@ -200,6 +201,7 @@ struct FourierRep {
       fourier::productInto(a.c, b.c, r.c);
       fourier::productInto(r.c, c.c, q.c);
       fourier::addScaled(acc.c, q.c, s);
+      acc.constant = false;
       return;
     }
     const float w = b.scale * c.scale * s;
@@ -315,9 +317,14 @@ struct FourierRep {
     }
     fourier::Coeffs total;
     if (p.fold.used > 0) {
-      total.assignPadded(*L);
+      // L untouched (zero: every contribution went to the deferred emitters, as with one untextured
+      // light): the first product is the total (0 + x, the same bits up to the sign of a zero).
+      const bool zero = L == &Lin.c && Lin.constant && Lin.c.c[0] == 0.0f;
+      int i = 0;
+      if (zero) emitterProduct(p.fold.emitter[i++], p.fold.weight[0], total);
+      else total.assignPadded(*L);
       fourier::Coeffs prod;
-      for (int i = 0; i < p.fold.used; ++i) {
+      for (; i < p.fold.used; ++i) {
         emitterProduct(p.fold.emitter[i], p.fold.weight[i], prod);
         fourier::addScaled(total, prod, 1.0f);
       }
@@ -344,7 +351,7 @@ struct FourierRep {
       fourier::productInto(t, emitters[size_t(e)].base(), out);
   }
   static void kernelsScale(fourier::Coeffs& out, const fourier::Coeffs& a, float s) {
-    fourier::kernels().scaled(out.c, a.c, s, fourier::paddedSize(a.n));
+    fourier::scaledPadded(out.c, a.c, s, fourier::paddedSize(a.n));
     for (int k = fourier::paddedSize(a.n); k < fourier::paddedSize(a.n) + 4; ++k) out.c[k] = 0.0f;
   }
   void splatXYZ(size_t pixel, const fourier::XYZf& xyz, RenderCounters& ctr) const {
@@ -360,6 +367,7 @@ struct FourierRep {
   // emitter, a product otherwise. tConstant: t is a multiple of (1, 0, ...).
   void addTimesEmission(Spec& acc, const fourier::Coeffs& t, bool tConstant, const Spec& e, float w, Path& p) const {
     if (e.emitter < 0) {
+      acc.constant = false;
       if (tConstant) {
         fourier::addScaled(acc.c, e.c, t.c[0] * w);
       } else {
@@ -381,6 +389,7 @@ struct FourierRep {
       fourier::Coeffs prod;
       emitterProduct(f.emitter[i], f.weight[i], prod);
       fourier::addScaled(acc.c, prod, 1.0f);
+      acc.constant = false;
     } else {
       i = f.used++;
     }

@@ -108,13 +108,13 @@ TEST_P(SimdLevelTest, AddScaledAndScaled) {
     const int np = paddedSize(n);
     alignas(64) float out[kStorage + 16];
     for (float& x : out) x = -7.0f;
-    table_->scaled(out, a.v, -2.5f, np);
+    scaledPadded(out, a.v, -2.5f, np);  // (in line, the same at every level)
     for (int k = 0; k < n; ++k) ASSERT_EQ(out[k], -2.5f * a.v[k]);
     for (int k = n; k < np; ++k) ASSERT_EQ(out[k], 0.0f);
     for (int k = np; k < kStorage + 16; ++k) ASSERT_TRUE(sameBits(out[k], -7.0f));
     // In place (the library's scaleInPlace).
     Padded c = a;
-    table_->scaled(c.v, c.v, 3.0f, np);
+    scaledPadded(c.v, c.v, 3.0f, np);
     for (int k = 0; k < n; ++k) ASSERT_EQ(c.v[k], 3.0f * a.v[k]);
   }
 }
