@@ -17,6 +17,7 @@
 #pragma once
 #include <emmintrin.h>
 
+#include <cstdint>
 #include <cstring>
 
 #include "hydra_fourier/coeffs.h"
@@ -29,12 +30,15 @@ namespace hf {
 // `constant`: c is a multiple of (1, 0, ..., 0).
 // `op`: when not null, c is op's operand bit for bit (a material's constant spectrum), and products
 // by it take the prepared operand (hydra_fourier/product_operand.h: the same bits).
+// `stamp`: for the throughput, a name of c's current value within the path (ProductFolding gives a
+// new one at every change; 0 = none), so that the product memo can recognise it without comparing.
 struct FourierSpec {
   fourier::Coeffs c;
   float scale = 1.0f;
   int emitter = -1;
   bool constant = false;
   const fourier::ProductOperand* op = nullptr;
+  uint32_t stamp = 0;
 };
 
 // The per-path state of the deferred emitters and the product memo.
@@ -45,10 +49,31 @@ struct ProductFolding {
   fourier::Coeffs weight[kSlots];  // Σ w·t of emitter[i]'s contributions
   bool memoValid = false;
   fourier::Coeffs memoA, memoB, memoP;  // memoP = product(memoA, memoB)
+  // Or, when memoOp is not null: memoP = product(the throughput of stamp memoStamp, memoOp's operand).
+  const fourier::ProductOperand* memoOp = nullptr;
+  uint32_t memoStamp = 0;
+  uint32_t stamps = 1;  // the last stamp given; 1 is the camera ray's throughput (setOne)
 
   void reset() {
     used = 0;
     memoValid = false;
+    memoOp = nullptr;
+    stamps = 1;
+  }
+  uint32_t newStamp() { return ++stamps; }
+  // a·b for the throughput a and a BSDF value b: with a prepared operand and a stamped a, the memo is
+  // keyed on (stamp, operand) — no copies, no comparisons; otherwise product() below.
+  const fourier::Coeffs& product(const FourierSpec& a, const FourierSpec& b) {
+    if (b.op && a.stamp != 0 && a.c.n == b.c.n) {
+      if (memoOp == b.op && memoStamp == a.stamp) return memoP;
+      b.op->multiply(a.c, memoP);
+      memoOp = b.op;
+      memoStamp = a.stamp;
+      memoValid = false;
+      return memoP;
+    }
+    memoOp = nullptr;
+    return product(a.c, b.c, b.op);
   }
   // product(a, b), from the memo when the operands are bit for bit the last ones; bOp (if not
   // null) is b as a prepared operand.

@@ -87,14 +87,14 @@ struct FourierRep {
   void setOne(Spec& a, const Path&) const {
     a.c.resize(n);  // (in place: no temporary and no copy of the whole 68-float storage)
     a.c.c[0] = 1.0f;
-    a.scale = 1.0f, a.emitter = -1, a.constant = true, a.op = nullptr;
+    a.scale = 1.0f, a.emitter = -1, a.constant = true, a.op = nullptr, a.stamp = 1;  // (ProductFolding::reset)
   }
   void setZero(Spec& a, const Path&) const {
     a.c.resize(n);
-    a.scale = 1.0f, a.emitter = -1, a.constant = true, a.op = nullptr;
+    a.scale = 1.0f, a.emitter = -1, a.constant = true, a.op = nullptr, a.stamp = 0;
   }
   void emission(int li, const Light& light, Vec2 uv, float w, const Path& p, Spec& out) const {
-    out.scale = 1.0f, out.emitter = -1, out.constant = false, out.op = nullptr;
+    out.scale = 1.0f, out.emitter = -1, out.constant = false, out.op = nullptr, out.stamp = 0;
     if (p.collapsed) {
       float v = 0;
       light.emission().eval(uv, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
@@ -115,7 +115,7 @@ struct FourierRep {
     for (int k = 0; k < fourier::paddedSize(n); ++k) out.c.c[k] *= w;
   }
   void surfaceEmission(int mi, const SpectralParam& e, Vec2 uv, const Path& p, Spec& out) const {
-    out.scale = 1.0f, out.emitter = -1, out.constant = false, out.op = nullptr;
+    out.scale = 1.0f, out.emitter = -1, out.constant = false, out.op = nullptr, out.stamp = 0;
     if (p.collapsed) {
       float v = 0;
       e.eval(uv, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
@@ -132,7 +132,7 @@ struct FourierRep {
   }
   bool bsdf(int mi, const Material& m, const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* bs,
             const Path& p, Spec& out) const {
-    out.scale = 1.0f, out.emitter = -1, out.constant = false, out.op = nullptr;
+    out.scale = 1.0f, out.emitter = -1, out.constant = false, out.op = nullptr, out.stamp = 0;
     if (p.collapsed) {
       float v = 0;
       m.eval(sc, wo, wi, bs, SpectralQuery{SpectralQuery::Wavelengths, &p.lambda, 1}, &v);
@@ -152,6 +152,7 @@ struct FourierRep {
   void mulScale(Spec& a, const Spec& b, float s, Path& p) const {
     if (p.collapsed) {
       a.c.c[0] *= b.c.c[0] * b.scale * s;
+      a.stamp = 0;
       return;
     }
     if (!foldProducts) {
@@ -159,6 +160,7 @@ struct FourierRep {
       fourier::productInto(a.c, b.c, r.c);
       for (int k = 0; k < fourier::paddedSize(n); ++k) a.c.c[k] = r.c.c[k] * s;
       a.constant = false;
+      a.stamp = 0;
       return;
     }
     const float w = b.scale * s;
@@ -167,14 +169,19 @@ struct FourierRep {
       a.c.n = b.c.n;
       kernelsScale(a.c, b.c, a0 * w);  // = copy then scale in place, without the full-storage copy
       a.constant = b.constant;
+      a.stamp = p.fold.newStamp();
       return;
     }
-    const fourier::Coeffs& prod = p.fold.product(a.c, b.c, b.op);  // shared with the NEE of this hit
+    const fourier::Coeffs& prod = p.fold.product(a, b);  // shared with the NEE of this hit
     a.c.n = n;
     kernelsScale(a.c, prod, w);
     a.constant = false;
+    a.stamp = p.fold.newStamp();
   }
-  void scale(Spec& a, float s, Path&) const { fourier::scaleInPlace(a.c, s); }
+  void scale(Spec& a, float s, Path& p) const {
+    fourier::scaleInPlace(a.c, s);
+    a.stamp = p.collapsed ? 0 : p.fold.newStamp();
+  }
   // L += a·b·s (a: the throughput, b: an emission).
   void addProduct(Spec& acc, const Spec& a, const Spec& b, float s, Path& p) const {
     if (p.collapsed) {
@@ -209,7 +216,7 @@ struct FourierRep {
       addTimesEmission(acc, b.c, b.constant, c, a.c.c[0] * w, p);
       return;
     }
-    addTimesEmission(acc, p.fold.product(a.c, b.c, b.op), false, c, w, p);
+    addTimesEmission(acc, p.fold.product(a, b), false, c, w, p);
   }
   // The same operations on plain coefficient vectors, every product as written (no folding):
   // for integrators that embed this representation in their own (spectral_cv.cpp).
@@ -294,6 +301,7 @@ struct FourierRep {
     float v = std::max(0.0f, float(fourier::evalSeries(beta.c, p.lambda)));
     beta.c = fourier::Coeffs::constant(n, v);
     beta.constant = true;
+    beta.stamp = 0;
     p.collapsed = true;
   }
   void splat(size_t pixel, const Spec& Lin, const Path& p, RenderCounters& ctr) const {
