@@ -28,8 +28,9 @@ namespace hf {
 // A coefficient spectrum as the path tracer's Spec in the Fourier representation. Its value is
 // scale·c, or, when emitter >= 0, scale·(the untextured emission of that light), c not filled.
 // `constant`: c is a multiple of (1, 0, ..., 0).
-// `op`: when not null, c is op's operand bit for bit (a material's constant spectrum), and products
-// by it take the prepared operand (hydra_fourier/product_operand.h: the same bits).
+// `op`: when not null, the value is op's operand (a material's constant spectrum; c is then NOT
+// filled), and products by it take the prepared operand (hydra_fourier/product_operand.h: the same
+// bits).
 // `stamp`: for the throughput, a name of c's current value within the path (ProductFolding gives a
 // new one at every change; 0 = none), so that the product memo can recognise it without comparing.
 struct FourierSpec {
@@ -64,7 +65,7 @@ struct ProductFolding {
   // a·b for the throughput a and a BSDF value b: with a prepared operand and a stamped a, the memo is
   // keyed on (stamp, operand) — no copies, no comparisons; otherwise product() below.
   const fourier::Coeffs& product(const FourierSpec& a, const FourierSpec& b) {
-    if (b.op && a.stamp != 0 && a.c.n == b.c.n) {
+    if (b.op && a.stamp != 0 && a.c.n == b.op->size()) {
       if (memoOp == b.op && memoStamp == a.stamp) return memoP;
       b.op->multiply(a.c, memoP);
       memoOp = b.op;
@@ -73,7 +74,7 @@ struct ProductFolding {
       return memoP;
     }
     memoOp = nullptr;
-    return product(a.c, b.c, b.op);
+    return product(a.c, b.op ? b.op->operand() : b.c, b.op);
   }
   // product(a, b), from the memo when the operands are bit for bit the last ones; bOp (if not
   // null) is b as a prepared operand.

@@ -141,10 +141,14 @@ struct FourierRep {
       return v > 0;
     }
     if (foldProducts) {
-      if (!materials[mi]->evalCoefficientsScaled(sc, wo, wi, bs, out.c, out.scale)) return false;
-      if (size_t(mi) < materialOperands.size() && !materialOperands[size_t(mi)].empty())
-        out.op = &materialOperands[size_t(mi)];  // out.c is its operand (constantSpectrum)
-      return true;
+      if (size_t(mi) < materialOperands.size() && !materialOperands[size_t(mi)].empty()) {
+        // The material's constant spectrum: its prepared operand stands for the value (out.c is
+        // not filled; valueOf reads the operand), only the scale is evaluated.
+        out.op = &materialOperands[size_t(mi)];
+        out.c.n = out.op->size();
+        return materials[mi]->evalScaleOfConstantSpectrum(sc, wo, wi, bs, out.scale);
+      }
+      return materials[mi]->evalCoefficientsScaled(sc, wo, wi, bs, out.c, out.scale);
     }
     return materials[mi]->evalCoefficients(sc, wo, wi, bs, out.c);
   }
@@ -166,8 +170,9 @@ struct FourierRep {
     const float w = b.scale * s;
     if (a.constant) {  // (a₀, 0, ...)·b = a₀·b
       const float a0 = a.c.c[0];
-      a.c.n = b.c.n;
-      kernelsScale(a.c, b.c, a0 * w);  // = copy then scale in place, without the full-storage copy
+      const fourier::Coeffs& bv = valueOf(b);
+      a.c.n = bv.n;
+      kernelsScale(a.c, bv, a0 * w);  // = copy then scale in place, without the full-storage copy
       a.constant = b.constant;
       a.stamp = p.fold.newStamp();
       return;
@@ -213,7 +218,7 @@ struct FourierRep {
     }
     const float w = b.scale * c.scale * s;
     if (a.constant) {
-      addTimesEmission(acc, b.c, b.constant, c, a.c.c[0] * w, p);
+      addTimesEmission(acc, valueOf(b), b.constant, c, a.c.c[0] * w, p);
       return;
     }
     addTimesEmission(acc, p.fold.product(a, b), false, c, w, p);
@@ -351,6 +356,8 @@ struct FourierRep {
   }
 
  private:
+  // The coefficients a Spec stands for (its prepared operand's when it has one: then c is not filled).
+  static const fourier::Coeffs& valueOf(const Spec& b) { return b.op ? b.op->operand() : b.c; }
   // out = t·E_e (e an untextured emitter), through its prepared operand when it has one.
   void emitterProduct(int e, const fourier::Coeffs& t, fourier::Coeffs& out) const {
     if (size_t(e) < emitterOperands.size() && !emitterOperands[size_t(e)].empty())

@@ -41,6 +41,14 @@ class CoefficientMaterial {
   // through a prepared operand (hydra_fourier/product_operand.h: the same bits, fewer operations).
   // Valid after prepareCoefficients.
   virtual const fourier::Coeffs* constantSpectrum() const { return nullptr; }
+  // For a material with a constantSpectrum(): the scale of evalCoefficientsScaled alone (the same
+  // result; the spectrum, which would be constantSpectrum(), is not copied out). Default: through
+  // evalCoefficientsScaled.
+  virtual bool evalScaleOfConstantSpectrum(const ShadingContext& sc, const Vec3& wo, const Vec3& wi,
+                                           const BSDFSample* s, float& scale) const {
+    fourier::Coeffs scratch;
+    return evalCoefficientsScaled(sc, wo, wi, s, scratch, scale);
+  }
   // Memory of the coefficient-space data (tables, textures), for the log.
   virtual size_t coefficientMemoryBytes() const { return 0; }
   // One line describing the coefficient form (e.g. "exact Fresnel LUT 90x16").

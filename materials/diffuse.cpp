@@ -52,12 +52,17 @@ class DiffuseMaterial final : public Material, public CoefficientMaterial {
   // R(uv) does not depend on the directions: the scale is cos θi / π.
   bool evalCoefficientsScaled(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample* s,
                               fourier::Coeffs& spectrum, float& scale) const override {
+    if (!evalScaleOfConstantSpectrum(sc, wo, wi, s, scale)) return false;
+    coeffR_.eval(sc, spectrum);
+    return true;
+  }
+  // (cos θi/π for either reflectance; the name says what the Fourier path uses it for)
+  bool evalScaleOfConstantSpectrum(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, const BSDFSample*,
+                                   float& scale) const override {
     Frame f;
     if (!twoSidedFrame(sc, wo, f)) return false;
     scale = LambertLobe::pdfLocal(f.toLocal(wo), f.toLocal(wi));
-    if (!(scale > 0)) return false;
-    coeffR_.eval(sc, spectrum);
-    return true;
+    return scale > 0;
   }
   const fourier::Coeffs* constantSpectrum() const override { return coeffR_.textured() ? nullptr : &coeffR_.base(); }
   size_t coefficientMemoryBytes() const override { return coeffR_.memoryBytes(); }

@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "hydra_fourier/coeffs.h"
 #include "hydra_fourier/projection.h"
+#include "hydra_core/texture.h"
 #include "materials/coefficient_material.h"
 #include "tests/materials/bsdf_test_util.h"
 #include "tests/materials/fake_input.h"
@@ -86,6 +88,52 @@ TEST(MaterialCoefficients, DeltaLobes) {
     ASSERT_TRUE(cm->evalCoefficients(sc, wo, s.wi, &s, c));
     EXPECT_NEAR(c[0], gridMean(*m, sc, wo, s.wi, &s), 1e-3);
   }
+}
+
+
+// The constant-spectrum face (CoefficientMaterial::constantSpectrum, evalScaleOfConstantSpectrum) that
+// the Fourier path multiplies through a prepared operand: an untextured diffuse gives, at every
+// direction pair, exactly the spectrum and the scale of evalCoefficientsScaled; a textured one has none.
+TEST(MaterialCoefficients, ConstantSpectrumIsWhatTheScaledEvaluationGives) {
+  ShadingContext sc = test::makeContext();
+  FakeMaterialInput in;
+  in.set("reflectance", 0.37f);
+  auto m = makeMat("diffuse", in);
+  auto* cm = dynamic_cast<CoefficientMaterial*>(m.get());
+  ASSERT_NE(cm, nullptr);
+  cm->prepareCoefficients(21);
+  const fourier::Coeffs* cs = cm->constantSpectrum();
+  ASSERT_NE(cs, nullptr);
+  ASSERT_EQ(cs->n, 21);
+  int evaluated = 0;
+  for (float a : {0.1f, 0.5f, 0.9f})
+    for (float b : {0.2f, 1.7f, 3.0f})
+      for (float sign : {1.0f, -1.0f}) {
+        const Vec3 wo = test::dirFrom(sc, 0.8f, 0.3f), wi = sign * test::dirFrom(sc, a, b);
+        fourier::Coeffs spectrum;
+        float s1 = -1, s2 = -2;
+        const bool ok1 = cm->evalCoefficientsScaled(sc, wo, wi, nullptr, spectrum, s1);
+        const bool ok2 = cm->evalScaleOfConstantSpectrum(sc, wo, wi, nullptr, s2);
+        ASSERT_EQ(ok1, ok2);
+        if (!ok1) continue;
+        ++evaluated;
+        EXPECT_EQ(s1, s2);
+        ASSERT_EQ(spectrum.n, cs->n);
+        EXPECT_EQ(std::memcmp(spectrum.c, cs->c, sizeof(float) * cs->n), 0);
+      }
+  EXPECT_GE(evaluated, 9);  // the lower hemisphere is black, the upper one is not
+
+  auto tex = std::make_shared<Texture>(2, 2, std::vector<Vec4>(4, Vec4{0.5f, 0.25f, 1.0f, 1.0f}), "flat");
+  TextureRef ref;
+  ref.texture = tex;
+  SpectralParam p = SpectralParam::rgb(Vec3(1.0f, 1.0f, 1.0f), RGBUsage::Albedo);
+  p.setTexture(ref);
+  FakeMaterialInput tin;
+  tin.setSpectral("reflectance", p);
+  auto tm = makeMat("diffuse", tin);
+  auto* tcm = dynamic_cast<CoefficientMaterial*>(tm.get());
+  tcm->prepareCoefficients(21);
+  EXPECT_EQ(tcm->constantSpectrum(), nullptr);
 }
 
 }  // namespace
