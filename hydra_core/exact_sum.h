@@ -41,17 +41,21 @@ inline FixedSum toFixed(float v) {
   return FixedSum((f ^ neg) - neg);
 }
 
-// sums[c] += toFixed(v[c]) for c < n (exactly the scalar sums; an AVX2 version four channels at a
-// time where the CPU has AVX2 and HF_SIMD does not ask for the baseline; exact_sum.cpp).
+// sums[c] += toFixed(v[c]) for c < n (exactly the scalar sums; exact_sum.cpp): an AVX-512 version
+// eight channels at a time (AVX512F+VL) or an AVX2 one four at a time, chosen at run time from the
+// CPU and HF_SIMD like hydra_fourier's kernels (sse2/baseline: scalar; avx2: at most avx2).
 void addFixed(FixedSum* sums, const float* v, int n);
-// Which addFixed runs: "avx2" or "scalar".
+// Which addFixed runs: "avx512", "avx2" or "scalar".
 const char* addFixedLevel();
-// One addFixed version by name ("scalar", "avx2"), or nullptr where this CPU cannot run it (tests).
+// One addFixed version by name ("scalar", "avx2", "avx512"), or nullptr where this CPU cannot run
+// it (tests, benchmarks).
 using AddFixedFn = void (*)(FixedSum* sums, const float* v, int n);
 AddFixedFn addFixedKernel(const char* level);
 
-// The value of a fixed-point sum, rounded to the nearest double.
-inline double fixedToDouble(FixedSum s) { return std::ldexp(double(s), -kFixedFractionBits); }
+// The value of a fixed-point sum, rounded to the nearest double. double(s) is an integer (0 or
+// |.| >= 1), so the scaling by 2^-64 is exact (no underflow): the same value as ldexp(double(s), -64).
+inline double fixedToDouble(FixedSum s) { return double(s) * 0x1p-64; }
+static_assert(kFixedFractionBits == 64, "fixedToDouble scales by 2^-64");
 
 // A sum as 6 chunks of 24 bits (two's complement, least significant first), each an integer in
 // [0, 2^24) that a 32-bit float holds exactly: how sums travel in EXR files (float channels).

@@ -11,6 +11,7 @@
 
 #include "exact_sum.h"
 #include "image.h"
+#include "zeroed_array.h"
 
 namespace hf {
 
@@ -22,8 +23,8 @@ class SampleFilm {
     w_ = w;
     h_ = h;
     c_ = channels;
-    sum_.assign(size_t(w) * h * channels, FixedSum(0));
-    count_.assign(size_t(w) * h, 0);
+    sum_.reset(size_t(w) * h * channels);  // zeros without a memset (zeroed_array.h)
+    count_.reset(size_t(w) * h);
   }
   // Adds one sample (C finite floats) to a pixel.
   void add(size_t pixel, const float* v) {
@@ -69,8 +70,8 @@ class SampleFilm {
 
  private:
   int w_ = 0, h_ = 0, c_ = 0;
-  std::vector<FixedSum> sum_;
-  std::vector<uint32_t> count_;
+  ZeroedArray<FixedSum> sum_;
+  ZeroedArray<uint32_t> count_;
 };
 
 class RGBFilm : public SampleFilm {

@@ -14,6 +14,12 @@ CoeffFramebuffer::CoeffFramebuffer(int width, int height, int n) : w_(width), h_
   data_.assign(size_t(n + 1) * pixelCount(), 0.0f);
 }
 
+CoeffFramebuffer::CoeffFramebuffer(int width, int height, int n, Uninitialized) : w_(width), h_(height), n_(n) {
+  if (width < 0 || height < 0 || n < 1 || n > kMaxCoeffs)
+    throw FourierError("CoeffFramebuffer: bad dimensions");
+  data_.resize(size_t(n + 1) * pixelCount());  // default-initialised: unset
+}
+
 void CoeffFramebuffer::merge(const CoeffFramebuffer& o) {
   if (o.w_ != w_ || o.h_ != h_ || o.n_ != n_)
     throw FourierError("CoeffFramebuffer::merge: buffers differ in size");

@@ -9,6 +9,10 @@
 #pragma once
 #include <algorithm>
 #include <cstdint>
+#include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "coeffs.h"
@@ -35,10 +39,35 @@ struct MeseCounts {
   uint64_t total() const { return exact + shrunk + fallback + empty; }
 };
 
+// A std::allocator whose value-initialisation of a float leaves it unset: lets a framebuffer that is
+// about to be overwritten skip the zeroing (CoeffFramebuffer's Uninitialized constructor).
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  DefaultInitAllocator() = default;
+  template <class U>
+  DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
+
 class CoeffFramebuffer {
  public:
   CoeffFramebuffer() = default;
-  CoeffFramebuffer(int width, int height, int n);
+  CoeffFramebuffer(int width, int height, int n);  // all zero
+  // Every value unset: for a caller that writes every plane, the weight plane included, before
+  // reading (saves zeroing (n+1)·4 bytes per pixel).
+  struct Uninitialized {};
+  CoeffFramebuffer(int width, int height, int n, Uninitialized);
 
   int width() const { return w_; }
   int height() const { return h_; }
@@ -81,7 +110,7 @@ class CoeffFramebuffer {
 
  private:
   int w_ = 0, h_ = 0, n_ = 0;
-  std::vector<float> data_;
+  std::vector<float, DefaultInitAllocator<float>> data_;
 };
 
 // Per-sample colour (when colour is computed per sample instead of at the end): XYZ of one

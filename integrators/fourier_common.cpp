@@ -155,7 +155,6 @@ std::vector<std::string> FourierSetup::warnings() const {
 Image FourierSetup::framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourier::ColorMethod m,
                                      float exposure, fourier::MeseCounts* mese) const {
   // Rows in parallel (the library itself is single-threaded).
-  std::vector<float> xyz(3 * fb.pixelCount(), 0.0f);
   std::unique_ptr<fourier::CosineLut> ownLut;
   const fourier::CosineLut* l = nullptr;
   if (m == fourier::ColorMethod::Lut) {
@@ -169,21 +168,25 @@ Image FourierSetup::framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourie
   // Linear methods: their 3×(M+1) matrix, once (the cost of zeroth per pixel).
   std::unique_ptr<fourier::LinearColor> linear;
   if (fourier::isLinearMethod(m)) linear = std::make_unique<fourier::LinearColor>(fourier::linearColor(cieMatcher(), m, fb.size(), l));
+  // XYZ then RGB per row block; every pixel is independent, so the image is the same bit for bit
+  // whatever the split. The XYZ buffer is written in full by toXYZRows: not zeroed first.
+  std::unique_ptr<float[]> xyz(new float[3 * fb.pixelCount()]);
+  Image img(fb.width(), fb.height(), 3);
+  img.channelNames = {"R", "G", "B"};
   std::mutex countsMutex;
+  const size_t W = size_t(fb.width());
   tbb::parallel_for(tbb::blocked_range<int>(0, fb.height(), 4), [&](const tbb::blocked_range<int>& r) {
     fourier::MeseCounts local;
-    fb.toXYZRows(cieMatcher(), m, l, r.begin(), r.end(), xyz.data(), mese ? &local : nullptr, linear.get());
+    fb.toXYZRows(cieMatcher(), m, l, r.begin(), r.end(), xyz.get(), mese ? &local : nullptr, linear.get());
     if (mese) {
       std::lock_guard<std::mutex> g(countsMutex);
       mese->merge(local);
     }
+    for (size_t p = size_t(r.begin()) * W; p < size_t(r.end()) * W; ++p) {
+      Vec3 rgb = xyzToLinearSRGB(Vec3(xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2])) * exposure;
+      for (int c = 0; c < 3; ++c) img.data[3 * p + c] = std::isfinite(rgb[c]) ? rgb[c] : 0.0f;
+    }
   });
-  Image img(fb.width(), fb.height(), 3);
-  img.channelNames = {"R", "G", "B"};
-  for (size_t p = 0; p < fb.pixelCount(); ++p) {
-    Vec3 rgb = xyzToLinearSRGB(Vec3(xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2])) * exposure;
-    for (int c = 0; c < 3; ++c) img.data[3 * p + c] = std::isfinite(rgb[c]) ? rgb[c] : 0.0f;
-  }
   return img;
 }
 
@@ -209,15 +212,20 @@ int parseCoefficientChannel(const std::string& name) {
 }
 
 fourier::CoeffFramebuffer normalizedFramebuffer(const SampleFilm& sums, float exposure) {
+  // Every plane (and the weight plane) is written below: no zeroing first. Pixels in parallel; each
+  // value is the same expression as SampleFilm::mean, so the result does not depend on the split.
   const int n = sums.channels();
-  fourier::CoeffFramebuffer out(sums.width(), sums.height(), n);
+  fourier::CoeffFramebuffer out(sums.width(), sums.height(), n, fourier::CoeffFramebuffer::Uninitialized{});
   const size_t P = sums.pixelCount();
-  for (int k = 0; k < n; ++k) {
-    float* d = out.plane(k);
-    for (size_t p = 0; p < P; ++p) d[p] = float(sums.mean(p, k) * double(exposure));
-  }
-  float* ow = out.plane(n);
-  for (size_t p = 0; p < P; ++p) ow[p] = 1.0f;
+  const double e = double(exposure);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, P, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (int k = 0; k < n; ++k) {
+      float* d = out.plane(k);
+      for (size_t p = r.begin(); p < r.end(); ++p) d[p] = float(sums.mean(p, k) * e);
+    }
+    float* ow = out.plane(n);
+    for (size_t p = r.begin(); p < r.end(); ++p) ow[p] = 1.0f;
+  });
   return out;
 }
 

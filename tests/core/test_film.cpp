@@ -211,7 +211,7 @@ TEST(ExactSum, VectorAccumulationEqualsTheScalarSumsOnEveryLevel) {
   const std::vector<float> v = anyFloats(64 * 400, 6);
   std::mt19937_64 rng(7);
   int levels = 0;
-  for (const char* level : {"scalar", "avx2"}) {
+  for (const char* level : {"scalar", "avx2", "avx512"}) {
     const AddFixedFn fn = addFixedKernel(level);
     if (!fn) continue;  // this CPU cannot run it
     ++levels;
@@ -234,5 +234,52 @@ TEST(ExactSum, VectorAccumulationEqualsTheScalarSumsOnEveryLevel) {
   EXPECT_GE(levels, 1);
   EXPECT_TRUE(addFixedKernel("no-such-level") == nullptr);
   const std::string used = addFixedLevel();
-  EXPECT_TRUE(used == "scalar" || used == "avx2") << used;
+  EXPECT_TRUE(used == "scalar" || used == "avx2" || used == "avx512") << used;
+}
+
+TEST(ExactSum, VectorAccumulationEqualsTheScalarSumsForEveryExponentAndLength) {
+  // Every biased exponent (subnormals, the 2^-64 grid edge, the clamp at 2^38, Inf/NaN) with both
+  // signs and edge significands, laid out in vectors of every length 1..64 at every offset within a
+  // block of 8, starting from sums just below a carry and just above a borrow.
+  std::vector<float> v;
+  for (uint32_t e = 0; e < 256; ++e)
+    for (uint32_t m : {0u, 1u, 0x400000u, 0x7FFFFFu, 0x2AAAABu})
+      for (uint32_t sgn : {0u, 1u}) {
+        const uint32_t b = (sgn << 31) | (e << 23) | m;
+        float x;
+        std::memcpy(&x, &b, 4);
+        v.push_back(x);
+      }
+  int levels = 0;
+  for (const char* level : {"scalar", "avx2", "avx512"}) {
+    const AddFixedFn fn = addFixedKernel(level);
+    if (!fn) continue;
+    ++levels;
+    for (int n = 1; n <= 64; ++n)
+      for (size_t at = 0; at + size_t(n) <= v.size(); at += size_t(n) + 3) {
+        std::vector<FixedSum> got(size_t(n) + 1), want(size_t(n) + 1);
+        for (int c = 0; c <= n; ++c) {
+          const FixedSum s = (c % 3 == 0) ? FixedSum(uint64_t(~0ull - uint64_t(c)))
+                             : (c % 3 == 1) ? -(FixedSum(c) << 64) : FixedSum(c);
+          got[size_t(c)] = want[size_t(c)] = s;
+        }
+        fn(got.data(), &v[at], n);
+        for (int c = 0; c < n; ++c) want[size_t(c)] += toFixedReference(v[at + size_t(c)]);
+        for (int c = 0; c <= n; ++c)  // the entry after the last is not touched
+          ASSERT_TRUE(got[size_t(c)] == want[size_t(c)]) << level << " n " << n << " at " << at << " c " << c;
+      }
+  }
+  EXPECT_GE(levels, 1);
+}
+
+TEST(ExactSum, ToDoubleIsTheExactScalingOfTheRoundedInteger) {
+  std::mt19937_64 rng(11);
+  for (int i = 0; i < 100000; ++i) {
+    FixedSum s = (FixedSum(int64_t(rng())) << 64) | FixedSum(uint64_t(rng()));
+    s >>= int(rng() % 127);
+    ASSERT_EQ(fixedToDouble(s), std::ldexp(double(s), -64)) << i;
+  }
+  EXPECT_EQ(fixedToDouble(FixedSum(1)), std::ldexp(1.0, -64));
+  EXPECT_EQ(fixedToDouble(-FixedSum(1)), -std::ldexp(1.0, -64));
+  EXPECT_EQ(fixedToDouble(FixedSum(0)), 0.0);
 }
