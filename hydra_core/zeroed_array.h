@@ -2,7 +2,8 @@
 // the allocator writing them. Large arrays (>= kZeroedMapBytes) are anonymous private mappings: the
 // kernel hands out zero pages on first touch, so a film is "cleared" in O(1) and its pages are faulted
 // in by the render threads that write them, in parallel, instead of one thread's memset. Small arrays
-// come from calloc. Used by SampleFilm (film.h): a 256x256 film of 21 exact sums is 22 MB.
+// come from calloc. The mappings ask for 2 MiB pages. Used by SampleFilm (film.h): a 256x256 film
+// of 21 exact sums is 22 MB.
 //
 // reset(n) always gives n zeros again (a used array's mapping is replaced by a fresh one); copies are
 // deep (a fresh array, then memcpy); moves steal. Allocation failure throws std::bad_alloc, as a
@@ -18,7 +19,9 @@
 namespace hf {
 
 namespace zeroed_detail {
-constexpr size_t kZeroedMapBytes = size_t(1) << 20;  // 1 MiB: below, calloc
+// From 4 MiB on: a mapping of 2 MiB pages (zeroed_array.cpp); below, calloc (which reuses the
+// process's freed, already faulted memory: measured faster there than fresh 4 KiB pages).
+constexpr size_t kZeroedMapBytes = size_t(4) << 20;
 // A zeroed block of `bytes` (> 0); *mapped tells which release it needs. Throws std::bad_alloc.
 void* allocate(size_t bytes, bool* mapped);
 void release(void* p, size_t bytes, bool mapped);

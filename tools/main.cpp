@@ -35,6 +35,7 @@
 #include "embedded_scene.h"
 #include "render_driver.h"
 #include "hydra_core/error.h"
+#include "hydra_core/exact_sum.h"
 #include "hydra_core/gltf_loader.h"
 #include "hydra_core/hydra_loader.h"
 #include "hydra_core/render_settings_file.h"
@@ -462,6 +463,8 @@ int main(int argc, char** argv) {
     }
     if (a.cpuFeatures) {
       std::cout << hf::fourier::cpuFeatureReport();
+      std::cout << "exact sums    " << hf::addFixedLevel()
+                << " (the film's 128-bit fixed-point sums, hydra_core/exact_sum.h; HF_SIMD caps it alike)\n";
       return 0;
     }
     return render(a);

@@ -269,6 +269,15 @@ TEST_F(CliTest, CpuFeaturesAndForcedKernelLevel) {
   ASSERT_EQ(forced.status, 0) << forced.err;
   EXPECT_NE(forced.out.find("in use        sse2 (kernels sse2)"), std::string::npos) << forced.out;
   EXPECT_NE(forced.out.find("HF_SIMD       sse2"), std::string::npos) << forced.out;
+  // The film's exact sums follow HF_SIMD too: scalar at the baseline, at most avx2 under avx2.
+  EXPECT_NE(forced.out.find("exact sums    scalar"), std::string::npos) << forced.out;
+  EXPECT_NE(r.out.find("exact sums    "), std::string::npos) << r.out;
+  Result avx2 = run("--cpu-features", "HF_SIMD=avx2");
+  ASSERT_EQ(avx2.status, 0) << avx2.err;
+  EXPECT_EQ(avx2.out.find("exact sums    avx512"), std::string::npos) << avx2.out;
+  if (r.out.find("avx2 yes") != std::string::npos) {
+    EXPECT_NE(avx2.out.find("exact sums    avx2"), std::string::npos) << avx2.out;
+  }
 
   const std::string small = " -spp 1 -width 16 -height 12 ";  // with the summary
   Result base = run("-integrator fourier -D coefficients=8 -out f.png" + small, "HF_SIMD=sse2");
