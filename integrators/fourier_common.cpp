@@ -213,18 +213,22 @@ int parseCoefficientChannel(const std::string& name) {
 
 fourier::CoeffFramebuffer normalizedFramebuffer(const SampleFilm& sums, float exposure) {
   // Every plane (and the weight plane) is written below: no zeroing first. Pixels in parallel; each
-  // value is the same expression as SampleFilm::mean, so the result does not depend on the split.
+  // value is SampleFilm::mean's expression times the exposure, so the result does not depend on the
+  // split.
   const int n = sums.channels();
   fourier::CoeffFramebuffer out(sums.width(), sums.height(), n, fourier::CoeffFramebuffer::Uninitialized{});
   const size_t P = sums.pixelCount();
   const double e = double(exposure);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, P, 4096), [&](const tbb::blocked_range<size_t>& r) {
-    for (int k = 0; k < n; ++k) {
-      float* d = out.plane(k);
-      for (size_t p = r.begin(); p < r.end(); ++p) d[p] = float(sums.mean(p, k) * e);
+  std::vector<float*> planes(size_t(n) + 1);
+  for (int k = 0; k <= n; ++k) planes[size_t(k)] = out.plane(k);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, P, 2048), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t p = r.begin(); p < r.end(); ++p) {  // a pixel's sums are contiguous
+      const FixedSum* s = sums.sums(p);
+      const uint32_t count = sums.count(p);
+      const double dn = double(count);
+      for (int k = 0; k < n; ++k) planes[size_t(k)][p] = float((count ? fixedToDouble(s[k]) / dn : 0.0) * e);
+      planes[size_t(n)][p] = 1.0f;
     }
-    float* ow = out.plane(n);
-    for (size_t p = r.begin(); p < r.end(); ++p) ow[p] = 1.0f;
   });
   return out;
 }

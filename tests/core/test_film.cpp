@@ -279,6 +279,10 @@ TEST(ExactSum, ToDoubleIsTheExactScalingOfTheRoundedInteger) {
     s >>= int(rng() % 127);
     ASSERT_EQ(fixedToDouble(s), std::ldexp(double(s), -64)) << i;
   }
+  for (int b = 0; b <= 126; ++b)  // powers of two and their neighbours at every width, both signs
+    for (int sgn : {1, -1})
+      for (FixedSum s : {FixedSum(1) << b, (FixedSum(1) << b) - 1, (FixedSum(1) << b) + 1})
+        ASSERT_EQ(fixedToDouble(sgn * s), std::ldexp(double(sgn * s), -64)) << b;
   EXPECT_EQ(fixedToDouble(FixedSum(1)), std::ldexp(1.0, -64));
   EXPECT_EQ(fixedToDouble(-FixedSum(1)), -std::ldexp(1.0, -64));
   EXPECT_EQ(fixedToDouble(FixedSum(0)), 0.0);
