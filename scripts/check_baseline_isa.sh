@@ -10,9 +10,9 @@
 #  4. in bin/hydra-fourier every function containing a VEX/EVEX instruction has internal linkage
 #     in hf::fourier's anonymous namespace (the kernels themselves), or is one of the
 #     function-level dispatched kernels below.
-# Function-level dispatch: hydra_core (which may not use hydra_fourier's kernel table) has one
-# kernel compiled with __attribute__((target("avx2"))) in hydra_core/exact_sum.cpp, chosen by
-# __builtin_cpu_supports. Such an object may hold VEX code only in functions of an anonymous
+# Function-level dispatch: hydra_core (which may not use hydra_fourier's kernel table) has two
+# kernels in hydra_core/exact_sum.cpp, compiled with __attribute__((target("avx2"))) and
+# __attribute__((target("avx512f,avx512vl"))), chosen by __builtin_cpu_supports. Such an object may hold VEX code only in functions of an anonymous
 # namespace whose names end in Avx2 or Avx512 (the attribute applies to that function alone, so
 # no inline or template copy in the object is compiled for the wider ISA).
 # Exit 0 when all hold; 1 with the offenders listed. Not x86-64: nothing to check (exit 0).
@@ -77,5 +77,5 @@ if [[ -x "$exe" ]]; then
 else
   echo "check_baseline_isa: $exe not built (objects checked only)"
 fi
-[[ $fail == 0 ]] && echo "check_baseline_isa: OK (baseline x86-64 outside hydra_fourier/kernels_avx2.cpp, kernels_avx512.cpp and the dispatched *Avx2 functions of hydra_core/exact_sum.cpp)"
+[[ $fail == 0 ]] && echo "check_baseline_isa: OK (baseline x86-64 outside hydra_fourier/kernels_avx2.cpp, kernels_avx512.cpp and the dispatched *Avx2/*Avx512 functions of hydra_core/exact_sum.cpp)"
 exit $fail
