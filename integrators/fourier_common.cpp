@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 
@@ -221,13 +222,21 @@ fourier::CoeffFramebuffer normalizedFramebuffer(const SampleFilm& sums, float ex
   const double e = double(exposure);
   std::vector<float*> planes(size_t(n) + 1);
   for (int k = 0; k <= n; ++k) planes[size_t(k)] = out.plane(k);
+  // Blocks of kRun pixels: each pixel's contiguous sums converted into a small local transpose, then
+  // copied to the planes as runs (a few full cache lines per plane instead of one float each).
+  constexpr size_t kRun = 64;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, P, 2048), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t p = r.begin(); p < r.end(); ++p) {  // a pixel's sums are contiguous
-      const FixedSum* s = sums.sums(p);
-      const uint32_t count = sums.count(p);
-      const double dn = double(count);
-      for (int k = 0; k < n; ++k) planes[size_t(k)][p] = float((count ? fixedToDouble(s[k]) / dn : 0.0) * e);
-      planes[size_t(n)][p] = 1.0f;
+    float block[fourier::kMaxCoeffs * kRun];  // n <= kMaxCoeffs (CoeffFramebuffer checks)
+    for (size_t p0 = r.begin(); p0 < r.end(); p0 += kRun) {
+      const size_t len = std::min(kRun, r.end() - p0);
+      for (size_t i = 0; i < len; ++i) {
+        const FixedSum* s = sums.sums(p0 + i);
+        const uint32_t count = sums.count(p0 + i);
+        const double dn = double(count);
+        for (int k = 0; k < n; ++k) block[size_t(k) * kRun + i] = float((count ? fixedToDouble(s[k]) / dn : 0.0) * e);
+      }
+      for (int k = 0; k < n; ++k) std::memcpy(planes[size_t(k)] + p0, block + size_t(k) * kRun, len * sizeof(float));
+      std::fill(planes[size_t(n)] + p0, planes[size_t(n)] + p0 + len, 1.0f);
     }
   });
   return out;
