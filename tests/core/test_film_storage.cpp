@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <new>
 #include <utility>
 #include <vector>
 
@@ -129,4 +130,15 @@ TEST(FilmStorage, SampleFilmIsZeroAfterResizeAndCopiesEqual) {
   rgb.resize(4, 4);
   EXPECT_EQ(rgb.mean(5, 2), 0.0);
   EXPECT_EQ(rgbCopy.mean(5, 2), 3.0);
+}
+
+TEST(FilmStorage, AnImpossibleSizeThrowsBadAllocAsAVectorWould) {
+  // 2^60 bytes: the mapping is refused, the calloc fallback too -> std::bad_alloc (the CLI's "out
+  // of memory" message); a size whose byte count overflows is refused before any allocation.
+  EXPECT_THROW(ZeroedArray<FixedSum>(size_t(1) << 56), std::bad_alloc);
+  EXPECT_THROW(ZeroedArray<FixedSum>(~size_t(0) / 8), std::bad_alloc);
+  ZeroedArray<uint32_t> a(10);
+  a[3] = 7;
+  EXPECT_THROW(a.reset(~size_t(0)), std::bad_alloc);
+  EXPECT_TRUE(a.empty());  // the old contents were dropped before the failed allocation
 }
