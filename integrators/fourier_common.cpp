@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 
@@ -169,7 +170,6 @@ std::vector<std::string> FourierSetup::warnings() const {
 Image FourierSetup::framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourier::ColorMethod m,
                                      float exposure, fourier::MeseCounts* mese) const {
   // Rows in parallel (the library itself is single-threaded).
-  std::vector<float> xyz(3 * fb.pixelCount(), 0.0f);
   std::unique_ptr<fourier::CosineLut> ownLut;
   const fourier::CosineLut* l = nullptr;
   if (m == fourier::ColorMethod::Lut) {
@@ -183,21 +183,25 @@ Image FourierSetup::framebufferToRGB(const fourier::CoeffFramebuffer& fb, fourie
   // Linear methods: their 3×(M+1) matrix, once (the cost of zeroth per pixel).
   std::unique_ptr<fourier::LinearColor> linear;
   if (fourier::isLinearMethod(m)) linear = std::make_unique<fourier::LinearColor>(fourier::linearColor(cieMatcher(), m, fb.size(), l));
+  // XYZ then RGB per row block; every pixel is independent, so the image is the same bit for bit
+  // whatever the split. The XYZ buffer is written in full by toXYZRows: not zeroed first.
+  std::unique_ptr<float[]> xyz(new float[3 * fb.pixelCount()]);
+  Image img(fb.width(), fb.height(), 3);
+  img.channelNames = {"R", "G", "B"};
   std::mutex countsMutex;
+  const size_t W = size_t(fb.width());
   tbb::parallel_for(tbb::blocked_range<int>(0, fb.height(), 4), [&](const tbb::blocked_range<int>& r) {
     fourier::MeseCounts local;
-    fb.toXYZRows(cieMatcher(), m, l, r.begin(), r.end(), xyz.data(), mese ? &local : nullptr, linear.get());
+    fb.toXYZRows(cieMatcher(), m, l, r.begin(), r.end(), xyz.get(), mese ? &local : nullptr, linear.get());
     if (mese) {
       std::lock_guard<std::mutex> g(countsMutex);
       mese->merge(local);
     }
+    for (size_t p = size_t(r.begin()) * W; p < size_t(r.end()) * W; ++p) {
+      Vec3 rgb = xyzToLinearSRGB(Vec3(xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2])) * exposure;
+      for (int c = 0; c < 3; ++c) img.data[3 * p + c] = std::isfinite(rgb[c]) ? rgb[c] : 0.0f;
+    }
   });
-  Image img(fb.width(), fb.height(), 3);
-  img.channelNames = {"R", "G", "B"};
-  for (size_t p = 0; p < fb.pixelCount(); ++p) {
-    Vec3 rgb = xyzToLinearSRGB(Vec3(xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2])) * exposure;
-    for (int c = 0; c < 3; ++c) img.data[3 * p + c] = std::isfinite(rgb[c]) ? rgb[c] : 0.0f;
-  }
   return img;
 }
 
@@ -223,15 +227,32 @@ int parseCoefficientChannel(const std::string& name) {
 }
 
 fourier::CoeffFramebuffer normalizedFramebuffer(const SampleFilm& sums, float exposure) {
+  // Every plane (and the weight plane) is written below: no zeroing first. Pixels in parallel; each
+  // value is SampleFilm::mean's expression times the exposure, so the result does not depend on the
+  // split.
   const int n = sums.channels();
-  fourier::CoeffFramebuffer out(sums.width(), sums.height(), n);
+  fourier::CoeffFramebuffer out(sums.width(), sums.height(), n, fourier::CoeffFramebuffer::Uninitialized{});
   const size_t P = sums.pixelCount();
-  for (int k = 0; k < n; ++k) {
-    float* d = out.plane(k);
-    for (size_t p = 0; p < P; ++p) d[p] = float(sums.mean(p, k) * double(exposure));
-  }
-  float* ow = out.plane(n);
-  for (size_t p = 0; p < P; ++p) ow[p] = 1.0f;
+  const double e = double(exposure);
+  std::vector<float*> planes(size_t(n) + 1);
+  for (int k = 0; k <= n; ++k) planes[size_t(k)] = out.plane(k);
+  // Blocks of kRun pixels: each pixel's contiguous sums converted into a small local transpose, then
+  // copied to the planes as runs (a few full cache lines per plane instead of one float each).
+  constexpr size_t kRun = 64;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, P, 2048), [&](const tbb::blocked_range<size_t>& r) {
+    float block[fourier::kMaxCoeffs * kRun];  // n <= kMaxCoeffs (CoeffFramebuffer checks)
+    for (size_t p0 = r.begin(); p0 < r.end(); p0 += kRun) {
+      const size_t len = std::min(kRun, r.end() - p0);
+      for (size_t i = 0; i < len; ++i) {
+        const FixedSum* s = sums.sums(p0 + i);
+        const uint32_t count = sums.count(p0 + i);
+        const double dn = double(count);
+        for (int k = 0; k < n; ++k) block[size_t(k) * kRun + i] = float((count ? fixedToDouble(s[k]) / dn : 0.0) * e);
+      }
+      for (int k = 0; k < n; ++k) std::memcpy(planes[size_t(k)] + p0, block + size_t(k) * kRun, len * sizeof(float));
+      std::fill(planes[size_t(n)] + p0, planes[size_t(n)] + p0 + len, 1.0f);
+    }
+  });
   return out;
 }
 
