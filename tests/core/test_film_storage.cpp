@@ -135,7 +135,12 @@ TEST(FilmStorage, SampleFilmIsZeroAfterResizeAndCopiesEqual) {
 TEST(FilmStorage, AnImpossibleSizeThrowsBadAllocAsAVectorWould) {
   // 2^60 bytes: the mapping is refused, the calloc fallback too -> std::bad_alloc (the CLI's "out
   // of memory" message); a size whose byte count overflows is refused before any allocation.
+  // (AddressSanitizer's calloc aborts on such a request instead of returning null — its policy,
+  // allocator_may_return_null=0 in scripts/test_sanitizers.sh — so the sanitizer build checks only
+  // the overflow cases, which never reach the allocator.)
+#if !defined(__SANITIZE_ADDRESS__)
   EXPECT_THROW(ZeroedArray<FixedSum>(size_t(1) << 56), std::bad_alloc);
+#endif
   EXPECT_THROW(ZeroedArray<FixedSum>(~size_t(0) / 8), std::bad_alloc);
   ZeroedArray<uint32_t> a(10);
   a[3] = 7;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -14,6 +16,13 @@
 namespace hft {
 
 using namespace hf::fourier;
+
+// The bit pattern of a float (bit-for-bit comparisons of kernels).
+inline uint32_t floatBits(float x) {
+  uint32_t b;
+  std::memcpy(&b, &x, 4);
+  return b;
+}
 
 struct Csv {
   std::vector<std::string> names;          // value columns (header without the first column)

@@ -10,16 +10,11 @@
 #include <random>
 
 #include "hydra_fourier/fourier.h"
+#include "fourier_test_util.h"
 
 using namespace hf::fourier;
 
 namespace {
-
-uint32_t bitsOf(float x) {
-  uint32_t u;
-  std::memcpy(&u, &x, 4);
-  return u;
-}
 
 Coeffs randomCoeffs(int n, std::mt19937& rng, float scale) {
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -53,10 +48,10 @@ TEST_P(ProductOperandLevel, EqualsTheLevelsProductKernelBitForBit) {
       table_->product[q](a.c, b.c, ref);
       table_->productColumns[q](a.c, op.columns(), op.stride(), n, got);
       for (int k = 0; k < n; ++k)
-        ASSERT_EQ(bitsOf(got[k]), bitsOf(ref[k])) << table_->name << " n=" << n << " k=" << k << " scale " << scale
+        ASSERT_EQ(hft::floatBits(got[k]), hft::floatBits(ref[k])) << table_->name << " n=" << n << " k=" << k << " scale " << scale
                                                   << ": " << got[k] << " vs " << ref[k];
       const int written = (4 * q + lanes - 1) / lanes * lanes;
-      for (int k = n; k < written; ++k) ASSERT_EQ(bitsOf(got[k]), 0u) << table_->name << " n=" << n << " k=" << k;
+      for (int k = n; k < written; ++k) ASSERT_EQ(hft::floatBits(got[k]), 0u) << table_->name << " n=" << n << " k=" << k;
       for (int k = written; k < kMaxCoeffs + 16; ++k) ASSERT_TRUE(std::isnan(got[k])) << "wrote p[" << k << "], n=" << n;
     }
   }
@@ -94,18 +89,18 @@ TEST(ProductOperand, MultiplyEqualsProductIntoAndKeepsThePadding) {
     for (float& x : got.c) x = NAN;
     op.multiply(a, got);
     ASSERT_EQ(got.n, n);
-    for (int k = 0; k < n; ++k) ASSERT_EQ(bitsOf(got.c[k]), bitsOf(ref.c[k])) << "n=" << n << " k=" << k;
-    for (int k = n; k < paddedSize(n) + 4; ++k) ASSERT_EQ(bitsOf(got.c[k]), 0u) << "padding, n=" << n << " k=" << k;
+    for (int k = 0; k < n; ++k) ASSERT_EQ(hft::floatBits(got.c[k]), hft::floatBits(ref.c[k])) << "n=" << n << " k=" << k;
+    for (int k = n; k < paddedSize(n) + 4; ++k) ASSERT_EQ(hft::floatBits(got.c[k]), 0u) << "padding, n=" << n << " k=" << k;
     Coeffs inPlace = a;
     op.multiply(inPlace, inPlace);
-    for (int k = 0; k < n; ++k) ASSERT_EQ(bitsOf(inPlace.c[k]), bitsOf(ref.c[k])) << "in place, n=" << n;
+    for (int k = 0; k < n; ++k) ASSERT_EQ(hft::floatBits(inPlace.c[k]), hft::floatBits(ref.c[k])) << "in place, n=" << n;
     if (n > 1) {
       const Coeffs shorter = randomCoeffs(n - 1, rng, 1.0f);
       Coeffs r1, r2;
       op.multiply(shorter, r1);
       productInto(shorter, b, r2);
       ASSERT_EQ(r1.n, r2.n);
-      for (int k = 0; k < r1.n; ++k) ASSERT_EQ(bitsOf(r1.c[k]), bitsOf(r2.c[k])) << "other size, n=" << n;
+      for (int k = 0; k < r1.n; ++k) ASSERT_EQ(hft::floatBits(r1.c[k]), hft::floatBits(r2.c[k])) << "other size, n=" << n;
     }
   }
 }
@@ -118,11 +113,11 @@ TEST(ProductOperand, CopiesShareTheColumns) {
   const ProductOperand copy = op;
   EXPECT_EQ(copy.columns(), op.columns());
   EXPECT_EQ(copy.memoryBytes(), size_t(28) * 32 * sizeof(float));
-  for (int k = 0; k < 21; ++k) EXPECT_EQ(bitsOf(copy.operand().c[k]), bitsOf(b.c[k]));
+  for (int k = 0; k < 21; ++k) EXPECT_EQ(hft::floatBits(copy.operand().c[k]), hft::floatBits(b.c[k]));
   Coeffs x, y;
   op.multiply(a, x);
   copy.multiply(a, y);
-  for (int k = 0; k < 21; ++k) EXPECT_EQ(bitsOf(x.c[k]), bitsOf(y.c[k]));
+  for (int k = 0; k < 21; ++k) EXPECT_EQ(hft::floatBits(x.c[k]), hft::floatBits(y.c[k]));
   EXPECT_TRUE(ProductOperand().empty());
 }
 

@@ -9,15 +9,12 @@
 #include <random>
 
 #include "hydra_fourier/fourier.h"
+#include "fourier_test_util.h"
 
 using namespace hf::fourier;
 
 namespace {
-uint32_t bits(float x) {
-  uint32_t b;
-  std::memcpy(&b, &x, 4);
-  return b;
-}
+uint32_t bits(float x) { return hft::floatBits(x); }
 }  // namespace
 
 TEST(SeriesMaxProbe, VectorMaxEqualsScalarBitForBit) {
