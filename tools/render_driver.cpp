@@ -11,6 +11,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -18,6 +19,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "hydra_core/error.h"
 #include "hydra_core/film.h"
@@ -35,6 +37,54 @@ namespace {
 using clock = std::chrono::steady_clock;
 
 double secondsSince(clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); }
+
+// ------------------------------------------------------------------------------------------------
+// Test hooks (docs/contributing.md, "Test hooks"): they make the pass loop's decisions independent of
+// the machine's speed, so that tests of time limits, checkpoints and interrupts hold on any machine.
+//   HF_TEST_SECONDS_PER_PASS=X   the pass loop's clock (time limit, checkpoint interval, pass sizes)
+//                                counts X seconds per finished pass instead of reading the wall clock
+//   HF_TEST_RAISE=K:SIG[,K:SIG]  raise SIG (INT or TERM) in the process just before pass K (1-based)
+//                                starts, each entry once, in order
+// Unset (the normal case), the loop reads the steady clock and nothing is raised.
+class PassClock {
+ public:
+  explicit PassClock(clock::time_point start) : start_(start) {
+    if (const char* e = std::getenv("HF_TEST_SECONDS_PER_PASS")) {
+      char* endp = nullptr;
+      const double x = std::strtod(e, &endp);
+      if (endp != e && *endp == 0 && x > 0 && std::isfinite(x)) perPass_ = x;
+    }
+  }
+  // Seconds since the job's start (the time limit's origin).
+  double sinceStart() const { return perPass_ > 0 ? perPass_ * passes_ : secondsSince(start_); }
+  double now() const { return perPass_ > 0 ? perPass_ * passes_ : secondsSince(origin_); }
+  void passDone() { ++passes_; }
+
+ private:
+  clock::time_point start_, origin_ = clock::now();
+  double perPass_ = 0;
+  uint32_t passes_ = 0;
+};
+
+struct RaiseAt {
+  uint32_t pass;
+  int sig;
+};
+std::vector<RaiseAt> testRaises() {
+  std::vector<RaiseAt> out;
+  const char* e = std::getenv("HF_TEST_RAISE");
+  if (!e) return out;
+  std::stringstream in(e);
+  for (std::string item; std::getline(in, item, ',');) {
+    const size_t colon = item.find(':');
+    if (colon == std::string::npos) continue;
+    const std::string name = item.substr(colon + 1);
+    const int sig = name == "INT" ? SIGINT : name == "TERM" ? SIGTERM : 0;
+    const long k = std::atol(item.substr(0, colon).c_str());
+    if (sig && k > 0) out.push_back({uint32_t(k), sig});
+  }
+  return out;
+}
 
 // ------------------------------------------------------------------------------------------------
 // Progress bar (stderr, only when it is a terminal)
@@ -344,8 +394,10 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
   double passSeconds = 0;
   uint32_t s = begin, lastN = 0, passes = 0;
   bool timeStop = false;
-  auto lastCheckpoint = clock::now();
+  PassClock pclock(job.start);
+  double lastCheckpoint = pclock.now();
   int checkpoints = 0;
+  const std::vector<RaiseAt> raises = testRaises();
   if (!progressive) {
     // An integrator without progressive rendering: one go, not interruptible between passes.
     RenderStats st = integ.render(scene, opt);
@@ -355,6 +407,8 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
     passes = 1;
   }
   while (s < end) {
+    for (const RaiseAt& r : raises)
+      if (r.pass == passes + 1) raise(r.sig);
     if (interrupt::stopRequested()) break;
     uint32_t n = 1;
     const double rate = passSeconds > 0 ? double(total.samples) / passSeconds : 0;  // pixel-samples/s
@@ -365,7 +419,7 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
       n = 2 * lastN;
     }
     if (job.timeLimit > 0 && lastN > 0) {
-      const double left = job.timeLimit - secondsSince(job.start);
+      const double left = job.timeLimit - pclock.sinceStart();
       const double fit = rate > 0 ? std::floor(left * rate / double(P)) : 0;
       if (fit < 1) {
         timeStop = true;
@@ -375,16 +429,17 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
     }
     n = std::min(n, end - s);
     bar.setPass(s - begin);
-    auto t0 = clock::now();
+    const double t0 = pclock.now();
     RenderStats st = integ.addSamples(scene, opt, s, s + n);
-    passSeconds += secondsSince(t0);
+    pclock.passDone();
+    passSeconds += pclock.now() - t0;
     total.samples += st.samples;
     total.rays += st.rays;
     total.prepareSeconds = st.prepareSeconds;
     s += n;
     lastN = n;
     ++passes;
-    if (job.checkpoint > 0 && s < end && secondsSince(lastCheckpoint) >= job.checkpoint &&
+    if (job.checkpoint > 0 && s < end && pclock.now() - lastCheckpoint >= job.checkpoint &&
         !interrupt::stopRequested()) {
       Progress pr;
       pr.reached = s;
@@ -393,7 +448,7 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
       auto tc = clock::now();
       writeOutputs(integ, opt, job, pr);
       ++checkpoints;
-      lastCheckpoint = clock::now();
+      lastCheckpoint = pclock.now();
       if (!job.quiet) {
         bar.clearLine();
         std::fprintf(stderr, "%s: checkpoint: %u spp -> %s (%.2f s)\n", job.program, s - begin, job.out.c_str(),

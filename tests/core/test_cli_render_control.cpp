@@ -4,7 +4,6 @@
 // together and averages renders without exact sums by their sample counts, SIGINT/SIGTERM write a
 // uniform partial image (exit 3), a second signal exits at once leaving the earlier file untouched,
 // --time-limit and --checkpoint, and the memory estimate refuses a render before allocating.
-// Tests never assert time: the signal tests only rely on a render being longer than the wait.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -190,26 +189,28 @@ TEST_F(RenderControlTest, BadValuesAreUsageErrors) {
   }
 }
 
-// SIGINT: the passes done are written, marked partial, with a uniform sample count; exit 3.
+// Tests never assert time, nor rely on a wait being long enough: the signals are raised by the
+// renderer itself at a chosen pass (HF_TEST_RAISE), and the time limit and checkpoint interval are
+// measured on a clock that counts a fixed time per pass (HF_TEST_SECONDS_PER_PASS); both hooks are
+// described in docs/contributing.md. One test still sends a real signal from outside.
+
+// SIGINT/SIGTERM: the passes done are written, marked partial, with a uniform sample count; exit 3.
 TEST_F(RenderControlTest, InterruptWritesTheUniformPartialImage) {
   for (int sig : {SIGINT, SIGTERM}) {
     const std::string out = sig == SIGINT ? "int.exr" : "term.exr";
-    pid_t pid = start("-width 24 -height 16 -spp 16000000 --spp-range 0:16000000 --quiet -out " + out);
-    ASSERT_GT(pid, 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    kill(pid, sig);
-    const int status = finish(pid);
-    const std::string err = slurp(dir_ / "bg_err.txt");
-    EXPECT_EQ(status, 3) << err;
-    EXPECT_NE(err.find("partial"), std::string::npos) << err;
-    ASSERT_TRUE(fs::exists(dir_ / out)) << err;
+    // Three passes of 1, 2 and 4 spp (the pass clock doubles the pass size at 1 s per pass for an image
+    // this size is never limited by the rate), then the signal before the fourth.
+    Result r = run("-width 24 -height 16 -spp 16000000 --spp-range 0:16000000 --quiet -out " + out,
+                   std::string("HF_TEST_SECONDS_PER_PASS=1e-9 HF_TEST_RAISE=4:") + (sig == SIGINT ? "INT" : "TERM"));
+    EXPECT_EQ(r.status, 3) << r.err;
+    EXPECT_NE(r.err.find("partial"), std::string::npos) << r.err;
+    ASSERT_TRUE(fs::exists(dir_ / out)) << r.err;
     hf::Image img = hf::readImage((dir_ / out).string());
     ASSERT_NE(attribute(img, "hydra_fourier:partial"), nullptr);
     EXPECT_NE(attribute(img, "hydra_fourier:partial")->find(sig == SIGINT ? "SIGINT" : "SIGTERM"), std::string::npos);
     const long spp = std::atol(attribute(img, "hydra_fourier:spp")->c_str());
-    EXPECT_GT(spp, 0);
-    EXPECT_LT(spp, 16000000);
-    EXPECT_NE(err.find(std::to_string(spp) + " of 16000000"), std::string::npos) << err;
+    EXPECT_EQ(spp, 1 + 2 + 4);
+    EXPECT_NE(r.err.find(std::to_string(spp) + " of 16000000"), std::string::npos) << r.err;
     // Every pixel has exactly `spp` samples (the sum layer's count channel): a uniform image.
     int countChannel = -1;
     for (int c = 0; c < img.channels; ++c)
@@ -220,47 +221,61 @@ TEST_F(RenderControlTest, InterruptWritesTheUniformPartialImage) {
   }
 }
 
-// A second signal exits at once (128 + signal); the previous file stays as it was, no temporary
-// file is left behind.
-TEST_F(RenderControlTest, SecondSignalExitsAtOnceLeavingThePreviousFile) {
-  std::ofstream(dir_ / "keep.exr") << "previous image";
-  // A first pass (1 spp of 2048x2048 on one thread) of seconds: both signals arrive during it.
-  pid_t pid = start("-width 2048 -height 2048 -spp 16000000 --threads 1 --quiet -out keep.exr");
+// A signal from another process (not raised by the renderer itself) is caught the same way. The
+// signal is sent once the renderer catches SIGINT (SigCgt in /proc) and the render cannot end before
+// it arrives (16 million spp), so the test holds however slow the machine is.
+TEST_F(RenderControlTest, ExternalSignalIsCaught) {
+  pid_t pid = start("-width 8 -height 8 -spp 16000000 --spp-range 0:16000000 --quiet -out ext.exr");
   ASSERT_GT(pid, 0);
-  // Signal only once the renderer catches SIGINT (SigCgt in /proc: on a loaded machine the start-up
-  // can take longer than any fixed sleep, and a signal before the handler kills the process).
   auto catchesSigint = [&]() {
     std::ifstream in("/proc/" + std::to_string(pid) + "/status");
     for (std::string line; std::getline(in, line);)
       if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1;
     return 0ull;
   };
-  for (int i = 0; i < 600 && !catchesSigint(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (int i = 0; i < 6000 && !catchesSigint(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_TRUE(catchesSigint()) << slurp(dir_ / "bg_err.txt");
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
   kill(pid, SIGINT);
-  // The first signal is taken (its message) before the second is sent; standard signals do not
-  // queue, so signal again until the process is gone.
-  for (int i = 0; i < 400 && slurp(dir_ / "bg_err.txt").find("interrupt again") == std::string::npos; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  int status = -1;
-  for (int i = 0; i < 200 && status < 0; ++i) {
-    int s = 0;
-    if (waitpid(pid, &s, WNOHANG) == pid) status = WIFEXITED(s) ? WEXITSTATUS(s) : 128 + WTERMSIG(s);
-    else kill(pid, SIGINT);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  if (status < 0) status = finish(pid);
+  const int status = finish(pid);
   const std::string err = slurp(dir_ / "bg_err.txt");
-  EXPECT_EQ(status, 128 + SIGINT) << err;
-  EXPECT_NE(err.find("at once"), std::string::npos) << err;
+  // Caught before the first pass finished (nothing written, 130) or after it (partial image, 3).
+  if (status == 3) {
+    ASSERT_TRUE(fs::exists(dir_ / "ext.exr")) << err;
+    EXPECT_NE(attribute(hf::readImage((dir_ / "ext.exr").string()), "hydra_fourier:partial")->find("SIGINT"),
+              std::string::npos);
+  } else {
+    EXPECT_EQ(status, 128 + SIGINT) << err;
+    EXPECT_NE(err.find("nothing written"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(dir_ / "ext.exr"));
+  }
+}
+
+// A second signal exits at once (128 + signal); the previous file stays as it was, no temporary
+// file is left behind.
+TEST_F(RenderControlTest, SecondSignalExitsAtOnceLeavingThePreviousFile) {
+  std::ofstream(dir_ / "keep.exr") << "previous image";
+  // Both signals arrive before pass 3, with no checkpoint: nothing may have replaced keep.exr.
+  Result r = run("-width 16 -height 16 -spp 1000 --quiet -out keep.exr", "HF_TEST_RAISE=3:INT,3:INT");
+  EXPECT_EQ(r.status, 128 + SIGINT) << r.err;
+  EXPECT_NE(r.err.find("at once"), std::string::npos) << r.err;
   EXPECT_TRUE(slurp(dir_ / "keep.exr") == "previous image") << "keep.exr was replaced";
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  // With a checkpoint written before the signals, the file is that checkpoint, whole and readable.
+  std::ofstream(dir_ / "keep2.exr") << "previous image";
+  r = run("-width 16 -height 16 -spp 1000 --checkpoint 1 --quiet -out keep2.exr",
+          "HF_TEST_SECONDS_PER_PASS=1 HF_TEST_RAISE=3:INT,3:INT");
+  EXPECT_EQ(r.status, 128 + SIGINT) << r.err;
+  hf::Image img = hf::readImage((dir_ / "keep2.exr").string());
+  EXPECT_NE(attribute(img, "hydra_fourier:partial")->find("checkpoint"), std::string::npos);
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
+// The time limit, on a clock of 1 s per pass: passes of 1 spp each (the measured rate is one image
+// per second), so --time-limit 3.5 stops after 3 passes with 3 spp.
 TEST_F(RenderControlTest, TimeLimitWritesTheSamplesReached) {
-  Result r = run("-width 16 -height 16 -spp 16000000 --time-limit 1.5 -out t.exr");
+  Result r = run("-width 16 -height 16 -spp 16000000 --time-limit 3.5 -out t.exr", "HF_TEST_SECONDS_PER_PASS=1");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("time limit"), std::string::npos) << r.err;
   hf::Image img = hf::readImage((dir_ / "t.exr").string());
@@ -268,23 +283,25 @@ TEST_F(RenderControlTest, TimeLimitWritesTheSamplesReached) {
   ASSERT_NE(partial, nullptr);
   EXPECT_NE(partial->find("time limit"), std::string::npos) << *partial;
   const long spp = std::atol(attribute(img, "hydra_fourier:spp")->c_str());
-  EXPECT_GT(spp, 0);
-  EXPECT_NE(r.out.find("(16 x 16, " + std::to_string(spp) + " spp)"), std::string::npos) << r.out;
+  EXPECT_EQ(spp, 3);
+  EXPECT_NE(r.out.find("(16 x 16, 3 spp)"), std::string::npos) << r.out;
   // A render that finishes within its limit is complete.
   r = run("-width 8 -height 8 -spp 4 --time-limit 1000 -out done.exr");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(*attribute(hf::readImage((dir_ / "done.exr").string()), "hydra_fourier:partial"), "no");
 }
 
-// Checkpoints are written between passes (an interval of 1 ms: after every pass) with the
-// coefficient EXR, and the final files are complete.
+// Checkpoints are written between passes, every 2 s on a clock of 1 s per pass: 40 spp in passes of
+// 1 spp are 40 passes, with a checkpoint after passes 2, 4, ..., 38 (none after the last one: the
+// final image follows), each with the coefficient EXR; the final files are complete.
 TEST_F(RenderControlTest, CheckpointsBetweenPasses) {
   Result r = run("-in " + kScene2 + " -integrator fourier -D write_coefficients=true -width 16 -height 8 -spp 40 "
-                 "--checkpoint 0.001 -out c.exr");
+                 "--checkpoint 2 -out c.exr", "HF_TEST_SECONDS_PER_PASS=1");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("checkpoint: "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(" spp -> c.exr"), std::string::npos) << r.err;
-  EXPECT_NE(r.out.find("checkpoints  "), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("checkpoint: 2 spp -> c.exr"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("checkpoint: 38 spp -> c.exr"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("checkpoint: 3 spp"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("checkpoints  19"), std::string::npos) << r.out;
   EXPECT_EQ(*attribute(hf::readImage((dir_ / "c.exr").string()), "hydra_fourier:partial"), "no");
   EXPECT_EQ(*attribute(hf::readImage((dir_ / "c.coeffs.exr").string()), "hydra_fourier:spp"), "40");
 }
