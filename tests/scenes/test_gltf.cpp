@@ -24,7 +24,7 @@ namespace {
 std::string data(const std::string& f) { return std::string(HF_SOURCE_DIR) + "/tests/data/gltf/" + f; }
 
 hf::Image renderScene(hf::Scene& scene, const std::string& integrator, int w, int h, int spp,
-                      const std::map<std::string, std::string>& params = {}) {
+                      const std::map<std::string, std::string>& params = {}, uint64_t seed = 7) {
   hf::ParamSet ps;
   for (const auto& [k, v] : params) ps.set(k, v, hf::SourceLoc{"test", 0});
   auto integ = hf::IntegratorRegistry::instance().create("integrator", integrator, hf::SourceLoc{"test", 0}, ps);
@@ -32,7 +32,7 @@ hf::Image renderScene(hf::Scene& scene, const std::string& integrator, int w, in
   opt.width = w;
   opt.height = h;
   opt.spp = spp;
-  opt.seed = 7;
+  opt.seed = seed;
   integ->prepare(scene, opt);
   integ->render(scene, opt);
   return integ->image();
@@ -255,13 +255,56 @@ TEST(Gltf, CamerasByIndexAndNameOrthographicRefused) {
   EXPECT_THROW(hf::loadGltfScene(data("cameras.gltf"), o), hf::Error);
 }
 
+// Every integrator renders every test file to the same image within its noise: per channel, the
+// image mean and each of 4x3 blocks (6x6 pixels) against spec32 at 256 spp (another seed). Measured
+// worst deviations over the files: image mean 2.0 % (rgb on transmission.gltf, which multiplies RGB
+// triples instead of spectra through the glass; 1.8 % for the others), blocks 13 % (hierarchy.gltf,
+// the same for spec32 against itself: the noise of 16 spp in a block with a small bright part).
+// Bounds 2.5x and 2x those: a missing texture, light or colour channel breaks them. Blocks darker
+// than a quarter of the average block are tested only for staying dark.
 TEST(Gltf, RendersInEveryIntegrator) {
+  constexpr int W = 24, H = 18, B = 6;
+  auto blockMeans = [&](const hf::Image& img, int c) {
+    std::vector<double> m;
+    for (int by = 0; by < H / B; ++by)
+      for (int bx = 0; bx < W / B; ++bx) {
+        double s = 0;
+        for (int y = by * B; y < (by + 1) * B; ++y)
+          for (int x = bx * B; x < (bx + 1) * B; ++x) s += img.at(x, y)[c];
+        m.push_back(s / (B * B));
+      }
+    return m;
+  };
   for (const auto& f : kFiles) {
     auto s = hf::loadGltfScene(data(f));
+    const hf::Image ref = renderScene(*s, "spec32", W, H, 256, {}, 1001);
+    ASSERT_TRUE(finiteImage(ref)) << f;
     for (const auto& integ : kIntegrators) {
-      hf::Image img = renderScene(*s, integ, 24, 18, 4);
+      hf::Image img = renderScene(*s, integ, W, H, integ == "spectral" ? 64 : 16);
       ASSERT_TRUE(finiteImage(img)) << f << " " << integ;
-      EXPECT_GT(meanChannel(img, 0, 0, 24, 18), 0.005) << f << " " << integ;
+      const double meanTol = 0.05, blockTol = 0.25;
+      double worstMean = 0, worstBlock = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double mr = meanChannel(ref, 0, 0, W, H), mi = meanChannel(img, 0, 0, W, H);
+        ASSERT_GT(mr, 0.005) << f << ": the reference is black";
+        const std::vector<double> br = blockMeans(ref, c), bi = blockMeans(img, c);
+        double cr = 0, ci = 0;
+        for (size_t k = 0; k < br.size(); ++k) cr += br[k], ci += bi[k];
+        worstMean = std::max(worstMean, std::abs(ci / cr - 1));
+        for (size_t k = 0; k < br.size(); ++k)
+          if (br[k] >= 0.25 * cr / br.size()) worstBlock = std::max(worstBlock, std::abs(bi[k] / br[k] - 1));
+        EXPECT_NEAR(ci / cr, 1.0, meanTol) << f << " " << integ << " channel " << c << " (image mean " << mi << " vs "
+                                           << mr << ")";
+        for (size_t k = 0; k < br.size(); ++k) {
+          if (br[k] < 0.25 * cr / br.size()) {
+            EXPECT_LT(bi[k], 0.5 * cr / br.size() + 1e-4) << f << " " << integ << " block " << k << " channel " << c;
+            continue;
+          }
+          EXPECT_NEAR(bi[k] / br[k], 1.0, blockTol) << f << " " << integ << " block " << k << " channel " << c;
+        }
+      }
+      std::printf("[ measured ] %-22s %-9s largest deviation: image mean %.4f, block %.4f\n", f.c_str(), integ.c_str(),
+                  worstMean, worstBlock);
     }
   }
 }
