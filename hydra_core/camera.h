@@ -1,5 +1,5 @@
 // HydraAPI "uvn" perspective camera: vertical field of view, position, look-at, up; optional thin
-// lens; HydraCore2's tilt correction. Raster (0,0) is the top-left corner.
+// lens; HydraCore2's tilt correction. Raster (0,0) is the top-left corner (docs/math.md (17.1)).
 //   pinhole: camera-space direction (sx, sy, −1), sx = (2 px/W − 1) tan(fov/2) W/H,
 //            sy = (1 − 2 py/H) tan(fov/2) (x right, y up, −z forward);
 //   tilt:    the point (sx, sy, 0) of the sensor plane z = −1 (relative to its centre) is rotated

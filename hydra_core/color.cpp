@@ -1,6 +1,6 @@
 // Colour science: CIE tables look-up, XYZ <-> linear sRGB, CIELAB / ΔE76, the sRGB transfer
 // function, and RGB -> spectrum upsampling with the embedded sigmoid-polynomial table
-// (MATH.md §9; the table is fitted at build time by tools/rgb2spec_opt.cpp, format documented there
+// (docs/math.md §9; the table is fitted at build time by tools/rgb2spec_opt.cpp, format documented there
 // and in hydra_core/rgb2spec_table.S).
 #include "color.h"
 
@@ -88,7 +88,7 @@ constexpr float kGreyClamp = 1.0e6f;  // |c2| for v = 0 or 1: S(±1e6) is exactl
 Vec3 cieXYZ(float lambda) { return {lerpTable(cieX(), lambda), lerpTable(cieY(), lambda), lerpTable(cieZ(), lambda)}; }
 float d65(float lambda) { return lerpTable(cieD65(), lambda); }
 
-// IEC 61966-2-1 matrices (D65 white). With the embedded 1 nm tables, XYZ(D65)/Y = (0.950470,
+// IEC 61966-2-1 matrices (D65 white; docs/math.md (4.6)). With the embedded 1 nm tables, XYZ(D65)/Y = (0.950470,
 // 1, 1.088827) maps to (1, 1, 1) within 3e-6.
 Vec3 xyzToLinearSRGB(const Vec3& c) {
   return {3.2404542f * c.x - 1.5371385f * c.y - 0.4985314f * c.z,
@@ -119,7 +119,7 @@ float srgbDecode(float v) {
   return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
 }
 
-// S(x) = ½ + x / (2√(1+x²)), written so that |x| → ∞ gives exactly 0 or 1 without overflow.
+// S(x) = ½ + x / (2√(1+x²)) (docs/math.md (9.1)), written so that |x| → ∞ gives exactly 0 or 1 without overflow.
 float SigmoidPoly::eval(float lambda) const {
   float x = (c0 * lambda + c1) * lambda + c2;
   if (std::isinf(x)) return x > 0 ? 1.0f : 0.0f;
@@ -142,6 +142,7 @@ SigmoidPoly rgbToSigmoid(const Vec3& rgbIn) {
   for (int c = 0; c < 3; ++c)
     if (std::isnan(rgb[c])) rgb[c] = 0.0f;
   SigmoidPoly p;
+  // Exact grey: docs/math.md (9.7); otherwise the table look-up (9.6).
   if (rgb.x == rgb.y && rgb.y == rgb.z) {  // exact grey: constant spectrum S(c2) = v
     float v = rgb.x;
     if (v <= 0.0f)
@@ -185,7 +186,7 @@ SigmoidTableView sigmoidTable() {
   return {t.res, t.scale, t.data};
 }
 
-// Albedo: clamp to [0, 1]. Unbounded / Illuminant: negative components are clamped to 0, then
+// docs/math.md (9.8). Albedo: clamp to [0, 1]. Unbounded / Illuminant: negative components are clamped to 0, then
 // m = max(rgb), scale = 2m and the polynomial fits rgb / scale (whose largest component is ½).
 // Black gives scale 0 (and c2 = -1e6), i.e. exactly zero.
 RGBSpectrum rgbToSpectrum(const Vec3& rgb, RGBUsage usage) {

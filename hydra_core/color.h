@@ -1,6 +1,6 @@
 // Colour science used by every spectral representation: CIE 1931 2° CMFs (1 nm, 360-830, embedded),
 // the D65 illuminant, XYZ <-> linear sRGB, CIELAB and CIE76 ΔE, and RGB -> spectrum upsampling
-// (Jakob & Hanika 2019 sigmoid polynomials, MATH.md §9).
+// (Jakob & Hanika 2019 sigmoid polynomials, docs/math.md §9).
 #pragma once
 #include <array>
 
@@ -18,19 +18,22 @@ const float* cieD65();  // CIE D65, 1 nm, 360..830 (relative, 100 at 560 nm)
 // Linear interpolation in the 1 nm tables (0 outside 360..830).
 Vec3 cieXYZ(float lambda);
 float d65(float lambda);
-// Y normalisation: ∫ ȳ dλ over 360..830 (1 nm sum) = 106.856895. A white reflector under an
+// Y normalisation: ∫ ȳ dλ over 360..830 (1 nm sum) = 106.856895 (HydraCore3's constant; the trapezoid
+// integral of the embedded table, docs/math.md (4.3), is 106.856915: 2e-7 relative). A white reflector under an
 // equal-energy illuminant of radiance 1 gives Y = 1 with XYZ = ∫ L cmf dλ / kCieYIntegral.
 constexpr float kCieYIntegral = 106.856895f;
 
 Vec3 xyzToLinearSRGB(const Vec3& xyz);
 Vec3 linearSRGBToXYZ(const Vec3& rgb);
-// CIELAB with the D65 white (0.95047, 1, 1.08883) for XYZ scaled so that Y_white = 1.
+// CIELAB (docs/math.md (10.1), ΔE76 (10.2)) with the D65 white (0.95047, 1, 1.08883) for XYZ scaled so that Y_white = 1.
 Vec3 xyzToLab(const Vec3& xyz);
 float deltaE76(const Vec3& lab1, const Vec3& lab2);
+// IEC 61966-2-1 transfer function: docs/math.md (10.4).
 float srgbEncode(float linear);  // IEC 61966-2-1 transfer function
 float srgbDecode(float encoded);
 
-// Sigmoid-polynomial spectrum f(λ) = S(c0 λ² + c1 λ + c2), S(x) = ½ + x / (2√(1+x²)), λ in nm.
+// Sigmoid-polynomial spectrum f(λ) = S(c0 λ² + c1 λ + c2), S(x) = ½ + x / (2√(1+x²)), λ in nm
+// (docs/math.md (9.1)).
 struct SigmoidPoly {
   float c0 = 0, c1 = 0, c2 = 0;
   float eval(float lambda) const;
@@ -55,7 +58,7 @@ struct RGBSpectrum {
 RGBSpectrum rgbToSpectrum(const Vec3& linearSRGB, RGBUsage usage);
 SigmoidPoly rgbToSigmoid(const Vec3& rgbInUnitCube);
 // Read-only view of the embedded table (e.g. to precompute another representation on the same
-// grid, MATH.md §9.3): coeffs[((l*res + k)*res + j)*res + i]*3 + c holds c0/c1/c2 (λ in nm) for
+// grid, docs/math.md (9.2)): coeffs[((l*res + k)*res + j)*res + i]*3 + c holds c0/c1/c2 (λ in nm) for
 // largest component l, z = scale[k] = rgb[l], x = i/(res-1) = rgb[(l+1)%3]/z, y = j/(res-1) =
 // rgb[(l+2)%3]/z. rgbToSigmoid interpolates these trilinearly.
 struct SigmoidTableView {

@@ -8,7 +8,7 @@
 // Range: a sample is exact when |v| >= 2^-40 (its 24-bit mantissa fits above 2^-64); smaller values
 // are truncated toward zero to the 2^-64 grid (an error below 5.4e-20 per sample). |v| is clamped to
 // 2^38 (2.7e11), so that 2^24 samples (the spp limit) cannot overflow the 2^127 range (2^62 < 2^63).
-// Memory: 16 bytes per channel per pixel (a float sum is 4, a double 8).
+// Memory: 16 bytes per channel per pixel (a float sum is 4, a double 8). docs/math.md §15.
 #pragma once
 #include <cmath>
 #include <cstdint>

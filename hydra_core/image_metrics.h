@@ -1,4 +1,4 @@
-// Image comparison metrics used by `hydra-fourier compare` (definitions in docs/COLOR.md):
+// Image comparison metrics used by `hydra-fourier compare` (definitions in docs/math.md (10.1)-(10.3)):
 //   per pixel: the first 3 channels, linear sRGB, each clamped to [0,1] (NaN -> 0), -> XYZ ->
 //   CIELAB (D65 white (0.95047, 1, 1.08883)); ΔE = CIE76 distance.
 //   mean / max ΔE over the pixels; MSE over the pixels and the 3 channels of the clamped values;

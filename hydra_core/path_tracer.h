@@ -21,7 +21,8 @@
 //   void terminateSecondary(Path&, Spec& beta) const;              // dispersion
 //   void splat(size_t pixel, const Spec& L, const Path&, RenderCounters&) const; // thread owns pixel
 //
-// Modes (HydraCore3 names): mispt = light sampling + BSDF sampling with the power heuristic;
+// Modes (HydraCore3 names): mispt = light sampling + BSDF sampling with the power heuristic
+// (docs/math.md §12);
 // naivept = BSDF sampling only (delta lights are then invisible); shadowpt = light sampling only
 // (emitters seen directly by the camera or through specular chains still count).
 #pragma once
@@ -50,7 +51,7 @@ struct RenderCounters {
   uint64_t rejected = 0;  // non-finite samples dropped before the framebuffer
 };
 
-// Picks a light proportionally to its power estimate.
+// Picks a light proportionally to its power estimate (docs/math.md (12.1)).
 class LightSampler {
  public:
   explicit LightSampler(const Scene& scene);

@@ -3,9 +3,10 @@
 // SampledRep<C>: C wavelengths per camera sample, all spaced by Δλ/C with a random offset
 // (Wilkie et al. 2014 hero rotation for C = 4; the same construction is a stratified sampling of
 // the visible range for C = 32), each marginally uniform over 360-830 nm (pdf 1/470), or with
-// `wavelengths=visible` pbrt-v4's visible-importance distribution (MATH.md §6). Only the first
+// `wavelengths=visible` pbrt-v4's visible-importance distribution (docs/math.md (6.2)). Only the first
 // (hero) wavelength drives dispersion; terminateSecondary() keeps it alone, weighted by C.
-// Colour: XYZ = Σ_j L(λ_j) cmf(λ_j) / (C p(λ_j)) / ∫ȳ, converted to linear sRGB per sample.
+// (docs/math.md (6.1); terminateSecondary: (6.4).)
+// Colour: XYZ = Σ_j L(λ_j) cmf(λ_j) / (C p(λ_j)) / ∫ȳ (docs/math.md (6.3)), converted to linear sRGB per sample.
 //
 // RGBRep: three linear-sRGB channels (what HydraCore3 renders without --spectral); spectra are
 // turned into RGB once (SpectralParam::baseRGB).
@@ -24,7 +25,7 @@ namespace hf {
 
 enum class WavelengthSampling { Uniform, Visible };
 
-// pbrt-v4's visible-wavelength importance density (MATH.md §6), on [360, 830] nm.
+// pbrt-v4's visible-wavelength importance density (docs/math.md (6.2)), on [360, 830] nm.
 inline float visibleWavelengthPdf(float l) {
   if (l < kLambdaMin || l > kLambdaMax) return 0;
   float c = std::cosh(0.0072f * (l - 538.0f));

@@ -35,7 +35,7 @@ class Sampler {
   uint32_t dim_ = 0;
 };
 
-// Warps.
+// Warps (docs/math.md (17.2)).
 inline Vec3 sampleCosineHemisphere(Vec2 u) {
   // concentric disk mapping, then lift
   float a = 2 * u.x - 1, b = 2 * u.y - 1;
@@ -61,6 +61,7 @@ inline Vec2 sampleUniformDisk(Vec2 u) {
   float r = std::sqrt(u.x), phi = 2 * kPi * u.y;
   return {r * std::cos(phi), r * std::sin(phi)};
 }
+// docs/math.md (12.2).
 inline float powerHeuristic(float a, float b) {
   float a2 = a * a, b2 = b * b;
   if (!(a2 + b2 > 0)) return 0;

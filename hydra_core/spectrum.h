@@ -14,7 +14,7 @@ constexpr float kLambdaMax = 830.0f;
 constexpr float kLambdaRange = kLambdaMax - kLambdaMin;  // 470 nm
 
 // Piecewise-linear spectrum over strictly ascending wavelengths.
-// Outside the tabulated range the outermost value is held (documented choice, shared by every
+// Outside the tabulated range the outermost value is held (documented choice, docs/math.md §1, shared by every
 // spectral representation so that wavelength and Fourier renders see the same function; HydraCore3
 // takes 0 outside, which makes e.g. 400-nm-start reflectances black below 400 nm).
 class TabulatedSpectrum {

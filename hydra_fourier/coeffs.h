@@ -1,6 +1,6 @@
 // Truncated cosine (Fourier) coefficients of a spectrum over 360..830 nm, in ONE convention: P.
 //
-// Convention P (Peters 2019, "trigonometric moments of the mirrored signal"; docs/MATH.md §0-§1):
+// Convention P (Peters 2019, "trigonometric moments of the mirrored signal"; docs/math.md (1.1)-(1.4)):
 //   phase      φ(λ) = π (λ − 360)/470 − π ∈ [−π, 0]
 //   moments    c_k = (1/π) ∫_{−π}^{0} f(φ) cos(kφ) dφ,   k = 0..M
 //   series     f_M(φ) = c₀ + 2 Σ_{k=1}^{M} c_k cos(kφ)
@@ -30,7 +30,7 @@ constexpr double kLambdaRange = kLambdaMax - kLambdaMin;  // Δλ = 470 nm
 constexpr int kGridCount = 471;                         // the 1 nm grid 360, 361, ..., 830
 constexpr int kMaxCoeffs = 64;                          // capacity: M + 1 ≤ 64
 
-// φ(λ) (no clamping) and its inverse.
+// φ(λ) (no clamping) and its inverse: docs/math.md (1.1).
 inline double phaseOf(double lambda) { return kPi * (lambda - kLambdaMin) / kLambdaRange - kPi; }
 inline double lambdaOf(double phi) { return kLambdaMin + kLambdaRange * (phi + kPi) / kPi; }
 
@@ -150,6 +150,7 @@ using Coeffs = BasicCoeffs<float>;    // transport (hot path)
 using CoeffsD = BasicCoeffs<double>;  // projection, tables, tests
 
 // ------------------------------------------------------------------ boundary conversions
+// (docs/math.md (1.5))
 // H (HydraCore3 FourierSpec): A₀ = c₀, A_k = 2c_k;   f = Σ A_k cos kφ.
 // C (classical):              a_k = 2c_k (all k);    f = a₀/2 + Σ a_k cos kφ.
 template <class T>
@@ -247,7 +248,8 @@ inline void blendTaps4(const float* t0, const float* t1, const float* t2, const 
   out.n = n;
   kernels().blend4(t0, t1, t2, t3, w, n, out.c);
 }
-// Affine blend (1 − w)·a + w·constant(v): Schlick-type Fresnel in coefficient space (MATH §8.1).
+// Affine blend (1 − w)·a + w·constant(v): Schlick-type Fresnel in coefficient space
+// (docs/math.md (3.4), (8.4)).
 template <class T>
 BasicCoeffs<T> blendConstant(const BasicCoeffs<T>& a, T w, T v) {
   BasicCoeffs<T> r = a * (T(1) - w);
@@ -255,9 +257,9 @@ BasicCoeffs<T> blendConstant(const BasicCoeffs<T>& a, T w, T v) {
   return r;
 }
 
-// ------------------------------------------------------------------ truncated product (MATH §3.1)
+// ------------------------------------------------------------------ truncated product (docs/math.md (3.1))
 // p_k = Σ_{j=−M}^{M} a_{|j|} b_{|k−j|} = a₀ b_k + Σ_{j=1}^{M} a_j (b_{|k−j|} + b_{k+j}),  k = 0..M,
-// with b_i = 0 for i > M. j = 0 is counted once (pitfall 1 of MATH §3.1).
+// with b_i = 0 for i > M. j = 0 is counted once (the pitfall of docs/math.md §3).
 // Fixed-size kernel: b is laid out once as the symmetric, zero-extended sequence
 // e[i + M] = b_{|i|} (−M ≤ i ≤ M), 0 (M < i ≤ 2M); then every j adds a_j·(two contiguous slices),
 // a loop over k with fixed trip count N that the compiler vectorises. This portable form serves
@@ -340,7 +342,7 @@ inline void productInto(const BasicCoeffs<T>& a, const BasicCoeffs<T>& b, BasicC
 }
 
 // Zeroth coefficient of the product only (= mean of f·g): a₀b₀ + 2 Σ_{k≥1} a_k b_k.
-// ∫_{360}^{830} f g dλ = Δλ · mean(f·g) (MATH §4.1).
+// ∫_{360}^{830} f g dλ = Δλ · mean(f·g) (docs/math.md (3.2), (4.1)).
 template <class T>
 inline T productMean(const BasicCoeffs<T>& a, const BasicCoeffs<T>& b) {
   const int n = std::min(a.n, b.n);
@@ -357,7 +359,7 @@ inline double cosPhase(double lambda) {
   return -std::cos(kPi * (l - kLambdaMin) / kLambdaRange);
 }
 
-// Clenshaw evaluation of c₀ + 2 Σ c_k T_k(x) with x = cos φ (MATH §2.1). O(M), one cos outside.
+// Clenshaw evaluation of c₀ + 2 Σ c_k T_k(x) with x = cos φ (docs/math.md (2.1)). O(M), one cos outside.
 template <class T>
 inline T evalSeriesAtCos(const T* c, int n, T x) {
   T b1 = 0, b2 = 0;
@@ -369,7 +371,7 @@ inline T evalSeriesAtCos(const T* c, int n, T x) {
   }
   return c[0] + T(2) * (x * b1 - b2);
 }
-// The truncated series f_M(λ) (may be negative: MATH §2.3; no clamping here).
+// The truncated series f_M(λ) (may be negative: docs/math.md §2; no clamping here).
 template <class T>
 inline T evalSeries(const BasicCoeffs<T>& c, double lambda) {
   return evalSeriesAtCos(c.c, c.n, T(cosPhase(lambda)));
@@ -378,7 +380,7 @@ inline T evalSeries(const BasicCoeffs<T>& c, double lambda) {
 // ------------------------------------------------------------------ windows (point look-ups only)
 // σ-factors multiplying c_k. Fejér and Jackson kernels are non-negative, so windowed values lie
 // within [min f, max f] (positivity and the [0,1] bound). Use ONLY for display / point look-ups;
-// never feed windowed coefficients back into products or XYZ (MATH §2.3, pitfall 3).
+// never feed windowed coefficients back into products or XYZ (docs/math.md (2.3)-(2.5)).
 enum class Window { None, Fejer, Jackson };
 inline double windowFactor(Window w, int k, int n) {
   switch (w) {

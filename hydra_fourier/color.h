@@ -1,4 +1,4 @@
-// Coefficients -> CIE XYZ, three consistent ways (MATH §4), plus CIELAB / ΔE76 (MATH §10).
+// Coefficients -> CIE XYZ, three consistent ways (docs/math.md §4), plus CIELAB / ΔE76 (docs/math.md §10).
 //
 // The library embeds no data: the caller passes the CIE 1931 2° CMFs sampled at 1 nm on
 // 360..830 (471 values each). All three methods use the same 1 nm trapezoid rule, so they agree
@@ -7,6 +7,7 @@
 //   (b) Lut    : the same with a precomputed cosine table (CosineLut, 471 × n)
 //   (c) Zeroth : Δλ · p₀[f·cmf] = W · c, W_{c,k} = Δλ ω_k X_k^{(c)} (ω₀ = 1, ω_k = 2),
 //                X^{(c)} = trapezoid projection of the CMF (3(M+1) multiply-adds)
+//   ((a) and (b): docs/math.md (4.4); (c): (4.1)-(4.2); Y_n: (4.3))
 // Results are divided by Y_n (default ∫ȳ dλ with the same trapezoid rule = 106.8568...), so a white
 // reflector under an equal-energy illuminant of radiance 1 (c = (1,0,...)) gives Y = 1.
 #pragma once
@@ -58,7 +59,7 @@ class ColorMatcher {
   XYZf xyzSeries(const Coeffs& c) const;
   // XYZ of any sampled spectrum on the 1 nm grid (trapezoid): the reference for all methods.
   XYZ xyzOfGrid(const double* values471) const;
-  // Colour of the unbounded MESE density (positive; emission), in closed form: the measured
+  // Colour of the unbounded MESE density (positive; emission), in closed form (docs/math.md (5.6)): the measured
   // moments' colour W·c plus the maximum-entropy (autoregressive) extension of the moments from
   // k = n to kMeseHarmonics − 1 weighted by the CMF coefficients of those harmonics (rows k < 64:
   // the trapezoid coefficients of W; k ≥ 64: exact moments of the piecewise-linear CMFs). For
@@ -85,7 +86,7 @@ class ColorMatcher {
   std::vector<float> cmfWF_[3];
 };
 
-// (b) the cosine look-up table for n coefficients: LUT[i][k] = ω_k cos(kφ_i), i = 0..470
+// (b) the cosine look-up table for n coefficients: LUT[i][k] = ω_k cos(kφ_i), i = 0..470 (docs/math.md (2.2))
 // (ω folded in, so f_M(λ_i) = Σ_k LUT[i][k] c_k). Stores double and float copies.
 class CosineLut {
  public:
@@ -125,12 +126,12 @@ inline bool isLinearMethod(ColorMethod m) { return m != ColorMethod::Mese; }
 // The matrix of method m for n coefficients (lut: the table to use, built here when null).
 // Throws FourierError for Mese or n outside 1..64.
 LinearColor linearColor(const ColorMatcher& cm, ColorMethod m, int n, const CosineLut* lut = nullptr);
-// The matrix of c ↦ A·product(c, e) (the truncated product is linear in c: product(c, e) = P(e)·c
+// The matrix of c ↦ A·product(c, e) (docs/math.md (3.3); the truncated product is linear in c: product(c, e) = P(e)·c
 // with P(e)_{kj} = e_{|k−j|} + e_{k+j} for j ≥ 1 and e_k for j = 0), computed in double: the colour
 // of a throughput-like vector times a fixed spectrum e (an emitter) without the product.
 LinearColor composeWithProduct(const LinearColor& a, const CoeffsD& e);
 
-// CIELAB (MATH §10) with white (Xn, Yn, Zn) on the same scale as xyz. Default: D65 with Y = 1.
+// CIELAB (docs/math.md (10.1), ΔE76 (10.2)) with white (Xn, Yn, Zn) on the same scale as xyz. Default: D65 with Y = 1.
 std::array<double, 3> xyzToLab(const XYZ& xyz, const XYZ& white = {0.95047, 1.0, 1.08883});
 double deltaE76(const std::array<double, 3>& lab1, const std::array<double, 3>& lab2);
 

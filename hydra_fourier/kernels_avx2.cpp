@@ -35,7 +35,7 @@ alignas(32) constexpr int kRev8[8] = {7, 6, 5, 4, 3, 2, 1, 0};
 HF_INLINE __m256i idx(const int* p) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(p)); }
 
 // ------------------------------------------------------------------ truncated product
-// p_k = a₀ b_k + Σ_{j=1}^{M} a_j (b_{|k−j|} + b_{k+j}) (MATH §3.1), k in packets of 8 (ymm) and,
+// p_k = a₀ b_k + Σ_{j=1}^{M} a_j (b_{|k−j|} + b_{k+j}) (docs/math.md (3.1)), k in packets of 8 (ymm) and,
 // when N is not a multiple of 8, one packet of 4 (xmm) at the end. Operand slices come straight
 // from b: lo = b_{|k−j|} is a load (o = k0 − j ≥ 0), a lane permutation of b[0..8) (−8 < o < 0)
 // or a reversed load (o ≤ −8); hi = b_{k+j} is a load, masked where it would read past the

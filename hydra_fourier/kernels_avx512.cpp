@@ -34,7 +34,7 @@ HF_INLINE __m512 permute(__m512i i, __m512 v) { return _mm512_mask_permutexvar_p
 constexpr __mmask16 lanes(int c) { return c >= 16 ? __mmask16(0xFFFF) : c <= 0 ? __mmask16(0) : __mmask16((1u << c) - 1); }
 
 // ------------------------------------------------------------------ truncated product
-// p_k = a₀ b_k + Σ_{j=1}^{M} a_j (b_{|k−j|} + b_{k+j}) (MATH §3.1), k in packets of 16 (the last
+// p_k = a₀ b_k + Σ_{j=1}^{M} a_j (b_{|k−j|} + b_{k+j}) (docs/math.md (3.1)), k in packets of 16 (the last
 // one masked when N is not a multiple of 16). Operand slices: lo = b_{|k−j|} is a (masked) load
 // (o = k0 − j ≥ 0), a lane permutation of b[0..16) (−16 < o < 0) or a reversed load (o ≤ −16);
 // hi = b_{k+j} is a load masked to the lanes with k + j < N. Lanes past N are never stored. The j

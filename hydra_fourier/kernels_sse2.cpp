@@ -19,7 +19,7 @@ namespace {
 
 #if defined(__SSE2__)
 // ------------------------------------------------------------------ truncated product
-// p_k = a₀ b_k + Σ_{j=1}^{M} a_j (b_{|k−j|} + b_{k+j}) (MATH §3.1). Output packet v holds
+// p_k = a₀ b_k + Σ_{j=1}^{M} a_j (b_{|k−j|} + b_{k+j}) (docs/math.md (3.1)). Output packet v holds
 // k = 4v..4v+3; every operand slice is read straight from b (no temporary array, so no
 // store-to-load forwarding stalls):
 //   lo = b_{|k−j|}: offset o = 4v − j ≥ 0: load b[o..o+3]; o = −1..−3: one shuffle of b[0..3];

@@ -27,6 +27,7 @@ inline T conjugate(const T& v) {
 }
 
 // q[0..j] <- (q[0..j] − d · conj(q[j..0])) / (1 − |d|²)   (Peters' variant; q[0] stays real > 0).
+// docs/math.md (5.9).
 template <class T>
 bool levinsonImpl(T* t, T* q, int n, double maxD) {
   bool biased = false;
@@ -52,12 +53,13 @@ bool levinsonImpl(T* t, T* q, int n, double maxD) {
 }
 
 // The shrink ladder: β_0 = 0, β_i = 1e-9 · 10^{(i−1)/2} for i = 1..19 (1e-9 … 1), the last being
-// the uniform spectrum itself (always accepted).
+// the uniform spectrum itself (always accepted). docs/math.md (5.5).
 constexpr int kShrinkSteps = 20;
 inline double shrinkStep(int i) { return i == 0 ? 0.0 : std::min(1.0, 1e-9 * std::pow(10.0, 0.5 * (i - 1))); }
 
 // Levinson–Durbin on real normalised moments t (t₀ = 1): prediction-error filter a (a₀ = 1) and its
 // final error E. False unless every |d_j| < 1 and E ≥ kMinPredictionError (and all finite).
+// docs/math.md (5.1).
 bool levinsonDurbin(const double* t, int n, double* a, double* E) {
   double tmp[kMaxCoeffs];
   a[0] = 1;
@@ -136,7 +138,8 @@ double Mese::evalAtCos(double x) const {
     const double v = evalSeriesAtCos(lin_.c, lin_.n, x);
     return std::isfinite(v) ? std::max(0.0, v) : 0.0;
   }
-  // |A(e^{iφ})|² = r₀ + 2 Σ r_k cos kφ ≥ 0 (a squared modulus); guard rounding near its zeros.
+  // g = c₀E / |A(e^{iφ})|² (docs/math.md (5.2)), |A(e^{iφ})|² = r₀ + 2 Σ r_k cos kφ ≥ 0 ((5.3), a squared
+  // modulus); guard rounding near its zeros.
   const double den = evalSeriesAtCos(r_.c, r_.n, x);
   const double floor = 1e-300 + 1e-15 * r_.c[0];
   const double v = c0_ * e_ / std::max(den, floor);
@@ -146,7 +149,7 @@ double Mese::evalAtCos(double x) const {
 void Mese::extendMoments(double* out, int K) const {
   for (int k = 0; k < K; ++k) out[k] = 0;
   if (outcome_ == MeseOutcome::Fallback) return;
-  // Normalised extension (|ĉ_k| ≤ 1 for a valid model), scaled by c₀ at the end.
+  // Normalised extension (|ĉ_k| ≤ 1 for a valid model), scaled by c₀ at the end: docs/math.md (5.4).
   for (int k = 0; k < K; ++k) {
     if (k < n_) {
       out[k] = t_[k];
@@ -164,7 +167,7 @@ bool BoundedMese::tryPrepare(const CoeffsD& c) {
   const int n = c.n;
   const double c0 = std::clamp(c.c[0], 1e-4, 1.0 - 1e-4);
   const cd I(0, 1);
-  // Exponential moments (Peters Prop. 2): γ'₀ = e^{iπ(c₀−½)}/(4π), γ_l = (2πi/l) Σ (l−j) γ_j c_{l−j}.
+  // Exponential moments (Peters Prop. 2; docs/math.md (5.7)): γ'₀ = e^{iπ(c₀−½)}/(4π), γ_l = (2πi/l) Σ (l−j) γ_j c_{l−j}.
   cd g[kMaxCoeffs];
   g[0] = std::exp(I * (kPi * (c0 - 0.5))) / (4 * kPi);
   for (int l = 1; l < n; ++l) {
@@ -172,11 +175,11 @@ bool BoundedMese::tryPrepare(const CoeffsD& c) {
     for (int j = 0; j < l; ++j) s += double(l - j) * g[j] * c.c[l - j];
     g[l] = (2 * kPi * I / double(l)) * s;
   }
-  // Toeplitz first column t = γ/2π, real diagonal t₀ = 2 Re(γ'₀)/2π = sin(πc₀)/(4π²) > 0.
+  // Toeplitz first column (docs/math.md (5.8)) t = γ/2π, real diagonal t₀ = 2 Re(γ'₀)/2π = sin(πc₀)/(4π²) > 0.
   cd t[kMaxCoeffs], q[kMaxCoeffs], tmp[kMaxCoeffs];
   for (int l = 0; l < n; ++l) t[l] = g[l] / (2 * kPi);
   t[0] = 2 * t[0].real();
-  // Levinson (Peters' variant): q₀ = 1/E_j; accepted if every |d| < 1 and E/t₀ ≥ kMinPredictionError.
+  // Levinson (Peters' variant, docs/math.md (5.9)): q₀ = 1/E_j; accepted if every |d| < 1 and E/t₀ ≥ kMinPredictionError.
   for (int k = 0; k < n; ++k) q[k] = 0;
   q[0] = 1.0 / t[0];
   for (int j = 1; j < n; ++j) {
@@ -189,7 +192,7 @@ bool BoundedMese::tryPrepare(const CoeffsD& c) {
     for (int k = 0; k <= j; ++k) q[k] = tmp[k];
     if (!(1.0 / (q[0].real() * t[0].real()) >= kMinPredictionError)) return false;
   }
-  // Lagrange multipliers: r_k = Σ_j conj(q_{j+k}) q_j;  λ_l = (1/(π i q₀)) Σ_k γ_k r_{k+l}.
+  // Lagrange multipliers (docs/math.md (5.10)): r_k = Σ_j conj(q_{j+k}) q_j;  λ_l = (1/(π i q₀)) Σ_k γ_k r_{k+l}.
   cd r[kMaxCoeffs];
   for (int k = 0; k < n; ++k) {
     cd s = 0;
@@ -241,6 +244,7 @@ void BoundedMese::prepare(const CoeffsD& c) {
   outcome_ = beta_ == 0 ? MeseOutcome::Exact : MeseOutcome::Shrunk;
 }
 
+// ½ + atan(λ₀ + 2 Σ λ_l cos lφ)/π: docs/math.md (5.11).
 double BoundedMese::evalAtCos(double x) const {
   if (constant_ >= 0) return double(constant_);
   if (outcome_ == MeseOutcome::Fallback) {

@@ -1,10 +1,12 @@
-// Maximum-entropy spectral estimates (Peters et al. 2019; MATH §5) from convention-P moments.
+// Maximum-entropy spectral estimates (Peters et al. 2019; docs/math.md §5) from convention-P moments.
 //
 //  * Mese        : unbounded, positive (emission). g(φ) = c₀ E / |A(e^{iφ})|², where A(z) = Σ a_j z^j
 //                  is the prediction-error filter of the normalised moments t = c/c₀ (Levinson–Durbin,
 //                  a₀ = 1) and E its final prediction error (E = geometric mean / arithmetic mean of g).
-//                  Evaluated as c₀E / (r₀ + 2 Σ r_k cos kφ) with the autocorrelation r of a.
-//  * BoundedMese : values in [0, 1] (reflectance), Lagrange form ½ + atan(λ₀ + 2Σ λ_l cos lφ)/π.
+//                  Evaluated as c₀E / (r₀ + 2 Σ r_k cos kφ) with the autocorrelation r of a
+//                  (docs/math.md (5.1)-(5.4)).
+//  * BoundedMese : values in [0, 1] (reflectance), Lagrange form ½ + atan(λ₀ + 2Σ λ_l cos lφ)/π
+//                  (docs/math.md (5.7)-(5.11)).
 //
 // prepare() is O(m²) per attempt, eval() O(m). Degrading gracefully (documented in
 // docs/FOURIER_LIBRARY.md, "MESE on line spectra and invalid moments"):
@@ -16,8 +18,8 @@
 //    2019 bias toward a valid interior point): c_k ← (1 − β) c_k for k ≥ 1, c₀ kept, i.e. a lerp
 //    toward the constant spectrum of the same mean (Peters lerps bounded moments toward the constant
 //    ½; keeping c₀ keeps the energy, and for 0 < c₀ < 1 the constant c₀ is interior too), with β the
-//    first of 1e-9·10^{i/2}, i = 0..18 (1e-9 … 0.56) that is accepted (bisection on this ladder:
-//    acceptance grows with β). outcome() = Shrunk, shrink() = β.
+//    first of 1e-9·10^{i/2}, i = 0..17 (1e-9 … 0.32) that is accepted (bisection on this ladder:
+//    acceptance grows with β; docs/math.md (5.5)). outcome() = Shrunk, shrink() = β.
 //    ColorMatcher::xyzMese keeps the measured moments and only extrapolates from the shrunk model,
 //    so its colour moves continuously toward the zeroth colour as β grows.
 //  * If nothing below β = 1 (the constant itself) is accepted, or c₀ ≤ 0, or the input is not

@@ -1,7 +1,7 @@
 // A fixed right operand of the truncated product, prepared once (an untextured reflectance, an
 // untextured emitter): product(a, b) becomes Σ_j a_j m_j, with the columns
 //   m_0[k] = b_k,   m_j[k] = b_{|k−j|} + b_{k+j}  (j ≥ 1; the second term while k + j < n)
-// of the product formula p_k = a₀ b_k + Σ_{j≥1} a_j (b_{|k−j|} + b_{k+j}) (MATH §3.1) stored as
+// of the product formula p_k = a₀ b_k + Σ_{j≥1} a_j (b_{|k−j|} + b_{k+j}) (docs/math.md (3.1), (3.3)) stored as
 // aligned vectors. Each column then costs one multiply-add per vector of lanes, where the product
 // kernel gathers and adds two slices of b. The kernel (KernelTable::productColumns) follows the
 // level's product kernel step for step, so multiply() gives the bits of productInto(a, operand())

@@ -16,7 +16,7 @@ void checkN(int n) {
 // ∫_{a}^{b} f(φ) cos(kφ) dφ for f linear from fa (at a) to fb (at b).
 //  k = 0: (b − a)(fa + fb)/2
 //  k ≥ 1: [f sin kφ / k]_a^b + (α/k²)[cos kφ]_a^b,  α = (fb − fa)/(b − a)
-// (integration by parts; no β term, so no cancellation for segments far from 0).
+// (integration by parts; no β term, so no cancellation for segments far from 0; docs/math.md (1.6)).
 inline void accumulateSegment(double a, double b, double fa, double fb, int n, double* acc) {
   const double h = b - a;
   if (h <= 0) return;
@@ -102,6 +102,7 @@ const double* gridCosTable() {
   return table.get();
 }
 
+// c_k = 1/470 Σ w_i v_i cos kφ_i: docs/math.md (1.7).
 CoeffsD projectGrid(const double* v, int n) {
   checkN(n);
   const double* cosT = gridCosTable();

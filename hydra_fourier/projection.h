@@ -1,12 +1,12 @@
 // Spectrum -> coefficients (convention P, see coeffs.h), loader-independent.
 //
 // Two rules, both documented and used consistently:
-//  * projectTabulated: EXACT moments of the piecewise-linear interpolant of (λ_i, v_i) (MATH §1.3,
+//  * projectTabulated: EXACT moments of the piecewise-linear interpolant of (λ_i, v_i) (docs/math.md (1.6),
 //    closed form per segment). Outside [λ_0, λ_{n−1}] the outermost value is held (not 0); data
 //    outside 360..830 nm only shapes the function through interpolation at the range ends.
 //  * projectGrid / projectFunction: the 1 nm trapezoid rule on λ = 360, 361, ..., 830
 //    (c_k = 1/470 Σ w_i f_i cos kφ_i, w = ½ at both ends, 1 elsewhere). This is THE quadrature of
-//    the library (CMF coefficients, LUT reconstruction, normalisation use it: MATH pitfall 4).
+//    the library (CMF coefficients, LUT reconstruction, normalisation use it: docs/math.md (1.7)).
 #pragma once
 #include <stdexcept>
 #include <string>

@@ -2,7 +2,8 @@
 // wavelength renderer's "largest channel" (pbrt-v4 and Mitsuba 3 drive Russian roulette with the
 // maximum of the sampled throughput). Evaluated at kPoints stratum centres of 360..830 nm
 // (λ_i = 360 + 470 (i + ½)/kPoints, the spacing of spec32's stratified wavelengths); the result is
-// max(c₀, max_i f_M(λ_i)), never below the mean c₀ (the true maximum over the range is ≥ c₀).
+// max(c₀, max_i f_M(λ_i)), never below the mean c₀ (the true maximum over the range is ≥ c₀);
+// docs/math.md (2.6), (12.5).
 // Cost: kPoints · n multiply-adds (vectorised across the points).
 #pragma once
 #include <emmintrin.h>

@@ -4,7 +4,7 @@
 // materials/neural_fresnel.h (angle and material parameters -> M+1 Fourier coefficients).
 // Pure math: no dependency on hydra_core, no threads, no I/O.
 //
-// The function (the first-layer and hidden-layer frequencies ω0 are folded into the stored weights,
+// The function (docs/math.md (16.1); the first-layer and hidden-layer frequencies ω0 are folded into the stored weights,
 // sin(ω0 (W a + b)) = sin(W' a + b') with W' = ω0 W, b' = ω0 b):
 //   x'_i  = (x_i − inOffset_i) · inScale_i                 normalised input (≈ [−1, 1])
 //   a_0   = x'
@@ -24,7 +24,7 @@
 //                   x86-64 baseline, 4 lanes), AVX2+FMA (8 lanes) or AVX-512 (16 lanes, masked
 //                   output packet), chosen once at run time and capped by HF_SIMD.
 // The activation (sineMlpSinPi): the hidden layers are stored divided by π, so the kernels evaluate
-// sin(π u) = (−1)^k p(u − k), k = round(u), the reduction exact; p the odd degree-9 near-minimax
+// sin(π u) = (−1)^k p(u − k), k = round(u) (docs/math.md (16.3)), the reduction exact; p the odd degree-9 near-minimax
 // polynomial of sin(πf) on [−1/2, 1/2]; |error| < 3e-7 for |u| ≤ 64 at every level. The series
 // sine (sineMlpSin): k = round(x/π), r = x − kπ (Cody–Waite), sin x = (−1)^k p(r), p the odd
 // degree-9 fit on [−π/2, π/2]; < 3e-7 for |x| ≤ π, < 5e-7 for |x| ≤ 200 (tests/materials/

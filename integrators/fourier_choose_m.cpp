@@ -1,4 +1,5 @@
-// The automatic number of coefficients (fourier `coefficients = 0`): FourierSetup::chooseSize.
+// The automatic number of coefficients (fourier `coefficients = 0`): FourierSetup::chooseSize
+// (docs/math.md (14.1), (14.2)).
 //
 // Every spectrum the scene can put on a first bounce is checked: each light's emission (textured
 // emission: every distinct texel spectrum) and, for each light, its product with every

@@ -44,7 +44,7 @@ struct FourierRep {
   using Spec = FourierSpec;
   // After a dispersive event (sample().wavelengthDependentDirection) a path cannot carry a
   // coefficient vector any more: it collapses to its hero wavelength λ (sampled uniformly per
-  // camera sample, MATH.md §6) and continues as a scalar (stored in c[0]); its radiance from then
+  // camera sample, docs/math.md (6.5)) and continues as a scalar (stored in c[0]); its radiance from then
   // on is accumulated in Lhero and splatted as the projection of a spectral line at λ,
   // c_k = Lhero · (1/p(λ)) · cos(kφ(λ)) / Δλ, an unbiased estimate of the coefficients.
   struct Path {
@@ -291,7 +291,7 @@ struct FourierRep {
     fourier::productInto(r, c, q);
     fourier::addScaled(acc, q, s);
   }
-  // Russian roulette is driven by the MAXIMUM of the throughput spectrum (over the 32 stratum
+  // Russian roulette (docs/math.md (12.5)) is driven by the MAXIMUM of the throughput spectrum (over the 32 stratum
   // centres of SeriesMaxProbe), as spec32/spectral (max over their wavelengths), pbrt-v4 and
   // Mitsuba do. Driving it by the mean c₀ terminated coloured paths too often: unbiased, but
   // +11% mean ΔE on ColorChecker scenes (docs/INTEGRATORS.md, "Russian roulette").
@@ -319,7 +319,7 @@ struct FourierRep {
       L = &withLine;
     }
     if (!coeffFilm && color.isLinear() && !emitterColor.empty()) {
-      // Colour folded with the deferred emitters' products: XYZ = A·L + Σ (A·P(E_i))·T_i.
+      // Colour folded with the deferred emitters' products: XYZ = A·L + Σ (A·P(E_i))·T_i (docs/math.md (3.6)).
       fourier::XYZf xyz = color.linear.apply(*L);
       for (int i = 0; i < p.fold.used; ++i) {
         const fourier::XYZf e = emitterColor[size_t(p.fold.emitter[i])].apply(p.fold.weight[i]);

@@ -1,4 +1,4 @@
-// The Fourier estimate as a control variate for wavelength sampling (MATH.md §7; paper eqs. 13-15):
+// The Fourier estimate as a control variate for wavelength sampling (docs/math.md (7.1)-(7.4); paper eqs. 13-15):
 // the wavelength sets (uniform, stratified, hero) and the estimator, shared by the "spectral_cv"
 // integrator (integrators/spectral_cv.cpp) and the ColorChecker experiment
 // (tools/cv_chart_command.cpp), so that the experiment measures the renderer's own methods.
@@ -6,7 +6,7 @@
 // Per camera sample, with C wavelengths λ_j of marginal pdf p = 1/Δλ each (Δλ = 470 nm):
 //   F  = (1/C) Σ_j L(λ_j) x̄(λ_j) / p                  wavelength estimate (unbiased, noisy)
 //   G̃  = (1/C) Σ_j L̃(λ_j) x̄(λ_j) / p                 the path's Fourier radiance L̃ at the same λ_j
-//   G  = Δλ ⟨W, c⟩                                     its exact integral (zeroth coefficient, §4.1)
+//   G  = Δλ ⟨W, c⟩                                     its exact integral (zeroth coefficient, docs/math.md (4.2))
 //   estimate = F + α (G − G̃)
 // E[G̃ | L̃] = G holds because each λ_j is marginally uniform and INDEPENDENT of L̃: nothing that
 // shapes the path (directions, lobe choices, Russian roulette, termination) may depend on the λ_j.
@@ -40,7 +40,7 @@ inline WavelengthSet parseSet(const std::string& s) {
 // Sampler dimensions a set consumes (C independent numbers, or one for hero rotation).
 inline int setDimensions(WavelengthSet s, int C) { return s == WavelengthSet::Hero ? 1 : C; }
 
-// C wavelengths in [360, 830) nm, each marginally uniform (pdf 1/470):
+// C wavelengths in [360, 830) nm, each marginally uniform (pdf 1/470; docs/math.md (6.1), (6.6)):
 //   uniform    : independent,
 //   stratified : one jittered sample in each of C equal strata,
 //   hero       : one uniform offset, the others rotated by Δλ/C (Wilkie et al. 2014).
@@ -109,7 +109,8 @@ inline void fourierTerms(const fourier::Coeffs& c, const fourier::ColorMatcher& 
   G = {g.x, g.y, g.z};
 }
 
-// Exact colour weights of an emitter spectrum E for a coefficient vector b of the path throughput:
+// Exact colour weights of an emitter spectrum E for a coefficient vector b of the path throughput
+// (docs/math.md (7.6)):
 //   XYZ_c = Σ_k W[c][k] b_k = ∫ b̃(λ) E(λ) cmf_c(λ) dλ / ∫ȳ,   W[c][k] = ω_k ∫ cos(kφ) E cmf_c dλ / ∫ȳ
 // (ω₀ = 1, ω_k = 2; b̃ the series of b). The integral is composite Simpson on 1/4 nm panels of E times
 // the linearly interpolated 1 nm CMFs: exact to ~1e-9 relative for tables with knots on whole
@@ -164,7 +165,7 @@ inline void emitterTerms(const fourier::Coeffs& b, const EmitterWeights& W, cons
   G = G + W.xyz(b);
 }
 
-// α* = Cov(F, D) / Var(D) with D = G̃ − G, from sums over earlier samples, per XYZ channel.
+// α* = Cov(F, D) / Var(D) (docs/math.md (7.5)) with D = G̃ − G, from sums over earlier samples, per XYZ channel.
 // Sums of several pixels are pooled by adding their centred moments (within-pixel covariances), so
 // that differing pixel means do not enter. Clamped to [lo, hi]; `fallback` when Var(D) is ~0.
 struct AlphaStats {

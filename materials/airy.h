@@ -1,11 +1,11 @@
-// Airy (thin-film interference) reflectance and transmittance of a stack of layers (MATH.md §8.4),
+// Airy (thin-film interference) reflectance and transmittance of a stack of layers (docs/math.md (8.11)-(8.13)),
 // and a coefficient-space table of any R(θ, λ [, d]) for the Fourier integrators.
 //
 // Stack: incident medium n₀ (real), layers 1..L (complex n_j = η_j + i k_j, thickness d_j in nm),
 // exit medium (substrate) n_s (complex). Convention n + ik (e^{iδ} decays for k > 0).
 //   cos θ_j = √(1 − (n₀ sin θ₀ / n_j)²)                 (complex principal root)
 //   δ_j     = (4π/λ) n_j d_j cos θ_j                      (round-trip phase of layer j)
-//   Fresnel amplitudes per polarisation (s, p) at each interface (MATH §8.4).
+//   Fresnel amplitudes per polarisation (s, p) at each interface (docs/math.md (8.11)).
 // Recursive multilayer (bottom-up): start with the last interface, r = r_{L,s}, t = t_{L,s}; then
 // for the interface above each layer j:
 //   r ← (r_{j−1,j} + r e^{iδ_j}) / (1 + r_{j−1,j} r e^{iδ_j}),
@@ -33,7 +33,7 @@ struct AiryResult {
 AiryResult airyStack(double lambdaNm, double cos0, const Complex* media, const double* thickness, int count);
 
 // A coefficient table of a function f(cosθ, λ, d) → value:
-//   angles θ_j = (π/2) j/(A−1), j = 0..A−1 (cos clamped ≥ 1e-3, MATH §8.4), and K thickness samples
+//   angles θ_j = (π/2) j/(A−1), j = 0..A−1 (cos clamped ≥ 1e-3, docs/math.md (8.7)), and K thickness samples
 //   d_q = dMin + (dMax − dMin) q/(K−1) (K = 1: d = dMin); every (θ_j, d_q) node is the 1 nm trapezoid
 //   projection of f over 360..830 nm (hydra_fourier projectGrid). Look-ups interpolate bilinearly in
 //   (θ, d) — lerping coefficient vectors is exactly the coefficients of the lerped spectrum.

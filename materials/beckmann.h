@@ -1,6 +1,6 @@
 // The anisotropic Beckmann microfacet distribution with Smith masking-shadowing, in the local
 // shading frame (z = normal, x = alpha_x axis). Shared by the legacy material's brdf_type="beckmann"
-// lobe (beckmann.cpp) and available to other materials.
+// lobe (beckmann.cpp) and available to other materials. docs/math.md (11.5)-(11.7).
 //
 //   D(m)      = exp(−tan²θm (cos²φm/ax² + sin²φm/ay²)) / (π ax ay cos⁴θm)         (m.z > 0)
 //   Λ(w)      = (erf(a) − 1)/2 + exp(−a²)/(2 a √π),   a = 1/(α(w) tan θw),

@@ -2,11 +2,11 @@
 // a value or a spectrum (<spectrum id type="ref"/>: dispersion). Defaults 1.5 and 1.0.
 //
 // Model: one specular interface with the exact unpolarised dielectric Fresnel reflectance
-// F(cos θo, η), η = int_ior(λ)/ext_ior(λ) (MATH.md §8.1). The normal is NOT flipped: the side of wo
+// F(cos θo, η), η = int_ior(λ)/ext_ior(λ) (docs/math.md (8.1)). The normal is NOT flipped: the side of wo
 // (shading normal) says whether the path is outside (cos θo > 0) or inside. sample() picks
 //   reflection    with probability F (hero wavelength),  value F,
 //   transmission  with probability 1 − F,                value (1 − F) (η_o/η_i)²,
-// where η_o / η_i are the indices on wo's / wi's side. Radiance convention (pbrt-v4 "Radiance"
+// where η_o / η_i are the indices on wo's / wi's side (docs/math.md (8.2)). Radiance convention (pbrt-v4 "Radiance"
 // mode): radiance is divided by (η_i/η_o)² when it enters a denser medium along the camera path,
 // i.e. the camera-path throughput is multiplied by (η_o/η_i)². Energy check: R + T·(η_i/η_o)² = 1.
 //

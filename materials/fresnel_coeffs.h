@@ -1,12 +1,12 @@
-// Coefficient-space (Fourier, convention P) Fresnel tables for the Fourier integrators (MATH §8.3):
+// Coefficient-space (Fourier, convention P) Fresnel tables for the Fourier integrators (docs/math.md (8.7)):
 // the exact conductor Fresnel F(θ, λ) of a complex IOR η(λ) + i k(λ), optionally times a tint
 // spectrum, projected per angle on 180 angles θ_j = (π/2) j/179 (cos clamped ≥ 1e-6) with the
 // library's 1 nm trapezoid rule; lookups interpolate linearly in θ (lerping coefficient vectors is
 // exactly the coefficients of the lerped spectrum).
 // Also the table-free forms of the approximate Fresnel choices of rough_conductor
 // (<fresnel type="schlick|belcour"/>, docs/FRESNEL.md), exact in coefficient space by linearity:
-//   SchlickFresnelCoeffs:  coef[t·F(μ)] = (1 − w)·coef[t·F0] + w·coef[t],  w = (1 − μ)^5
-//   BelcourFresnelCoeffs:  coef[t·F(μ)] = Σ_i b_i(μ)·coef[t·c_i]        (materials/belcour.h)
+//   SchlickFresnelCoeffs:  coef[t·F(μ)] = (1 − w)·coef[t·F0] + w·coef[t],  w = (1 − μ)^5  (docs/math.md (8.4))
+//   BelcourFresnelCoeffs:  coef[t·F(μ)] = Σ_i b_i(μ)·coef[t·c_i]        (materials/belcour.h; docs/math.md (8.9))
 // (t = the optional untextured tint; without it coef[t] = e0 and Schlick is fourier::blendConstant).
 #pragma once
 #include <vector>

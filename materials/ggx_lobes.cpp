@@ -3,7 +3,7 @@
 //   brdf_type="ggx":   alpha = (1 − glossiness)², isotropic (HydraCore2 ignores anisotropy here);
 //                      energy_fix: the multiple-scattering factor 1 + ρ (1 − E(μo, r))/E(μo, r) of
 //                      HydraCore2, E the directional albedo of the single-scattering lobe
-//                      (ggx_albedo.h), r = 1 − glossiness.
+//                      (ggx_albedo.h), r = 1 − glossiness (docs/math.md (11.8)).
 //   brdf_type="trggx": alpha from the Beckmann roughness mapping (pbrt-v3 RoughnessToAlpha of
 //                      ((1 − g)/2)², anisotropic), as HydraCore2's TR-GGX material.
 // f cos θi = D G2 / (4 cos θo); pdf = D_wo(m)/(4 wo·m); reflections below the horizon are rejected.

@@ -31,7 +31,7 @@
 // Sampling: the GGX lobe (VNDF) with probability p (from the estimated lobe weights at cos θo,
 // clamped to [0.05, 0.95] when both lobes exist), else cosine-weighted; pdf = the mixture.
 // Coefficient form: Schlick is affine in F0, so coef[F(θ)] = blendConstant(coef[F0], (1−x)⁵, 1)
-// (MATH §8.1) and every other factor is a scalar: exact up to float rounding.
+// (docs/math.md (8.4)) and every other factor is a scalar: exact up to float rounding.
 #include <algorithm>
 #include <cmath>
 

@@ -1,5 +1,5 @@
 // GGX (Trowbridge-Reitz) microfacet distribution with Smith masking-shadowing, anisotropic, in the
-// local shading frame (z = normal, x = alpha_u / tangent direction, y = alpha_v).
+// local shading frame (z = normal, x = alpha_u / tangent direction, y = alpha_v); docs/math.md (11.1)-(11.4).
 // Shared by every microfacet material (rough conductor, hydra_material coat, later dielectric,
 // plastic, gltf, thin film).
 //

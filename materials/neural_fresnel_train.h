@@ -9,7 +9,7 @@
 //  2. Adam on mini-batches drawn with replacement, learning rate decaying exponentially from `lr`
 //     to `lrEnd`; the loss is the spectral mean square error of the truncated spectra, averaged over
 //     the output blocks: Σ_k w_k Δc_k² with w₀ = 1, w_k = 2 (Parseval for convention P), i.e. the
-//     mean over 360–830 nm of (f_net − f_ref)² of the two M-term series;
+//     mean over 360–830 nm of (f_net − f_ref)² of the two M-term series (docs/math.md (16.2));
 //  3. parallel over the mini-batch with TBB in fixed chunks whose gradients are summed in chunk
 //     order, so the result is the same for any thread count: training is deterministic for a seed
 //     (on one build and machine: libm's sin/cos are part of the arithmetic).

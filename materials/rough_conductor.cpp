@@ -1,11 +1,11 @@
 // `rough_conductor` material (HydraCore3): <bsdf type="ggx"/>, <alpha/> or <alpha_u/>+<alpha_v/>,
 // <eta/> and <k/> (values, RGB or spectra), optional <reflectance/> tint, optional
 // <fresnel type="exact|schlick|belcour"/> (default exact; docs/FRESNEL.md):
-//   exact   complex-IOR Fresnel (MATH §8.3); coefficient form: per-angle table (fresnel_coeffs.h)
-//   schlick F0 + (1 − F0)(1 − cos)^5, F0 = ((n−1)² + k²)/((n+1)² + k²) (MATH §8.1); coefficients
+//   exact   complex-IOR Fresnel (docs/math.md (8.5)); coefficient form: per-angle table (fresnel_coeffs.h)
+//   schlick F0 + (1 − F0)(1 − cos)^5, F0 = ((n−1)² + k²)/((n+1)² + k²) (docs/math.md (8.3), (8.4)); coefficients
 //           by blendConstant, exact, no table
 //   belcour the 4-term Belcour–Bati–Barla decomposition with the project's basis (materials/belcour.h,
-//           MATH §8.2); coefficients Σ b_i(cos)·coef[c_i], exact, no table
+//           docs/math.md (8.8), (8.9)); coefficients Σ b_i(cos)·coef[c_i], exact, no table
 //   neural  <fresnel type="neural" loc="metal.hfnn"/>: a sine-activated MLP trained on the exact F
 //           for this η/k (materials/neural_fresnel.h, docs/NEURAL_FRESNEL.md) outputs the M+1
 //           coefficients; the wavelength domain evaluates that series at the path's wavelengths;
@@ -13,8 +13,8 @@
 // The same model is used in both domains, so a Fourier render converges to the spectral render of
 // the same choice.
 //   f(wo, wi) cos(theta_i) = tint * F(wo.m; eta + i k) * D(m) G2(wo, wi) / (4 cos(theta_o))
-// with the exact complex Fresnel per channel / wavelength (MATH.md §8.3), anisotropic GGX with
-// Smith height-correlated masking-shadowing, and visible-normal sampling (Heitz 2018).
+// with the exact complex Fresnel per channel / wavelength (docs/math.md (8.5)), anisotropic GGX with
+// Smith height-correlated masking-shadowing, and visible-normal sampling (Heitz 2018; docs/math.md (11.1)-(11.4)).
 // max(alpha_u, alpha_v) < 1e-3 is a perfect mirror (delta lobe, kSpecular).
 // Two-sided like HydraCore3: the normal is flipped to wo's side.
 #include <algorithm>
@@ -237,7 +237,7 @@ class RoughConductor final : public Material, public CoefficientMaterial, public
 
   const GGX& distribution() const { return ggx_; }
 
-  // Coefficient form: the Fresnel spectrum from a per-angle coefficient table (MATH §8.3; the
+  // Coefficient form: the Fresnel spectrum from a per-angle coefficient table (docs/math.md (8.7); the
   // untextured tint is baked into it, a textured tint multiplies with a truncated product).
   void prepareCoefficients(int n) override {
     if (eta_.hasTexture() || k_.hasTexture())

@@ -1,7 +1,7 @@
 // SpectralParam -> Fourier coefficients (convention P), computed once at load/prepare time.
 //   constant v           -> (v, 0, ..., 0)
-//   tabulated spectrum   -> exact piecewise-linear moments (hydra_fourier projectTabulated), × scale
-//   RGB                  -> trapezoid projection of the upsampled (sigmoid) spectrum
+//   tabulated spectrum   -> exact piecewise-linear moments (hydra_fourier projectTabulated, docs/math.md (1.6)), × scale
+//   RGB                  -> trapezoid projection (docs/math.md (1.7)) of the upsampled (sigmoid) spectrum
 //   textured             -> a coefficient texture: every texel's spectrum (base × upsampled texel)
 //                           projected once; lookups interpolate coefficient vectors bilinearly
 //                           (lerping coefficients = coefficients of the lerped spectrum, exactly).

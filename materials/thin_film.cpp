@@ -8,7 +8,7 @@
 //   min + t (max − min), t = the texel (mean of r, g, b, clamped to [0, 1]) at uv.
 //
 // Wavelength domain (the reference): R(θ, λ) and T(θ, λ) from the recursive Airy formula
-// (materials/airy.h, MATH.md §8.4), evaluated per channel. RGB domain: at 645, 526 and 444 nm (an
+// (materials/airy.h, docs/math.md (8.11)-(8.13)), evaluated per channel. RGB domain: at 645, 526 and 444 nm (an
 // approximation: a film has no meaningful 3-channel form).
 //   rough (not transparent): f cos θi = R(wo·m, λ) D G2 / (4 cos θo), VNDF sampling, two-sided;
 //   smooth: delta reflection, value R(cos θo, λ); transparent smooth: reflection with probability
@@ -25,7 +25,7 @@
 // Coefficient domain: tables (materials/airy.h AngleThicknessTable) of 180 angles × K thickness
 // samples × (M+1) coefficients of R (outside) and, when transparent, T (outside) and R, T (from the
 // substrate), built only in prepareCoefficients for this material's stack. K = 1 without a
-// thickness map, else samples every ≤ 5 nm across [min, max] (2..128). Bilinear in (θ, d).
+// thickness map, else samples every ≤ 5 nm across [min, max] (2..128). Bilinear in (θ, d) (docs/math.md (8.7)).
 #include <algorithm>
 #include <cmath>
 #include <memory>

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Fit the angular basis of the Belcour-Bati-Barla 2020 preintegrable Fresnel decomposition
-(MATH.md §8.2) with the project's own data set, and write materials/belcour_table.cpp.
+(docs/math.md (8.8)-(8.10)) with the project's own data set, and write materials/belcour_table.cpp.
 
     F(mu; lambda) ~= c0 b0(mu) + c1 b1(mu) + c2 b2(mu) + c3 b3(mu),   mu = cos(theta)
     b0 = 1, c0 = F0, c1 = 1 - F0, (c2, c3) match F exactly at the peaks of b2, b3.
@@ -37,7 +37,7 @@ OUT = os.path.join(ROOT, "materials", "belcour_table.cpp")
 
 
 def fresnel_complex(mu, eta):
-    """Unpolarised Fresnel reflectance, outside index 1, complex relative IOR eta (MATH §8.3)."""
+    """Unpolarised Fresnel reflectance, outside index 1, complex relative IOR eta (docs/math.md (8.5))."""
     mu = np.clip(np.asarray(mu, dtype=float), 0.0, 1.0)
     eta = np.asarray(eta, dtype=complex)
     sin2t = (1.0 - mu * mu) / (eta * eta)

@@ -1,4 +1,4 @@
-// rgb2spec_opt: fits the sRGB -> sigmoid-polynomial table (Jakob & Hanika 2019, MATH.md §9.1) at
+// rgb2spec_opt: fits the sRGB -> sigmoid-polynomial table (Jakob & Hanika 2019, docs/math.md (9.2)-(9.5)) at
 // build time. The project's own implementation (Levenberg–Marquardt with an analytic Jacobian).
 //
 //   usage: rgb2spec_opt RES out.bin        (the build uses RES = 64)
@@ -182,7 +182,7 @@ bool solve3(const double A[3][3], const double b[3], double x[3]) {
   return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
 }
 
-// Levenberg–Marquardt on |r|²; c is the warm start and the result. Returns the final |r| (ΔE76).
+// Levenberg–Marquardt on |r|² (docs/math.md (9.4)); c is the warm start and the result. Returns the final |r| (ΔE76).
 double fit(const Quadrature& q, const V3& targetLab, double c[3]) {
   constexpr double kMaxCoeff = 1000.0;  // keeps the sigmoid argument sane for unreachable colours
   double r[3], J[3][3];
@@ -272,7 +272,7 @@ int main(int argc, char** argv) {
         rgb[(l + 2) % 3] = y * z;
         V3 lab = xyzToLab(srgbToXYZ(rgb));
         fit(q5, lab, c);
-        // Store in nm: poly(λ') with λ' = (λ - c0) c1.
+        // Store in nm: poly(λ') with λ' = (λ - c0) c1 (docs/math.md (9.5)).
         const double c0 = kLmin, c1 = 1.0 / kLrange;
         double A = c[0], B = c[1], C = c[2];
         float* o = &out[index(l, k, j, i) * 3];

@@ -1,5 +1,5 @@
 // Hydra area light (type="area"): a one-sided Lambertian emitter of radiance
-//   L = emission() · multiplier      (HydraCore3's convention: the colour is radiance)
+//   L = emission() · multiplier      (HydraCore3's convention: the colour is radiance; docs/math.md (13.1))
 // Shapes, in the light's local frame (instance_light matrix), all emitting towards local −Y like
 // HydraCore3's area_light.vsgf:
 //   rect:   <size half_length half_width/>, the XZ rectangle |x| <= half_length, |z| <= half_width;
@@ -11,7 +11,7 @@
 // are used, the others are read and ignored.
 // If a visible mesh instance is tied to the light (instance light_id/linst_id), its triangles are
 // the emitter instead (one-sided along their vertex normals). Sampling: uniform in area, converted
-// to a solid-angle pdf. A textured colour (<color><texture/></color>) is evaluated at the emitting
+// to a solid-angle pdf (docs/math.md (12.4)). A textured colour (<color><texture/></color>) is evaluated at the emitting
 // triangles' texture coordinates (mesh lights; a rect's uv spans its corners 0..1).
 #include <cmath>
 

@@ -1,6 +1,6 @@
 // Hydra directional light (type="directional"), as HydraCore2 defines it: light travelling along
 // the instance_light matrix's local −Y from its position. Irradiance on a surface facing the light
-// = emission() · multiplier · a(p) (LightSample::weight, pdf 1, dist = infinity), where
+// = emission() · multiplier · a(p) (LightSample::weight, pdf 1, dist = infinity; docs/math.md (13.4)), where
 //   a(p) = 1 for points within <size inner_radius> of the light's axis, 0 beyond outer_radius,
 //          smoothstep in between, 0 behind the light's plane (HydraCore2 directLightAttenuation);
 //          no <size> (or both radii 0): a = 1 everywhere (an infinite beam);

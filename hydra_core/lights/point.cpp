@@ -1,5 +1,6 @@
 // Hydra point light (type="point"): radiant intensity I(ω) = emission() · multiplier · f(ω), so
-// the irradiance at distance d is I cosθ / d². LightSample::weight = multiplier · f(ω) / d², pdf 1.
+// the irradiance at distance d is I cosθ / d². LightSample::weight = multiplier · f(ω) / d², pdf 1
+// (docs/math.md (13.2), (13.3)).
 // distribution (the light's local frame = instance_light matrix; the axis is local −Y):
 //   uniform | omni:   f = 1;
 //   spot:             f = smoothstep(cos(outer/2), cos(inner/2), cos θ) with the full cone angles

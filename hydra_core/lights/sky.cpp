@@ -2,6 +2,7 @@
 // textured (<intensity><color val><texture id type="texref" .../></color>...). Lat-long mapping,
 // HydraCore2's sphereMapTo2DTexCoord:
 //   θ = acos(−dir.y) (0 = down, −Y), φ = atan2(dir.x, dir.z) in [0, 2π),  uv = (φ / 2π, θ / π)
+//   (docs/math.md (13.5))
 // on the texels as stored (HydraAPI's .image4ub/.image4f chunks hold the picture bottom row first,
 // so row 0 is the nadir and the picture stands upright); u = 0 looks along +Z, u = ¼ along +X.
 // The texref matrix then maps uv as for any texture (a u offset turns the sky about +Y).
