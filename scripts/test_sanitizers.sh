@@ -5,8 +5,8 @@
 # report fails the test that triggered it (halt_on_error; ASan exits with status 86, so a report
 # is never mistaken for hydra-fourier's own error status 1 in the command-line tests).
 # Third-party false positives are suppressed in scripts/sanitizers/ (documented there).
-# scripts/test.sh runs it after the normal suite (CI's last stage; HF_SKIP_SANITIZERS=1 leaves it
-# out). Measured on the shared 2-core machine: cold build 1283 s, suite 912 s (docs/ROBUSTNESS.md).
+# .ci/run runs it after scripts/test.sh and the Slurm test (CI's last stage; HF_SKIP_SANITIZERS=1
+# leaves it out). On 2 cores: cold build about 20 min, suite about 15 min (docs/benchmarks.md).
 # HF_ASAN_JOBS: build jobs (default nproc; two instrumented compiles take at most 2.3 GiB).
 #
 #   bash scripts/test_sanitizers.sh [ctest args...]      e.g. -R 'MalformedInput|FuzzRegressions'

@@ -34,3 +34,15 @@ if(TARGET hydra-fourier AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64
   add_test(NAME BaselineIsa.OnlyKernelFilesUseWiderSimd
            COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_baseline_isa.sh ${CMAKE_BINARY_DIR})
 endif()
+
+# The repository check (scripts/check_repository.py; docs/contributing.md): links and docs/ mentions
+# resolve, no absolute development-machine path or lock wrapper, no dates or commit hashes in the
+# docs, no committed run outputs, a README of at most 200 lines. Its self-test plants each defect
+# in a scratch repository and fails unless the check finds it.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Repository.Check COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_repository.py
+           ${CMAKE_SOURCE_DIR})
+  add_test(NAME Repository.CheckFindsPlantedDefects
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_repository.py --self-test)
+endif()
