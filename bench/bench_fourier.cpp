@@ -1,6 +1,6 @@
 // hydra_fourier micro-benchmarks: truncated product, XYZ conversion (three methods + MESE),
 // MESE / bounded MESE prepare and evaluate, for M+1 = 4, 8, 12, 16, 24, 32.
-// Run under the build lock: flock /tmp/hf-build.lock ./build-X/bench/bench_fourier
+// Run on an otherwise idle machine: ./build/bench/bench_fourier (docs/benchmarks.md)
 #include <benchmark/benchmark.h>
 
 #include <fstream>

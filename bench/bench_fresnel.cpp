@@ -9,7 +9,7 @@
 // The Fresnel choice is switched by rewriting <fresnel type="exact"/> in the scene text in memory
 // (LoadOptions::readFile), so the files on disk are never touched.
 //
-//   flock /tmp/hf-build.lock ./build-X/bench/bench_fresnel [--spp 64] [--ref-spp 2048] [--coefficients 16]
+//   ./build/bench/bench_fresnel [--spp 64] [--ref-spp 2048] [--coefficients 16]
 //        [--repeats 3] [--scenes fl11,a] [--csv out/fresnel.csv]
 #include <chrono>
 #include <cstdio>

@@ -9,7 +9,7 @@
 //               and the network replace; the wavelength domain evaluates Airy only at 4-32 λ)
 // Inputs: 4096 pre-drawn (cos θ, d) pairs, cycled. Networks: the shipped one, and every .hfnn given
 // with --nets a.hfnn,b.hfnn (e.g. other widths).
-//   /work/bin/hf-lock ./build/bench/bench_neural_fresnel [--nets FILES] [--benchmark_repetitions=5]
+//   ./build/bench/bench_neural_fresnel [--nets FILES] [--benchmark_repetitions=5]
 // The forward pass and the table look-up run at the SIMD level in use (simd.h); HF_SIMD=sse2|avx2|avx512
 // selects a lower one (scripts/measure_neural_fresnel.py runs every level the CPU has).
 #include <benchmark/benchmark.h>

@@ -17,7 +17,7 @@
 //    of the bubble (CoefficientMaterial::coefficientMemoryBytes). Both materials of the scene switch
 //    together (type="exact" <-> type="neural"), as the scene's documentation says.
 //
-//   /work/bin/hf-lock ./build/bench/bench_neural_fresnel_figure [--out out/neural] [--thickness 400]
+//   ./build/bench/bench_neural_fresnel_figure [--out out/neural] [--thickness 400]
 //        [--spp 64] [--ref-spp 1024] [--width 128 --height 96] [--repeats 2] [--no-renders]
 #include <chrono>
 #include <cmath>

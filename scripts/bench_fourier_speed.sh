@@ -3,11 +3,10 @@
 # spectral, spec32 and fourier (automatic M; coefficient and rgb framebuffers; folded and unfolded
 # products) on the peaked-lamp scenes at 128x128 and 256x256, 64 spp, at the baseline (SSE2) and the
 # best dispatch level, repetitions interleaved; then the kernel micro-benchmarks per level.
-# Run on an idle machine after scripts/build.sh (on the shared development machine:
-#   /work/bin/hf-lock bash scripts/bench_fourier_speed.sh).
+# Run on an otherwise idle machine after scripts/build.sh (docs/benchmarks.md).
 #   scripts/bench_fourier_speed.sh [OUT=out/speed] [REPEATS=5] [SIZES="128 256"]
 # Environment: SCENES="scene2_peaks" (a subset of the two scenes, e.g. to split the run into
-# shorter chunks on a shared machine), KERNELS=0 (skip the kernel micro-benchmarks).
+# shorter chunks), KERNELS=0 (skip the kernel micro-benchmarks).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-out/speed}; R=${2:-5}; SIZES=${3:-128 256}

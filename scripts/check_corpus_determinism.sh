@@ -17,8 +17,8 @@
 #   --only          scene name prefixes (default: every scene)
 #   --out           output folder: <scene>/<integrator>.t1.exr, .t2.exr, logs, and report.tsv
 #   --bin           the hydra-fourier executable (default build/tools/hydra-fourier)
-# Environment: HF_LOCK, when set, prefixes the work of each scene (HF_LOCK=/work/bin/hf-lock on a
-# shared machine).
+# Environment: HF_LOCK, when set, is a command that prefixes the work of each scene (for example a
+# wrapper that serialises jobs on a machine others use too).
 # Prints one line per scene and integrator (identical / DIFFERENT with the first differing value /
 # does not load / failed) and a summary; exit status 1 when any pair differs or a render fails.
 set -euo pipefail

@@ -9,8 +9,8 @@ For every reference (table REFERENCES below) this runs
     hydra-fourier -in SCENE [-scn_dir DIR] -out tests/data/references/NAME.exr
                   -integrator INTEG -spp SPP -width W -height H --seed SEED
 
-under the global build lock (flock /tmp/hf-build.lock), so it never time-shares the 2 cores with
-a build. Unless --no-noise is given it then renders the same scene a second time with seed
+each prefixed by the command in the environment variable HF_WRAP when it is set (for example a
+wrapper that keeps other jobs off the machine while it renders). Unless --no-noise is given it then renders the same scene a second time with seed
 SEED + 1000 into a temporary folder and measures the reference's own noise with
 `hydra-fourier compare --json` (mean/max ΔE76, PSNR between two independent references; the
 noise of ONE reference against the true image is about 1/√2 of that). The results, command lines
@@ -24,6 +24,7 @@ import argparse
 import json
 import os
 import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -31,7 +32,7 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 OUT_DIR = os.path.join(ROOT, "tests", "data", "references")
-LOCK = "/tmp/hf-build.lock"
+WRAP = shlex.split(os.environ.get("HF_WRAP", ""))
 
 # name, scene (relative to the repository root), scn_dir (or None), integrator, width, height, spp, seed
 REFERENCES = [
@@ -57,10 +58,10 @@ def command(exe, ref, out, seed, spp):
 
 
 def run_locked(cmd, dry):
-    """Runs cmd under the build lock; returns (render seconds, stdout). The time is the CLI's own
-    "time  X s render" summary line (so waiting for the lock is not counted). Fails loudly on a
+    """Runs cmd (behind HF_WRAP); returns (render seconds, stdout). The time is the CLI's own
+    "time  X s render" summary line (so time spent in the wrapper is not counted). Fails loudly on a
     non-zero exit."""
-    full = ["flock", LOCK] + cmd
+    full = WRAP + cmd
     print("+ " + " ".join(full), flush=True)
     if dry:
         return 0.0, ""
@@ -109,8 +110,6 @@ def main():
         with open(meta_path) as f:
             meta = json.load(f)
 
-    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
-                          text=True).stdout.strip()
     tmp = tempfile.mkdtemp(prefix="hf-refs-")
     try:
         for ref in REFERENCES:
@@ -124,7 +123,7 @@ def main():
             secs, _ = run_locked(cmd, args.dry_run)
             entry = {
                 "scene": scene, "scn_dir": scn_dir, "integrator": integ, "width": w, "height": h,
-                "spp": spp, "seed": seed, "seconds": round(secs, 1), "git_head": head,
+                "spp": spp, "seed": seed, "seconds": round(secs, 1),
                 "command": " ".join(["hydra-fourier"] + cmd[1:]).replace(OUT_DIR + "/", "tests/data/references/"),
             }
             if not args.no_noise and not args.dry_run:
@@ -179,8 +178,7 @@ def write_readme(meta):
     total = sum(e["seconds"] + e.get("noise", {}).get("seconds", 0) for e in meta.values())
     lines += ["", f"Total render time (references + noise renders, 2 cores, times from the CLI summary): "
               f"{total:.0f} s.", "",
-              "Rendered at git HEAD: " + ", ".join(sorted({str(e.get("git_head", "?")) for e in meta.values()})) + ".",
-              "", "Command lines (run from the repository root, each under `flock /tmp/hf-build.lock`):", "", "```"]
+              "Command lines (run from the repository root):", "", "```"]
     for name, e in meta.items():
         lines.append(e["command"])
     lines += ["```", ""]

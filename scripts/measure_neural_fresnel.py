@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Measurements of the neural Fresnel network (docs/NEURAL_FRESNEL.md, README "Neural Fresnel").
 
-Runs (each under the machine-wide lock when --lock is given):
+Runs (each behind the command given with --wrap, when given):
   build/bench/bench_neural_fresnel_figure   Figure 3 data (R over angle x wavelength at one thickness:
                                             exact 1 nm | coefficient table | network; whole-domain
                                             error maps) and the renders against spec32 exact
@@ -13,13 +13,14 @@ out/neural/fig3_domain.png (RMS error over lambda for every (theta, d)), and pri
 Markdown (also out/neural/summary.md).
 
 Usage: /usr/bin/python3 scripts/measure_neural_fresnel.py [--build build] [--out out/neural]
-         [--lock] [--spp 64] [--ref-spp 1024] [--thickness 400] [--no-renders] [--nets a.hfnn,b.hfnn]
+         [--wrap CMD] [--spp 64] [--ref-spp 1024] [--thickness 400] [--no-renders] [--nets a.hfnn,b.hfnn]
          [--plot-only] [--docs-figures docs/figures] [--bench-only] [--levels sse2,avx2,avx512]
 """
 import argparse
 import csv
 import json
 import os
+import shlex
 import subprocess
 import sys
 
@@ -28,9 +29,9 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def run(cmd, lock, env=None):
-    if lock:
-        cmd = ["/work/bin/hf-lock"] + cmd
+def run(cmd, wrap, env=None):
+    if wrap:
+        cmd = shlex.split(wrap) + cmd
     print("+", " ".join(([f"{k}={v}" for k, v in env.items()] if env else []) + cmd), flush=True)
     r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, env=dict(os.environ, **env) if env else None)
     sys.stdout.write(r.stdout)
@@ -107,7 +108,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", default="build")
     ap.add_argument("--out", default="out/neural")
-    ap.add_argument("--lock", action="store_true", help="run the programs under /work/bin/hf-lock")
+    ap.add_argument("--wrap", default="", help="a command that prefixes every program run (e.g. one that keeps other jobs off the machine)")
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--ref-spp", type=int, default=1024)
     ap.add_argument("--thickness", type=float, default=400)
@@ -131,7 +132,7 @@ def main():
                "--spp", str(a.spp), "--ref-spp", str(a.ref_spp)]
         if a.no_renders:
             cmd.append("--no-renders")
-        run(cmd, a.lock)
+        run(cmd, a.wrap)
         summary = figure(out, docs)
     # The microbenchmark once per SIMD level (the forward pass and the table's blend are dispatched).
     med = {}  # level -> {run_name: median}
@@ -141,7 +142,7 @@ def main():
                "--benchmark_report_aggregates_only=true", f"--benchmark_out={bj}", "--benchmark_out_format=json"]
         if a.nets:
             cmd += ["--nets", a.nets]
-        run(cmd, a.lock, {"HF_SIMD": level})
+        run(cmd, a.wrap, {"HF_SIMD": level})
         bench = json.load(open(bj))
         used = bench["context"].get("simd", level)
         if not used.startswith(level):  # the CPU lacks it (the kernels fell back): skip

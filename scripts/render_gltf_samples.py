@@ -12,7 +12,7 @@ DIR/NAME/glTF-Embedded/NAME.gltf or DIR/NAME/NAME.gltf|glb, in that order. Every
 at SIZE x SIZE (its camera's aspect ratio is overridden); the load time, render time and peak
 memory come from the renderer's own summary. Output: OUT/<NAME>.png, OUT/results.csv,
 OUT/results.json and OUT/contact_sheet.png (a missing model or a failed load is a grey tile saying
-why). Run it through the build lock on shared machines: /work/bin/hf-lock /usr/bin/python3 scripts/...
+why).
 """
 import argparse
 import csv

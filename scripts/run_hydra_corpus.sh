@@ -18,7 +18,7 @@
 #   --report-only   render nothing: write the table from what <out> holds (an interrupted run)
 #   --bin           the hydra-fourier executable (default build/tools/hydra-fourier)
 # Environment: HF_LOCK, when set, prefixes the work of each scene (validation, renders, comparisons:
-# one command per scene), e.g. HF_LOCK=/work/bin/hf-lock on a shared machine.
+# one command per scene), for example a wrapper that serialises jobs on a machine others use too.
 #
 # Comparison (hydra-fourier compare, docs/CORPUS.md): the reference PNG is decoded with the
 # scene's <tmGamma> (HydraCore2 writes its 8-bit images with that power curve; sRGB when absent)

@@ -26,7 +26,7 @@ if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
   apt-get install -y -qq --no-install-recommends slurm-wlm munge >/dev/null
 fi
 
-work=$(mktemp -d /tmp/hf-slurm.XXXXXX)
+work=$(mktemp -d -t hydra-fourier-slurm.XXXXXX)
 chmod 755 "$work"
 pids=()
 cleanup() {
