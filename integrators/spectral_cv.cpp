@@ -1,5 +1,5 @@
 // "spectral_cv": wavelength sampling with the path's Fourier estimate as a control variate
-// (MATH.md §7, integrators/spectral_cv.h). Each path carries C sampled wavelengths AND the M+1
+// (docs/math.md §7, integrators/spectral_cv.h). Each path carries C sampled wavelengths AND the M+1
 // Fourier coefficients of its throughput; per camera sample the film receives
 //   F + α (G − G̃)        (XYZ, then linear sRGB)
 // F the wavelength estimate, G̃ the Fourier radiance at the same wavelengths, G its exact integral.
@@ -31,7 +31,7 @@
 // Dispersion (a sample with wavelengthDependentDirection, chosen with λ_d): the coefficient vector
 // cannot follow (FourierRep collapses). Here the C estimation lanes and the coefficients stop; the
 // path continues with λ_d alone. What stays unbiased (docs/SPECTRAL_CV.md):
-//   F = (1/C) Σ_j L_pre(λ_j) x̄/p  +  L_post(λ_d) x̄(λ_d)/p(λ_d)
+//   F = (1/C) Σ_j L_pre(λ_j) x̄/p  +  L_post(λ_d) x̄(λ_d)/p(λ_d)        (docs/math.md (7.7))
 // (paths without a dispersive vertex estimated at the λ_j, paths through one at λ_d: each part is
 // unbiased given the other's wavelengths, since λ_d and the λ_j are independent), and the control
 // variate uses only the radiance gathered BEFORE the event, L̃_pre, which is fixed by the path
