@@ -173,6 +173,8 @@ class ElementReader {
   bool readTextureRef(const std::string& path, TextureRef& out, float gammaOverride);
   // Fails on the first element below root that nothing read.
   void finish(const std::string& what) const;
+  // The paths asked for so far (read or not), in order.
+  const std::vector<std::string>& readPaths() const { return read_; }
 
  protected:
   std::vector<float> values(pugi::xml_node n, const std::string& path);
@@ -894,6 +896,7 @@ void Loader::buildMaterial(int index) {
                   (reg.names().empty() ? std::string("(none)") : joinNames(reg.names())));
   MaterialInputImpl in(*this, n, intAttr(n, "id", ""));
   auto m = reg.create("material", type, loc, in);
+  if (opt.materialReads) opt.materialReads(in.id(), type, in.readPaths());
   in.finish("material '" + name + "' (type '" + type + "')");
   scene->materials[index] = std::move(m);
   materialState[index] = 2;

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "scene.h"
 
@@ -30,6 +31,11 @@ struct LoadOptions {
   // --strict: a recognised but unimplemented feature is an error instead of a warning
   // (Scene::warnings; see diagnostics.h).
   bool strict = false;
+  // Optional: called for every material built, with its materials_lib id, its type and the paths
+  // its plugin asked for, given or not, in the order asked, as the loader's "it reads:" list
+  // writes them ("reflectance", "bsdf@type", "reflectivity/glossiness/texture",
+  // "layers/layer[0]/thickness"). Lets tools and tests list what a material type reads.
+  std::function<void(int id, const std::string& type, const std::vector<std::string>& paths)> materialReads;
 };
 
 std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions& opt = {});

@@ -31,6 +31,9 @@ class ParamSet {
   // (e.g. "integrator 'fourier'") and the names that were asked for.
   void checkUnused(const std::string& context) const;
   std::vector<std::string> names() const;
+  // The names every getter has been asked for so far, set or not: after a plugin is built from
+  // this set, the parameters it reads (the list checkUnused names as valid).
+  const std::set<std::string>& queried() const { return queried_; }
 
  private:
   struct Entry {

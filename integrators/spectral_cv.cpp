@@ -332,11 +332,14 @@ class SpectralCVIntegrator : public WavelengthIntegrator<CVRep> {
     return b;
   }
   // Only the coefficient-count parameters of "fourier" apply here (no colour method, no film).
+  // Each name is asked for whether it is set or not, so that it is listed as a valid parameter.
   static ParamSet fourierParams(const ParamSet& p) {
     ParamSet q;
-    for (const char* k : {"target_de", "max_coefficients"})
-      if (p.has(k)) q.set(k, p.getString(k, ""), p.where(k));
-    q.set("coefficients", p.has("coefficients") ? p.getString("coefficients", "4") : "4",
+    for (const char* k : {"target_de", "max_coefficients"}) {
+      const std::string v = p.getString(k, "");
+      if (p.has(k)) q.set(k, v, p.where(k));
+    }
+    q.set("coefficients", p.getString("coefficients", "4"),
           p.has("coefficients") ? p.where("coefficients") : SourceLoc{"spectral_cv default", 0});
     return q;
   }
