@@ -4,6 +4,8 @@
 #pragma once
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -28,7 +30,7 @@ inline std::string readText(const fs::path& p) {
   return s.str();
 }
 
-// README.md and docs/*.md, relative names ("docs/CLI.md").
+// README.md and docs/*.md, relative names ("docs/cli.md").
 inline std::vector<std::string> documentationFiles() {
   std::vector<std::string> files = {"README.md"};
   std::vector<std::string> docs;
@@ -40,28 +42,60 @@ inline std::vector<std::string> documentationFiles() {
 }
 
 struct Snippet {
-  std::string file;  // "docs/MATERIALS.md"
+  std::string file;  // "docs/materials.md"
   int line = 0;      // of the opening ```xml
   std::string xml;
   std::string where() const { return file + ":" + std::to_string(line); }
 };
 
-// Every ```xml block of the documentation.
-inline std::vector<Snippet> xmlSnippets() {
+// The ```xml blocks of one text (file names the snippets). A fence is a line that starts, after
+// indentation, with ```; its info string (the rest of the line, trimmed, any case) "xml" opens an
+// xml block. A fence that is never closed is reported in `problems` ("file:line: ...").
+inline std::vector<Snippet> xmlSnippetsOf(const std::string& text, const std::string& file, std::vector<std::string>* problems) {
+  std::vector<Snippet> out;
+  std::istringstream in(text);
+  std::string line;
+  int lineNo = 0, openLine = 0;
+  bool inFence = false, isXml = false;
+  std::string body;
+  auto trim = [](std::string s) {
+    s.erase(0, s.find_first_not_of(" \t\r"));
+    s.erase(s.find_last_not_of(" \t\r") + 1);
+    return s;
+  };
+  while (std::getline(in, line)) {
+    ++lineNo;
+    const std::string t = trim(line);
+    if (t.rfind("```", 0) == 0) {
+      if (!inFence) {
+        std::string info = trim(t.substr(3));
+        std::transform(info.begin(), info.end(), info.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        inFence = true;
+        isXml = info == "xml";
+        openLine = lineNo;
+        body.clear();
+      } else if (t == "```") {
+        if (isXml) out.push_back(Snippet{file, openLine, body});
+        inFence = false;
+      } else if (isXml) {  // "```text" inside an xml block: not closed where it looks closed
+        if (problems) problems->push_back(file + ":" + std::to_string(lineNo) + ": a fence inside the xml block of line " +
+                                          std::to_string(openLine));
+      }
+      continue;
+    }
+    if (inFence) body += line + "\n";
+  }
+  if (inFence && problems)
+    problems->push_back(file + ":" + std::to_string(openLine) + ": a ``` block that is never closed");
+  return out;
+}
+
+// Every ```xml block of the documentation (README.md and docs/*.md).
+inline std::vector<Snippet> xmlSnippets(std::vector<std::string>* problems = nullptr) {
   std::vector<Snippet> out;
   for (const auto& f : documentationFiles()) {
-    const std::string text = readText(fs::path(HF_SOURCE_DIR) / f);
-    size_t pos = 0;
-    while ((pos = text.find("```xml\n", pos)) != std::string::npos) {
-      size_t end = text.find("```", pos + 7);
-      if (end == std::string::npos) break;
-      Snippet s;
-      s.file = f;
-      s.line = int(std::count(text.begin(), text.begin() + pos, '\n')) + 1;
-      s.xml = text.substr(pos + 7, end - pos - 7);
-      out.push_back(s);
-      pos = end + 3;
-    }
+    auto s = xmlSnippetsOf(readText(fs::path(HF_SOURCE_DIR) / f), f, problems);
+    out.insert(out.end(), s.begin(), s.end());
   }
   return out;
 }

@@ -1,20 +1,22 @@
 // Every ```xml block of README.md and docs/*.md is a tested scene or scene fragment, so that the
 // documentation cannot show what the loader rejects.
 //
-// Convention (also in README.md, "Tests"): a block is either a complete scene (it has <scenes>),
-// or consists of top-level elements of one kind that the test places into a minimal scene (a
-// diffuse sphere under a sky and a point light, docs_util.h):
+// Convention: a block is either a complete scene (it has <scenes>), or consists of top-level
+// elements of one kind that the test places into a minimal scene (a diffuse sphere under a sky and
+// a point light, docs_util.h):
 //   <material>…           each one on the sphere (ids it references — <spectrum id>, <texture id>,
-//                         <bsdf_1 id>/<bsdf_2 id> — are provided: flat spectra, a 4x4 PNG, diffuse
-//                         materials);
+//                         <bsdf_1 id>/<bsdf_2 id>, node_top/node_bottom — are provided: flat
+//                         spectra, a 4x4 PNG, diffuse materials);
 //   <texture>…            textures_lib entries, each one on the sphere's reflectance; every file
 //                         its loc names is created (a spectral EXR for .exr, band images for a
 //                         folder, a PNG otherwise);
 //   <light>…              added to lights_lib with an instance_light each;
 //   <integrator>, <render_settings>, <render_lib>: the scene's render settings.
 // Each is loaded, its integrator built (unknown parameters fail), and rendered at 8x8, 2 spp
-// (materials and textures also with the fourier integrator). A block that is deliberately not a
-// valid scene must be written as ```text instead.
+// (materials and textures also with the fourier integrator). Every block must be classified and
+// rendered as many times as its kind asks: a block that nothing renders fails. A block that is
+// deliberately not a valid scene must be written as ```text instead; a ``` block that is never
+// closed fails too.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -43,7 +45,8 @@ std::set<int> referencedIds(const pugi::xml_node& n, const char* name) {
 
 struct SnippetRun {
   fs::path dir;
-  explicit SnippetRun(const std::string& tag) {
+  int* renders = nullptr;  // counts the renders attempted (each integrator of each scene)
+  explicit SnippetRun(const std::string& tag, int* counter = nullptr) : renders(counter) {
     dir = fs::temp_directory_path() / ("hf_docs_" + std::to_string(::getpid()) + "_" + tag);
     fs::remove_all(dir);
     fs::create_directories(dir);
@@ -58,6 +61,7 @@ struct SnippetRun {
     std::vector<std::string> integrators = {""};  // "": the scene's own
     if (alsoFourier) integrators.push_back("fourier");
     for (const auto& integ : integrators) {
+      if (renders) ++*renders;
       try {
         Rendered r = renderSceneFile(dir / "scene.xml", integ);
         EXPECT_TRUE(allFinite(r.image)) << where << " (" << r.description << ")";
@@ -111,75 +115,126 @@ void provideTextureFiles(const pugi::xml_node& t, const fs::path& dir) {
 
 }  // namespace
 
+// The pages that document XML must show it: each has xml blocks, and the docs have no fence that
+// hides a block (an unclosed ```).
 TEST(DocsSnippets, ThereAreSnippetsToTest) {
-  // The documentation has XML examples in README.md, CLI.md, INTEGRATORS.md, MATERIALS.md,
-  // FRESNEL.md, SCENE_FORMAT.md, SPECTRAL_TEXTURES.md at the time of writing.
-  EXPECT_GE(xmlSnippets().size(), 8u);
+  std::vector<std::string> problems;
+  const std::vector<Snippet> all = xmlSnippets(&problems);
+  for (const auto& p : problems) ADD_FAILURE() << p;
+  std::map<std::string, int> perFile;
+  for (const Snippet& s : all) ++perFile[s.file];
+  for (const char* page : {"docs/scene-format.md", "docs/materials.md", "docs/integrators.md", "docs/textures.md", "docs/cli.md"}) {
+    EXPECT_TRUE(fs::exists(fs::path(HF_SOURCE_DIR) / page)) << page << " does not exist";
+    EXPECT_GE(perFile[page], 1) << page << " has no ```xml example";
+  }
+  // Every registered material type has an example on the materials page.
+  std::set<std::string> shown;
+  for (const Snippet& s : all) {
+    if (s.file != "docs/materials.md") continue;
+    pugi::xml_document doc;
+    if (!doc.load_string(s.xml.c_str(), pugi::parse_default | pugi::parse_fragment)) continue;  // reported by the next test
+    for (pugi::xpath_node m : doc.select_nodes("//material[@type]")) shown.insert(m.node().attribute("type").value());
+  }
+  for (const auto& type : MaterialRegistry::instance().names())
+    EXPECT_TRUE(shown.count(type)) << "docs/materials.md has no ```xml example of material type '" << type << "'";
 }
 
-TEST(DocsSnippets, EveryXmlBlockOfTheDocsRenders) {
-  int n = 0;
-  for (const Snippet& s : xmlSnippets()) {
-    SCOPED_TRACE(s.where());
-    pugi::xml_document doc;
-    pugi::xml_parse_result pr = doc.load_string(s.xml.c_str(), pugi::parse_default | pugi::parse_fragment);
-    ASSERT_TRUE(pr) << s.where() << ": not well-formed XML: " << pr.description();
-    std::set<std::string> kinds;
-    for (pugi::xml_node c : doc.children())
-      if (c.type() == pugi::node_element) kinds.insert(c.name());
-    ASSERT_FALSE(kinds.empty()) << s.where();
-    SnippetRun run("s" + std::to_string(n++));
-    if (kinds.count("scenes")) {  // a complete scene
-      run.render(s.xml, s.where(), false);
-      continue;
-    }
-    ASSERT_EQ(kinds.size(), 1u) << s.where() << ": a fragment must have top-level elements of one kind";
-    const std::string kind = *kinds.begin();
-    MiniScene m;
-    if (kind == "material") {
-      int k = 0;
-      for (pugi::xml_node mat : doc.children("material")) {
-        MiniScene mm;
-        mm.materials = nodeXml(mat);
-        mm.sphereMaterial = mat.attribute("id").as_int();
-        provideReferences(mat, mm, run.dir, mm.sphereMaterial);
-        run.render(mm.xml(), s.where() + " (material " + std::to_string(k++) + ")", true);
-      }
-    } else if (kind == "texture") {
-      int k = 0;
-      for (pugi::xml_node t : doc.children("texture")) {  // each alone (they may be alternatives)
-        SnippetRun one("s" + std::to_string(n) + "_" + std::to_string(k++));
-        provideTextureFiles(t, one.dir);
-        MiniScene mm;
-        mm.textures = nodeXml(t);
-        mm.materials = "<material id=\"0\" name=\"m\" type=\"diffuse\"><reflectance val=\"1\"><texture id=\"" +
-                       std::string(t.attribute("id").as_string()) + "\" type=\"texref\"/></reflectance></material>";
-        one.render(mm.xml(), s.where() + " (texture " + t.attribute("id").as_string() + ")", true);
-      }
-    } else if (kind == "light") {
-      m.lights = s.xml;
-      m.lightInstances.clear();
-      int k = 0;
-      for (pugi::xml_node l : doc.children("light"))
-        m.lightInstances += "<instance_light id=\"" + std::to_string(k++) + "\" light_id=\"" + l.attribute("id").as_string() +
-                            "\" matrix=\"1 0 0 0 0 1 0 2 0 0 1 2 0 0 0 1\"/>";
-      provideReferences(doc, m, run.dir, -1);
-      run.render(m.xml(), s.where(), false);
-    } else if (kind == "integrator") {
-      m.render = R"(<render_settings type="HydraModern" id="0"><width>8</width><height>8</height>)" + s.xml + "</render_settings>";
-      run.render(m.xml(), s.where(), false);
-    } else if (kind == "render_settings") {
-      m.render = s.xml;
-      run.render(m.xml(), s.where(), false);
-    } else if (kind == "render_lib") {
-      m.render = nodeXml(doc.child("render_lib").first_child());
-      for (pugi::xml_node c = doc.child("render_lib").first_child().next_sibling(); c; c = c.next_sibling())
-        m.render += nodeXml(c);
-      run.render(m.xml(), s.where(), false);
-    } else {
-      ADD_FAILURE() << s.where() << ": an XML block of the docs must be a scene or a <material>, <texture>, <light>, "
-                    << "<integrator>, <render_settings> or <render_lib> fragment (got <" << kind
-                    << ">); write other examples as ```text";
-    }
+namespace {
+
+// Loads and renders one block; returns how many renders it needs (0: it was not classified).
+int renderSnippet(const Snippet& s, int n, int& renders) {
+  pugi::xml_document doc;
+  pugi::xml_parse_result pr = doc.load_string(s.xml.c_str(), pugi::parse_default | pugi::parse_fragment);
+  if (!pr) {
+    ADD_FAILURE() << s.where() << ": not well-formed XML: " << pr.description();
+    return 0;
   }
+  std::set<std::string> kinds;
+  for (pugi::xml_node c : doc.children())
+    if (c.type() == pugi::node_element) kinds.insert(c.name());
+  if (kinds.empty()) {
+    ADD_FAILURE() << s.where() << ": an xml block without an element";
+    return 0;
+  }
+  SnippetRun run("s" + std::to_string(n), &renders);
+  if (kinds.count("scenes")) {  // a complete scene
+    run.render(s.xml, s.where(), false);
+    return 1;
+  }
+  if (kinds.size() != 1) {
+    ADD_FAILURE() << s.where() << ": a fragment must have top-level elements of one kind";
+    return 0;
+  }
+  const std::string kind = *kinds.begin();
+  MiniScene m;
+  int expected = 0;
+  if (kind == "material") {
+    int k = 0;
+    for (pugi::xml_node mat : doc.children("material")) {
+      MiniScene mm;
+      mm.materials = nodeXml(mat);
+      mm.sphereMaterial = mat.attribute("id").as_int();
+      provideReferences(mat, mm, run.dir, mm.sphereMaterial);
+      run.render(mm.xml(), s.where() + " (material " + std::to_string(k++) + ")", true);
+      expected += 2;
+    }
+  } else if (kind == "texture") {
+    int k = 0;
+    for (pugi::xml_node t : doc.children("texture")) {  // each alone (they may be alternatives)
+      SnippetRun one("s" + std::to_string(n) + "_" + std::to_string(k++), &renders);
+      provideTextureFiles(t, one.dir);
+      MiniScene mm;
+      mm.textures = nodeXml(t);
+      mm.materials = "<material id=\"0\" name=\"m\" type=\"diffuse\"><reflectance val=\"1\"><texture id=\"" +
+                     std::string(t.attribute("id").as_string()) + "\" type=\"texref\"/></reflectance></material>";
+      one.render(mm.xml(), s.where() + " (texture " + t.attribute("id").as_string() + ")", true);
+      expected += 2;
+    }
+  } else if (kind == "light") {
+    m.lights = s.xml;
+    m.lightInstances.clear();
+    int k = 0;
+    for (pugi::xml_node l : doc.children("light"))
+      m.lightInstances += "<instance_light id=\"" + std::to_string(k++) + "\" light_id=\"" + l.attribute("id").as_string() +
+                          "\" matrix=\"1 0 0 0 0 1 0 2 0 0 1 2 0 0 0 1\"/>";
+    provideReferences(doc, m, run.dir, -1);
+    run.render(m.xml(), s.where(), false);
+    expected = 1;
+  } else if (kind == "integrator") {
+    m.render = R"(<render_settings type="HydraModern" id="0"><width>8</width><height>8</height>)" + s.xml + "</render_settings>";
+    run.render(m.xml(), s.where(), false);
+    expected = 1;
+  } else if (kind == "render_settings") {
+    m.render = s.xml;
+    run.render(m.xml(), s.where(), false);
+    expected = 1;
+  } else if (kind == "render_lib") {
+    m.render = nodeXml(doc.child("render_lib").first_child());
+    for (pugi::xml_node c = doc.child("render_lib").first_child().next_sibling(); c; c = c.next_sibling())
+      m.render += nodeXml(c);
+    run.render(m.xml(), s.where(), false);
+    expected = 1;
+  } else {
+    ADD_FAILURE() << s.where() << ": an XML block of the docs must be a scene or a <material>, <texture>, <light>, "
+                  << "<integrator>, <render_settings> or <render_lib> fragment (got <" << kind
+                  << ">); write other examples as ```text";
+  }
+  return expected;
+}
+
+}  // namespace
+
+TEST(DocsSnippets, EveryXmlBlockOfTheDocsRenders) {
+  const std::vector<Snippet> all = xmlSnippets();
+  ASSERT_FALSE(all.empty());
+  int n = 0, classified = 0;
+  for (const Snippet& s : all) {
+    SCOPED_TRACE(s.where());
+    int renders = 0;
+    const int expected = renderSnippet(s, n++, renders);
+    if (expected > 0) ++classified;
+    else ADD_FAILURE() << s.where() << ": the block was not rendered";
+    EXPECT_EQ(renders, expected) << s.where() << ": rendered " << renders << " times, its kind asks for " << expected;
+  }
+  EXPECT_EQ(classified, int(all.size())) << "of " << all.size() << " xml blocks, " << classified << " were classified and rendered";
 }

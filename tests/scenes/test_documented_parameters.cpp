@@ -1,10 +1,12 @@
 // Every documented integrator and material parameter is honoured: giving it another value changes
 // what is rendered (the image, the integrator's description or its extra outputs), or — where the
 // docs say it has no effect — nothing; and its documented out-of-range values are rejected. The
-// tables below are checked against the documentation (docs/INTEGRATORS.md, docs/MATERIALS.md,
-// docs/MATERIALS_TRANSPORT.md) and against what the code reads, so that neither can drift: a
-// parameter documented but not in a table, in a table but not documented, or read by the code but
-// in no table, fails.
+// tables below are checked against the documentation (the parameter tables of docs/integrators.md
+// and docs/materials.md) and against what the code reads, so that neither can drift: a parameter
+// documented but not in a table, in a table but not documented, or read by the code but in no
+// table, fails; so does a registered integrator or material type without cases or docs. What the
+// code reads comes from the readers themselves: ParamSet::queried() for an integrator built from an
+// empty parameter set, LoadOptions::materialReads for a material.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -29,7 +31,14 @@ struct IntegratorCase {
   Expect expect = Expect::Changes;
 };
 
-const std::vector<std::string> kAll = {"rgb", "spectral", "spec32", "fourier"};
+// Every path integrator reads the common parameters.
+const std::vector<std::string> kAll = {"rgb", "spectral", "spec32", "fourier", "spectral_cv"};
+const std::vector<std::string> kCV = {"spectral_cv"};
+const std::map<std::string, std::string> kTile = {{"alpha_estimate", "tile"}};
+std::map<std::string, std::string> with(std::map<std::string, std::string> m, const std::string& k, const std::string& v) {
+  m[k] = v;
+  return m;
+}
 
 const std::vector<IntegratorCase>& integratorCases() {
   static const std::vector<IntegratorCase> cases = {
@@ -49,6 +58,21 @@ const std::vector<IntegratorCase>& integratorCases() {
       // false computes every product as written: the image differs in its last bits only (equal to
       // rounding: tests/integrators/test_fourier_products.cpp)
       {{"fourier"}, "fold_products", {}, {{"fold_products", "false"}}, {{{"fold_products", "maybe"}}}},
+      // spectral_cv (its coefficients default to 4; target_de and max_coefficients act with 0)
+      {kCV, "wavelength_sampler", {}, {{"wavelength_sampler", "uniform"}}, {{{"wavelength_sampler", "foo"}}}},
+      {kCV, "wavelength_count", {}, {{"wavelength_count", "4"}},
+       {{{"wavelength_count", "0"}}, {{"wavelength_count", "33"}}, {{"wavelength_count", "2.5"}}}},
+      {kCV, "coefficients", {}, {{"coefficients", "8"}}, {{{"coefficients", "65"}}, {{"coefficients", "-1"}}}},
+      {kCV, "target_de", {{"coefficients", "0"}}, {{"coefficients", "0"}, {"target_de", "40"}},
+       {{{"target_de", "0"}}, {{"target_de", "-1"}}}},
+      {kCV, "max_coefficients", {{"coefficients", "0"}}, {{"coefficients", "0"}, {"max_coefficients", "3"}},
+       {{{"max_coefficients", "1"}}, {{"max_coefficients", "65"}}}},
+      {kCV, "cv_emission", {}, {{"cv_emission", "projected"}}, {{{"cv_emission", "foo"}}}},
+      {kCV, "alpha", {}, {{"alpha", "0.5"}}, {{{"alpha", "nan"}}, {{"alpha", "x"}}}},
+      {kCV, "alpha_estimate", {}, kTile, {{{"alpha_estimate", "foo"}}}},
+      {kCV, "alpha_tile", kTile, with(kTile, "alpha_tile", "4"), {{{"alpha_tile", "0"}}}},
+      {kCV, "alpha_min", kTile, with(kTile, "alpha_min", "0.5"), {{{"alpha_min", "3"}}}},
+      {kCV, "alpha_max", kTile, with(kTile, "alpha_max", "1"), {{{"alpha_max", "-1"}}}},
   };
   return cases;
 }
@@ -97,41 +121,32 @@ std::map<std::string, std::set<std::string>> tableParameters(const std::string& 
   return out;
 }
 
-// The parameters the code reads: the "valid parameters are: ..." list of an unknown one.
+// The parameters the code reads: every name the integrator asked its (empty) parameter set for.
 std::set<std::string> codeParameters(const std::string& integ) {
   ParamSet ps;
-  ps.set("zz_probe", "1", SourceLoc{"probe", 0});
-  std::set<std::string> names;
-  try {
-    auto in = IntegratorRegistry::instance().create("integrator", integ, SourceLoc{"probe", 0}, ps);
-    ps.checkUnused("integrator '" + integ + "'");
-  } catch (const Error& e) {
-    std::string m = e.what();
-    size_t at = m.find("valid parameters are: ");
-    if (at == std::string::npos) return names;
-    std::istringstream s(m.substr(at + 22));
-    std::string n;
-    while (std::getline(s, n, ',')) {
-      n.erase(0, n.find_first_not_of(' '));
-      if (n != "zz_probe") names.insert(n);
-    }
-  }
-  return names;
+  auto in = IntegratorRegistry::instance().create("integrator", integ, SourceLoc{"probe", 0}, ps);
+  return ps.queried();
 }
 
 }  // namespace
 
 // The table above, the docs and the code name the same parameters for every integrator.
 TEST(DocumentedParameters, IntegratorTablesMatchDocsAndCode) {
-  auto docs = tableParameters("docs/INTEGRATORS.md");
-  for (const auto& integ : kAll) {
+  auto docs = tableParameters("docs/integrators.md");
+  ASSERT_FALSE(docs.empty()) << "docs/integrators.md has no parameter tables";
+  for (const auto& integ : IntegratorRegistry::instance().names()) {
+    EXPECT_NE(std::find(kAll.begin(), kAll.end(), integ), kAll.end()) << "integrator '" << integ << "' has no cases in this test";
+    bool hasSection = false;
+    for (const auto& [section, names] : docs) hasSection = hasSection || section.find("`" + integ + "`") != std::string::npos;
+    if (integ != "rgb")  // rgb has the common parameters only
+      EXPECT_TRUE(hasSection) << "integrator '" << integ << "' has no \"## `" << integ << "`\" parameter table in docs/integrators.md";
     std::set<std::string> documented, tested;
     for (const auto& [section, names] : docs)
       if (section.find("common") != std::string::npos || section.find("`" + integ + "`") != std::string::npos)
         documented.insert(names.begin(), names.end());
     for (const auto& c : integratorCases())
       if (std::find(c.integrators.begin(), c.integrators.end(), integ) != c.integrators.end()) tested.insert(c.param);
-    EXPECT_EQ(documented, tested) << integ << ": docs/INTEGRATORS.md vs this test's table";
+    EXPECT_EQ(documented, tested) << integ << ": docs/integrators.md vs this test's table";
     EXPECT_EQ(codeParameters(integ), tested) << integ << ": what the code reads vs this test's table";
   }
 }
@@ -176,7 +191,7 @@ const std::string kLayer = R"(<layers><layer><thickness val="300"/></layer></lay
 
 const std::vector<MaterialCase>& materialCases() {
   static const std::vector<MaterialCase> cases = {
-      // docs/MATERIALS.md
+      // diffuse, rough_conductor, hydra_material
       {"diffuse", "bsdf@type", "`bsdf type`", R"(<reflectance val="0.5"/>)", kDiffuseBase, {R"(<bsdf type="phong"/>)"}, Expect::NoEffect},
       {"diffuse", "reflectance", "`reflectance`", kDiffuseBase, R"(<reflectance val="0.2 0.5 0.8"/>)", {R"(<reflectance val="1 2"/>)"}},
       {"rough_conductor", "bsdf@type", "`bsdf type`", R"(<alpha val="0.3"/>)", R"(<bsdf type="ggx"/><alpha val="0.3"/>)",
@@ -258,22 +273,22 @@ const std::vector<MaterialCase>& materialCases() {
        kHydraBase + R"(<emission><color val="5 5 5"/><cast_gi val="0"/></emission>)", {}, Expect::NoEffect},
       // (cast_gi 0 only hides the emission from paths that bounced diffusely first: the single convex
       // object here lights nothing that the camera sees; tested in tests/materials/test_legacy_scenes.cpp)
-      // docs/MATERIALS_TRANSPORT.md
-      {"dielectric", "int_ior", "<int_ior/>", "", R"(<int_ior val="1.9"/>)", {R"(<int_ior val="0"/>)", R"(<int_ior val="-1"/>)"}},
-      {"dielectric", "ext_ior", "<ext_ior/>", "", R"(<ext_ior val="1.3"/>)", {R"(<ext_ior val="0"/>)"}},
-      {"plastic", "reflectance", "<reflectance/>", R"(<reflectance val="0.5"/>)", R"(<reflectance val="0.2 0.5 0.8"/>)",
+      // dielectric, plastic, blend, hydra_blend, gltf, thin_film
+      {"dielectric", "int_ior", "`int_ior`", "", R"(<int_ior val="1.9"/>)", {R"(<int_ior val="0"/>)", R"(<int_ior val="-1"/>)"}},
+      {"dielectric", "ext_ior", "`ext_ior`", "", R"(<ext_ior val="1.3"/>)", {R"(<ext_ior val="0"/>)"}},
+      {"plastic", "reflectance", "`reflectance`", R"(<reflectance val="0.5"/>)", R"(<reflectance val="0.2 0.5 0.8"/>)",
        {R"(<reflectance val="1 2"/>)"}},
-      {"plastic", "int_ior", "<int_ior/>", "", R"(<int_ior val="2"/>)", {R"(<int_ior val="0"/>)"}},
-      {"plastic", "ext_ior", "<ext_ior/>", "", R"(<ext_ior val="1.2"/>)", {R"(<ext_ior val="-1"/>)"}},
-      {"plastic", "alpha", "<alpha/>", "", R"(<alpha val="0.4"/>)", {R"(<alpha val="0"/>)", R"(<alpha val="2"/>)"}},
-      {"plastic", "nonlinear", "<nonlinear", "", R"(<nonlinear val="1"/>)", {}},
-      {"plastic", "fresnel@type", "<fresnel type=", "", R"(<fresnel type="schlick"/>)", {R"(<fresnel type="foo"/>)"}},
-      {"plastic", "bsdf@type", "ggx", "", R"(<bsdf type="ggx"/>)", {R"(<bsdf type="lambert"/>)"}, Expect::NoEffect},
-      {"blend", "weight", "<weight/>", R"(<bsdf_1 id="1"/><bsdf_2 id="2"/>)", R"(<bsdf_1 id="1"/><bsdf_2 id="2"/><weight val="0.2"/>)",
+      {"plastic", "int_ior", "`int_ior`", "", R"(<int_ior val="2"/>)", {R"(<int_ior val="0"/>)"}},
+      {"plastic", "ext_ior", "`ext_ior`", "", R"(<ext_ior val="1.2"/>)", {R"(<ext_ior val="-1"/>)"}},
+      {"plastic", "alpha", "`alpha`", "", R"(<alpha val="0.4"/>)", {R"(<alpha val="0"/>)", R"(<alpha val="2"/>)"}},
+      {"plastic", "nonlinear", "`nonlinear`", "", R"(<nonlinear val="1"/>)", {}},
+      {"plastic", "fresnel@type", "`fresnel type`", "", R"(<fresnel type="schlick"/>)", {R"(<fresnel type="foo"/>)"}},
+      {"plastic", "bsdf@type", "`bsdf type`", "", R"(<bsdf type="ggx"/>)", {R"(<bsdf type="lambert"/>)"}, Expect::NoEffect},
+      {"blend", "weight", "`weight`", R"(<bsdf_1 id="1"/><bsdf_2 id="2"/>)", R"(<bsdf_1 id="1"/><bsdf_2 id="2"/><weight val="0.2"/>)",
        {R"(<bsdf_1 id="1"/><bsdf_2 id="2"/><weight val="1.5"/>)", R"(<bsdf_1 id="1"/><bsdf_2 id="2"/><weight val="-0.5"/>)"}},
-      {"blend", "bsdf_1@id", "<bsdf_1 id/>", R"(<bsdf_1 id="1"/><bsdf_2 id="2"/>)", R"(<bsdf_1 id="3"/><bsdf_2 id="2"/>)",
+      {"blend", "bsdf_1@id", "`bsdf_1 id`", R"(<bsdf_1 id="1"/><bsdf_2 id="2"/>)", R"(<bsdf_1 id="3"/><bsdf_2 id="2"/>)",
        {R"(<bsdf_2 id="2"/>)", R"(<bsdf_1 id="99"/><bsdf_2 id="2"/>)", R"(<bsdf_1 id="0"/><bsdf_2 id="2"/>)"}},
-      {"blend", "bsdf_2@id", "<bsdf_2 id/>", R"(<bsdf_1 id="1"/><bsdf_2 id="2"/>)", R"(<bsdf_1 id="1"/><bsdf_2 id="3"/>)",
+      {"blend", "bsdf_2@id", "`bsdf_2 id`", R"(<bsdf_1 id="1"/><bsdf_2 id="2"/>)", R"(<bsdf_1 id="1"/><bsdf_2 id="3"/>)",
        {R"(<bsdf_1 id="1"/>)"}},
       {"hydra_blend", "blend@type", "`blend type`", "", R"(<blend type="fresnel_blend"/>)", {R"(<blend type="foo"/>)"}},
       {"hydra_blend", "blend/mask", "`blend/mask`", "", R"(<blend type="mask_blend"><mask val="0.3"/></blend>)",
@@ -283,44 +298,44 @@ const std::vector<MaterialCase>& materialCases() {
       {"hydra_blend", "extrusion|extrusion@val", "`extrusion`", R"(<blend><mask val="0.2 0.5 0.8"/></blend>)",
        R"(<blend><mask val="0.2 0.5 0.8"/></blend><extrusion val="luminance"/>)", {R"(<extrusion val="foo"/>)"}},
       {"hydra_blend", "@node_top|@node_bottom", "`node_top`, `node_bottom`", "", R"(<!--swap-->)", {R"(<!--top=0-->)"}},
-      {"gltf", "color", "<color/>", "", R"(<color val="0.2 0.5 0.8"/>)", {R"(<color val="1 2"/>)"}},
-      {"gltf", "metalness", "<metalness/>", "", R"(<metalness val="1"/>)", {R"(<metalness val="2"/>)", R"(<metalness val="-1"/>)"}},
-      {"gltf", "coat", "<coat/>", "", R"(<coat val="1"/>)", {R"(<coat val="1.5"/>)"}},
-      {"gltf", "glossiness", "<glossiness/>", "", R"(<glossiness val="0.9"/>)",
+      {"gltf", "color", "`color`", "", R"(<color val="0.2 0.5 0.8"/>)", {R"(<color val="1 2"/>)"}},
+      {"gltf", "metalness", "`metalness`", "", R"(<metalness val="1"/>)", {R"(<metalness val="2"/>)", R"(<metalness val="-1"/>)"}},
+      {"gltf", "coat", "`coat`", "", R"(<coat val="1"/>)", {R"(<coat val="1.5"/>)"}},
+      {"gltf", "glossiness", "`glossiness`", "", R"(<glossiness val="0.9"/>)",
        {R"(<glossiness val="2"/>)", R"(<glossiness val="0.5"/><roughness val="0.5"/>)"}},
-      {"gltf", "roughness", "<roughness/>", "", R"(<roughness val="0.1"/>)", {R"(<roughness val="1.5"/>)"}},
-      {"gltf", "fresnel_ior", "<fresnel_ior/>", "", R"(<fresnel_ior val="3"/>)", {R"(<fresnel_ior val="0"/>)"}},
-      {"gltf", "glossiness_metalness_coat", "<glossiness_metalness_coat>", R"(<glossiness val="0.8"/><metalness val="0.5"/><coat val="0.5"/>)",
+      {"gltf", "roughness", "`roughness`", "", R"(<roughness val="0.1"/>)", {R"(<roughness val="1.5"/>)"}},
+      {"gltf", "fresnel_ior", "`fresnel_ior`", "", R"(<fresnel_ior val="3"/>)", {R"(<fresnel_ior val="0"/>)"}},
+      {"gltf", "glossiness_metalness_coat", "`glossiness_metalness_coat`", R"(<glossiness val="0.8"/><metalness val="0.5"/><coat val="0.5"/>)",
        R"(<glossiness val="0.8"/><metalness val="0.5"/><coat val="0.5"/><glossiness_metalness_coat val="1">)" + kTex +
            "</glossiness_metalness_coat>",
        {}},
-      {"gltf", "metallic_roughness", "<metallic_roughness>", R"(<metalness val="1"/>)",
+      {"gltf", "metallic_roughness", "`metallic_roughness`", R"(<metalness val="1"/>)",
        R"(<metalness val="1"/><metallic_roughness>)" + kTex + "</metallic_roughness>", {}},
-      {"gltf", "normal_map", "<normal_map>", "", R"(<normal_map>)" + kTex + "</normal_map>", {}},
-      {"gltf", "normal_scale", "<normal_scale/>", R"(<normal_map>)" + kTex + "</normal_map>",
+      {"gltf", "normal_map", "`normal_map`", "", R"(<normal_map>)" + kTex + "</normal_map>", {}},
+      {"gltf", "normal_scale", "`normal_scale`", R"(<normal_map>)" + kTex + "</normal_map>",
        R"(<normal_map>)" + kTex + R"(</normal_map><normal_scale val="0.3"/>)", {}},
-      {"gltf", "alpha_mode@val|alpha", "<alpha_mode val=", "", R"(<alpha_mode val="mask"/><alpha val="0.2"/>)",
+      {"gltf", "alpha_mode@val|alpha", "`alpha_mode`, `alpha`", "", R"(<alpha_mode val="mask"/><alpha val="0.2"/>)",
        {R"(<alpha_mode val="foo"/>)"}},
-      {"gltf", "alpha_cutoff", "<alpha_cutoff/>", R"(<alpha_mode val="mask"/><alpha val="0.4"/>)",
+      {"gltf", "alpha_cutoff", "`alpha_cutoff`", R"(<alpha_mode val="mask"/><alpha val="0.4"/>)",
        R"(<alpha_mode val="mask"/><alpha val="0.4"/><alpha_cutoff val="0.3"/>)", {}},
-      {"gltf", "transmission", "<transmission/>", "", R"(<transmission val="1"/>)", {R"(<transmission val="1.5"/>)"}},
-      {"thin_film", "bsdf@type", "<bsdf type=\"ggx\"/>", "", R"(<bsdf type="ggx"/>)", {R"(<bsdf type="lambert"/>)"}, Expect::NoEffect},
+      {"gltf", "transmission", "`transmission`", "", R"(<transmission val="1"/>)", {R"(<transmission val="1.5"/>)"}},
+      {"thin_film", "bsdf@type", "`bsdf type`", "", R"(<bsdf type="ggx"/>)", {R"(<bsdf type="lambert"/>)"}, Expect::NoEffect},
       // exact is the default; a neural network needs its weights file (tests/materials/test_neural_fresnel.cpp)
-      {"thin_film", "fresnel@type", "<fresnel type=", "", R"(<fresnel type="exact"/>)",
+      {"thin_film", "fresnel@type", "`fresnel type`", "", R"(<fresnel type="exact"/>)",
        {R"(<fresnel type="foo"/>)", R"(<fresnel type="neural"/>)", R"(<fresnel type="neural" loc="missing.hfnn"/>)"}, Expect::NoEffect},
-      {"thin_film", "alpha", "<alpha/>", "", R"(<alpha val="0.4"/>)", {R"(<alpha val="-0.1"/>)", R"(<alpha val="1.5"/>)"}},
-      {"thin_film", "eta", "<eta/>", "", R"(<eta val="2.5"/>)", {R"(<eta val="0"/>)"}},
-      {"thin_film", "k", "<k/>", "", R"(<k val="2"/>)", {R"(<k val="-1"/>)"}},
-      {"thin_film", "ext_ior", "<ext_ior/>", "", R"(<ext_ior val="1.3"/>)", {R"(<ext_ior val="0"/>)"}},
-      {"thin_film", "transparent", "<transparent", R"(<alpha val="0.0001"/>)", R"(<alpha val="0.0001"/><transparent val="1"/>)",
+      {"thin_film", "alpha", "`alpha`", "", R"(<alpha val="0.4"/>)", {R"(<alpha val="-0.1"/>)", R"(<alpha val="1.5"/>)"}},
+      {"thin_film", "eta", "`eta`", "", R"(<eta val="2.5"/>)", {R"(<eta val="0"/>)"}},
+      {"thin_film", "k", "`k`", "", R"(<k val="2"/>)", {R"(<k val="-1"/>)"}},
+      {"thin_film", "ext_ior", "`ext_ior`", "", R"(<ext_ior val="1.3"/>)", {R"(<ext_ior val="0"/>)"}},
+      {"thin_film", "transparent", "`transparent`", R"(<alpha val="0.0001"/>)", R"(<alpha val="0.0001"/><transparent val="1"/>)",
        {R"(<alpha val="0.1"/><transparent val="1"/>)"}},
-      {"thin_film", "layers/layer/thickness", "<thickness val=", kLayer, R"(<layers><layer><thickness val="500"/></layer></layers>)",
+      {"thin_film", "layers/layer/thickness", "`layers/layer/thickness`", kLayer, R"(<layers><layer><thickness val="500"/></layer></layers>)",
        {R"(<layers><layer><thickness val="-5"/></layer></layers>)", R"(<layers><layer/></layers>)", R"(<layers/>)"}},
-      {"thin_film", "layers/layer/eta", "<layers><layer>", kLayer, R"(<layers><layer><thickness val="300"/><eta val="2"/></layer></layers>)",
+      {"thin_film", "layers/layer/eta", "`layers/layer/eta`", kLayer, R"(<layers><layer><thickness val="300"/><eta val="2"/></layer></layers>)",
        {R"(<layers><layer><thickness val="300"/><eta val="0"/></layer></layers>)"}},
-      {"thin_film", "layers/layer/k", "<layers><layer>", kLayer, R"(<layers><layer><thickness val="300"/><k val="1"/></layer></layers>)",
+      {"thin_film", "layers/layer/k", "`layers/layer/k`", kLayer, R"(<layers><layer><thickness val="300"/><k val="1"/></layer></layers>)",
        {R"(<layers><layer><thickness val="300"/><k val="-1"/></layer></layers>)"}},
-      {"thin_film", "thickness_map|thickness_map@min|thickness_map@max", "<thickness_map", kLayer, kLayer + R"(<thickness_map min="100" max="600">)" + kTex + "</thickness_map>",
+      {"thin_film", "thickness_map|thickness_map@min|thickness_map@max", "`thickness_map`", kLayer, kLayer + R"(<thickness_map min="100" max="600">)" + kTex + "</thickness_map>",
        {kLayer + R"(<thickness_map min="400" max="200">)" + kTex + "</thickness_map>",
         kLayer + R"(<thickness_map min="-1" max="200">)" + kTex + "</thickness_map>",
         R"(<thickness_map min="100" max="200">)" + kTex + "</thickness_map>"}},
@@ -364,48 +379,47 @@ struct MaterialScene {
   }
 };
 
-// The text of the "## `type`" / "## type" section of the materials docs.
+const char* const kMaterialsDoc = "docs/materials.md";
+
+// The text of the "## `type`" section of the materials page (up to the next "## ").
 std::string materialSection(const std::string& type) {
-  for (const char* f : {"docs/MATERIALS.md", "docs/MATERIALS_TRANSPORT.md"}) {
-    const std::string text = readText(fs::path(HF_SOURCE_DIR) / f);
-    for (const std::string& h : {"\n## `" + type + "`", "\n## " + type + "\n"}) {
-      size_t at = text.find(h);
-      if (at == std::string::npos) continue;
-      size_t end = text.find("\n## ", at + h.size());
-      return text.substr(at, end == std::string::npos ? std::string::npos : end - at);
-    }
-  }
-  return "";
+  const std::string text = readText(fs::path(HF_SOURCE_DIR) / kMaterialsDoc);
+  const std::string h = "\n## `" + type + "`";
+  size_t at = text.find(h);
+  if (at == std::string::npos) return "";
+  size_t end = text.find("\n## ", at + h.size());
+  return text.substr(at, end == std::string::npos ? std::string::npos : end - at);
 }
 
-// What the loader says a material of this type reads (its "it reads:" list for an unknown child).
+// What a material of this type reads for this body: the paths its plugin asked the loader for
+// (LoadOptions::materialReads), with indices dropped (layers/layer[0]/k -> layers/layer/k).
 std::set<std::string> materialReads(MaterialScene& s, const std::string& type, const std::string& body) {
   std::set<std::string> names;
+  bool called = false;
+  LoadOptions opt;
+  opt.materialReads = [&](int id, const std::string& t, const std::vector<std::string>& paths) {
+    if (id != 0) return;  // the children of blends
+    called = true;
+    EXPECT_EQ(t, type);
+    for (const auto& p : paths) names.insert(std::regex_replace(p, std::regex(R"(\[[0-9]+\])"), ""));
+  };
   try {
-    loadHydraScene(s.write(type, body + "<zz_probe/>").string());
-  } catch (const Error& e) {
-    std::string m = e.what();
-    size_t at = m.find("it reads: ");
-    if (at == std::string::npos) return names;
-    std::istringstream in(m.substr(at + 10));
-    std::string n;
-    while (std::getline(in, n, ',')) {
-      n.erase(0, n.find_first_not_of(' '));
-      n = std::regex_replace(n, std::regex(R"(\[[0-9]+\])"), "");  // layers/layer[0]/k -> layers/layer/k
-      if (n != "(nothing)") names.insert(n);
-    }
+    loadHydraScene(s.write(type, body).string(), opt);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << type << ": a case's body does not load: " << e.what() << "\n" << body;
   }
+  EXPECT_TRUE(called) << type << ": the loader reported no reads of material 0";
   return names;
 }
 
 }  // namespace
 
-// Every case is documented in its type's section; every parameter of the MATERIALS.md tables and
-// every <name/> of the MATERIALS_ISSUE4.md "Parameters" lists has a case; everything the code
-// reads (for each case's bodies) has a case.
+// Every case is documented in its type's section; every parameter of the type's table has a case;
+// everything the code reads (for each case's bodies) has a case.
 TEST(DocumentedParameters, MaterialTablesMatchDocsAndCode) {
   std::map<std::string, std::vector<const MaterialCase*>> byType;
   for (const auto& c : materialCases()) byType[c.type].push_back(&c);
+  const auto tables = tableParameters(kMaterialsDoc);
   MaterialScene scene;
   for (const auto& type : MaterialRegistry::instance().names()) {
     if (!byType.count(type)) {
@@ -413,7 +427,7 @@ TEST(DocumentedParameters, MaterialTablesMatchDocsAndCode) {
       continue;
     }
     const std::string section = materialSection(type);
-    ASSERT_FALSE(section.empty()) << "no section for material '" << type << "' in docs/MATERIALS*.md";
+    ASSERT_FALSE(section.empty()) << "no \"## `" << type << "`\" section in " << kMaterialsDoc;
     std::set<std::string> paths;  // read paths the cases cover ("a|b": a case covers several)
     for (const MaterialCase* c : byType[type]) {
       std::istringstream ps(c->path);
@@ -422,30 +436,15 @@ TEST(DocumentedParameters, MaterialTablesMatchDocsAndCode) {
       EXPECT_NE(section.find(c->doc), std::string::npos) << type << ": '" << c->doc << "' is not in its documentation";
     }
 
-    // Table rows (MATERIALS.md) and <name .../> items (MATERIALS_ISSUE4.md "Parameters:").
-    auto tables = tableParameters(section.find("\n## `") == 0 ? "docs/MATERIALS.md" : "docs/MATERIALS_TRANSPORT.md");
-    for (const auto& [title, names] : tables) {
-      if (title != "`" + type + "`" && title.rfind("`" + type + "`", 0) != 0) continue;
-      for (const auto& n : names) {
-        bool covered = false;
-        for (const MaterialCase* c : byType[type]) covered = covered || c->doc.find("`" + n + "`") != std::string::npos;
-        EXPECT_TRUE(covered) << type << ": documented parameter '" << n << "' has no case";
-      }
-    }
-    // "Parameters:" paragraph or bullet list (MATERIALS_ISSUE4.md): every `<name` in it.
-    size_t params = section.find("Parameters");
-    if (params != std::string::npos) {
-      std::istringstream lines(section.substr(params));
-      std::string line, list;
-      while (std::getline(lines, line) && !line.empty()) list += line + "\n";
-      std::regex item(R"(`<([a-z_0-9]+))");
-      for (std::sregex_iterator it(list.begin(), list.end(), item), end; it != end; ++it) {
-        const std::string n = (*it)[1];
-        if (n == "spectrum" || n == "texture") continue;  // the value forms, not parameters
-        bool covered = false;
-        for (const MaterialCase* c : byType[type]) covered = covered || c->path.find(n) != std::string::npos;
-        EXPECT_TRUE(covered) << type << ": documented parameter <" << n << "> has no case";
-      }
+    // The rows of the parameter table(s) of the type's section.
+    std::set<std::string> documented;
+    for (const auto& [title, names] : tables)
+      if (title.rfind("`" + type + "`", 0) == 0) documented.insert(names.begin(), names.end());
+    EXPECT_FALSE(documented.empty()) << type << ": its section has no \"| parameter |\" table";
+    for (const auto& n : documented) {
+      bool covered = false;
+      for (const MaterialCase* c : byType[type]) covered = covered || c->doc.find("`" + n + "`") != std::string::npos;
+      EXPECT_TRUE(covered) << type << ": documented parameter '" << n << "' has no case";
     }
     // What the code reads.
     for (const MaterialCase* c : byType[type])
