@@ -1,4 +1,4 @@
-// glTF 2.0 -> SceneDescription -> Scene. See gltf_loader.h and docs/GLTF.md.
+// glTF 2.0 -> SceneDescription -> Scene. See gltf_loader.h and docs/gltf.md.
 //
 // Structure: tinygltf parses the JSON/GLB and reads buffers and image bytes (images are kept
 // encoded, "as is", and decoded later by OpenImageIO exactly as the Hydra loader decodes texture

@@ -1,5 +1,5 @@
 // glTF 2.0 scenes (.gltf with external or data: URIs, .glb) through Debian's libtinygltf, into the
-// same Scene model the Hydra loader produces. docs/GLTF.md documents every mapping, default and error.
+// same Scene model the Hydra loader produces. docs/gltf.md documents every mapping, default and error.
 //
 //   hf::GltfOptions opt;
 //   opt.camera = "Camera.001";                 // or opt.cameraIndex = 1; default: the first camera

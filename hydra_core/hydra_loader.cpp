@@ -611,7 +611,7 @@ void Loader::prepareTexture(int id, TexEntry& e) {
   std::string loc = n.attribute("loc").value();
   if (isBlank(loc.c_str())) loc = n.attribute("path").value();
   if (type == "spectral_bands") {
-    // docs/SPECTRAL_TEXTURES.md: loc = a folder of per-band images named by wavelength, or
+    // docs/textures.md: loc = a folder of per-band images named by wavelength, or
     // <band lambda="..." loc="..."/> children (relative to loc when given, else to the scene).
     const std::string dirPath = isBlank(loc.c_str()) ? std::string() : resolve(loc);
     std::vector<SpectralBandFile> files;

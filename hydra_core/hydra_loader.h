@@ -1,4 +1,4 @@
-// Hydra XML scene loader (HydraAPI / HydraCore3 "statex" files). See docs/SCENE_FORMAT.md for every
+// Hydra XML scene loader (HydraAPI / HydraCore3 "statex" files). See docs/scene-format.md for every
 // element that is read, the units and the error messages.
 //
 //   hf::LoadOptions opt;

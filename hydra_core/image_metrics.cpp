@@ -1,4 +1,4 @@
-// Image comparison metrics; see image_metrics.h and docs/COLOR.md.
+// Image comparison metrics; see image_metrics.h and docs/math.md §10.
 #include "image_metrics.h"
 
 #include <algorithm>

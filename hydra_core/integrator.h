@@ -28,7 +28,7 @@ struct RenderOptions {
 };
 
 // Memory a render will need, estimated before anything large is allocated (the command line refuses
-// a render that exceeds the available memory, docs/CLI.md). One line per item, bytes.
+// a render that exceeds the available memory, docs/cli.md). One line per item, bytes.
 struct MemoryItem {
   std::string what;
   uint64_t bytes = 0;

@@ -1,4 +1,4 @@
-// Interrupt-safe rendering (docs/CLI.md, "Interrupting, time limits, checkpoints"):
+// Interrupt-safe rendering (docs/cli.md, "Progressive rendering, interrupts, time limits, checkpoints"):
 //  * the first SIGINT/SIGTERM only sets a stop request: the render finishes the pass in flight,
 //    writes what it has (marked partial) and exits with status kExitInterrupted;
 //  * a second one exits at once with status 128 + signal, after removing the temporary files of

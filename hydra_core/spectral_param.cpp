@@ -1,7 +1,7 @@
 // SpectralParam: constants, RGB colours (sigmoid-upsampled) and tabulated spectra, optionally
 // times an RGB texture. See spectral_param.h.
 //
-// Conventions (documented in docs/COLOR.md):
+// Conventions (documented in docs/fourier.md, "Material and light parameters"; docs/math.md (9.8)):
 //  * scale multiplies every kind (constant, rgb, spectrum) in both domains.
 //  * RGB kind: the RGB domain returns the colour itself (Albedo clamped to [0,1]; Unbounded and
 //    Illuminant clamped to >= 0); the Wavelengths domain returns rgbToSpectrum(colour).eval(λ).
@@ -15,7 +15,7 @@
 //    TexturePoint) is used like a texel.
 //  * Spectral texture (TextureRef::spectral): the Wavelengths domain multiplies by the texel
 //    spectrum (bilinear in space, linear in λ between bands); the RGB domain by the precomputed
-//    linear-sRGB image (TextureRef::texture). docs/SPECTRAL_TEXTURES.md.
+//    linear-sRGB image (TextureRef::texture). docs/textures.md.
 #include "spectral_param.h"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // Spectral textures: band stacks, bilinear × band-linear lookup, the precomputed sRGB image and the
-// EXR / band-image loaders. See spectral_texture.h and docs/SPECTRAL_TEXTURES.md.
+// EXR / band-image loaders. See spectral_texture.h and docs/textures.md.
 #include "spectral_texture.h"
 
 #include <OpenImageIO/imageio.h>

@@ -1,6 +1,6 @@
 // Spectral textures: every texel is a spectrum given by B band values at ascending wavelengths
 // λ_0 < ... < λ_{B-1}; the texel spectrum is the piecewise-linear function through them, holding the
-// end values outside [λ_0, λ_{B-1}] (as TabulatedSpectrum). See docs/SPECTRAL_TEXTURES.md.
+// end values outside [λ_0, λ_{B-1}] (as TabulatedSpectrum). See docs/textures.md.
 //
 // Sources (textures_lib, read by the loader):
 //  * a multispectral OpenEXR with channels "S0.<λ>nm" (Fichet et al. 2021 layout, as written by

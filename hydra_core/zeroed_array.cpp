@@ -2,7 +2,7 @@
 // Arrays of kZeroedMapBytes or more are mapped on a 2 MiB boundary, their length rounded up to
 // 2 MiB, and advised MADV_HUGEPAGE (Linux's transparent huge pages, in "madvise" mode on many
 // systems): one fault (and one kernel-side 2 MiB clear) per 2 MiB instead of 512 faults, which
-// measured faster than 4 KiB pages (docs/FOURIER_PROFILE.md, "Fifth round: film").
+// measured faster than 4 KiB pages (docs/benchmarks.md, "Film and framebuffer").
 #include "zeroed_array.h"
 
 #include <cstdint>

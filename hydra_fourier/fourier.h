@@ -1,5 +1,5 @@
 // hydra_fourier: coefficient-space spectral library (convention P). Umbrella header.
-// See docs/FOURIER_LIBRARY.md. Standalone: includes nothing from hydra_core.
+// See docs/fourier.md. Standalone: includes nothing from hydra_core.
 #pragma once
 #include "coeffs.h"      // BasicCoeffs<T> (Coeffs, CoeffsD), conversions, +,*, product, Clenshaw, windows
 #include "projection.h"  // projectTabulated (exact PL), projectGrid / projectFunction (1 nm trapezoid)

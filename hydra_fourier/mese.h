@@ -9,7 +9,7 @@
 //                  (docs/math.md (5.7)-(5.11)).
 //
 // prepare() is O(m²) per attempt, eval() O(m). Degrading gracefully (documented in
-// docs/FOURIER_LIBRARY.md, "MESE on line spectra and invalid moments"):
+// docs/fourier.md, "MESE and bounded MESE"):
 //  * A moment vector is ACCEPTED when its Toeplitz matrix is positive definite with a normalised
 //    final prediction error E ≥ kMinPredictionError (1e-10; every reflection coefficient |d| < 1).
 //    Sums of narrow lines with many coefficients give near-singular matrices (E → 0) and noisy

@@ -73,7 +73,7 @@ const KernelTable* kernelsFor(SimdLevel level) {
         fillKernelsAvx512(tables[l]);
         // addScaled runs on vectors of 4..64 floats, a few times per bounce: the AVX2 loop (whole
         // 8-lane stores, one blend) beat the masked 512-bit loads and stores at every size up to 32
-        // and tied at 64 (docs/FOURIER_PROFILE.md, kernel table), so the AVX-512 table has none of
+        // and tied at 64 (docs/benchmarks.md, "Coefficient kernels per SIMD level"), so the AVX-512 table has none of
         // its own (an AVX-512 CPU of this level runs AVX2+FMA).
         tables[l].addScaled = kernelsFor(SimdLevel::Avx2)->addScaled;
         break;

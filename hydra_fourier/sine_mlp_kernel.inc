@@ -2,7 +2,7 @@
 // sineMlpSin), written ONCE, generic over a level's vector type. Textually included by
 // kernels_sse2.cpp, kernels_avx2.cpp and kernels_avx512.cpp INSIDE their anonymous namespace, after
 // the level has defined `struct MlpVec` (below), so every function here is compiled per level with
-// that file's flags and keeps internal linkage (docs/FOURIER_LIBRARY.md, "SIMD dispatch"). It
+// that file's flags and keeps internal linkage (docs/fourier.md, "SIMD kernels and `HF_SIMD`"). It
 // includes nothing and must not be included anywhere else.
 //
 // MlpVec, the level's vector traits:

@@ -56,7 +56,7 @@ struct FourierSetup {
 // "mese         N pixels: a exact, b shrunk ..., c linear fallback" (what = "pixels" or "samples").
 std::string meseSummaryLine(const fourier::MeseCounts& c, const char* what);
 
-// The coefficient EXR (docs/COEFFICIENT_EXR.md): one float channel per coefficient, named c00, c01,
+// The coefficient EXR (docs/coefficient-exr.md): one float channel per coefficient, named c00, c01,
 // ..., c63 (two digits, so that the alphabetical order OpenEXR stores them in is the numeric order),
 // and the header attributes below. Readers find every channel by its name, never by its position.
 constexpr const char* kCoeffAttrCount = "hydraFourier:coefficients";

@@ -1,5 +1,5 @@
 // Fewer truncated products per path for the coefficient representation (integrators/fourier_rep.h),
-// all EXACT rearrangements of the same sums (the product is bilinear; docs/math.md (3.6); docs/FOURIER_PROFILE.md):
+// all EXACT rearrangements of the same sums (the product is bilinear; docs/math.md (3.6); docs/fourier.md):
 //
 //  * Deferred emitters. With an untextured emitter of coefficients E, every contribution of a path
 //    is (throughput-like vector t)·E·w. Their sum is (Σ w·t)·E: the path accumulates Σ w·t per

@@ -294,7 +294,7 @@ struct FourierRep {
   // Russian roulette (docs/math.md (12.5)) is driven by the MAXIMUM of the throughput spectrum (over the 32 stratum
   // centres of SeriesMaxProbe), as spec32/spectral (max over their wavelengths), pbrt-v4 and
   // Mitsuba do. Driving it by the mean c₀ terminated coloured paths too often: unbiased, but
-  // +11% mean ΔE on ColorChecker scenes (docs/INTEGRATORS.md, "Russian roulette").
+  // +11% mean ΔE on ColorChecker scenes (docs/integrators.md, "Russian roulette").
   fourier::SeriesMaxProbe rrProbe;  // built for n in prepareScene
   float rrValue(const Spec& beta, const Path& p) const {
     if (p.collapsed || rrProbe.size() != beta.c.n) return std::max(0.0f, beta.c.c[0]);

@@ -14,7 +14,7 @@
 //                        exactly, G̃ = (1/C) Σ_j b̃(λ_j) E(λ_j) x̄/p and G = ∫ b̃ E x̄ (cv::EmitterWeights),
 //                        so that a lamp's peaks are in G̃ as they are in F. projected: the paper's form,
 //                        E projected to M+1 coefficients like every other spectrum (its peaks are lost
-//                        and G̃ barely correlates with F under line spectra: docs/SPECTRAL_CV.md).
+//                        and G̃ barely correlates with F under line spectra: docs/spectral-cv.md).
 //   alpha              = fixed α (default 1; 0 = plain wavelength sampling)
 //   alpha_estimate     = none | tile   (default none). tile: α* = Cov(F, G̃−G)/Var(G̃−G) per XYZ channel,
 //                        pooled over alpha_tile × alpha_tile pixels, clamped to [alpha_min, alpha_max],
@@ -30,7 +30,7 @@
 //
 // Dispersion (a sample with wavelengthDependentDirection, chosen with λ_d): the coefficient vector
 // cannot follow (FourierRep collapses). Here the C estimation lanes and the coefficients stop; the
-// path continues with λ_d alone. What stays unbiased (docs/SPECTRAL_CV.md):
+// path continues with λ_d alone. What stays unbiased (docs/spectral-cv.md):
 //   F = (1/C) Σ_j L_pre(λ_j) x̄/p  +  L_post(λ_d) x̄(λ_d)/p(λ_d)        (docs/math.md (7.7))
 // (paths without a dispersive vertex estimated at the λ_j, paths through one at λ_d: each part is
 // unbiased given the other's wavelengths, since λ_d and the λ_j are independent), and the control

@@ -1,4 +1,4 @@
-// Belcour, Bati, Barla 2020 preintegrable Fresnel decomposition (docs/math.md (8.8)-(8.10), docs/FRESNEL.md):
+// Belcour, Bati, Barla 2020 preintegrable Fresnel decomposition (docs/math.md (8.8)-(8.10), docs/materials.md):
 //
 //   F(θ; λ) ≈ Σ_{i=0}^{3} c_i(λ) b_i(μ),   μ = cos θ,   b_0 = 1,
 //   c_0 = F0,  c_1 = 1 − F0,  (c_2, c_3): the 2×2 system that makes the model exact at the nodes

@@ -4,7 +4,7 @@
 // library's 1 nm trapezoid rule; lookups interpolate linearly in θ (lerping coefficient vectors is
 // exactly the coefficients of the lerped spectrum).
 // Also the table-free forms of the approximate Fresnel choices of rough_conductor
-// (<fresnel type="schlick|belcour"/>, docs/FRESNEL.md), exact in coefficient space by linearity:
+// (<fresnel type="schlick|belcour"/>, docs/materials.md), exact in coefficient space by linearity:
 //   SchlickFresnelCoeffs:  coef[t·F(μ)] = (1 − w)·coef[t·F0] + w·coef[t],  w = (1 − μ)^5  (docs/math.md (8.4))
 //   BelcourFresnelCoeffs:  coef[t·F(μ)] = Σ_i b_i(μ)·coef[t·c_i]        (materials/belcour.h; docs/math.md (8.9))
 // (t = the optional untextured tint; without it coef[t] = e0 and Schlick is fourier::blendConstant).

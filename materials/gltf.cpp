@@ -3,7 +3,7 @@
 //   <coat/> ([0,1], 0), <glossiness/> or <roughness/> ([0,1]; roughness = 1 − glossiness, default
 //   roughness 0.5), <fresnel_ior/> (> 0, 1.5), optional packed <glossiness_metalness_coat> texture
 //   whose texel (r, g, b) multiplies (glossiness, metalness, coat) per point.
-// glTF-native parameters (what the glTF loader writes, docs/GLTF.md):
+// glTF-native parameters (what the glTF loader writes, docs/gltf.md):
 //   <metallic_roughness><texture input_gamma="1"/></metallic_roughness>: glTF's packed texture, texel
 //     G multiplies the roughness, B the metalness; <normal_map><texture input_gamma="1"/></normal_map>
 //     and <normal_scale val/>: a tangent-space normal map (n = 2 texel − 1, x and y times the scale,

@@ -1,4 +1,4 @@
-// Neural Fresnel networks (docs/NEURAL_FRESNEL.md): a small sine-activated MLP
+// Neural Fresnel networks (docs/neural-fresnel.md): a small sine-activated MLP
 // (hydra_fourier/sine_mlp.h) whose inputs are the angle and material parameters and whose outputs
 // are the M+1 Fourier coefficients (convention P) of a reflectance / transmittance spectrum. It
 // stands in for the per-angle (× thickness) coefficient tables of thin_film and rough_conductor:

@@ -1,5 +1,5 @@
 // Training of neural Fresnel networks (materials/neural_fresnel.h), the engine of
-// `hydra-fourier train-fresnel` (docs/NEURAL_FRESNEL.md):
+// `hydra-fourier train-fresnel` (docs/neural-fresnel.md):
 //  1. reference data from the exact model of the stack (Airy thin film over cos θ, top-layer
 //     thickness and top-layer index; complex conductor Fresnel over cos θ), each spectrum on the
 //     1 nm grid projected to M+1 coefficients with the library's trapezoid rule

@@ -1,13 +1,13 @@
 // `rough_conductor` material (HydraCore3): <bsdf type="ggx"/>, <alpha/> or <alpha_u/>+<alpha_v/>,
 // <eta/> and <k/> (values, RGB or spectra), optional <reflectance/> tint, optional
-// <fresnel type="exact|schlick|belcour"/> (default exact; docs/FRESNEL.md):
+// <fresnel type="exact|schlick|belcour"/> (default exact; docs/materials.md):
 //   exact   complex-IOR Fresnel (docs/math.md (8.5)); coefficient form: per-angle table (fresnel_coeffs.h)
 //   schlick F0 + (1 − F0)(1 − cos)^5, F0 = ((n−1)² + k²)/((n+1)² + k²) (docs/math.md (8.3), (8.4)); coefficients
 //           by blendConstant, exact, no table
 //   belcour the 4-term Belcour–Bati–Barla decomposition with the project's basis (materials/belcour.h,
 //           docs/math.md (8.8), (8.9)); coefficients Σ b_i(cos)·coef[c_i], exact, no table
 //   neural  <fresnel type="neural" loc="metal.hfnn"/>: a sine-activated MLP trained on the exact F
-//           for this η/k (materials/neural_fresnel.h, docs/NEURAL_FRESNEL.md) outputs the M+1
+//           for this η/k (materials/neural_fresnel.h, docs/neural-fresnel.md) outputs the M+1
 //           coefficients; the wavelength domain evaluates that series at the path's wavelengths;
 //           a tint multiplies (a truncated product in the coefficient domain)
 // The same model is used in both domains, so a Fourier render converges to the spectral render of
@@ -91,7 +91,7 @@ class RoughConductor final : public Material, public CoefficientMaterial, public
     }
     ggx_ = GGX(au, av);
     fresnel_ = readFresnelType(in);
-    // Defaults (documented in docs/MATERIALS.md): eta = 1.5, k = 1, the stand-in values of
+    // Defaults (documented in docs/materials.md): eta = 1.5, k = 1, the stand-in values of
     // HydraCore3's spectral_cornell_conductor.xml.
     eta_ = in.getSpectral("eta", SpectralParam::constant(1.5f), RGBUsage::Unbounded);
     k_ = in.getSpectral("k", SpectralParam::constant(1.0f), RGBUsage::Unbounded);

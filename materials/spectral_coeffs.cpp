@@ -87,7 +87,7 @@ CoeffParam::CoeffParam(const SpectralParam& p, int n) : n_(n) {
 // Spectral texture: each texel's band spectrum projected once. Constant base: projectTabulated of
 // the bands (exact for the piecewise-linear texel) × the constant. Other bases: the product
 // base(λ)·texel(λ) projected on the 1 nm grid (projectGrid), so that the coefficient and wavelength
-// domains see the same function (docs/SPECTRAL_TEXTURES.md). Identical texels are projected once
+// domains see the same function (docs/textures.md). Identical texels are projected once
 // (a cache of at most 65536 distinct spectra, cleared when full).
 void CoeffParam::projectSpectralTexture(const SpectralParam& p, int n) {
   const SpectralTexture& st = *tex_.spectral;

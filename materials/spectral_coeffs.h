@@ -8,7 +8,7 @@
 //                           Unique texel colours are projected once.
 //   spectral texture     -> each texel's band spectrum projected once (constant base:
 //                           projectTabulated × constant, exact; otherwise projectGrid of
-//                           base(λ)·texel(λ) on the 1 nm grid). docs/SPECTRAL_TEXTURES.md.
+//                           base(λ)·texel(λ) on the 1 nm grid). docs/textures.md.
 //   procedural texture   -> evaluated at the hit (RGB); the coefficients of base × upsampled RGB
 //                           come from a lattice of kProcLattice³ RGB nodes (spaced evenly in
 //                           √rgb, denser in the darks) projected once, interpolated trilinearly

@@ -17,7 +17,7 @@
 //     convention of `dielectric`); from the substrate side the stack is reversed. A spectral
 //     substrate/outside index makes the refraction dispersive (wavelengthDependentDirection).
 //   transparent + rough is not supported (error).
-// <fresnel type="exact|neural" loc="net.hfnn"/> (default exact; docs/NEURAL_FRESNEL.md): neural
+// <fresnel type="exact|neural" loc="net.hfnn"/> (default exact; docs/neural-fresnel.md): neural
 // replaces the Airy evaluation of R and T (not the hero-wavelength lobe choice of sample()) by a
 // sine-activated MLP over (cos θ, top-layer thickness, top-layer η) that outputs the M+1
 // coefficients (materials/neural_fresnel.h); the wavelength domain evaluates that series at the
