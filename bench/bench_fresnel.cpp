@@ -1,4 +1,4 @@
-// Measurement (not a test) of the rough_conductor Fresnel choices (docs/FRESNEL.md): renders the
+// Measurement (not a test) of the rough_conductor Fresnel choices (docs/materials.md): renders the
 // material scenes scenes/materials/fresnel_spheres_{fl11,a}.xml with
 //   fourier (M+1 = --coefficients) x {exact, schlick, belcour}   and   spec32 x {exact, schlick, belcour}
 // at --spp and at --ref-spp, and compares each with a spec32 exact reference at --ref-spp (another

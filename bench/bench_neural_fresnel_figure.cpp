@@ -1,6 +1,6 @@
 // Measurement (not a test) of the neural Fresnel network against the coefficient table and the
 // exact Airy model, for the soap film of scenes/materials/neural_thin_film.xml
-// (docs/NEURAL_FRESNEL.md; plotted by scripts/measure_neural_fresnel.py):
+// (docs/neural-fresnel.md; plotted by scripts/measure_neural_fresnel.py):
 //
 // 1. The paper's Figure 3: R(θ, λ) at one film thickness (--thickness, nm) on a 90 angle × 471 λ
 //    grid: explicit 1 nm storage (the exact Airy values), the reconstruction from the coefficient

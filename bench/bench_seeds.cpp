@@ -1,5 +1,5 @@
 // Statistics over many seeds: the bias hunt of the Fourier integrator against the wavelength
-// baselines (docs/INTEGRATORS.md, "Fourier against spec32 on smooth lamps"). Not a test.
+// baselines (docs/integrators.md, "Fourier against spec32 on smooth lamps"). Not a test.
 //
 //   bench_seeds --scene S.xml [--scn-dir D] [--width W --height H] [--spp N] [--seeds K]
 //               [--ref-spp R] [--block B] [--out DIR]

@@ -163,7 +163,7 @@ std::vector<std::string> FourierSetup::warnings() const {
   if (method != fourier::ColorMethod::Mese || coefficientBuffer) return {};
   return {(colorLoc.file.empty() ? std::string() : colorLoc.str() + ": ") +
           "color=mese with framebuffer=rgb applies MESE (a non-linear map) to every one-sample coefficient "
-          "vector: the image is biased (measured in docs/INTEGRATORS.md, 'Per-sample MESE'); use "
+          "vector: the image is biased (measured in docs/integrators.md, 'Per-sample MESE'); use "
           "framebuffer=coefficients (the default) to apply MESE once per pixel"};
 }
 

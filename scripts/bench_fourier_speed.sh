@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The speed targets of the Fourier transport (README "Fourier transport speed"): wall time of
+# The speed targets of the Fourier transport (docs/benchmarks.md, "Fourier transport speed"): wall time of
 # spectral, spec32 and fourier (automatic M; coefficient and rgb framebuffers; folded and unfolded
 # products) on the peaked-lamp scenes at 128x128 and 256x256, 64 spp, at the baseline (SSE2) and the
 # best dispatch level, repetitions interleaved; then the kernel micro-benchmarks per level.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The release binary stays baseline x86-64 (docs/FOURIER_PROFILE.md, hydra_fourier/simd.h): wider
+# The release binary stays baseline x86-64 (docs/benchmarks.md, hydra_fourier/simd.h): wider
 # SIMD code may exist ONLY in the per-ISA kernel files, reached through the dispatch table.
 #   scripts/check_baseline_isa.sh [BUILD_DIR=build]
 # Checks, on the objects and the linked executable:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Determinism check over the public Hydra scene corpus (HydraAPI-tests 3dsMaxTests, docs/CORPUS.md):
+# Determinism check over the public Hydra scene corpus (HydraAPI-tests 3dsMaxTests, docs/corpus.md):
 # every scene is rendered twice per integrator with the same seed, once with --threads 1 and once
 # with --threads 2 (two separate processes, so run-to-run and thread-count dependence both show),
 # and the two images are compared value for value (`hydra-fourier compare --exact`; the EXR files

@@ -11,8 +11,9 @@ Rules, over the files git tracks:
   docs-ref    a mention of `docs/NAME` (in any text file) naming a file or folder that does not exist
   machine     an absolute path of a development machine (/work/, /home/NAME/, /root/, /Users/,
               /tmp/hf-...) or a lock wrapper (flock, hf-lock, hf-quiet, hf-build.lock)
-  history     in README.md and docs/: a date (2026-12-17), a clock time with UTC, or a commit-like
-              hash in backquotes or parentheses (`1aa40bf`, (f220d05))
+  history     a date (2026-12-17) or a clock time with UTC in any text file (data/PROVENANCE.md,
+              which cites sources, excepted); in Markdown files also a commit-like hash in
+              backquotes or parentheses (`1aa40bf`, (f220d05))
   outputs     a committed run output: *.err, out_*, *.log, *.tmp-*
   readme      README.md longer than 200 lines
 Exit status 0 when every rule holds; 1 with one line per finding (path:line: rule: what).
@@ -77,7 +78,6 @@ def strip_code_fences(lines):
 def check(root):
     findings = []
     files = tracked_files(root)
-    present = set(files)
     for rel in files:
         base = os.path.basename(rel)
         if any(p.search(base) for p in OUTPUT_PATTERNS):
@@ -90,7 +90,7 @@ def check(root):
         if rel == os.path.basename(__file__) or rel.endswith("scripts/check_repository.py"):
             continue  # this file names the patterns it looks for
         is_md = rel.endswith(".md")
-        is_prose = rel == "README.md" or (rel.startswith("docs/") and is_md)
+        dated_ok = rel == "data/PROVENANCE.md"
         if rel == "README.md" and len(lines) - (1 if lines and lines[-1] == "" else 0) > README_MAX_LINES:
             findings.append(f"README.md:{README_MAX_LINES + 1}: readme: README.md has "
                             f"{len(lines) - 1} lines (at most {README_MAX_LINES})")
@@ -99,12 +99,13 @@ def check(root):
             for pat, what in MACHINE_PATTERNS:
                 if pat.search(line):
                     findings.append(f"{rel}:{i}: machine: {what}: {line.strip()[:120]}")
-            if is_prose:
-                for pat, what in HISTORY_PATTERNS:
-                    m = pat.search(line)
-                    if m:
-                        findings.append(f"{rel}:{i}: history: {what} ({m.group(0)}): the repository "
-                                        "describes the software, not the work")
+            for k, (pat, what) in enumerate(HISTORY_PATTERNS):
+                if dated_ok or (k == 2 and not is_md):
+                    continue
+                m = pat.search(line)
+                if m:
+                    findings.append(f"{rel}:{i}: history: {what} ({m.group(0)}): the repository "
+                                    "describes the software, not the work")
             for m in DOCS_REF.finditer(line):
                 target = m.group(1).rstrip(".,;:)`'\"*")
                 target = target.split("#")[0]
@@ -124,7 +125,6 @@ def check(root):
                     full = os.path.normpath(os.path.join(root, os.path.dirname(rel), target))
                     if not os.path.exists(full):
                         findings.append(f"{rel}:{i}: links: link target '{target}' does not exist")
-    del present
     return findings
 
 
@@ -152,6 +152,7 @@ def self_test():
         "machine": ("scripts/run.sh", "flock /tmp/x.lock make\n"),
         "machine ": ("docs/cli.md", "# CLI\nrun /work/bin/tool\n"),
         "history": ("docs/cli.md", "# CLI\nMeasured on 2026-12-17 at 06:43 UTC with main `1aa40bf`.\n"),
+        "history ": ("tests/data/notes.txt", "found by the 01:24 UTC run\n"),
         "outputs": ("out_q.err", "error\n"),
         "readme": ("README.md", "# x\n" + "line\n" * 210),
     }

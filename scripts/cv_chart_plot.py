@@ -4,7 +4,7 @@
 usage: scripts/cv_chart_plot.py [CSV] [--out DIR] [--markdown]
   CSV   default out/cv_chart/cv_chart.csv (written by `hydra-fourier cv-chart`)
   --out folder for the PNGs (default: the CSV's folder)
-  --markdown  print the README tables (budget 12; n = 1 and 16 samples)
+  --markdown  print the Markdown tables of docs/spectral-cv.md (budget 12; n = 1 and 16 samples)
 
 Writes cv_mean_de.png (the paper's Figure 12: mean ΔE76 over the 24 patches against the number of
 samples, one panel per lamp, budget 12), cv_max_de.png (Figure 13: the max over the patches) and

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper's Figure 11 for the control-variate experiment (docs/SPECTRAL_CV.md): the ColorChecker
+# The paper's Figure 11 for the control-variate experiment (docs/spectral-cv.md): the ColorChecker
 # chart scene (scenes/textures/spectral_chart_<lamp>.xml) under two lamps with peaks, rendered at a
 # low sample count by every method, each compared (hydra-fourier compare: mean CIE76 ΔE per pixel)
 # against a spec32 reference; a grid image out/cv_chart/cv_chart_renders.png.

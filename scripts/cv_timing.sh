@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
-# Cost of spectral_cv beside plain wavelength sampling and plain fourier (docs/SPECTRAL_CV.md):
+# Cost of spectral_cv beside plain wavelength sampling and plain fourier (docs/spectral-cv.md):
 # render time per camera sample (the render driver's "time ... s render" / samples), REPEATS runs
-# each, min and median. Wall-clock on a shared machine: run it under the build lock, on an idle
-# machine for final numbers.
+# each, min and median. Wall-clock times: run it on an otherwise idle machine.
 # usage: scripts/cv_timing.sh [REPEATS] [SPP]     (defaults 3 and 16)
 set -euo pipefail
 cd "$(dirname "$0")/.."

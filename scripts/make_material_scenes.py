@@ -11,12 +11,12 @@
                                               eta 1.33, thickness map 100-600 nm | air) and a rough
                                               gold sphere, both with <fresnel type="neural"/> (the
                                               networks in scenes/materials/neural/, trained by
-                                              hydra-fourier train-fresnel: docs/NEURAL_FRESNEL.md),
+                                              hydra-fourier train-fresnel: docs/neural-fresnel.md),
                                               on a diffuse floor under CIE D65
   scenes/materials/textures/bubble_thickness.image4ub   its thickness map (t in [0, 1], linear)
 
 Every conductor of the Fresnel scenes carries <fresnel type="exact"/>; bench/bench_fresnel.cpp
-renders the scenes with each Fresnel choice by rewriting that attribute in memory (docs/FRESNEL.md).
+renders the scenes with each Fresnel choice by rewriting that attribute in memory (docs/materials.md).
 Uses the helpers of scripts/make_scenes.py (SceneXML, lamp_spd, write_spd) and scripts/vsgf.py.
 Usage: /usr/bin/python3 scripts/make_material_scenes.py   (Python 3 + numpy)
 """

@@ -159,7 +159,7 @@ def write_readme(meta):
         "High-spp renders used by `tests/regression/test_regression.cpp` (tests_regression). Written by",
         "`/usr/bin/python3 scripts/make_references.py` with the project's own `hydra-fourier` CLI; do not edit by hand",
         "(this README and `references.json` are regenerated with the images). Documentation:",
-        "docs/REGRESSION.md.",
+        "docs/contributing.md.",
         "",
         "Noise: each reference was rendered a second time with seed + 1000 and compared with",
         "`hydra-fourier compare --json`; the columns give mean / max ΔE76 and PSNR between the two",

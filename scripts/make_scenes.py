@@ -450,7 +450,7 @@ CHART_COLOURS = [(255, 0, 0), (0, 255, 0), (0, 0, 255), (255, 0, 255),
 
 def make_fourier_color():
     """Scenes for the colour-conversion, automatic-M and dispersion measurements
-    (docs/INTEGRATORS.md, docs/FOURIER_LIBRARY.md)."""
+    (docs/integrators.md, docs/fourier.md)."""
     d = os.path.join(ROOT, "scenes", "fourier")
     spd = os.path.join(d, "spd")
     gaussian_lines_spd(os.path.join(spd, "lines_3gauss.spd"), [(450.0, 1.0), (545.0, 1.0), (611.0, 1.2)], 1.5)

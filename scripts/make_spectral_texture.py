@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Builds the measured spectral texture of scenes/textures/ (docs/SPECTRAL_TEXTURES.md).
+"""Builds the measured spectral texture of scenes/textures/ (docs/textures.md).
 
 The 24 ColorChecker Classic reflectances (Ohta 1997, 5 nm) as a 6x4 chart, nearest-neighbour
 upsampled to 256x192 texels, 5 nm bands 380..780 nm (81 bands), written as a multispectral OpenEXR

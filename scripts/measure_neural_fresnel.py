@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Measurements of the neural Fresnel network (docs/NEURAL_FRESNEL.md, README "Neural Fresnel").
+"""Measurements of the neural Fresnel network (docs/neural-fresnel.md, docs/benchmarks.md "Neural Fresnel").
 
 Runs (each behind the command given with --wrap, when given):
   build/bench/bench_neural_fresnel_figure   Figure 3 data (R over angle x wavelength at one thickness:

@@ -3,7 +3,7 @@
 
 usage: scripts/plot_fourier.py OUT_DIR [OUT_DIR ...]
 Each OUT_DIR is a bench_scenes --out folder (table.csv, spp.csv, m.csv); writes spp.png,
-de_vs_time.png, m.png into it and prints Markdown tables (for the README).
+de_vs_time.png, m.png into it and prints Markdown tables (for docs/benchmarks.md).
 """
 import csv
 import os

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Loss curve of a neural Fresnel training run (docs/NEURAL_FRESNEL.md).
+"""Loss curve of a neural Fresnel training run (docs/neural-fresnel.md).
 
 Input: the CSV written by `hydra-fourier train-fresnel --loss-csv FILE` (columns step, lr, train_rms,
 heldout_rms, heldout_max, seconds). Output: a PNG with the training and held-out spectral RMS errors

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Where a Fourier path sample spends its time (docs/FOURIER_PROFILE.md): perf (cpu-clock sampling,
+# Where a Fourier path sample spends its time (docs/benchmarks.md): perf (cpu-clock sampling,
 # the only event a VM without PMU counters offers; callgrind cannot run hydra-fourier because
 # libhwy's start-up uses rdtscp, which valgrind 3.19 rejects), one thread, per configuration:
 #   before   HF_SIMD=sse2, fold_products=false   (the kernels and product count of the old code)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every benchmark whose numbers the README reports. Run on an otherwise idle machine after
+# The renderer-core, kernel and accuracy benchmarks of docs/benchmarks.md. Run on an otherwise idle machine after
 # scripts/build.sh. Results go to out/bench/ (tables printed, CSV/JSON/PNG written).
 set -euo pipefail
 cd "$(dirname "$0")/.."

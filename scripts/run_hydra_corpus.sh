@@ -20,7 +20,7 @@
 # Environment: HF_LOCK, when set, prefixes the work of each scene (validation, renders, comparisons:
 # one command per scene), for example a wrapper that serialises jobs on a machine others use too.
 #
-# Comparison (hydra-fourier compare, docs/CORPUS.md): the reference PNG is decoded with the
+# Comparison (hydra-fourier compare, docs/corpus.md): the reference PNG is decoded with the
 # scene's <tmGamma> (HydraCore2 writes its 8-bit images with that power curve; sRGB when absent)
 # and box-filtered to the render's size; both images clamped to [0, 1] per pixel, averaged over
 # 8 x 8 pixel blocks, mean CIE76 dE of the blocks; the per-channel ratio of the image means
@@ -65,7 +65,7 @@ run_scene() {
   fi
 }
 
-# Re-entry for one scene under the lock.
+# Re-entry for one scene (behind HF_LOCK, when set).
 if [ "${HF_CORPUS_SCENE_WORKER:-}" = 1 ]; then
   run_scene "$@"
   exit 0

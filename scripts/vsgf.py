@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Writer (and reader, for checks) of HydraAPI `.vsgf` binary meshes.
 
-Layout (little-endian, no padding), as in docs/HYDRA_FORMAT.md:
+Layout (little-endian, no padding), as in docs/scene-format.md:
   header (24 bytes): u64 fileSize (whole file, header included, as HydraAPI's own files do),
                      u32 vertexCount V, u32 indexCount I (= 3 x triangles), u32 materialsNum (0),
                      u32 flags (1 = has tangents, 8 = has no normals)

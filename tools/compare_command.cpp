@@ -2,7 +2,7 @@
 // `hydra-fourier compare A B --exact`: bit-for-bit equality of every channel (but the exact-sum
 // layer); exit 0 when identical, 1 when not.
 // Colour difference of two renders (metrics defined in hydra_core/image_metrics.h and
-// docs/COLOR.md). Exit code 0 on success, 1 on an error (unreadable file, size mismatch, ...),
+// docs/fourier.md). Exit code 0 on success, 1 on an error (unreadable file, size mismatch, ...),
 // 2 on a usage error.
 #include <cctype>
 #include <algorithm>

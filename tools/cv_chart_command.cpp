@@ -1,5 +1,5 @@
 // `hydra-fourier cv-chart [--data DIR] [--out DIR] [--trials T] [--max-spp N] [--seed S]`
-// The control-variate experiment (the paper's Figures 12 and 13; docs/SPECTRAL_CV.md): direct
+// The control-variate experiment (the paper's Figures 12 and 13; docs/spectral-cv.md): direct
 // illumination of the 24 ColorChecker Classic patches (Ohta 1997) under real lamps with peaks,
 // L(λ) = R(λ) E(λ), against the exact 1 nm integration. Methods, all the renderer's own code
 // (hydra_core wavelength sets and CMF look-up as in spectral_cv, hydra_fourier projection, truncated

@@ -1,4 +1,4 @@
-// hydra-fourier: the command-line renderer. docs/CLI.md documents every flag.
+// hydra-fourier: the command-line renderer. docs/cli.md documents every flag.
 //
 //   hydra-fourier                                  render the embedded Cornell box -> ./hydra_fourier_default.png
 //   hydra-fourier -in scene.xml -out img.exr [-spp N] [-width W -height H] [-integrator NAME] [-D k=v]...
@@ -262,7 +262,7 @@ void printUsage(std::ostream& os) {
      << "  --strict             a recognised but unimplemented scene feature is an error, not a warning\n"
      << "  --list-plugins       list integrators, materials, lights and commands\n"
      << "  --cpu-features       the CPU's SIMD features and the coefficient kernels in use (HF_SIMD=sse2|avx2|\n"
-     << "                       avx512|auto caps the level; see README)\n"
+     << "                       avx512|auto caps the level; see docs/cli.md)\n"
      << "  --help               this text\n\n"
      << "Scene integrator: <render_settings><integrator type=\"NAME\"> chooses it (default 'spectral');\n"
      << "its child elements are its parameters, -D overrides them.\n\n"

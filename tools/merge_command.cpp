@@ -1,6 +1,6 @@
 // hydra-fourier merge A.exr B.exr ... -out C.exr
 // Merges renders of the same scene made with different seeds or sample ranges (--spp-range) into
-// one, weighted by their sample counts (docs/CLI.md, "Split renders and merging"):
+// one, weighted by their sample counts (docs/cli.md, "Split renders and merging"):
 //  * RGB render EXRs and coefficient EXRs (<out>.coeffs.exr; convert the result by any colour
 //    method afterwards);
 //  * when every input carries the exact-sum layer (parts rendered with --spp-range), the merge adds

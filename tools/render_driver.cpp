@@ -1,4 +1,4 @@
-// The render driver (render_driver.h; docs/CLI.md "Interrupting, time limits, checkpoints" and
+// The render driver (render_driver.h; docs/cli.md "Progressive rendering, interrupts, time limits, checkpoints" and
 // "Split renders and merging").
 #include "render_driver.h"
 
@@ -39,7 +39,7 @@ using clock = std::chrono::steady_clock;
 double secondsSince(clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); }
 
 // ------------------------------------------------------------------------------------------------
-// Test hooks (docs/contributing.md, "Test hooks"): they make the pass loop's decisions independent of
+// Test hooks (docs/contributing.md, "Conventions", tests): they make the pass loop's decisions independent of
 // the machine's speed, so that tests of time limits, checkpoints and interrupts hold on any machine.
 //   HF_TEST_SECONDS_PER_PASS=X   the pass loop's clock (time limit, checkpoint interval, pass sizes)
 //                                counts X seconds per finished pass instead of reading the wall clock

@@ -1,5 +1,5 @@
 // The render driver of the command line: memory check, progressive passes, time limit,
-// checkpoints, interrupts, outputs with their metadata, the summary (docs/CLI.md). main.cpp parses
+// checkpoints, interrupts, outputs with their metadata, the summary (docs/cli.md). main.cpp parses
 // the command line, loads the scene and builds the integrator; everything after is here.
 #pragma once
 #include <chrono>

@@ -1,5 +1,5 @@
 // What a render writes besides pixels, shared by the render driver (render_driver.cpp) and the
-// `merge` command: the EXR header attributes that describe a render (docs/CLI.md, "Split renders
+// `merge` command: the EXR header attributes that describe a render (docs/cli.md, "Split renders
 // and merging"), the -channels shaping of the RGB image, and small value codecs.
 #pragma once
 #include <cstdint>

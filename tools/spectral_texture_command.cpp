@@ -1,4 +1,4 @@
-// Spectral-texture tools (docs/SPECTRAL_TEXTURES.md):
+// Spectral-texture tools (docs/textures.md):
 //
 //   hydra-fourier make-spectral-texture CSV --out FILE.exr [--size 256x192] [--grid 6x4]
 //                 [--range 380 780] [--bands-dir DIR] [--plane-mesh FILE.vsgf]
@@ -340,7 +340,7 @@ class SpectralTextureTableCommand : public Command {
 }  // namespace
 
 HF_REGISTER_COMMAND(MakeSpectralTextureCommand, "make-spectral-texture",
-                    "build a multispectral EXR chart from a CSV of spectra (docs/SPECTRAL_TEXTURES.md)");
+                    "build a multispectral EXR chart from a CSV of spectra (docs/textures.md)");
 HF_REGISTER_COMMAND(SpectralTextureTableCommand, "spectral-texture-table",
                     "memory of a spectral texture as 1 nm volume / bands / M+1 coefficients, with ΔE per M");
 

@@ -1,5 +1,5 @@
 // hydra-fourier train-fresnel --scene FILE.xml --material NAME --out NET.hfnn [options]
-// Trains a neural Fresnel network (materials/neural_fresnel_train.h, docs/NEURAL_FRESNEL.md) for
+// Trains a neural Fresnel network (materials/neural_fresnel_train.h, docs/neural-fresnel.md) for
 // one thin_film or rough_conductor material of a Hydra scene: the stack (media, layers,
 // transparency; a conductor's η/k) is read from the material, the reachable thickness range and
 // film index are the default input ranges. The scene's <fresnel type="neural"/> elements are read

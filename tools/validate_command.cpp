@@ -49,7 +49,7 @@ struct ValidateCommand : Command {
     if (scenePath.empty()) return usage("missing the scene file");
     try {
       std::unique_ptr<Scene> s;
-      if (isGltfPath(scenePath)) {  // a glTF 2.0 file (docs/GLTF.md)
+      if (isGltfPath(scenePath)) {  // a glTF 2.0 file (docs/gltf.md)
         GltfOptions go;
         go.strict = opt.strict;
         s = loadGltfScene(scenePath, go);

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Dispersive caustics, big-lamp variant of dispersive_caustics.xml (hand-edited copy): the rect lamp 3x3 (half size 1.5) at multiplier 4, the D65 sky at 0.3; used for the noise measurements of docs/INTEGRATORS.md ("Dispersive caustics") -->
+<!-- Dispersive caustics, big-lamp variant of dispersive_caustics.xml (hand-edited copy): the rect lamp 3x3 (half size 1.5) at multiplier 4, the D65 sky at 0.3; used for the noise measurements of docs/integrators.md ("Dispersive caustics") -->
 <!-- Not written by scripts/make_scenes.py. -->
 <textures_lib>
 </textures_lib>

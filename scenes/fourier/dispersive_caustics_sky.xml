@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Dispersive caustics, sky-lit variant of dispersive_caustics.xml (hand-edited copy): the rect lamp nearly off (multiplier 1e-4), the D65 sky at 1; used for the noise measurements of docs/INTEGRATORS.md ("Dispersive caustics") -->
+<!-- Dispersive caustics, sky-lit variant of dispersive_caustics.xml (hand-edited copy): the rect lamp nearly off (multiplier 1e-4), the D65 sky at 1; used for the noise measurements of docs/integrators.md ("Dispersive caustics") -->
 <!-- Not written by scripts/make_scenes.py. -->
 <textures_lib>
 </textures_lib>

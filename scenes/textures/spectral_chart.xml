@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- A measured spectral texture (docs/SPECTRAL_TEXTURES.md): the 24 ColorChecker Classic patch
+<!-- A measured spectral texture (docs/textures.md): the 24 ColorChecker Classic patch
      reflectances (Ohta 1997, 5 nm, 380..780 nm) as a 6x4 chart, 256x192 texels, stored as a
      multispectral OpenEXR (channels S0.380nm ... S0.780nm) on a diffuse plane under an LED lamp
      (CIE LED-B3). Renders with spectral, spec32 and fourier; files made by

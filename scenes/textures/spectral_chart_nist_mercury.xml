@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- The ColorChecker chart of spectral_chart.xml under a lamp with peaks: NIST CQS 7.4 mercury lamp (5 nm),
      luminance 1 (spd/nist_mercury.spd, from data/spectra). Used by the control-variate experiment
-     (docs/SPECTRAL_CV.md, scripts/cv_chart_render.sh) and the spectral_cv tests. -->
+     (docs/spectral-cv.md, scripts/cv_chart_render.sh) and the spectral_cv tests. -->
 <textures_lib>
   <texture id="0" name="colorchecker_5nm" loc="colorchecker_5nm.exr" />
 </textures_lib>

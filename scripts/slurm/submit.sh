@@ -1,7 +1,7 @@
 #!/bin/bash
 # Submits a split render to Slurm: a job array with one task per sample range and a merge job that
 # runs when every task has succeeded. The merged image equals, bit for bit, the image one process
-# would write with the same options (README: "Rendering on a Slurm cluster").
+# would write with the same options (docs/cli.md, "Rendering on a Slurm cluster").
 #
 #   scripts/slurm/submit.sh -n TASKS -spp N -out DIR/IMAGE.exr [options] -- RENDER OPTIONS...
 #

@@ -1,4 +1,4 @@
-// The executable's promise (docs/CLI.md --seed): separate runs of the same command with the same
+// The executable's promise (docs/cli.md --seed): separate runs of the same command with the same
 // seed, with 1 and with 2 threads, write the same image bit for bit (the EXRs differ only in their
 // capDate). The scene has AmbOcc textures in nested blend masks (scenes/cornell/cornell_ao_blend.xml),
 // whose rays were once keyed by the texture's address: then every run (ASLR) gave another image.

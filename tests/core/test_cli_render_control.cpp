@@ -1,4 +1,4 @@
-// The command line as a render farm uses it (docs/CLI.md "Interrupting, time limits, checkpoints"
+// The command line as a render farm uses it (docs/cli.md "Progressive rendering, interrupts, time limits, checkpoints"
 // and "Split renders and merging"): --spp-range parts merge into the unsplit render bit for bit (RGB
 // and coefficient framebuffers, also with -channels 1 and 4), `merge` refuses what does not belong
 // together and averages renders without exact sums by their sample counts, SIGINT/SIGTERM write a

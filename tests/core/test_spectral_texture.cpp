@@ -1,4 +1,4 @@
-// Spectral textures (docs/SPECTRAL_TEXTURES.md): the EXR (S0.<λ>nm) and band-image loaders, band
+// Spectral textures (docs/textures.md): the EXR (S0.<λ>nm) and band-image loaders, band
 // interpolation and bilinear lookup, the sRGB image, SpectralParam in both domains, the coefficient
 // form (CoeffParam = projectTabulated of the texel's bands), and a fourier vs spec32 render of
 // scenes/textures/spectral_chart.xml.

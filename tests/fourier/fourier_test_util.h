@@ -91,7 +91,7 @@ inline double relErr(const XYZ& a, const XYZ& ref) {
   return std::max({std::abs(a.x - ref.x), std::abs(a.y - ref.y), std::abs(a.z - ref.z)}) / s;
 }
 
-// Naive double reference of the truncated product (two-sided convolution, MATH §3.1).
+// Naive double reference of the truncated product (two-sided convolution, docs/math.md (3.1)).
 inline CoeffsD naiveProduct(const CoeffsD& a, const CoeffsD& b) {
   const int n = a.n, M = n - 1;
   CoeffsD p(n);

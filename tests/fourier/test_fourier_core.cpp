@@ -1,4 +1,4 @@
-// Identities of the coefficient library: conventions, projection, product, colour (MATH §0-§4).
+// Identities of the coefficient library: conventions, projection, product, colour (docs/math.md §1-§4).
 #include <random>
 
 #include "fourier_test_util.h"
@@ -301,7 +301,7 @@ TEST(FourierColor, LabAndDeltaE) {
   EXPECT_NEAR(xyzToLab({0, t * (1 + 1e-12), 0})[0], xyzToLab({0, t * (1 - 1e-12), 0})[0], 1e-8);
 }
 
-// What one truncation loses (MATH §3.3), against a high-M product: with "true" spectra a, b of
+// What one truncation loses (docs/math.md (3.5)), against a high-M product: with "true" spectra a, b of
 // degree 31, the 64-coefficient product is exact (degree 62), and
 //   P_M(a·b) − product(P_M a, P_M b) = P_M(t_a·b + P_M a·t_b),   t = tail above M.
 TEST(FourierProduct, TruncationErrorMatchesHighMProduct) {

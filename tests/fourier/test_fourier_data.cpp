@@ -46,7 +46,7 @@ void checkFamily(const char* name, const std::vector<Named>& fam, const std::vec
 }  // namespace
 
 TEST(FourierData, ConvergenceIlluminants) {
-  // Bounds ≈ 2× the measured maxima (docs/FOURIER_LIBRARY.md). The floor near 1e-5 at n ≥ 48 is
+  // Bounds ≈ 2× the measured maxima (docs/fourier.md). The floor near 1e-5 at n ≥ 48 is
   // the difference between the exact piecewise-linear moments of the data and the 1 nm trapezoid
   // used for the CMF coefficients and for the reference (both are "the" integral to O(h²)).
   //                                          n = 4      8       12      16      24      32      48      64

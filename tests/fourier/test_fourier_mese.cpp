@@ -1,4 +1,4 @@
-// MESE and bounded MESE (MATH §5): moment reproduction, Levinson, guards for invalid moments.
+// MESE and bounded MESE (docs/math.md §5): moment reproduction, Levinson, guards for invalid moments.
 #include <random>
 
 #include "fourier_test_util.h"

@@ -1,4 +1,4 @@
-// MESE on line spectra and bounded MESE on reflectances and extremes (docs/FOURIER_LIBRARY.md,
+// MESE on line spectra and bounded MESE on reflectances and extremes (docs/fourier.md,
 // "MESE on line spectra and invalid moments"): the colour of projected line spectra for every M+1
 // from 4 to 64 is finite, non-negative and within a stated ΔE76 of the exact 1 nm colour;
 // bounded MESE of the ColorChecker and of the extremes (0, 1, a step, a spike) stays in [0, 1]
@@ -94,7 +94,7 @@ double emitterDE(const XYZ& a, const XYZ& ref) {
 
 }  // namespace
 
-// The stated bounds (docs/FOURIER_LIBRARY.md): for L Gaussian lines (σ 0.5–5 nm) the MESE colour
+// The stated bounds (docs/fourier.md): for L Gaussian lines (σ 0.5–5 nm) the MESE colour
 // is within ΔE76 2.5 of the exact 1 nm colour once the moments can resolve them, M+1 ≥ 2L+1 (the
 // mirrored signal has 2L points on the circle), and within 1.2 from M+1 ≥ 4L+1; below that it is
 // finite and non-negative (ΔE ≤ 150, like the zeroth colour of the same moments). Against the
@@ -200,7 +200,7 @@ struct D65Colour {
 
 // Bounded MESE of reflectances: the 24 ColorChecker patches and the extremes (0, 1, a 0 → 1 step
 // at 550 nm, a 1 nm spike at 589 nm) for every M+1 in 4..64: values in [0, 1] everywhere, finite,
-// and the colour under D65 within the stated ΔE76 of the exact 1 nm colour (docs/FOURIER_LIBRARY.md):
+// and the colour under D65 within the stated ΔE76 of the exact 1 nm colour (docs/fourier.md):
 // ColorChecker ≤ 40 / 12 / 5 / 2 / 0.6 / 0.2 for M+1 = 4–5 / 6–7 / 8–9 / 10–11 / 12–15 / ≥ 16 (the
 // truncated series of the same moments: 57 / 16 / 5.3 / 3.1 / 0.8 / 0.3); 0 and 1 exact; the
 // step ≤ 0.05 at every M+1 (series: up to 124); the spike (area 1 nm, Y = 0.7 %) ≤ 16, ≤ 3 from

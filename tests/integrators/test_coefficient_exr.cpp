@@ -1,4 +1,4 @@
-// The coefficient EXR (docs/COEFFICIENT_EXR.md) as an exchange format: a fourier render, its
+// The coefficient EXR (docs/coefficient-exr.md) as an exchange format: a fourier render, its
 // <out>.coeffs.exr and the colour converted back from that file agree bit for bit for every M+1 and
 // every colour method; channels are read by name (OpenEXR stores them alphabetically: the older
 // names c0, c1, c10, c11, ..., c2 read correctly too); a missing, duplicated or extra channel, a

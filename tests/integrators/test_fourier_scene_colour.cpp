@@ -97,7 +97,7 @@ TEST(FourierSceneColour, MeseOnLineLampIsAsAccurateAsZeroth) {
         ++black;
   EXPECT_EQ(black, 0);
   // Per-sample MESE (framebuffer=rgb) is biased (a non-linear map of one-sample vectors): measured
-  // here, documented in docs/INTEGRATORS.md ("Per-sample MESE"), warned about when chosen.
+  // here, documented in docs/integrators.md ("Per-sample MESE"), warned about when chosen.
   for (int spp : {16, 64}) {
     RenderResult ps = renderScene(scene, "fourier", {{"color", "mese"}, {"framebuffer", "rgb"}}, W, H, spp, 3);
     ASSERT_TRUE(allFinite(ps.image));
@@ -185,7 +185,7 @@ TEST(FourierSceneColour, MeseCountsSurviveProgressivePassesAndConvert) {
 // CIE A lamp, ColorChecker walls (a smooth lamp, smooth reflectances): fourier's mean ΔE against a
 // high-spp spec32 reference is no higher than spec32's own at the same spp (4 seeds each; the
 // tolerance is two standard errors of the difference). Before Russian roulette followed the
-// maximum of the throughput spectrum it was 15% higher (docs/INTEGRATORS.md, "Russian roulette").
+// maximum of the throughput spectrum it was 15% higher (docs/integrators.md, "Russian roulette").
 TEST(FourierSceneColour, SmoothLampNoLessAccurateThanSpec32) {
   const char* scene = "scenes/fourier/a_colorchecker.xml";
   const int W = 32, H = 32, spp = 16;

@@ -1,4 +1,4 @@
-// Determinism of a render for a seed (docs/CLI.md --seed): the image is a function of the scene
+// Determinism of a render for a seed (docs/cli.md --seed): the image is a function of the scene
 // file, the seed and the sample range alone, not of the run, the load, the thread count or what
 // else the process loaded. Scenes with features that draw random numbers of their own at a hit
 // (AmbOcc procedural textures inside nested hydra_blend masks: scenes/cornell/cornell_ao_blend.xml,

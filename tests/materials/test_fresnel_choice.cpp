@@ -1,4 +1,4 @@
-// rough_conductor <fresnel type="exact|schlick|belcour"/> (docs/FRESNEL.md):
+// rough_conductor <fresnel type="exact|schlick|belcour"/> (docs/materials.md):
 //  * the schlick and belcour coefficient forms are the projections of their own wavelength forms
 //    (1 nm grid, fourier::projectGrid) to 1e-6;
 //  * the exact form's per-angle table: interpolation error at off-node angles below a bound;
@@ -115,7 +115,7 @@ double coeffL2(const fourier::CoeffsD& d) {
 
 TEST(FresnelChoice, ExactTableInterpolationErrorIsBounded) {
   const int n = 16;
-  // Bound: 2x the measured maximum over the four metals (docs/FRESNEL.md).
+  // Bound: 2x the measured maximum over the four metals (docs/materials.md).
   const double kBoundL2 = 8e-4;  // measured max: 3.8e-4 (Al, 88.7 deg)
   double worstAll = 0;
   for (const Metal& mt : metals()) {
@@ -185,7 +185,7 @@ TEST(FresnelChoice, BelcourBasisIsAccurate) {
     EXPECT_NEAR(belcour::evalModel(1.0f, c), fresnelConductorNormal(n, 3.0f), 1e-6);
     EXPECT_NEAR(belcour::evalModel(0.0f, c), 1.0, 1e-6);
   }
-  // Max |F_belcour − F_exact| per metal: bounds ≈ 1.3x the measured values (docs/FRESNEL.md).
+  // Max |F_belcour − F_exact| per metal: bounds ≈ 1.3x the measured values (docs/materials.md).
   const double bound[] = {0.011, 0.012, 0.010, 0.024};  // Au, Cu, Ag, Al
   for (size_t m = 0; m < metals().size(); ++m) {
     double eb, es;

@@ -241,7 +241,7 @@ TEST(NeuralFresnel, ShippedNetworkHeldOutErrorIsBounded) {
   o.seed = 987654321;  // not the training seed
   const NeuralFresnelDataset held = makeNeuralFresnelDataset(stack, o, 1500, 1);
   const NeuralFresnelErrors e = evaluateNeuralFresnel(net, held);
-  // The bound stated in docs/NEURAL_FRESNEL.md for the shipped 3 -> 16 -> 16 network: spectral RMS
+  // The bound stated in docs/neural-fresnel.md for the shipped 3 -> 16 -> 16 network: spectral RMS
   // error of the coefficients (Parseval: the RMS over 360-830 nm of the M-term series) < 0.025 over
   // the set, < 0.16 at every held-out point (measured 0.022 / 0.138; the coefficient table's own
   // truncation error against the exact 1 nm Airy spectra is 0.016 RMS).

@@ -1,6 +1,6 @@
 // Image regression tests: low-spp renders against the stored high-spp references in
 // tests/data/references/ (written by scripts/make_references.py with the hydra-fourier CLI;
-// docs/REGRESSION.md). Each case renders a scene at the reference's size with a fixed seed and
+// docs/contributing.md). Each case renders a scene at the reference's size with a fixed seed and
 // compares it with compareImages (hydra_core/image_metrics.h, the metrics of `hydra-fourier
 // compare`) twice:
 //   * full resolution: mean ΔE76 and PSNR, dominated by the low-spp render's own noise;
