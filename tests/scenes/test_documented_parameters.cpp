@@ -138,8 +138,9 @@ TEST(DocumentedParameters, IntegratorTablesMatchDocsAndCode) {
     EXPECT_NE(std::find(kAll.begin(), kAll.end(), integ), kAll.end()) << "integrator '" << integ << "' has no cases in this test";
     bool hasSection = false;
     for (const auto& [section, names] : docs) hasSection = hasSection || section.find("`" + integ + "`") != std::string::npos;
-    if (integ != "rgb")  // rgb has the common parameters only
+    if (integ != "rgb") {  // rgb has the common parameters only
       EXPECT_TRUE(hasSection) << "integrator '" << integ << "' has no \"## `" << integ << "`\" parameter table in docs/integrators.md";
+    }
     std::set<std::string> documented, tested;
     for (const auto& [section, names] : docs)
       if (section.find("common") != std::string::npos || section.find("`" + integ + "`") != std::string::npos)
