@@ -17,10 +17,17 @@ struct SourceLoc {
 // message longer than 4000 bytes (a huge token quoted from a damaged file) is cut.
 std::string printableMessage(const std::string& msg);
 
+// A message of several lines that the program composed itself (an itemised estimate, a list of
+// advice): each line is made printable on its own, as printableMessage does, and the lines are joined
+// with real newlines. Text quoted from an input file stays inside its line.
+std::string printableLines(const std::string& msg);
+
 class Error : public std::runtime_error {
  public:
+  struct Lines {};  // tag: keep the message's own line breaks (printableLines)
   explicit Error(const std::string& msg) : std::runtime_error(printableMessage(msg)) {}
   explicit Error(const char* msg) : Error(std::string(msg)) {}
+  Error(const std::string& msg, Lines) : std::runtime_error(printableLines(msg)) {}
 };
 
 inline std::string printableMessage(const std::string& msg) {
@@ -72,6 +79,21 @@ inline std::string printableMessage(const std::string& msg) {
   throw Error(loc.file.empty() ? msg : loc.str() + ": " + msg);
 }
 [[noreturn]] inline void fail(const std::string& msg) { throw Error(msg); }
+// An error whose message has several lines of the program's own (printableLines).
+[[noreturn]] inline void failLines(const std::string& msg) { throw Error(msg, Error::Lines{}); }
+
+inline std::string printableLines(const std::string& msg) {
+  std::string out;
+  size_t start = 0;
+  while (true) {
+    const size_t nl = msg.find('\n', start);
+    out += printableMessage(msg.substr(start, nl == std::string::npos ? std::string::npos : nl - start));
+    if (nl == std::string::npos) break;
+    out += '\n';
+    start = nl + 1;
+  }
+  return out;
+}
 
 // Joins names for "valid choices are: a, b, c" messages.
 template <class Container>

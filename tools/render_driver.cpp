@@ -292,7 +292,7 @@ void checkMemory(const Scene& scene, const Integrator& integ, const RenderOption
     << ")";
   m << "\nA smaller image (-width/-height), fewer coefficients (-D coefficients=N) or --max-memory SIZE "
        "(to allow more) changes this.";
-  fail(m.str());
+  failLines(m.str());
 }
 
 }  // namespace

@@ -312,6 +312,10 @@ TEST_F(RenderControlTest, MemoryEstimateRefusesTooLargeRenders) {
   EXPECT_EQ(r.status, 1) << r.err;
   for (const char* s : {"estimated", "256.0 MiB", "--max-memory", "framebuffer 4096x4096 x 32 coefficients", "GiB"})
     EXPECT_NE(r.err.find(s), std::string::npos) << s << " in " << r.err;
+  // The itemised estimate is printed on lines of its own, not as escaped control characters.
+  EXPECT_EQ(r.err.find("\\x0a"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\n  "), std::string::npos) << r.err;
+  EXPECT_GE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "big.exr"));
   // Under an address-space limit (ulimit -v), without --max-memory. AddressSanitizer cannot start
   // under ulimit -v (it reserves terabytes of shadow address space): left out in the sanitizer build.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "hydra_core/diagnostics.h"
+#include "hydra_core/error.h"
 
 namespace hf {
 namespace {
@@ -38,3 +39,18 @@ TEST(Diagnostics, SummaryGroupsByKindInFirstAppearanceOrder) {
 
 }  // namespace
 }  // namespace hf
+
+// An error message stays one printable line (control characters of quoted input as \xNN); a message
+// of the program's own lines (Error::Lines, failLines) keeps its line breaks, and each of its lines
+// is made printable on its own.
+TEST(Diagnostics, ErrorMessagesAreOneLineUnlessComposedOfLines) {
+  EXPECT_EQ(std::string(hf::Error("file 'a\nb': missing").what()), "file 'a\\x0ab': missing");
+  EXPECT_EQ(std::string(hf::Error("estimate\n  12 MiB  film\x1b[2J", hf::Error::Lines{}).what()),
+            "estimate\n  12 MiB  film\\x1b[2J");
+  try {
+    hf::failLines("first\nsecond");
+    ADD_FAILURE() << "failLines returned";
+  } catch (const hf::Error& e) {
+    EXPECT_EQ(std::string(e.what()), "first\nsecond");
+  }
+}
