@@ -389,8 +389,15 @@ int render(const Args& a) {
   for (const std::string& w : integrator->warnings()) std::cerr << kProgram << ": warning: " << w << "\n";
 
   // Resolution and samples: the scene's settings unless overridden.
+  // One of -width/-height alone keeps the scene's aspect ratio (the other follows, rounded, at
+  // least 1); both given set the size as written.
+  const int sceneW = scene->settings.width, sceneH = scene->settings.height;
   if (a.width) scene->settings.width = *a.width;
   if (a.height) scene->settings.height = *a.height;
+  if (a.width && !a.height && sceneW > 0 && sceneH > 0)
+    scene->settings.height = std::max(1, int(std::lround(double(*a.width) * sceneH / sceneW)));
+  if (a.height && !a.width && sceneW > 0 && sceneH > 0)
+    scene->settings.width = std::max(1, int(std::lround(double(*a.height) * sceneW / sceneH)));
   if (a.spp) scene->settings.spp = *a.spp;
   hf::RenderOptions opt;
   opt.width = scene->settings.width;

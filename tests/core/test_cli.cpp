@@ -289,3 +289,22 @@ TEST_F(CliTest, CpuFeaturesAndForcedKernelLevel) {
   EXPECT_EQ(bogus.status, 0) << bogus.err;
   EXPECT_NE(bogus.err.find("warning: HF_SIMD='bogus' not understood"), std::string::npos) << bogus.err;
 }
+
+// -width or -height alone keeps the scene's aspect ratio; both set the size as written.
+TEST_F(CliTest, OneImageDimensionKeepsTheScenesAspectRatio) {
+  const std::string hydra = quote(kSrc + "/scenes/hydracore3/test_035/statex_00001.xml");  // 1024 x 768
+  const std::string gltf = quote(kSrc + "/tests/data/gltf/hierarchy.gltf");                // camera aspect 1.5
+  struct Case {
+    std::string args;
+    int w, h;
+  };
+  for (const Case& c : {Case{"-in " + hydra + " -width 64", 64, 48}, Case{"-in " + hydra + " -height 30", 40, 30},
+                        Case{"-in " + hydra + " -width 20 -height 20", 20, 20}, Case{"-in " + gltf + " -width 33", 33, 22},
+                        Case{"-in " + gltf + " -height 10", 15, 10}}) {
+    Result r = run(c.args + " -spp 1 --quiet -out size.exr");
+    ASSERT_EQ(r.status, 0) << c.args << ": " << r.err;
+    hf::Image img = hf::readImage((dir_ / "size.exr").string());
+    EXPECT_EQ(img.width, c.w) << c.args;
+    EXPECT_EQ(img.height, c.h) << c.args;
+  }
+}
