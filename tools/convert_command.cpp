@@ -1,13 +1,17 @@
 // hydra-fourier convert IN.coeffs.exr OUT.{exr,png} [--color series|lut|zeroth|mese] [-gamma 2.2]
 // Turns a coefficient image (written by the fourier integrator with write_coefficients=true) into
-// colour by any of the conversion methods, so one render serves every method.
+// colour by any of the conversion methods, so one render serves every method. Any other image (a
+// render's own EXR: R, G, B[, A] or Y, with or without its exact-sum layer) is converted as it is,
+// so that `convert render.exr render.png` writes the PNG the render would have written.
 // hydra-fourier convert scene.gltf|scene.glb OUT_DIR ...: a glTF scene as Hydra XML (gltf_convert.h).
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "gltf_convert.h"
 #include "hydra_core/gltf_loader.h"
@@ -26,11 +30,13 @@ struct ConvertCommand : Command {
         break;
       }
     std::string in, out, color = "zeroth";
+    bool colorGiven = false;
     float gamma = 0;
     for (int i = 1; i < argc; ++i) {
       std::string a = argv[i];
       if (a == "--color" && i + 1 < argc) {
         color = argv[++i];
+        colorGiven = true;
       } else if ((a == "-gamma" || a == "--gamma") && i + 1 < argc) {
         std::string g = argv[++i];
         char* end = nullptr;
@@ -58,6 +64,7 @@ struct ConvertCommand : Command {
     if (ext != ".exr" && ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp")
       return usage("output '" + out + "': unknown image format '" + ext + "'; use .exr, .png, .jpg or .bmp");
     try {
+      if (!isCoefficientImage(in)) return convertImage(in, out, gamma, colorGiven);
       CoefficientImage ci = readCoefficientExr(in);
       const fourier::CoeffFramebuffer& fb = ci.fb;
       ParamSet none;
@@ -80,9 +87,58 @@ struct ConvertCommand : Command {
   }
 
  private:
+  // An EXR with a channel c00..cMM is a coefficient image; anything else is an ordinary image.
+  static bool isCoefficientImage(const std::string& in) {
+    std::string ext = std::filesystem::path(in).extension().string();
+    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    if (ext != ".exr") return false;
+    const Image img = readImage(in);
+    for (const std::string& n : img.channelNames)
+      if (parseCoefficientChannel(n) >= 0) return true;
+    return false;
+  }
+  // R, G, B (and A) by name, or Y; the exact-sum layer and other channels are dropped.
+  static int convertImage(const std::string& in, const std::string& out, float gamma, bool colorGiven) {
+    const Image src = readImage(in);
+    auto index = [&](const char* name) {
+      for (size_t c = 0; c < src.channelNames.size(); ++c)
+        if (src.channelNames[c] == name) return int(c);
+      return -1;
+    };
+    std::vector<int> pick;
+    std::vector<std::string> names;
+    if (index("R") >= 0 && index("G") >= 0 && index("B") >= 0) {
+      for (const char* n : {"R", "G", "B", "A"})
+        if (index(n) >= 0) pick.push_back(index(n)), names.emplace_back(n);
+    } else if (index("Y") >= 0) {
+      pick = {index("Y")};
+      names = {"Y"};
+    } else if (src.channelNames.empty()) {
+      for (int c = 0; c < std::min(src.channels, 4); ++c) pick.push_back(c);  // unnamed channels
+      for (int c : pick) names.push_back(c < int(src.channelNames.size()) ? src.channelNames[c] : std::to_string(c));
+    }
+    if (pick.empty()) fail(in + ": neither coefficient channels (c00..cMM) nor R, G, B or Y: nothing to convert");
+    Image img(src.width, src.height, int(pick.size()));
+    img.channelNames = names;
+    for (size_t p = 0; p < size_t(src.width) * src.height; ++p)
+      for (size_t k = 0; k < pick.size(); ++k) img.data[p * pick.size() + k] = src.data[p * src.channels + pick[k]];
+    for (const auto& kv : src.attributes)
+      if (kv.first.rfind("hydra_fourier:", 0) == 0 && kv.first != "hydra_fourier:film") img.attributes.push_back(kv);
+    writeImage(out, img, gamma);
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    std::printf("%s: %dx%d, image (%s) -> %s\n", in.c_str(), img.width, img.height, list.c_str(), out.c_str());
+    if (colorGiven)
+      std::fprintf(stderr, "hydra-fourier convert: note: %s is not a coefficient image; --color does not apply\n",
+                   in.c_str());
+    return 0;
+  }
+
   static constexpr const char* kUsage =
       "usage: hydra-fourier convert IN.coeffs.exr OUT.{exr,png,jpg,bmp} [--color series|lut|zeroth|mese]\n"
-      "                             [-gamma 2.2|srgb]\n";
+      "                             [-gamma 2.2|srgb]\n"
+      "       hydra-fourier convert IMAGE.{exr,png,...} OUT.{exr,png,jpg,bmp} [-gamma 2.2|srgb]\n"
+      "       hydra-fourier convert SCENE.{gltf,glb} OUT_DIR/ ...\n";
   static int usage(const std::string& msg) {
     std::fprintf(stderr, "hydra-fourier convert: %s\n%s", msg.c_str(), kUsage);
     return 2;

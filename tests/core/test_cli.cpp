@@ -253,8 +253,11 @@ TEST_F(CliTest, ConvertReproducesTheFourierImageByEveryMethod) {
     ASSERT_EQ(a.data.size(), b.data.size());
     EXPECT_TRUE(a.data == b.data) << m << ": the converted image differs from the render";
   }
-  Result bad = run("convert f.exr x.png");  // an RGB image is not a coefficient image
-  EXPECT_NE(bad.status, 0);
+  // A spectral EXR (bands S0.<λ>nm) is neither a coefficient image nor RGB: refused, nothing written.
+  Result bad = run("convert f.spectral.exr x.png");
+  EXPECT_EQ(bad.status, 1) << bad.err;
+  EXPECT_NE(bad.err.find("nothing to convert"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }
 
 // --cpu-features names the level in use; HF_SIMD forces the baseline (and any lower level) and a
@@ -307,4 +310,23 @@ TEST_F(CliTest, OneImageDimensionKeepsTheScenesAspectRatio) {
     EXPECT_EQ(img.width, c.w) << c.args;
     EXPECT_EQ(img.height, c.h) << c.args;
   }
+}
+
+// `convert` of a render's own EXR (RGB, RGBA or Y, with its exact-sum layer) writes the image the
+// render writes directly: the same pixels as `-out x.png`.
+TEST_F(CliTest, ConvertTurnsARendersExrIntoThePngItWouldHaveWritten) {
+  for (const char* ch : {"3", "4", "1"}) {
+    const std::string common = std::string(" -width 12 -height 8 -spp 2 --quiet -channels ") + ch;
+    ASSERT_EQ(run("-out direct.png" + common).status, 0) << ch;
+    ASSERT_EQ(run("-out render.exr --spp-range 0:2" + common).status, 0) << ch;
+    Result r = run("convert render.exr converted.png");
+    ASSERT_EQ(r.status, 0) << ch << ": " << r.err;
+    EXPECT_NE(r.out.find("image ("), std::string::npos) << r.out;
+    Result same = run("compare direct.png converted.png --exact");
+    EXPECT_EQ(same.status, 0) << ch << ": " << same.out << same.err;
+  }
+  // --color does not apply to an ordinary image: said, not an error.
+  Result r = run("convert render.exr c2.png --color mese");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("not a coefficient image"), std::string::npos) << r.err;
 }
