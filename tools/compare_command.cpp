@@ -36,9 +36,15 @@ const char* kUsage =
     "  --furnace N: also the white-furnace deviation of each image: the N x N tile whose mean\n"
     "  luminance deviates most from the corner tiles' (the background), as a signed fraction.\n"
     "  --side-by-side writes [A | B] as compared after --fit (the whole images, --crop aside).\n"
+    "  Always reported too: the per-channel ratio of the image means without clamping (A / B) and how\n"
+    "  many pixels of each image have a channel outside [0,1] (what the clamped metrics do not see).\n"
+    "  Thresholds: --max-de D (mean dE76), --min-psnr P (dB), --max-bias F (largest |unclamped mean\n"
+    "  ratio - 1| over the channels): exit status 3 when one is broken (each named), 0 when all hold.\n"
     "       hydra-fourier compare A.exr B.exr --exact\n"
     "  Bit-for-bit equality of all channels by name (the exact-sum layer hf_sum.* is left out);\n"
-    "  exit status 0 when identical, 1 when they differ.\n";
+    "  exit status 0 when identical, 1 when they differ.\n"
+    "Exit status: 0 done (and every threshold holds), 1 error (unreadable file, size mismatch; with\n"
+    "--exact: the images differ), 2 usage error, 3 a threshold is broken.\n";
 
 bool eightBit(const std::string& path) {
   std::string e = path.size() > 4 ? path.substr(path.size() - 4) : path;
@@ -112,6 +118,39 @@ std::string jsonString(const std::string& s) {
   return o + "\"";
 }
 
+// Per-channel means of the first 3 channels over the crop (or the whole image), without clamping,
+// and the number of pixels with a channel outside [0, 1].
+struct UnclampedStats {
+  double mean[3] = {0, 0, 0};
+  size_t outside = 0;
+};
+UnclampedStats unclampedStats(const Image& img, const CropRect& crop) {
+  UnclampedStats st;
+  const int x0 = crop.enabled ? crop.x0 : 0, y0 = crop.enabled ? crop.y0 : 0;
+  const int x1 = crop.enabled ? crop.x1 : img.width, y1 = crop.enabled ? crop.y1 : img.height;
+  const int nc = std::min(img.channels, 3);
+  size_t n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x, ++n) {
+      const float* p = img.at(x, y);
+      bool out = false;
+      for (int c = 0; c < 3; ++c) {
+        const float v = p[c < nc ? c : 0];
+        st.mean[c] += v;
+        out = out || v < 0.0f || v > 1.0f;
+      }
+      st.outside += out;
+    }
+  for (double& m : st.mean) m = n ? m / double(n) : 0.0;
+  return st;
+}
+
+bool parseNumber(const char* s, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s, &end);
+  return end && !*end && end != s && std::isfinite(out);
+}
+
 bool parseInt(const char* s, int& out) {
   char* end = nullptr;
   long v = std::strtol(s, &end, 10);
@@ -127,6 +166,7 @@ class CompareCommand : public Command {
     bool json = false, fit = false, exact = false;
     float heatMax = 10.0f, gammaA = 0, gammaB = 0;
     int block = 0, furnace = 0;
+    double maxDE = -1, minPSNR = -1e300, maxBias = -1;
     CropRect crop;
     for (int i = 1; i < argc; ++i) {
       std::string arg = argv[i];
@@ -146,6 +186,12 @@ class CompareCommand : public Command {
             !parseInt(argv[i + 4], crop.y1))
           return usage("--crop needs four integers x0 y0 x1 y1");
         i += 4;
+      } else if ((arg == "--max-de" || arg == "--max-dE") && i + 1 < argc) {
+        if (!parseNumber(argv[++i], maxDE) || maxDE < 0) return usage(arg + " needs a number >= 0");
+      } else if (arg == "--min-psnr" && i + 1 < argc) {
+        if (!parseNumber(argv[++i], minPSNR)) return usage("--min-psnr needs a number (dB)");
+      } else if (arg == "--max-bias" && i + 1 < argc) {
+        if (!parseNumber(argv[++i], maxBias) || maxBias < 0) return usage("--max-bias needs a number >= 0");
       } else if (arg == "--fit") {
         fit = true;
       } else if (arg == "--block" && i + 1 < argc) {
@@ -217,6 +263,29 @@ class CompareCommand : public Command {
         }
         br = blockCompare(ca, cb, block);
       }
+      const UnclampedStats ua = unclampedStats(ia, crop), ub = unclampedStats(ib, crop);
+      double ratio[3];
+      for (int c = 0; c < 3; ++c)
+        ratio[c] = ub.mean[c] != 0 ? ua.mean[c] / ub.mean[c] : (ua.mean[c] == 0 ? 1.0 : INFINITY);
+      // Thresholds: each broken one named.
+      std::vector<std::string> broken;
+      char tb[160];
+      if (maxDE >= 0 && !(r.meanDeltaE <= maxDE)) {
+        std::snprintf(tb, sizeof tb, "mean dE76 %.4f > --max-de %g", r.meanDeltaE, maxDE);
+        broken.push_back(tb);
+      }
+      if (minPSNR > -1e300 && !(r.psnr >= minPSNR)) {
+        std::snprintf(tb, sizeof tb, "PSNR %.2f dB < --min-psnr %g", r.psnr, minPSNR);
+        broken.push_back(tb);
+      }
+      if (maxBias >= 0)
+        for (int c = 0; c < 3; ++c)
+          if (!(std::fabs(ratio[c] - 1.0) <= maxBias)) {
+            std::snprintf(tb, sizeof tb, "channel %c mean ratio %.4f: |ratio - 1| > --max-bias %g", "RGB"[c],
+                          ratio[c], maxBias);
+            broken.push_back(tb);
+          }
+      const bool thresholds = maxDE >= 0 || minPSNR > -1e300 || maxBias >= 0;
       FurnaceResult fa, fb;
       if (furnace > 0) {
         fa = furnaceDeviation(ia, furnace);
@@ -249,6 +318,14 @@ class CompareCommand : public Command {
           std::printf(", \"furnace_block\": %d, \"furnace_a\": %.6g, \"furnace_b\": %.6g, \"furnace_background_a\": %.6g, "
                       "\"furnace_background_b\": %.6g",
                       furnace, fa.worst, fb.worst, fa.background, fb.background);
+        std::printf(", \"mean_ratio_unclamped\": [%.6g, %.6g, %.6g], \"outside_01_pixels_a\": %zu, "
+                    "\"outside_01_pixels_b\": %zu",
+                    ratio[0], ratio[1], ratio[2], ua.outside, ub.outside);
+        if (thresholds) {
+          std::printf(", \"pass\": %s, \"broken\": [", broken.empty() ? "true" : "false");
+          for (size_t k = 0; k < broken.size(); ++k) std::printf("%s%s", k ? ", " : "", jsonString(broken[k]).c_str());
+          std::printf("]");
+        }
         std::printf("}\n");
       } else {
         std::printf("%s vs %s: %dx%d pixels", a.c_str(), b.c_str(), r.width, r.height);
@@ -267,8 +344,16 @@ class CompareCommand : public Command {
           std::printf("  furnace    A %+.4f at (%d, %d), B %+.4f at (%d, %d) (worst %dx%d tile / corner background - 1)\n",
                       fa.worst, fa.worstX, fa.worstY, fb.worst, fb.worstX, fb.worstY, furnace, furnace);
         if (!sideBySidePath.empty()) std::printf("  side by side %s\n", sideBySidePath.c_str());
+        std::printf("  unclamped  mean ratio %.4f %.4f %.4f (A / B per channel, no clamping)\n", ratio[0], ratio[1],
+                    ratio[2]);
+        if (ua.outside || ub.outside)
+          std::printf("  clamped    %zu pixels of A and %zu of B have a channel outside [0, 1]: dE, RMSE and PSNR see "
+                      "them clamped\n",
+                      ua.outside, ub.outside);
+        for (const std::string& why : broken) std::printf("FAIL: %s\n", why.c_str());
+        if (thresholds && broken.empty()) std::printf("pass: every threshold holds\n");
       }
-      return 0;
+      return broken.empty() ? 0 : 3;
     } catch (const Error& e) {
       std::fprintf(stderr, "hydra-fourier compare: %s\n", e.what());
       return 1;

@@ -330,3 +330,33 @@ TEST_F(CliTest, ConvertTurnsARendersExrIntoThePngItWouldHaveWritten) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("not a coefficient image"), std::string::npos) << r.err;
 }
+
+// compare: the clamped metrics are said to be clamped, the unclamped mean ratio is reported, and
+// thresholds give exit status 3 naming what broke (0 when every one holds).
+TEST_F(CliTest, CompareReportsUnclampedBiasAndThresholdsExitThree) {
+  hf::Image a(8, 4, 3), b(8, 4, 3);
+  for (size_t i = 0; i < a.data.size(); ++i) {
+    a.data[i] = (i / 3) % 2 ? 0.95f : 0.5f;
+    b.data[i] = a.data[i] * 1.1f;  // B is 10 % brighter: half of its pixels above 1
+  }
+  a.channelNames = b.channelNames = {"R", "G", "B"};
+  hf::writeImage((dir_ / "a.exr").string(), a);
+  hf::writeImage((dir_ / "b.exr").string(), b);
+  Result r = run("compare b.exr a.exr");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("unclamped  mean ratio 1.1000 1.1000 1.1000"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("16 pixels of A and 0 of B have a channel outside [0, 1]"), std::string::npos) << r.out;
+  Result j = run("compare b.exr a.exr --json --max-bias 0.05");
+  EXPECT_EQ(j.status, 3) << j.out << j.err;
+  EXPECT_NE(j.out.find("\"pass\": false"), std::string::npos) << j.out;
+  EXPECT_NE(j.out.find("\"mean_ratio_unclamped\": [1.1, 1.1, 1.1]"), std::string::npos) << j.out;
+  Result f = run("compare b.exr a.exr --max-bias 0.05 --max-de 0.1 --min-psnr 100");
+  EXPECT_EQ(f.status, 3);
+  for (const char* s : {"FAIL: channel R mean ratio 1.1000", "FAIL: mean dE76", "FAIL: PSNR"})
+    EXPECT_NE(f.out.find(s), std::string::npos) << s << " in " << f.out;
+  Result p = run("compare b.exr a.exr --max-bias 0.2 --max-de 50 --min-psnr 5");
+  EXPECT_EQ(p.status, 0) << p.out;
+  EXPECT_NE(p.out.find("pass: every threshold holds"), std::string::npos) << p.out;
+  EXPECT_EQ(run("compare a.exr a.exr --max-de 0").status, 0);
+  EXPECT_EQ(run("compare a.exr b.exr --max-bias x").status, 2);
+}
