@@ -20,6 +20,7 @@
 // mean and max over the 24 patches of the estimate after n samples, averaged over T independent
 // trials, for n = 1, 2, 4, ..., max-spp. Writes <out>/cv_chart.csv (every number) and prints the
 // budget-12 table (n = 1 and n = 16) per lamp. Plots: scripts/cv_chart_plot.py.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -36,6 +37,7 @@
 #include "hydra_core/spectrum.h"
 #include "integrators/fourier_common.h"
 #include "integrators/spectral_cv.h"
+#include "tools/data_dir.h"
 
 namespace hf {
 namespace {
@@ -43,8 +45,10 @@ namespace {
 namespace fo = hf::fourier;
 
 const char* kUsage =
-    "usage: hydra-fourier cv-chart [--data DIR] [--out DIR] [--trials T] [--max-spp N] [--seed S]\n"
-    "  DIR of the repository's data/ (default: data); writes OUT/cv_chart.csv (default out/cv_chart);\n"
+    "usage: hydra-fourier cv-chart [--data DIR] [-out DIR] [--trials T] [--max-spp N] [--seed S]\n"
+    "  DIR: the project's data/ folder (default: HF_DATA_DIR, the installed share/hydra-fourier/data\n"
+    "  beside the executable, or the source tree's data/; never the current directory);\n"
+    "  writes OUT/cv_chart.csv (default out/cv_chart; --out is the same);\n"
     "  T independent trials (default 64), samples n = 1, 2, 4, ..., N (default 256).\n";
 
 struct Lamp {
@@ -116,7 +120,7 @@ double deltaE(const Vec3& xyz, const Patch& p, const fo::XYZ& white) {
 class CvChartCommand : public Command {
  public:
   int run(int argc, char** argv) override {
-    std::string data = "data", out = "out/cv_chart";
+    std::string data, out = "out/cv_chart";
     int trials = 64, maxSpp = 256;
     uint64_t seed = 1;
     for (int i = 1; i < argc; ++i) {
@@ -129,7 +133,7 @@ class CvChartCommand : public Command {
         return argv[++i];
       };
       if (a == "--data") data = next();
-      else if (a == "--out") out = next();
+      else if (a == "--out" || a == "-out") out = next();
       else if (a == "--trials") trials = std::atoi(next().c_str());
       else if (a == "--max-spp") maxSpp = std::atoi(next().c_str());
       else if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
@@ -146,7 +150,7 @@ class CvChartCommand : public Command {
       return 2;
     }
     try {
-      return runAll(data, out, trials, maxSpp, seed);
+      return runAll(findDataDir(data, kChart), out, trials, maxSpp, seed);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "cv-chart: %s\n", e.what());
       return 1;
@@ -194,7 +198,10 @@ class CvChartCommand : public Command {
         patches[p].lab = fo::xyzToLab(patches[p].truth, white);
       }
       std::printf("\n%s (budget 12: wavelength methods 12, fourier 12 coefficients, cv 8 + 4)\n", L.label.c_str());
-      std::printf("  %-20s %12s %12s %12s %12s\n", "method", "meanDE n=1", "maxDE n=1", "meanDE n=16", "maxDE n=16");
+      // The second pair of columns is n = 16, or the largest n when --max-spp is below 16.
+      const int nSecond = std::find(spps.begin(), spps.end(), 16) != spps.end() ? 16 : spps.back();
+      const std::string meanN = "meanDE n=" + std::to_string(nSecond), maxN = "maxDE n=" + std::to_string(nSecond);
+      std::printf("  %-20s %12s %12s %12s %12s\n", "method", "meanDE n=1", "maxDE n=1", meanN.c_str(), maxN.c_str());
       for (int B : budgets) {
         for (const Method& m : methodsFor(B)) {
           std::vector<double> meanDE(spps.size(), 0), maxDE(spps.size(), 0), meanSq(spps.size(), 0);

@@ -360,3 +360,16 @@ TEST_F(CliTest, CompareReportsUnclampedBiasAndThresholdsExitThree) {
   EXPECT_EQ(run("compare a.exr a.exr --max-de 0").status, 0);
   EXPECT_EQ(run("compare a.exr b.exr --max-bias x").status, 2);
 }
+
+// cv-chart finds the project's data folder without --data from any working directory (the test's
+// temporary folder has none), and labels its second column with the n it really used.
+TEST_F(CliTest, CvChartFindsItsDataOutsideTheRepositoryAndLabelsItsColumns) {
+  Result r = run("cv-chart --trials 1 --max-spp 2 -out chart");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "chart" / "cv_chart.csv"));
+  EXPECT_NE(r.out.find("meanDE n=2"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("n=16"), std::string::npos) << r.out;
+  Result bad = run("cv-chart --trials 1 --max-spp 2 --data nowhere -out chart2");
+  EXPECT_EQ(bad.status, 1) << bad.err;
+  EXPECT_NE(bad.err.find("--data nowhere"), std::string::npos) << bad.err;
+}
