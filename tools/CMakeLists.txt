@@ -42,3 +42,4 @@ target_link_libraries(hf_commands PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,hydra_cor
 
 add_executable(hydra-fourier ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 target_link_libraries(hydra-fourier PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,hf_commands>" hf_everything)
+target_compile_definitions(hydra-fourier PRIVATE HF_VERSION="${PROJECT_VERSION}")

@@ -70,7 +70,7 @@ struct Args {
   std::optional<double> timeLimit, checkpoint;      // seconds
   std::optional<uint64_t> maxMemory;                // bytes
   std::vector<std::pair<std::string, std::string>> defines;  // -D k=v, in order
-  bool spectral = false, quiet = false, help = false, listPlugins = false, strict = false, noDefaultLight = false;
+  bool spectral = false, quiet = false, help = false, version = false, listPlugins = false, strict = false, noDefaultLight = false;
   bool cpuFeatures = false;
   float gamma = 0;  // 0 = sRGB curve for 8-bit outputs
   std::map<std::string, std::string> spelled;  // option name -> as typed ("--channels"), for messages
@@ -181,6 +181,7 @@ Args parseArgs(int argc, char** argv) {
     else if (name == "quiet" || name == "q") a.quiet = true;
     else if (name == "strict") a.strict = true;
     else if (name == "help" || name == "h") a.help = true;
+    else if (name == "version") a.version = true;
     else if (name == "list-plugins" || name == "list_plugins") a.listPlugins = true;
     else if (name == "cpu-features" || name == "cpu_features") a.cpuFeatures = true;
     else throw UsageError("unknown option '" + arg + "'");
@@ -261,6 +262,7 @@ void printUsage(std::ostream& os) {
      << "  --max-memory SIZE    refuse a render estimated above SIZE (8G, 512M; default: available memory)\n"
      << "  --strict             a recognised but unimplemented scene feature is an error, not a warning\n"
      << "  --list-plugins       list integrators, materials, lights and commands\n"
+     << "  --version            the version, the compiler and the coefficient kernels in use\n"
      << "  --cpu-features       the CPU's SIMD features and the coefficient kernels in use (HF_SIMD=sse2|avx2|\n"
      << "                       avx512|auto caps the level; see docs/cli.md)\n"
      << "  --help               this text\n\n"
@@ -462,6 +464,16 @@ int main(int argc, char** argv) {
     Args a = parseArgs(argc, argv);
     if (a.help) {
       printUsage(std::cout);
+      return 0;
+    }
+    if (a.version) {
+#if defined(__clang__)
+      const char* compiler = "clang " __clang_version__;
+#else
+      const char* compiler = "g++ " __VERSION__;
+#endif
+      std::cout << kProgram << " " << HF_VERSION << " (" << compiler << ", "
+                << (sizeof(void*) * 8) << "-bit; coefficient kernels: " << hf::fourier::kernelSummary() << ")\n";
       return 0;
     }
     if (a.listPlugins) {

@@ -373,3 +373,12 @@ TEST_F(CliTest, CvChartFindsItsDataOutsideTheRepositoryAndLabelsItsColumns) {
   EXPECT_EQ(bad.status, 1) << bad.err;
   EXPECT_NE(bad.err.find("--data nowhere"), std::string::npos) << bad.err;
 }
+
+// --version names the program and its version, exit 0.
+TEST_F(CliTest, VersionPrintsTheVersion) {
+  Result r = run("--version");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("hydra-fourier 0.", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("coefficient kernels"), std::string::npos) << r.out;
+  EXPECT_NE(run("--help").out.find("--version"), std::string::npos);
+}
