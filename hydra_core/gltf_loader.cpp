@@ -1022,6 +1022,7 @@ struct Gltf {
     // Emissive surfaces alone (display panels, labels, accents) rarely light a glTF asset: like glTF
     // viewers, the default environment is added whenever the file has no punctual light.
     if (lights.empty() && opt.defaultLight) {
+      const bool emissiveOnly = !d.lights.empty();  // the lights so far are emissive surfaces
       LightDef L;
       L.name = "default environment";
       L.type = "sky";
@@ -1031,7 +1032,7 @@ struct Gltf {
       in.add("color").setVal(Vec3(1.0f));
       in.add("multiplier").setVal(opt.defaultLightRadiance);
       d.lights.push_back(std::move(L));
-      note(std::string(d.lights.empty() ? "the file has no light" : "the file has no punctual light (only emissive surfaces)") +
+      note(std::string(emissiveOnly ? "the file has no punctual light (only emissive surfaces)" : "the file has no light") +
            ": a uniform white environment of radiance " + formatFloat(opt.defaultLightRadiance) +
            " is added (--no-default-light turns it off)");
     }

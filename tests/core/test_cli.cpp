@@ -382,3 +382,14 @@ TEST_F(CliTest, VersionPrintsTheVersion) {
   EXPECT_NE(r.out.find("coefficient kernels"), std::string::npos) << r.out;
   EXPECT_NE(run("--help").out.find("--version"), std::string::npos);
 }
+
+// The default-environment note says why it was added: no light at all, or emissive surfaces only.
+TEST_F(CliTest, GltfDefaultLightNoteSaysWhatTheFileHas) {
+  Result none = run("-in " + quote(kSrc + "/tests/data/gltf/textured_box.gltf") + " -width 4 -height 4 -spp 1 -out a.png");
+  ASSERT_EQ(none.status, 0) << none.err;
+  EXPECT_NE(none.err.find("the file has no light:"), std::string::npos) << none.err;
+  Result emissive =
+      run("-in " + quote(kSrc + "/tests/data/gltf/emissive_quad.gltf") + " -width 4 -height 4 -spp 1 -out b.png");
+  ASSERT_EQ(emissive.status, 0) << emissive.err;
+  EXPECT_NE(emissive.err.find("no punctual light (only emissive surfaces)"), std::string::npos) << emissive.err;
+}
