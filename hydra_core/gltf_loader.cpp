@@ -13,6 +13,8 @@
 
 #include <tiny_gltf.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -953,6 +955,32 @@ struct Gltf {
     c.farClip = (dist + r) * 2;
   }
 
+  // The extensionsRequired of the file's JSON (a .gltf, or the JSON chunk of a .glb), read without
+  // tinygltf: a file that needs an extension this loader lacks (Draco, meshopt) usually fails
+  // tinygltf's own checks first (accessors without a bufferView), and the message must name the
+  // extension. Empty when the JSON cannot be read.
+  std::vector<std::string> requiredExtensions() const {
+    std::ifstream f(path, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    std::string json = bytes;
+    if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
+      uint32_t len = 0;
+      std::memcpy(&len, bytes.data() + 12, 4);
+      if (bytes.compare(16, 4, "JSON") != 0 || len > bytes.size() - 20) return {};
+      json = bytes.substr(20, len);
+    }
+    std::vector<std::string> out;
+    const nlohmann::json j = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object() && j.contains("extensionsRequired") && j["extensionsRequired"].is_array())
+      for (const auto& e : j["extensionsRequired"])
+        if (e.is_string()) out.push_back(e.get<std::string>());
+    return out;
+  }
+  [[noreturn]] void unsupportedRequired(const std::vector<std::string>& names) const {
+    error("required extension(s) not supported: " + joinNames(names) + " (supported: " + joinNames(kSupportedExtensions) +
+          ")");
+  }
+
   void run() {
     {
       std::error_code ec;
@@ -977,7 +1005,13 @@ struct Gltf {
         if (ch == '\n') ch = ';';
       return s;
     };
-    if (!ok) error("cannot load glTF: " + trim(err.empty() ? warnText : err));
+    if (!ok) {
+      std::vector<std::string> unsupported;
+      for (const std::string& e : requiredExtensions())
+        if (!kSupportedExtensions.count(e)) unsupported.push_back(e);
+      if (!unsupported.empty()) unsupportedRequired(unsupported);
+      error("cannot load glTF: " + trim(err.empty() ? warnText : err));
+    }
     if (!warnText.empty()) {
       // tinygltf reports a missing external image only as a warning: an error here.
       if (warnText.find("Failed to load external") != std::string::npos || warnText.find("File not found") != std::string::npos)
@@ -986,11 +1020,10 @@ struct Gltf {
     }
     if (model.asset.version.rfind("2.", 0) != 0) error("asset.version is '" + model.asset.version + "'; only glTF 2.x is supported");
     // Extensions.
-    std::vector<std::string> unsupportedRequired;
+    std::vector<std::string> missing;
     for (const auto& e : model.extensionsRequired)
-      if (!kSupportedExtensions.count(e)) unsupportedRequired.push_back(e);
-    if (!unsupportedRequired.empty())
-      error("required extension(s) not supported: " + joinNames(unsupportedRequired) + " (supported: " + joinNames(kSupportedExtensions) + ")");
+      if (!kSupportedExtensions.count(e)) missing.push_back(e);
+    if (!missing.empty()) unsupportedRequired(missing);
     for (const auto& e : model.extensionsUsed)
       if (!kSupportedExtensions.count(e)) warn("optional extension " + e + " is not supported; ignored");
     if (!model.animations.empty()) note("animations are ignored (the rest pose is rendered)");

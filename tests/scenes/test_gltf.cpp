@@ -382,6 +382,13 @@ TEST(Gltf, MalformedFilesAreLocatedErrors) {
   EXPECT_TRUE(has(loadError("malformed/bad_index.gltf"), {"accessor 1", "index 7", "element 1", "byte offset", "3 vertices"}));
   EXPECT_TRUE(has(loadError("malformed/nan_position.gltf"), {"accessor 0", "element 1", "byte offset 12", "not a finite position"}));
   EXPECT_TRUE(has(loadError("malformed/required_extension.gltf"), {"required extension", "KHR_draco_mesh_compression", "EXT_made_up"}));
+  // A Draco-compressed file (accessors without a bufferView) fails tinygltf's own checks before the
+  // extension list is read: the message still names the required extension, .gltf and .glb alike.
+  for (const char* f : {"malformed/draco_required.gltf", "malformed/draco_required.glb"}) {
+    const std::string e = loadError(f);
+    EXPECT_TRUE(has(e, {"required extension", "KHR_draco_mesh_compression", "supported:"})) << f << ": " << e;
+    EXPECT_EQ(e.find("invalid bufferView"), std::string::npos) << f << ": " << e;
+  }
   EXPECT_TRUE(has(loadError("malformed/missing_node.gltf"), {"node 5 does not exist"}));
   EXPECT_TRUE(has(loadError("malformed/node_cycle.gltf"), {"node 0", "cycle"}));
   EXPECT_TRUE(has(loadError("malformed/bad_buffer_index.gltf"), {"bufferView 0", "buffer 3", "does not exist"}));
