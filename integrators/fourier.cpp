@@ -81,8 +81,10 @@ class FourierIntegrator : public PathIntegratorBase {
   std::vector<std::string> summary() const override {
     std::vector<std::string> r;
     if (setup_.autoChosen) r.push_back(setup_.autoSummaryLine());
-    if (setup_.method == fourier::ColorMethod::Mese)
+    if (setup_.method == fourier::ColorMethod::Mese) {
       r.push_back(meseSummaryLine(meseCounts(), setup_.coefficientBuffer ? "pixels" : "samples"));
+      if (std::string w = setup_.meseCheckLine(rep_.n); !w.empty()) r.push_back(w);
+    }
     return r;
   }
   // How the MESE conversion of the film so far went: per pixel (coefficient framebuffer, of the

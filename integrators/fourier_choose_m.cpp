@@ -9,7 +9,10 @@
 // textures (a procedural texture, which has no texels: base(λ) × its upsampled mean colour).
 // The smallest n in 2..max_coefficients for which all of them are within target_de (CIE76,
 // CIELAB relative to the light's own white; products as the first bounce computes them:
-// truncated product of the projections) is chosen.
+// truncated product of the projections) is chosen. With color=mese both the zeroth colour and
+// MESE's colour (ColorMatcher::xyzMese) of each must be within target_de: MESE's colour of smooth
+// spectra is biased at some n where the zeroth colour is not (docs/fourier.md, "MESE on smooth
+// spectra"). checkMeseAt evaluates the same at a fixed n (the summary's warning).
 //
 // Efficiency: each texture's distinct texels are collected once per choice (TexelCache, for this
 // one scene; never a process-wide cache keyed by addresses, which a later scene's texture can
@@ -130,21 +133,36 @@ fourier::CoeffsD firstN(const fourier::CoeffsD& c, int n) {
 
 }  // namespace
 
-int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* reason) const {
-  const auto& cm = cieMatcher();
-  TexelCache texels;
-  // A material whose coefficient form has a fixed size (a neural Fresnel network's M+1) caps the choice.
-  int maxN = maxCoefficients;
-  for (const auto& m : scene.materials)
-    if (auto* cmat = dynamic_cast<const CoefficientMaterial*>(m.get()))
-      if (cmat->coefficientLimit() > 0) maxN = std::min(maxN, cmat->coefficientLimit());
-  // Lights: each emission spectrum normalised to Y = 1, with its white.
+namespace {
+// The spectra the choice checks, built once per scene (lights normalised to Y = 1 with their
+// white, reflectance-like spectra, their projections at maxN and every pair's exact colour).
+struct ChoiceSet {
   struct LightC {
     Candidate c;
     fourier::XYZ white;
     fourier::CoeffsD coeffs;  // maxN
   };
+  struct Pair {
+    int l, r;
+    fourier::XYZ exact;
+  };
+  int maxN = 0;
   std::vector<LightC> lights;
+  std::vector<Candidate> refl;
+  std::vector<fourier::CoeffsD> reflC;
+  std::vector<Pair> pairs;
+};
+
+ChoiceSet buildChoiceSet(const Scene& scene, int maxCoefficients) {
+  const auto& cm = cieMatcher();
+  TexelCache texels;
+  ChoiceSet cs;
+  // A material whose coefficient form has a fixed size (a neural Fresnel network's M+1) caps the choice.
+  int maxN = maxCoefficients;
+  for (const auto& m : scene.materials)
+    if (auto* cmat = dynamic_cast<const CoefficientMaterial*>(m.get()))
+      if (cmat->coefficientLimit() > 0) maxN = std::min(maxN, cmat->coefficientLimit());
+  cs.maxN = maxN;
   // Emitters: the lights, then the emission of materials that no light represents (Hydra's
   // <emission> without light_id: the emissive backdrops of the corpus's furnace scenes).
   std::vector<std::pair<const SpectralParam*, std::string>> emitters;
@@ -155,81 +173,107 @@ int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* r
       if (const SpectralParam* e = scene.materials[m]->emission())
         emitters.emplace_back(e, "emission of '" + (m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m)) + "'");
   for (const auto& [emission, emitterName] : emitters) {
-    std::vector<Candidate> cs;
-    spectraOf(*emission, emitterName, cs, texels);
-    for (Candidate& c : cs) {
+    std::vector<Candidate> cands;
+    spectraOf(*emission, emitterName, cands, texels);
+    for (Candidate& c : cands) {
       fourier::XYZ x = cm.xyzOfGrid(c.grid.data());
       if (!(x.y > 0)) continue;  // black: no colour to preserve
       for (double& v : c.grid) v /= x.y;
-      LightC l{std::move(c), {x.x / x.y, 1.0, x.z / x.y}, {}};
+      ChoiceSet::LightC l{std::move(c), {x.x / x.y, 1.0, x.z / x.y}, {}};
       l.coeffs = fourier::projectGrid(l.c.grid.data(), maxN);
-      lights.push_back(std::move(l));
+      cs.lights.push_back(std::move(l));
     }
   }
   // Reflectance-like spectra of the materials (textures: every distinct texel).
-  std::vector<Candidate> refl;
   for (size_t m = 0; m < scene.materials.size(); ++m) {
     auto* cmat = dynamic_cast<const CoefficientMaterial*>(scene.materials[m].get());
     if (!cmat) continue;
     const std::string name = "'" + (m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m)) + "'";
-    for (const SpectralParam& sp : cmat->spectralParams()) spectraOf(sp, name, refl, texels);
+    for (const SpectralParam& sp : cmat->spectralParams()) spectraOf(sp, name, cs.refl, texels);
   }
-  std::vector<fourier::CoeffsD> reflC;
-  reflC.reserve(refl.size());
-  for (const Candidate& r : refl) reflC.push_back(fourier::projectGrid(r.grid.data(), maxN));
+  cs.reflC.reserve(cs.refl.size());
+  for (const Candidate& r : cs.refl) cs.reflC.push_back(fourier::projectGrid(r.grid.data(), maxN));
   // Pairs (light, reflectance) with their exact colour.
-  struct Pair {
-    int l, r;
-    fourier::XYZ exact;
-  };
-  std::vector<Pair> pairs;
-  pairs.reserve(lights.size() * refl.size());
+  cs.pairs.reserve(cs.lights.size() * cs.refl.size());
   double prod[fourier::kGridCount];
-  for (int l = 0; l < int(lights.size()); ++l)
-    for (int r = 0; r < int(refl.size()); ++r) {
-      for (int i = 0; i < fourier::kGridCount; ++i) prod[i] = lights[l].c.grid[i] * refl[r].grid[i];
-      pairs.push_back({l, r, cm.xyzOfGrid(prod)});
+  for (int l = 0; l < int(cs.lights.size()); ++l)
+    for (int r = 0; r < int(cs.refl.size()); ++r) {
+      for (int i = 0; i < fourier::kGridCount; ++i) prod[i] = cs.lights[l].c.grid[i] * cs.refl[r].grid[i];
+      cs.pairs.push_back({l, r, cm.xyzOfGrid(prod)});
     }
-  spectraChecked = refl.size();
-  lightSpectraChecked = lights.size();
+  return cs;
+}
 
-  auto pairError = [&](const Pair& p, int n, const fourier::CoeffsD& cl) {
-    const fourier::XYZ approx = cm.xyzZeroth(fourier::product(cl, firstN(reflC[p.r], n)));
-    return deltaERelative(approx, p.exact, lights[p.l].white);
+// The worst ΔE76 at n over the lights and the pairs, of the zeroth colour and (withMese) of
+// MESE's colour of the same coefficients; fails fast (stops at the first candidate at or above
+// targetDE, moving it to the front) when failFast. *why names the worst candidate; *worstMese
+// (if given) is MESE's worst alone, *worstZeroth the zeroth colour's.
+struct SizeCheck {
+  double worst = 0, worstZeroth = 0, worstMese = 0;
+  std::string why;
+  bool fails = false;
+};
+SizeCheck checkSize(ChoiceSet& cs, int n, double targetDE, bool withMese, bool failFast) {
+  const auto& cm = cieMatcher();
+  SizeCheck r;
+  auto note = [&](const fourier::CoeffsD& c, const fourier::XYZ& exact, const fourier::XYZ& white,
+                  const std::string& name) {
+    const double ez = deltaERelative(cm.xyzZeroth(c), exact, white);
+    // MESE's colour on smooth spectra is biased at some M where the zeroth colour is not
+    // (docs/fourier.md, "MESE on smooth spectra"), and the zeroth colour is what MESE falls back to:
+    // with color=mese both must meet the target.
+    const double em = withMese ? deltaERelative(cm.xyzMese(c), exact, white) : 0.0;
+    r.worstZeroth = std::max(r.worstZeroth, ez);
+    r.worstMese = std::max(r.worstMese, em);
+    const double e = std::max(ez, em);
+    if (e > r.worst) r.worst = e, r.why = name + (em > ez ? " (MESE colour)" : "");
+    return e;
   };
-  int chosen = maxN;
-  double chosenWorst = 0;
-  std::string chosenWhy;
-  for (int n = 2; n <= maxN; ++n) {
-    double worst = 0;
-    std::string why;
-    bool fails = false;
-    std::vector<fourier::CoeffsD> cl(lights.size());
-    for (size_t l = 0; l < lights.size(); ++l) {
-      cl[l] = firstN(lights[l].coeffs, n);
-      double e = deltaERelative(cm.xyzZeroth(cl[l]), lights[l].white, lights[l].white);
-      if (e > worst) worst = e, why = lights[l].c.name;
+  std::vector<fourier::CoeffsD> cl(cs.lights.size());
+  for (size_t l = 0; l < cs.lights.size(); ++l) {
+    cl[l] = firstN(cs.lights[l].coeffs, n);
+    note(cl[l], cs.lights[l].white, cs.lights[l].white, cs.lights[l].c.name);
+  }
+  r.fails = r.worst >= targetDE;
+  for (size_t i = 0; i < cs.pairs.size() && !(r.fails && failFast); ++i) {
+    const ChoiceSet::Pair& p = cs.pairs[i];
+    const fourier::CoeffsD prod = fourier::product(cl[p.l], firstN(cs.reflC[p.r], n));
+    const double e = note(prod, p.exact, cs.lights[p.l].white, cs.lights[p.l].c.name + " x " + cs.refl[p.r].name);
+    if (e >= targetDE && !r.fails) {
+      r.fails = true;
+      std::rotate(cs.pairs.begin(), cs.pairs.begin() + i, cs.pairs.begin() + i + 1);  // hardest first next time
     }
-    fails = worst >= targetDE;
+  }
+  return r;
+}
+}  // namespace
+
+int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* reason) const {
+  ChoiceSet cs = buildChoiceSet(scene, maxCoefficients);
+  spectraChecked = cs.refl.size();
+  lightSpectraChecked = cs.lights.size();
+  const bool withMese = method == fourier::ColorMethod::Mese;
+  int chosen = cs.maxN;
+  SizeCheck last;
+  for (int n = 2; n <= cs.maxN; ++n) {
     // Fail fast below max_coefficients; at max_coefficients every pair is evaluated (the report).
-    for (size_t i = 0; i < pairs.size() && !(fails && n < maxN); ++i) {
-      const double e = pairError(pairs[i], n, cl[pairs[i].l]);
-      if (e > worst) worst = e, why = lights[pairs[i].l].c.name + " x " + refl[pairs[i].r].name;
-      if (e >= targetDE && !fails) {
-        fails = true;
-        std::rotate(pairs.begin(), pairs.begin() + i, pairs.begin() + i + 1);  // hardest first next time
-      }
-    }
-    chosenWorst = worst;
-    chosenWhy = why;
-    if (!fails) {
+    last = checkSize(cs, n, targetDE, withMese, n < cs.maxN);
+    if (!last.fails) {
       chosen = n;
       break;
     }
   }
-  *worstDE = chosenWorst;
-  *reason = chosenWhy;
+  *worstDE = last.worst;
+  *reason = last.why;
   return chosen;
+}
+
+double FourierSetup::checkMeseAt(const Scene& scene, int n, double* worstZeroth, std::string* reason) const {
+  ChoiceSet cs = buildChoiceSet(scene, std::max(n, 2));
+  const SizeCheck r = checkSize(cs, std::min(n, cs.maxN), targetDE, true, false);
+  *worstZeroth = r.worstZeroth;
+  *reason = r.why;
+  return r.worstMese;
 }
 
 }  // namespace hf

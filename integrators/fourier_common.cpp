@@ -59,9 +59,14 @@ void FourierSetup::prepareScene(const Scene& scene, FourierRep& rep) {
                            "(spectral, spec32)");
     mats[m] = cmat;
   }
+  meseChecked = false;
   if (requested > 0) {
     rep.n = requested;
     autoChosen = false;
+    if (method == fourier::ColorMethod::Mese) {
+      meseWorstDE = checkMeseAt(scene, rep.n, &meseZerothDE, &meseReason);
+      meseChecked = true;
+    }
   } else {
     rep.n = chooseSize(scene, &chosenWorstDE, &chosenReason);
     autoChosen = true;
@@ -151,12 +156,24 @@ std::string meseSummaryLine(const fourier::MeseCounts& c, const char* what) {
 
 std::string FourierSetup::autoSummaryLine() const {
   if (!autoChosen) return {};
-  char b[160];
-  std::snprintf(b, sizeof b, "auto M       worst dE76 %.3f (target_de %g%s) over %zu light and %zu reflectance spectra "
+  char b[240];
+  std::snprintf(b, sizeof b, "auto M       worst dE76 %.3f (target_de %g%s%s) over %zu light and %zu reflectance spectra "
                 "(textures: every distinct texel), at ", chosenWorstDE, double(targetDE),
-                chosenWorstDE < targetDE ? "" : " NOT reached within max_coefficients", lightSpectraChecked,
+                chosenWorstDE < targetDE ? "" : " NOT reached within max_coefficients",
+                method == fourier::ColorMethod::Mese ? "; zeroth and MESE colour" : "", lightSpectraChecked,
                 spectraChecked);
   return b + chosenReason;
+}
+
+std::string FourierSetup::meseCheckLine(int n) const {
+  if (!meseChecked || meseWorstDE < targetDE) return {};
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "mese check   WARNING: at M+1 = %d MESE's colour of the scene's first-bounce spectra is off by up to "
+                "dE76 %.3f (zeroth colour: %.3f; target_de %g): MESE is biased on smooth spectra at this M "
+                "(docs/fourier.md, 'MESE on smooth spectra'); coefficients=0 chooses an M where it is not. Worst at ",
+                n, meseWorstDE, meseZerothDE, double(targetDE));
+  return b + meseReason;
 }
 
 std::vector<std::string> FourierSetup::warnings() const {

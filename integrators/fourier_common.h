@@ -40,7 +40,19 @@ struct FourierSetup {
   // (truncated product of the projections, as the first bounce computes it) is within targetDE of
   // its exact colour (CIELAB relative to the light's own white). Textured parameters contribute
   // every distinct texel spectrum (integrators/fourier_choose_m.cpp).
+  // With color=mese, MESE's colour of the same coefficients must be within targetDE too (MESE is
+  // biased on smooth spectra at some M where the zeroth colour is not: docs/fourier.md).
   int chooseSize(const Scene& scene, double* worstDE, std::string* reason) const;
+  // The same check at a given n, for color=mese with a fixed M: MESE's worst ΔE76 (returned), the
+  // zeroth colour's (*worstZeroth) and the worst candidate (*reason).
+  double checkMeseAt(const Scene& scene, int n, double* worstZeroth, std::string* reason) const;
+  // color=mese with a fixed M: the result of checkMeseAt (meseChecked false otherwise).
+  bool meseChecked = false;
+  double meseWorstDE = 0, meseZerothDE = 0;
+  std::string meseReason;
+  // "mese check   ..." for the render summary when MESE's colour misses target_de at a fixed M
+  // (empty otherwise).
+  std::string meseCheckLine(int n) const;
   // The colour matrices and the emitters' folded colour (after the emitters are projected).
   void prepareProductFolding(const Scene& scene, FourierRep& rep) const;
   mutable size_t spectraChecked = 0, lightSpectraChecked = 0;  // of the last chooseSize
