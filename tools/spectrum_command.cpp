@@ -1,4 +1,4 @@
-// `hydra-fourier spectrum FILE.spd|FILE.csv[:column] --coeffs N [--json] [--plot out.png] [--min-m]`
+// `hydra-fourier spectrum FILE.spd|FILE.csv[:column] [--coefficients N] [--json] [--plot out.png] [--min-m]`
 // Projects a tabulated spectrum to N = M+1 Fourier coefficients (convention P, hydra_fourier) and
 // prints the coefficients, XYZ by each conversion method (zeroth coefficient, cosine LUT, Clenshaw
 // series, MESE) next to the 1 nm reference, and the reconstruction error (max / RMS over the 1 nm
@@ -30,9 +30,11 @@ namespace {
 namespace fo = hf::fourier;
 
 const char* kUsage =
-    "usage: hydra-fourier spectrum FILE.spd|FILE.csv[:column] --coeffs N [--json] [--plot out.png]\n"
+    "usage: hydra-fourier spectrum FILE.spd|FILE.csv[:column] [--coefficients N] [--json] [--plot out.png]\n"
     "                              [--min-m]\n"
-    "  N = M+1 coefficients, 1..64. Coefficients in convention P: c_k = (1/pi) int_{-pi}^{0} f cos(k phi),\n"
+    "  N = M+1 coefficients, 1..64 (default 16; --coeffs is the same). Also printed: the luminance the\n"
+    "  spectrum has as a light (multiplier 1; RGB white has 1) and the multiplier that gives 1.\n"
+    "  Coefficients in convention P: c_k = (1/pi) int_{-pi}^{0} f cos(k phi),\n"
     "  phi = pi (lambda-360)/470 - pi, f = c0 + 2 sum c_k cos(k phi); outside the tabulated range the\n"
     "  outermost value is held. XYZ = int f cmf dlambda / int ybar dlambda (CIE 1931 2 deg, 1 nm).\n";
 
@@ -164,14 +166,14 @@ class SpectrumCommand : public Command {
  public:
   int run(int argc, char** argv) override {
     std::string file, plot;
-    int n = 0;
+    int n = 16;
     bool json = false, wantMinM = false;
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
-      if (arg == "--coeffs" && i + 1 < argc) {
+      if ((arg == "--coefficients" || arg == "--coeffs") && i + 1 < argc) {
         char* end = nullptr;
         const long v = std::strtol(argv[++i], &end, 10);
-        if (!end || *end || v < 1 || v > fo::kMaxCoeffs) return usage("--coeffs expects an integer in 1..64");
+        if (!end || *end || v < 1 || v > fo::kMaxCoeffs) return usage(arg + " expects an integer in 1..64");
         n = int(v);
       } else if (arg == "--json") {
         json = true;
@@ -191,7 +193,6 @@ class SpectrumCommand : public Command {
       }
     }
     if (file.empty()) return usage("missing spectrum file");
-    if (n == 0) return usage("missing --coeffs N");
     try {
       return runFor(file, n, json, plot, wantMinM);
     } catch (const fo::FourierError& e) {
@@ -271,7 +272,9 @@ class SpectrumCommand : public Command {
       s += "],\n  \"xyz\": {\"reference\": " + xyzJson(ref) + ", \"zeroth\": " + xyzJson(xZeroth) +
            ", \"lut\": " + xyzJson(xLut) + ", \"series\": " + xyzJson(xSeries) + ", \"mese\": " + xyzJson(xMese) +
            "},\n  \"reconstruction_error\": {\"series\": {\"max\": " + num(maxErr) + ", \"rms\": " + num(rms) +
-           "}, \"mese\": {\"max\": " + num(maxErrM) + ", \"rms\": " + num(rmsM) + "}}";
+           "}, \"mese\": {\"max\": " + num(maxErrM) + ", \"rms\": " + num(rmsM) + "}}" +
+           ",\n  \"as_light\": {\"luminance\": " + num(ref.y) + ", \"multiplier_for_luminance_1\": " +
+           (ref.y > 0 ? num(1.0 / ref.y) : std::string("null")) + "}";
       if (wantMinM) {
         s += ",\n  \"min_m\": {\"emitter\": " + std::to_string(emitM.m);
         if (haveRefl) s += ", \"reflectance_under_d65\": " + std::to_string(reflM.m);
@@ -292,6 +295,17 @@ class SpectrumCommand : public Command {
       row("mese", xMese);
       std::printf("reconstruction error over 360..830 nm (1 nm): series max %.4g rms %.4g; mese max %.4g rms %.4g\n",
                   maxErr, rms, maxErrM, rmsM);
+      // As a light (docs/lights.md, "Units of light spectra"): luminance Y with multiplier 1, on the
+      // scale where a flat spectrum of 1 (and RGB white) has Y = 1.
+      if (ref.y > 0) {
+        std::printf("as a light   luminance %.6g with multiplier 1 (RGB white: 1); multiplier %.6g gives luminance 1\n",
+                    ref.y, 1.0 / ref.y);
+        if (ref.y > 3 || ref.y < 0.3)
+          std::printf("note         used as a lamp spectrum as it is, this is %.3g x as bright as RGB white%s\n", ref.y,
+                      ref.y > 3 ? " (CIE tables are normalised to 100 at 560 nm or similar)" : "");
+      } else {
+        std::printf("as a light   luminance %.6g: no visible light\n", ref.y);
+      }
       if (wantMinM) {
         std::printf("min M for CIE76 dE < 1: emitter %s", emitM.m >= 0 ? std::to_string(emitM.m).c_str() : "> 63");
         if (haveRefl) std::printf(", reflectance under D65 %s", reflM.m >= 0 ? std::to_string(reflM.m).c_str() : "> 63");

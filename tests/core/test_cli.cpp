@@ -393,3 +393,17 @@ TEST_F(CliTest, GltfDefaultLightNoteSaysWhatTheFileHas) {
   ASSERT_EQ(emissive.status, 0) << emissive.err;
   EXPECT_NE(emissive.err.find("no punctual light (only emissive surfaces)"), std::string::npos) << emissive.err;
 }
+
+// spectrum prints the luminance a spectrum has as a light, so that a CIE table used as a lamp
+// (normalised to 100 at 560 nm) shows as about 100 x RGB white; --coefficients is optional.
+TEST_F(CliTest, SpectrumPrintsItsLuminanceAsALight) {
+  Result r = run("spectrum " + quote(kSrc + "/data/spectra/illuminants/cie_std_illum_D65_1nm.csv") + ":D65");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("16 coefficients"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("as a light   luminance 98.8"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("multiplier 0.0101"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("98.9 x as bright as RGB white"), std::string::npos) << r.out;
+  Result j = run("spectrum " + quote(kSrc + "/data/spectra/illuminants/cie_std_illum_D65_1nm.csv") + ":D65 --coefficients 4 --json");
+  ASSERT_EQ(j.status, 0) << j.err;
+  EXPECT_NE(j.out.find("\"as_light\": {\"luminance\": 98.8"), std::string::npos) << j.out;
+}

@@ -211,7 +211,7 @@ TEST_F(CliTest, BadCommandLinesExitTwoEverywhere) {
       "convert a.exr b.png --color nope",
       "convert a.exr b.png -gamma x",
       "compare a.exr",
-      "spectrum x.spd",
+      "spectrum x.spd --coefficients 65",
       "spectrum x.spd --coeffs 0",
       "-spp 0",
       "--threads=x",
