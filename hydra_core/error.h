@@ -2,7 +2,9 @@
 // is reported as "file:line: what is wrong" and the program exits non-zero without writing output.
 #pragma once
 #include <stdexcept>
+#include <algorithm>
 #include <string>
+#include <vector>
 
 namespace hf {
 
@@ -93,6 +95,38 @@ inline std::string printableLines(const std::string& msg) {
     start = nl + 1;
   }
   return out;
+}
+
+// The name of `names` closest to `word` by edit distance (insertions, deletions, substitutions and
+// swaps of neighbours, case-insensitive), when it is close enough to be a likely typo: at most 1
+// edit for words up to 4 letters, 2 up to 8, 3 beyond. Empty when none is.
+template <class Container>
+std::string nearestName(const std::string& word, const Container& names) {
+  auto lower = [](std::string s) {
+    for (char& c : s) c = char(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+    return s;
+  };
+  const std::string w = lower(word);
+  auto distance = [](const std::string& a, const std::string& b) {
+    const size_t n = a.size(), m = b.size();
+    std::vector<std::vector<size_t>> d(n + 1, std::vector<size_t>(m + 1));
+    for (size_t i = 0; i <= n; ++i) d[i][0] = i;
+    for (size_t j = 0; j <= m; ++j) d[0][j] = j;
+    for (size_t i = 1; i <= n; ++i)
+      for (size_t j = 1; j <= m; ++j) {
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    return d[n][m];
+  };
+  const size_t limit = w.size() <= 4 ? 1 : w.size() <= 8 ? 2 : 3;
+  std::string best;
+  size_t bestD = limit + 1;
+  for (const auto& name : names) {
+    const size_t dd = distance(w, lower(std::string(name)));
+    if (dd < bestD) bestD = dd, best = std::string(name);
+  }
+  return bestD <= limit ? best : std::string();
 }
 
 // Joins names for "valid choices are: a, b, c" messages.

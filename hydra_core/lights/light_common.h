@@ -31,6 +31,17 @@ inline Emission readEmission(LightInput& in) {
 }
 
 // A number for messages ("-30", "0.25").
+// An attribute whose value must be one of `choices`: anything else is an error at the attribute's
+// element listing the valid values (and the nearest one, for a typo).
+inline std::string attrChoice(LightInput& in, const std::string& path, const std::string& attr, const std::string& def,
+                              const std::vector<std::string>& choices, const std::string& what) {
+  const std::string v = in.getAttr(path, attr, def);
+  if (std::find(choices.begin(), choices.end(), v) != choices.end()) return v;
+  const std::string near = nearestName(v, choices);
+  fail(in.loc(path), what + " '" + in.name() + "': " + attr + "=\"" + v + "\" is not one of: " + joinNames(choices) +
+                         (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+}
+
 inline std::string number(float v) {
   char b[32];
   std::snprintf(b, sizeof b, "%g", v);

@@ -22,7 +22,9 @@ class PointLight : public Light {
 
   explicit PointLight(LightInput& in) {
     in.getAttr("", "shape", "point");
-    std::string d = in.getAttr("", "distribution", "uniform");
+    // HydraAPI's point-light distributions ("diffuse": a Lambertian, cosine-weighted emitter).
+    const std::string d = lights::attrChoice(in, "", "distribution", "uniform",
+                                             {"uniform", "omni", "spot", "ies", "diffuse"}, "point light");
     lights::Emission e = lights::readEmission(in);
     setEmission(e.color);
     mult_ = e.multiplier;

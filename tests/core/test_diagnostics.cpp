@@ -54,3 +54,14 @@ TEST(Diagnostics, ErrorMessagesAreOneLineUnlessComposedOfLines) {
     EXPECT_EQ(std::string(e.what()), "first\nsecond");
   }
 }
+
+// The nearest valid name, for "did you mean" messages: a typo within the length-dependent limit.
+TEST(Diagnostics, NearestNameFindsLikelyTypos) {
+  const std::vector<std::string> names = {"uniform", "omni", "spot", "ies", "diffuse", "val"};
+  EXPECT_EQ(hf::nearestName("omnii", names), "omni");
+  EXPECT_EQ(hf::nearestName("spto", names), "spot");    // a swap of neighbours is one edit
+  EXPECT_EQ(hf::nearestName("vall", names), "val");
+  EXPECT_EQ(hf::nearestName("UNIFROM", names), "uniform");
+  EXPECT_EQ(hf::nearestName("lambert", names), "");     // nothing close
+  EXPECT_EQ(hf::nearestName("x", std::vector<std::string>{}), "");
+}

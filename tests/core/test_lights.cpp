@@ -498,4 +498,28 @@ TEST_F(LightTest, SpotAnglesOutOfRangeAreErrors) {
 }
 
 }  // namespace
+// A point light's distribution is one of HydraAPI's five; anything else (a typo) is an error at the
+// light naming the valid values and the nearest one, never silently a cosine emitter.
+TEST_F(LightTest, UnknownPointDistributionIsAnErrorNamingTheChoices) {
+  auto point = [](const std::string& d) {
+    return sceneWithLight("<light id=\"0\" name=\"p\" type=\"point\" distribution=\"" + d +
+                              "\"><intensity><color val=\"1\"/><multiplier val=\"1\"/></intensity></light>",
+                          "1 0 0 0 0 1 0 1 0 0 1 0 0 0 0 1");
+  };
+  for (const char* ok : {"uniform", "omni", "spot", "diffuse"}) EXPECT_NO_THROW(load(point(ok))) << ok;
+  for (const auto& [typo, near] : std::vector<std::pair<std::string, std::string>>{
+           {"omnii", "omni"}, {"spto", "spot"}, {"unifrom", "uniform"}, {"lambert", ""}}) {
+    try {
+      load(point(typo));
+      ADD_FAILURE() << "distribution=\"" << typo << "\" accepted";
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("distribution=\"" + typo + "\" is not one of: uniform, omni, spot, ies, diffuse"), std::string::npos) << m;
+      EXPECT_NE(m.find(":"), std::string::npos) << m;  // located
+      if (!near.empty()) EXPECT_NE(m.find("did you mean '" + near + "'"), std::string::npos) << m;
+      EXPECT_EQ(m.find("falloff_angle"), std::string::npos) << m;
+    }
+  }
+}
+
 }  // namespace hf
