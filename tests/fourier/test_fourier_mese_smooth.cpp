@@ -147,7 +147,8 @@ int autoN(size_t lamp, bool mese) {
 
 }  // namespace
 
-// The table (docs/fourier.md prints the rows of CIE A, D65 and LED-B3). Stated bounds on the
+// The table (docs/fourier.md, "MESE on smooth spectra", prints rows of CIE A, D65, two blackbodies
+// and LED-B3; HF_PRINT=1 prints all). Stated bounds on the
 // largest deviation of MESE's summed X, Y, Z from the exact sums (the image mean of a scene that
 // shows every patch equally), by M+1:
 //                      4-7    8-13   14-15   16-19   20-64
