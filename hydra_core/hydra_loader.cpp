@@ -1164,6 +1164,30 @@ void Loader::loadRender() {
           break;
         }
   }
+  // Every other child: HydraCore2/3's own settings are read and ignored (their effect is the path
+  // tracer's); anything else is a located warning naming it and the nearest read name, an error
+  // under --strict, so that a typo (<maxRaysPerPixels>) never passes silently.
+  {
+    static const std::vector<std::string> readNames = {"width", "height", "trace_depth", "diff_trace_depth",
+                                                       "maxRaysPerPixel", "method_caustic", "integrator"};
+    static const std::set<std::string> hydraIgnored = {
+        "method_primary", "method_secondary", "method_tertiary", "shadows",       "pt_error",
+        "minRaysPerPixel", "qmc_variant",     "draw_tiles",      "resources_path", "offline_pt",
+        "tmGamma",         "envclamp",        "bsdfclamp",       "separate_swap",  "forceGPUFrameBuffer",
+        "evalgbuffer",     "dont_run",        "scenePrepass",    "mlt_plarge",     "mlt_iters_mult",
+        "mlt_burn_iters"};
+    for (pugi::xml_node ch : rs.children()) {
+      if (ch.type() != pugi::node_element) continue;
+      const std::string name = ch.name();
+      if (std::find(readNames.begin(), readNames.end(), name) != readNames.end() || hydraIgnored.count(name)) continue;
+      std::vector<std::string> all = readNames;
+      all.insert(all.end(), hydraIgnored.begin(), hydraIgnored.end());
+      const std::string near = nearestName(name, all);
+      diag.unsupported(x.loc(ch), "render_settings/" + name,
+                       "render setting <" + name + "> is not known to hydra-fourier; it is ignored" +
+                           (near.empty() ? std::string() : " (did you mean <" + near + ">?)"));
+    }
+  }
   // Our own element: <integrator type="NAME"> <param val="..."/> ... </integrator>.
   if (pugi::xml_node in = rs.child("integrator")) {
     IntegratorSpec& spec = scene->integrator;

@@ -631,6 +631,25 @@ TEST_F(LoaderTest, UsedUnsupportedProceduralTextureWarnsOnceAndFailsUnderStrict)
   }
 }
 
+// A render setting nobody reads is a located warning naming it and the nearest known one (an
+// error under --strict); HydraCore2/3's own settings are read and ignored without a word.
+TEST_F(LoaderTest, UnknownRenderSettingWarnsWithTheNearestName) {
+  SceneText t;
+  t.render = R"(<render_lib><render_settings type="HydraModern" id="0"><width>64</width><height>32</height>
+      <maxRaysPerPixel>4</maxRaysPerPixel><method_primary>pathtracing</method_primary><pt_error>2</pt_error>
+      <maxRaysPerPixels>1024</maxRaysPerPixels></render_settings></render_lib>)";
+  const std::string xml = t.str();
+  auto s = vfs.load(xml);
+  ASSERT_EQ(s->warnings.size(), 1u);
+  EXPECT_EQ(s->warnings[0].loc.line, lineOf(xml, "<maxRaysPerPixels>"));
+  EXPECT_NE(s->warnings[0].message.find("<maxRaysPerPixels> is not known"), std::string::npos) << s->warnings[0].message;
+  EXPECT_NE(s->warnings[0].message.find("did you mean <maxRaysPerPixel>?"), std::string::npos) << s->warnings[0].message;
+  EXPECT_EQ(s->settings.spp, 4);
+  LoadOptions strict = vfs.options();
+  strict.strict = true;
+  EXPECT_THROW(loadHydraScene("vfs/scene.xml", strict), Error);
+}
+
 TEST_F(LoaderTest, MisspelledParameterOfAUsedMaterialIsStillAnError) {
   SceneText t;
   t.textures = "<textures_lib>\n" + procTexture(1, "falloff.c") + "</textures_lib>";
