@@ -148,16 +148,16 @@ int autoN(size_t lamp, bool mese) {
 }  // namespace
 
 // The table (docs/fourier.md, "MESE on smooth spectra", prints rows of CIE A, D65, two blackbodies
-// and LED-B3; HF_PRINT=1 prints all). Stated bounds on the
-// largest deviation of MESE's summed X, Y, Z from the exact sums (the image mean of a scene that
-// shows every patch equally), by M+1:
+// and LED-B3; HF_PRINT=1 prints all). Stated bounds on the largest deviation of MESE's summed
+// X, Y, Z from the exact sums (the image mean of a scene that shows every patch equally), by M+1:
 //                      4-7    8-13   14-15   16-19   20-64
 //   CIE A, D65, BB    0.28    0.06   0.007   0.003   0.0015   (zeroth: 8-13 0.025)
 //   phosphor LEDs     0.60    0.40   0.04    0.03    0.025
 //   fluorescent       0.55    0.08   0.02    0.045   0.03
 // On the smooth emitters MESE is worse than the zeroth colour at M+1 = 8-13 (sums off by up to 6 %,
-// the Z sum 2.5-5 % high at 10-12; the zeroth colour's within 2.5 %); the shrinkage toward the uniform spectrum never fires on the exact moments, and
-// on the truncated products only for the LEDs and fluorescent lamps (β ≤ 0.32).
+// the Z sum 2.5-5 % high at 10-12; the zeroth colour's within 2.5 %). The shrinkage toward the
+// uniform spectrum never fires on the exact moments, and on the truncated products only for the
+// LEDs and fluorescent lamps (β ≤ 0.32).
 TEST(FourierMeseSmooth, ColourOfSmoothSpectraForEveryM) {
   const Table& t = table();
   const bool print = getenv("HF_PRINT") != nullptr;
