@@ -7,7 +7,10 @@
 //   coefficients = M+1 (1..64; default 0 = chosen from the scene's spectra, see chooseSize())
 //   target_de    = CIE76 ΔE target for the automatic choice (default 1)
 //   max_coefficients = upper bound of the automatic choice (default 32)
-//   color        = series | lut | zeroth | mese      (default zeroth)
+//   color        = series | lut | zeroth | mese      (default zeroth; with mese the automatic choice
+//                  requires MESE's colour within target_de too, and a fixed M where it is not
+//                  gets a "mese check" warning in the summary: docs/fourier.md, "MESE on smooth
+//                  spectra")
 //   framebuffer  = coefficients | rgb                (default coefficients)
 //   write_coefficients = true|false: also write <out>.coeffs.exr and <out>.spectral.exr (default false)
 //   fold_products = true|false: fewer truncated products per path by exact rearrangement (deferred
