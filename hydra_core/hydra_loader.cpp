@@ -1171,11 +1171,12 @@ void Loader::loadRender() {
     static const std::vector<std::string> readNames = {"width", "height", "trace_depth", "diff_trace_depth",
                                                        "maxRaysPerPixel", "method_caustic", "integrator"};
     static const std::set<std::string> hydraIgnored = {
-        "method_primary", "method_secondary", "method_tertiary", "shadows",       "pt_error",
-        "minRaysPerPixel", "qmc_variant",     "draw_tiles",      "resources_path", "offline_pt",
-        "tmGamma",         "envclamp",        "bsdfclamp",       "separate_swap",  "forceGPUFrameBuffer",
-        "evalgbuffer",     "dont_run",        "scenePrepass",    "mlt_plarge",     "mlt_iters_mult",
-        "mlt_burn_iters"};
+        "method_primary", "method_secondary", "method_tertiary", "shadows",        "pt_error",
+        "minRaysPerPixel", "qmc_variant",     "draw_tiles",      "resources_path",  "offline_pt",
+        "tmGamma",         "envclamp",        "bsdfclamp",       "clamping",        "separate_swap",
+        "forceGPUFrameBuffer", "evalgbuffer", "dont_run",        "scenePrepass",    "outputRedirect",
+        "mlt_plarge",      "mlt_iters_mult",  "mlt_burn_iters",  "mlt_med_enable",  "mlt_med_threshold",
+        "mmlt_burn_iters", "mmlt_multBrightness", "mmlt_step_power", "mmlt_step_size", "mmlt_threads"};
     for (pugi::xml_node ch : rs.children()) {
       if (ch.type() != pugi::node_element) continue;
       const std::string name = ch.name();
