@@ -171,8 +171,11 @@ class ElementReader {
   std::shared_ptr<const Texture> readTexture(const std::string& path);
   TextureRef textureRef(pugi::xml_node tex, float gammaOverride = 0.0f);
   bool readTextureRef(const std::string& path, TextureRef& out, float gammaOverride);
-  // Fails on the first element below root that nothing read.
-  void finish(const std::string& what) const;
+  // Fails on the first element below root that nothing read. Then every attribute of the root and of
+  // the value elements read (<reflectance val=...>) that nothing read is a located warning naming it
+  // and the nearest name read there (an error under --strict); `rootAttrs` are the root's attributes
+  // the loader itself reads (id, name, type, ...).
+  void finish(const std::string& what, const std::vector<std::string>& rootAttrs = {}) const;
   // The paths asked for so far (read or not), in order.
   const std::vector<std::string>& readPaths() const { return read_; }
 
@@ -186,6 +189,7 @@ class ElementReader {
   // attribute they carry must have been read (typos in attribute names never pass silently).
   std::map<const void*, std::set<std::string>> readAttrs_;
   std::set<const void*> attrStyle_;
+  std::set<const void*> valueNodes_;  // elements whose value was read (values()): attributes checked
 };
 
 struct Loader {
@@ -278,6 +282,26 @@ struct Loader {
   void loadCamera();
   void loadRender();
   Mat4 matrixAttr(pugi::xml_node n, const char* attr);
+  // An element whose attributes the loader reads itself (<instance>, <instance_light>, ...): an
+  // attribute outside `known` is a located warning naming it and the nearest known name (an error
+  // under --strict); a `required` one that is absent while a near miss is present is an error.
+  void checkAttributes(pugi::xml_node n, const std::vector<std::string>& known,
+                       const std::vector<std::string>& required = {}) {
+    for (const std::string& r : required)
+      if (!n.attribute(r.c_str()))
+        for (pugi::xml_attribute a : n.attributes())
+          if (std::find(known.begin(), known.end(), a.name()) == known.end() &&
+              nearestName(a.name(), std::vector<std::string>{r}) == r)
+            fail(x.loc(n), "<" + std::string(n.name()) + "> has no attribute '" + r + "' but an unknown '" + a.name() +
+                               "' (did you mean '" + r + "'?)");
+    for (pugi::xml_attribute a : n.attributes()) {
+      if (std::find(known.begin(), known.end(), a.name()) != known.end()) continue;
+      const std::string near = nearestName(a.name(), known);
+      diag.unsupported(x.loc(n), std::string(n.name()) + "@" + a.name(),
+                       "attribute '" + std::string(a.name()) + "' of <" + n.name() + "> is not read; it is ignored" +
+                           (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+    }
+  }
 
   // instance_light data for the lights
   struct LightInst {
@@ -336,6 +360,13 @@ SourceLoc ElementReader::locOf(const std::string& path) const {
 std::vector<float> ElementReader::values(pugi::xml_node n, const std::string& path) {
   pugi::xml_attribute v = n.attribute("val");
   readAttrs_[n.internal_object()].insert("val");
+  valueNodes_.insert(n.internal_object());
+  // No value at all, but an attribute that is a near miss of 'val' (<reflectance vall="0.8"/>): an
+  // error, since the value would otherwise silently be the default.
+  if (!v && isBlank(n.child_value()) && !n.child("spectrum") && !n.child("texture"))
+    for (pugi::xml_attribute a : n.attributes())
+      if (nearestName(a.name(), std::vector<std::string>{"val"}) == "val")
+        fail(L_.x.loc(n), "'" + path + "' has no value: attribute '" + a.name() + "' is not read (did you mean 'val'?)");
   const char* s = v ? v.value() : n.child_value();
   return toFloats(s, L_.x.loc(n), "'" + path + "'");
 }
@@ -464,7 +495,7 @@ bool ElementReader::readTextureRef(const std::string& path, TextureRef& out, flo
   return true;
 }
 
-void ElementReader::finish(const std::string& what) const {
+void ElementReader::finish(const std::string& what, const std::vector<std::string>& rootAttrs) const {
   // Depth-first: report the first (outermost) unread element.
   std::vector<std::pair<pugi::xml_node, std::string>> stack;
   for (auto c = root_.last_child(); c; c = c.previous_sibling())
@@ -486,6 +517,28 @@ void ElementReader::finish(const std::string& what) const {
     }
     for (auto c = n.last_child(); c; c = c.previous_sibling())
       if (c.type() == pugi::node_element) stack.push_back({c, path + "/" + c.name()});
+  }
+  // Attributes nothing read: of the root element, and of the value elements.
+  auto check = [&](pugi::xml_node n, const std::string& elem, std::vector<std::string> known) {
+    if (auto it = readAttrs_.find(n.internal_object()); it != readAttrs_.end())
+      known.insert(known.end(), it->second.begin(), it->second.end());
+    for (pugi::xml_attribute a : n.attributes()) {
+      if (std::find(known.begin(), known.end(), a.name()) != known.end()) continue;
+      const std::string near = nearestName(a.name(), known);
+      L_.diag.unsupported(L_.x.loc(n), elem + "@" + a.name(),
+                          "attribute '" + std::string(a.name()) + "' of <" + elem + "> in " + what +
+                              " is not read; it is ignored" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+    }
+  };
+  if (!rootAttrs.empty()) check(root_, root_.name(), rootAttrs);
+  std::vector<std::pair<pugi::xml_node, std::string>> all;
+  for (auto c = root_.first_child(); c; c = c.next_sibling())
+    if (c.type() == pugi::node_element) all.push_back({c, c.name()});
+  for (size_t i = 0; i < all.size(); ++i) {
+    auto [n, path] = all[i];
+    if (valueNodes_.count(n.internal_object()) && !attrStyle_.count(n.internal_object())) check(n, path, {});
+    for (auto c = n.first_child(); c; c = c.next_sibling())
+      if (c.type() == pugi::node_element) all.push_back({c, path + "/" + c.name()});
   }
 }
 
@@ -897,7 +950,7 @@ void Loader::buildMaterial(int index) {
   MaterialInputImpl in(*this, n, intAttr(n, "id", ""));
   auto m = reg.create("material", type, loc, in);
   if (opt.materialReads) opt.materialReads(in.id(), type, in.readPaths());
-  in.finish("material '" + name + "' (type '" + type + "')");
+  in.finish("material '" + name + "' (type '" + type + "')", {"id", "name", "type", "light_id", "visible"});
   scene->materials[index] = std::move(m);
   materialState[index] = 2;
 }
@@ -920,6 +973,7 @@ void Loader::loadScene() {
   std::map<int, std::map<int, int>> remaps;
   for (auto rl : sc.children("remap_lists"))
     for (auto r : rl.children("remap_list")) {
+      checkAttributes(r, {"id", "size", "val"}, {"id", "val"});
       int id = intAttr(r, "id", "");
       auto v = toFloats(r.attribute("val").value(), x.loc(r), "remap_list val");
       if (v.size() % 2) fail(x.loc(r), "remap_list val must be 'from to' pairs, got " + std::to_string(v.size()) + " numbers");
@@ -935,6 +989,7 @@ void Loader::loadScene() {
   // instance_lights first: mesh instances refer to them.
   std::map<int, int> linstIndex;
   for (auto il : sc.children("instance_light")) {
+    checkAttributes(il, {"id", "light_id", "matrix", "lgroup_id"}, {"light_id", "matrix"});
     LightInst li;
     li.node = il;
     li.id = intAttrOr(il, "id", int(lightInsts.size()));
@@ -946,6 +1001,8 @@ void Loader::loadScene() {
     lightInsts.push_back(li);
   }
   for (auto in : sc.children("instance")) {
+    checkAttributes(in, {"id", "mesh_id", "rmap_id", "scn_id", "scn_sid", "matrix", "light_id", "linst_id"},
+                    {"mesh_id", "matrix", "rmap_id"});
     SourceLoc loc = x.loc(in);
     Instance inst;
     int meshId = intAttr(in, "mesh_id", "");
@@ -1036,7 +1093,7 @@ void Loader::buildLights() {
     }
     LightInputImpl in(*this, n, L.lightId, L.matrix, std::move(tris));
     auto light = reg.create("light", type, loc, in);
-    in.finish("light '" + name + "' (type '" + type + "')");
+    in.finish("light '" + name + "' (type '" + type + "')", {"id", "name", "type", "visible", "mat_id", "mesh_id"});
     std::string vis = n.attribute("visible").as_string("1");
     light->setVisible(!(vis == "0" || vis == "false"));
     scene->lights.push_back(std::move(light));

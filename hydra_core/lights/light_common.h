@@ -25,6 +25,16 @@ inline Emission readEmission(LightInput& in) {
   Emission e;
   e.color = in.getSpectral("intensity/color", SpectralParam::rgb(Vec3(1.0f), RGBUsage::Illuminant), RGBUsage::Illuminant);
   e.multiplier = in.getFloat("intensity/multiplier", 1.0f);
+  // HydraAPI's tex_apply_mode: "multiply" (the texture times the value) is what is done; "replace"
+  // (the texture alone) is not implemented for lights.
+  if (in.has("intensity/color")) {
+    const std::string mode = in.getAttr("intensity/color", "tex_apply_mode", "multiply");
+    if (mode == "replace")
+      in.unsupported("intensity/color", "light/tex_apply_mode",
+                     "tex_apply_mode=\"replace\" of a light's colour is not implemented; the texture is multiplied by the value");
+    else if (mode != "multiply")
+      fail(in.loc("intensity/color"), "tex_apply_mode '" + mode + "' of <intensity/color>; valid choices are: multiply, replace");
+  }
   if (!(e.multiplier >= 0) || !std::isfinite(e.multiplier))
     fail(in.loc("intensity/multiplier"), "light multiplier must be a finite non-negative number");
   return e;

@@ -2,6 +2,8 @@
 // <root> wrapper, exponents) and every error case with its file:line.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <cstring>
 #include <fstream>
 
@@ -648,6 +650,59 @@ TEST_F(LoaderTest, UnknownRenderSettingWarnsWithTheNearestName) {
   LoadOptions strict = vfs.options();
   strict.strict = true;
   EXPECT_THROW(loadHydraScene("vfs/scene.xml", strict), Error);
+}
+
+// Attribute typos never pass silently: an attribute nothing reads is a located warning with the
+// nearest name (an error under --strict); a value or a required attribute that is absent while a
+// near miss is present is an error naming both.
+TEST_F(LoaderTest, MisspelledAttributesWarnOrFailWithTheNearestName) {
+  auto warningsOf = [&](const SceneText& t) {
+    auto s = vfs.load(t.str());
+    std::string all;
+    for (const Warning& w : s->warnings) all += w.str() + "\n";
+    return all;
+  };
+  {  // a stray attribute beside the value
+    SceneText t;
+    t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat"><reflectance val="0.5" vla="0.9"/></material></materials_lib>)";
+    const std::string w = warningsOf(t);
+    EXPECT_NE(w.find("attribute 'vla' of <reflectance> in material 'm0'"), std::string::npos) << w;
+    EXPECT_NE(w.find("did you mean 'val'?"), std::string::npos) << w;
+    LoadOptions strict = vfs.options();
+    strict.strict = true;
+    EXPECT_THROW(loadHydraScene("vfs/scene.xml", strict), Error);
+  }
+  {  // the value itself misspelt: no value at all, an error
+    SceneText t;
+    t.materials = R"(<materials_lib><material id="0" name="m0" type="loader_test_mat"><reflectance vall="0.9"/></material></materials_lib>)";
+    expectError(vfs, t.str(), {"'reflectance' has no value: attribute 'vall' is not read (did you mean 'val'?)", "<reflectance vall"});
+  }
+  {  // a light's and a material's own attributes
+    SceneText t;
+    t.lights = R"(<lights_lib><light id="0" name="l" type="point" shape="point" distribution="uniform" visibel="0">
+      <intensity><color val="1 1 1"/><multiplier val="2"/></intensity></light></lights_lib>)";
+    const std::string w = warningsOf(t);
+    EXPECT_NE(w.find("attribute 'visibel' of <light> in light 'l'"), std::string::npos) << w;
+    EXPECT_NE(w.find("did you mean 'visible'?"), std::string::npos) << w;
+  }
+  {  // instance attributes: required ones with a near miss are errors, strays are warnings
+    const std::string good = R"(<instance id="0" mesh_id="0" rmap_id="-1" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"/>)";
+    for (const auto& [from, to, what] : std::vector<std::tuple<std::string, std::string, std::string>>{
+             {"rmap_id=", "rmap_idd=", "<instance> has no attribute 'rmap_id' but an unknown 'rmap_idd' (did you mean 'rmap_id'?)"},
+             {"matrix=", "matrx=", "<instance> has no attribute 'matrix' but an unknown 'matrx' (did you mean 'matrix'?)"},
+             {"mesh_id=", "mesh_idd=", "<instance> has no attribute 'mesh_id' but an unknown 'mesh_idd'"}}) {
+      SceneText t;
+      std::string inst = good;
+      inst.replace(inst.find(from), from.size(), to);
+      t.scenes.replace(t.scenes.find(good), good.size(), inst);
+      expectError(vfs, t.str(), {what, "<instance id=\"0\""});
+    }
+    SceneText t;
+    t.scenes.replace(t.scenes.find(good), good.size(),
+                     R"(<instance id="0" mesh_id="0" rmap_id="-1" scn_idd="0" matrix="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"/>)");
+    const std::string w = warningsOf(t);
+    EXPECT_NE(w.find("attribute 'scn_idd' of <instance> is not read; it is ignored (did you mean 'scn_id'?)"), std::string::npos) << w;
+  }
 }
 
 TEST_F(LoaderTest, MisspelledParameterOfAUsedMaterialIsStillAnError) {
