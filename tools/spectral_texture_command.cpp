@@ -70,7 +70,7 @@ bool parseNumber(const std::string& v, double& out) {
 }
 
 const char* kMakeUsage =
-    "usage: hydra-fourier make-spectral-texture CSV --out FILE.exr [--size WxH] [--grid COLSxROWS]\n"
+    "usage: hydra-fourier make-spectral-texture CSV -out FILE.exr [--size WxH] [--grid COLSxROWS]\n"
     "                     [--range LO HI] [--bands-dir DIR] [--plane-mesh FILE.vsgf]\n"
     "  CSV: a header line, then rows 'lambda_nm,v1,...,vN' with exactly COLS x ROWS patch columns\n"
     "  (default grid 6x4, size 256x192, range 380 780 nm). Writes a multispectral OpenEXR (one channel\n"
@@ -89,7 +89,7 @@ class MakeSpectralTextureCommand : public Command {
       if (a == "-h" || a == "--help") {
         std::fputs(kMakeUsage, stdout);
         return 0;
-      } else if (a == "--out" && has(1)) {
+      } else if ((a == "-out" || a == "--out") && has(1)) {
         out = argv[++i];
       } else if (a == "--size" && has(1)) {
         if (!parseDims(argv[++i], W, H)) return usage("--size expects WxH with positive integers, got '" + std::string(argv[i]) + "'");
@@ -113,13 +113,13 @@ class MakeSpectralTextureCommand : public Command {
         return usage("unexpected argument '" + a + "'");
       }
     }
-    if (csv.empty() != out.empty()) return usage(csv.empty() ? "missing the CSV file" : "missing --out FILE.exr");
+    if (csv.empty() != out.empty()) return usage(csv.empty() ? "missing the CSV file" : "missing -out FILE.exr");
     if (csv.empty() && planeMesh.empty()) return usage("nothing to do");
     if (!out.empty()) {
       std::string ext = std::filesystem::path(out).extension().string();
       for (char& c : ext) c = char(std::tolower((unsigned char)c));
       if (ext != ".exr")
-        return usage("--out must be an OpenEXR file (.exr): a spectral texture has one channel per band, got '" + out + "'");
+        return usage("-out must be an OpenEXR file (.exr): a spectral texture has one channel per band, got '" + out + "'");
     }
     try {
       return make(csv, out, W, H, cols, rows, lo, hi, bandsDir, planeMesh);

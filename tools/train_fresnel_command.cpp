@@ -29,7 +29,7 @@ namespace hf {
 namespace {
 
 const char* kUsage =
-    "usage: hydra-fourier train-fresnel --scene FILE.xml --material NAME --out NET.hfnn [options]\n"
+    "usage: hydra-fourier train-fresnel --scene FILE.xml --material NAME -out NET.hfnn [options]\n"
     "  Trains a sine-activated MLP (SIREN) that maps (cos theta [, top-layer thickness nm, top-layer eta])\n"
     "  to the M+1 Fourier coefficients (convention P) of the material's Fresnel reflectance (and, for a\n"
     "  transparent thin film, transmittance from both sides), from the exact model (Airy / complex\n"
@@ -182,7 +182,7 @@ class TrainFresnelCommand : public Command {
       bool ok = true;
       if (a == "--scene") scenePath = v;
       else if (a == "--material") material = v;
-      else if (a == "--out") out = v;
+      else if (a == "-out" || a == "--out") out = v;
       else if (a == "-scn_dir" || a == "--scn_dir") sceneDir = v;
       else if (a == "--loss-csv") lossCsv = v;
       else if (a == "--plot") plot = v;
