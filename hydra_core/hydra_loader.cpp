@@ -613,6 +613,7 @@ class LightInputImpl : public ElementInput<LightInput> {
 
 void Loader::loadSpectra() {
   for (auto& [id, n] : spectrumNodes) {
+    checkAttributes(n, {"id", "name", "loc", "value", "type"}, {"loc", "value"});
     SourceLoc loc = x.loc(n);
     std::shared_ptr<TabulatedSpectrum> s;
     pugi::xml_attribute val = n.attribute("value");
@@ -884,6 +885,10 @@ void Loader::indexTextures() {
 
 void Loader::loadMeshes() {
   for (auto& [id, n] : meshNodes) {
+    // HydraAPI's own attributes (sizes, offsets, bbox of the chunk) are read and ignored.
+    checkAttributes(n, {"id", "name", "type", "loc", "bytesize", "offset", "vertNum", "triNum", "dl", "path", "bbox",
+                        "light_id"},
+                    {"loc"});
     SourceLoc loc = x.loc(n);
     std::string type = n.attribute("type").as_string("vsgf");
     if (type != "vsgf") fail(loc, "unsupported mesh type '" + type + "' (supported: vsgf)");

@@ -703,6 +703,14 @@ TEST_F(LoaderTest, MisspelledAttributesWarnOrFailWithTheNearestName) {
     const std::string w = warningsOf(t);
     EXPECT_NE(w.find("attribute 'scn_idd' of <instance> is not read; it is ignored (did you mean 'scn_id'?)"), std::string::npos) << w;
   }
+  {  // library entries: a mesh's loc and a spectrum's value
+    SceneText t;
+    t.geometry = R"(<geometry_lib><mesh id="0" name="quad" type="vsgf" locc="quad.vsgf"/></geometry_lib>)";
+    expectError(vfs, t.str(), {"<mesh> has no attribute 'loc' but an unknown 'locc' (did you mean 'loc'?)", "<mesh id"});
+    SceneText u;
+    u.spectra = R"(<spectra_lib><spectrum id="0" name="flat" vaule="400 0.5 700 0.5"/></spectra_lib>)";
+    expectError(vfs, u.str(), {"<spectrum> has no attribute 'value' but an unknown 'vaule' (did you mean 'value'?)", "<spectrum id"});
+  }
 }
 
 TEST_F(LoaderTest, MisspelledParameterOfAUsedMaterialIsStillAnError) {
