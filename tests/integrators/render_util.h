@@ -135,4 +135,17 @@ inline bool allFinite(const Image& img) {
   return true;
 }
 
+// Mean and standard error of the mean of per-seed measurements.
+inline double meanOf(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / double(v.size());
+}
+inline double stdErr(const std::vector<double>& v) {
+  const double m = meanOf(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / double(v.size() - 1) / double(v.size()));
+}
+
 }  // namespace hf::test

@@ -29,17 +29,6 @@ Render render(const Scene& scene, const std::map<std::string, std::string>& para
   return {integ->image(), integ->describe(), integ->summary()};
 }
 
-double meanOf(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return s / double(v.size());
-}
-double stdErr(const std::vector<double>& v) {
-  const double m = meanOf(v);
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / double(v.size() - 1) / double(v.size()));
-}
 
 }  // namespace
 

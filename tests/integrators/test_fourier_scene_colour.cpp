@@ -46,17 +46,6 @@ Counts parseMese(const std::vector<std::string>& summary) {
   return c;
 }
 
-double meanOf(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return s / double(v.size());
-}
-double stdErr(const std::vector<double>& v) {
-  const double m = meanOf(v);
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / double(v.size() - 1) / double(v.size()));
-}
 
 Vec3 lab(const Vec3& rgb) {
   Vec3 xyz = linearSRGBToXYZ(rgb);
