@@ -661,6 +661,10 @@ void Loader::prepareTexture(int id, TexEntry& e) {
   if (e.prepared) return;
   e.prepared = true;
   pugi::xml_node n = e.node;
+  // A used entry's attributes (unused entries are never looked at): HydraAPI's own chunk attributes
+  // are read and ignored, anything else warns with the nearest name.
+  checkAttributes(n, {"id", "name", "loc", "path", "offset", "bytesize", "width", "height", "dl", "type", "channels",
+                      "input_gamma"});
   const std::string type = n.attribute("type").value();
   std::string loc = n.attribute("loc").value();
   if (isBlank(loc.c_str())) loc = n.attribute("path").value();
@@ -672,6 +676,7 @@ void Loader::prepareTexture(int id, TexEntry& e) {
     bool anyBand = false;
     for (auto b : n.children("band")) {
       anyBand = true;
+      checkAttributes(b, {"lambda", "loc"}, {"lambda", "loc"});
       std::string bl = b.attribute("loc").value();
       if (isBlank(bl.c_str())) fail(x.loc(b), "<band> needs a 'loc' attribute (an image file)");
       if (!b.attribute("lambda")) fail(x.loc(b), "<band> needs a 'lambda' attribute (nm)");
