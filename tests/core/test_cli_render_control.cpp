@@ -222,12 +222,16 @@ TEST_F(RenderControlTest, InterruptWritesTheUniformPartialImage) {
 }
 
 // A signal from another process (not raised by the renderer itself) is caught the same way. The
-// signal is sent once the renderer catches SIGINT (SigCgt in /proc) and the render cannot end before
-// it arrives (16 million spp), so the test holds however slow the machine is.
+// signal is sent once the process is the renderer (its /proc/PID/exe, not the shell that starts it)
+// and catches SIGINT (SigCgt in /proc), and the render cannot end before it arrives (16 million spp),
+// so the test holds however slow the machine is.
 TEST_F(RenderControlTest, ExternalSignalIsCaught) {
   pid_t pid = start("-width 8 -height 8 -spp 16000000 --spp-range 0:16000000 --quiet -out ext.exr");
   ASSERT_GT(pid, 0);
   auto catchesSigint = [&]() {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/" + std::to_string(pid) + "/exe", ec);
+    if (ec || exe.filename() != "hydra-fourier") return 0ull;  // still the shell before its exec
     std::ifstream in("/proc/" + std::to_string(pid) + "/status");
     for (std::string line; std::getline(in, line);)
       if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1;
