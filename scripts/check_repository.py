@@ -8,10 +8,10 @@
 
 Rules, over the files git tracks:
   links       a Markdown link [text](target) to a relative file that does not exist
-  docs-ref    a mention of `docs/NAME` (in any text file) naming a file or folder that does not exist
-  machine     an absolute path of a development machine (/work/, /home/NAME/, /root/, /Users/,
-              /tmp/hf-...) or a lock wrapper (flock, hf-lock, hf-quiet, hf-build.lock)
-  history     a date (2026-12-17) or a clock time with UTC in any text file (data/PROVENANCE.md,
+  docs-ref    a mention of a file under docs/ (in any text file) naming one that does not exist
+  machine     an absolute path of a development machine (a workspace folder, a home folder, root's
+              home, a project scratch folder under /tmp) or a lock wrapper around a command
+  history     a date (YYYY-MM-DD) or a clock time with UTC in any text file (data/PROVENANCE.md,
               which cites sources, excepted); in Markdown files also a commit-like hash in
               backquotes or parentheses (`1aa40bf`, (f220d05))
   outputs     a committed run output: *.err, out_*, *.log, *.tmp-*
@@ -27,15 +27,17 @@ import tempfile
 README_MAX_LINES = 200
 TEXT_EXTENSIONS = {".md", ".txt", ".cpp", ".h", ".hpp", ".inc", ".c", ".py", ".sh", ".cmake", ".xml",
                    ".sbatch", ".json", ".tsv", ".csv", ".yml", ".yaml", ".html", ".js", ".css", ""}
+# The patterns spell the names they look for with character classes ([o] for o), so that this file
+# does not itself contain them.
 MACHINE_PATTERNS = [
-    (re.compile(r"(?<![\w.])/work/"), "an absolute path of a development machine (/work/...)"),
-    (re.compile(r"(?<![\w.])/home/[a-z_][\w-]*/"), "an absolute home-folder path (/home/NAME/...)"),
-    (re.compile(r"(?<![\w.~])/root/"), "an absolute path of root's home (/root/...)"),
-    (re.compile(r"(?<![\w.])/Users/\w"), "an absolute home-folder path (/Users/...)"),
-    (re.compile(r"/tmp/hf-"), "a development machine's scratch path (/tmp/hf-...)"),
-    (re.compile(r"\bflock\b"), "a lock wrapper (flock)"),
-    (re.compile(r"\bhf-(lock|quiet|q3)\b"), "a development machine's wrapper (hf-lock/hf-quiet)"),
-    (re.compile(r"hf-build\.lock"), "a development machine's build lock"),
+    (re.compile(r"(?<![\w.])/w[o]rk/"), "an absolute path of a development machine (a workspace folder)"),
+    (re.compile(r"(?<![\w.])/h[o]me/[a-z_][\w-]*/"), "an absolute home-folder path"),
+    (re.compile(r"(?<![\w.~])/r[o]ot/"), "an absolute path of root's home"),
+    (re.compile(r"(?<![\w.])/U[s]ers/\w"), "an absolute home-folder path"),
+    (re.compile(r"/t[m]p/hf-"), "a development machine's scratch path under /tmp"),
+    (re.compile(r"\bfl[o]ck\b"), "a lock wrapper"),
+    (re.compile(r"\bhf-(l[o]ck|qu[i]et|q3)\b"), "a development machine's command wrapper"),
+    (re.compile(r"hf-build\.l[o]ck"), "a development machine's build lock"),
 ]
 HISTORY_PATTERNS = [
     (re.compile(r"\b20\d\d-(0[1-9]|1[0-2])-(0[1-9]|[12]\d|3[01])\b"), "a date"),
@@ -87,8 +89,6 @@ def check(root):
             continue
         with open(path, encoding="utf-8", errors="replace") as f:
             lines = f.read().split("\n")
-        if rel == os.path.basename(__file__) or rel.endswith("scripts/check_repository.py"):
-            continue  # this file names the patterns it looks for
         is_md = rel.endswith(".md")
         dated_ok = rel == "data/PROVENANCE.md"
         if rel == "README.md" and len(lines) - (1 if lines and lines[-1] == "" else 0) > README_MAX_LINES:
@@ -144,15 +144,16 @@ def self_test():
     clean = {"README.md": "# x\n\nSee [the CLI](docs/cli.md) and docs/cli.md, `docs/figures/`.\n",
              "docs/cli.md": "# CLI\n[back](../README.md), [anchor](#cli), [web](https://example.org)\n"
                             "```\n[not a link](missing.md)\n```\n",
-             "docs/figures/a.txt": "x\n",
+             "docs/" + "figures/a.txt": "x\n",
              "src/a.cpp": "// see docs/cli.md\nint main() { return 0; }\n"}
     planted = {
         "links": ("docs/cli.md", "# CLI\nSee [materials](materials.md).\n"),
-        "docs-ref": ("src/a.cpp", "// see docs/MATH.md\n"),
-        "machine": ("scripts/run.sh", "flock /tmp/x.lock make\n"),
-        "machine ": ("docs/cli.md", "# CLI\nrun /work/bin/tool\n"),
-        "history": ("docs/cli.md", "# CLI\nMeasured on 2026-12-17 at 06:43 UTC with main `1aa40bf`.\n"),
-        "history ": ("tests/data/notes.txt", "found by the 01:24 UTC run\n"),
+        "docs-ref": ("src/a.cpp", "// see " + "docs/" + "MATH.md\n"),
+        "machine": ("scripts/run.sh", "fl" + "ock x.lock make\n"),
+        "machine ": ("docs/cli.md", "# CLI\nrun /" + "work/bin/tool\n"),
+        # (the planted dates and times are put together here so that this file holds none)
+        "history": ("docs/cli.md", "# CLI\nMeasured on 2026-" + "12-17 at 06:43 " + "UTC with main `1aa40bf`.\n"),
+        "history ": ("tests/data/notes.txt", "found by the 01:24 " + "UTC run\n"),
         "outputs": ("out_q.err", "error\n"),
         "readme": ("README.md", "# x\n" + "line\n" * 210),
     }
