@@ -282,24 +282,28 @@ struct Loader {
   void loadCamera();
   void loadRender();
   Mat4 matrixAttr(pugi::xml_node n, const char* attr);
-  // An element whose attributes the loader reads itself (<instance>, <instance_light>, ...): an
-  // attribute outside `known` is a located warning naming it and the nearest known name (an error
-  // under --strict); a `required` one that is absent while a near miss is present is an error.
+  // An element whose attributes are all known (<instance>, <instance_light>, a material's value
+  // element, ...): an attribute outside `known` is a located warning naming it and the nearest known
+  // name (an error under --strict); a `required` one that is absent while a near miss is present is
+  // an error. `label` names the element in the message (default <its name>), `context` adds where
+  // it is (" in material 'm' (type 'diffuse')").
   void checkAttributes(pugi::xml_node n, const std::vector<std::string>& known,
-                       const std::vector<std::string>& required = {}) {
+                       const std::vector<std::string>& required = {}, const std::string& label = "",
+                       const std::string& context = "") {
+    const std::string elem = label.empty() ? std::string(n.name()) : label;
     for (const std::string& r : required)
       if (!n.attribute(r.c_str()))
         for (pugi::xml_attribute a : n.attributes())
           if (std::find(known.begin(), known.end(), a.name()) == known.end() &&
               nearestName(a.name(), std::vector<std::string>{r}) == r)
-            fail(x.loc(n), "<" + std::string(n.name()) + "> has no attribute '" + r + "' but an unknown '" + a.name() +
+            fail(x.loc(n), "<" + elem + "> has no attribute '" + r + "' but an unknown '" + a.name() +
                                "' (did you mean '" + r + "'?)");
     for (pugi::xml_attribute a : n.attributes()) {
       if (std::find(known.begin(), known.end(), a.name()) != known.end()) continue;
       const std::string near = nearestName(a.name(), known);
-      diag.unsupported(x.loc(n), std::string(n.name()) + "@" + a.name(),
-                       "attribute '" + std::string(a.name()) + "' of <" + n.name() + "> is not read; it is ignored" +
-                           (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+      diag.unsupported(x.loc(n), elem + "@" + a.name(),
+                       "attribute '" + std::string(a.name()) + "' of <" + elem + ">" + context +
+                           " is not read; it is ignored" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
     }
   }
 
@@ -522,13 +526,7 @@ void ElementReader::finish(const std::string& what, const std::vector<std::strin
   auto check = [&](pugi::xml_node n, const std::string& elem, std::vector<std::string> known) {
     if (auto it = readAttrs_.find(n.internal_object()); it != readAttrs_.end())
       known.insert(known.end(), it->second.begin(), it->second.end());
-    for (pugi::xml_attribute a : n.attributes()) {
-      if (std::find(known.begin(), known.end(), a.name()) != known.end()) continue;
-      const std::string near = nearestName(a.name(), known);
-      L_.diag.unsupported(L_.x.loc(n), elem + "@" + a.name(),
-                          "attribute '" + std::string(a.name()) + "' of <" + elem + "> in " + what +
-                              " is not read; it is ignored" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
-    }
+    L_.checkAttributes(n, known, {}, elem, " in " + what);
   };
   if (!rootAttrs.empty()) check(root_, root_.name(), rootAttrs);
   std::vector<std::pair<pugi::xml_node, std::string>> all;

@@ -345,9 +345,10 @@ const std::string* findAttribute(const Image& img, const std::string& name) {
 }
 }  // namespace
 
-CoefficientImage readCoefficientExr(const std::string& path) {
+CoefficientImage readCoefficientExr(const std::string& path) { return coefficientImageOf(readImage(path), path); }
+
+CoefficientImage coefficientImageOf(Image img, const std::string& path) {
   const SourceLoc loc{path, 0};
-  Image img = readImage(path);
   const int nc = img.channels;
   // Channels by name: index -> channel position.
   std::vector<int> where(fourier::kMaxCoeffs, -1);

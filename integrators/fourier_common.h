@@ -117,6 +117,8 @@ struct CoefficientImage {
   SampleFilm sums;
 };
 CoefficientImage readCoefficientExr(const std::string& path);
+// The same for an image already read from `path` (named in the errors).
+CoefficientImage coefficientImageOf(Image img, const std::string& path);
 fourier::CoeffFramebuffer readCoefficientImage(const std::string& path);  // readCoefficientExr(path).fb
 
 }  // namespace hf

@@ -64,8 +64,9 @@ struct ConvertCommand : Command {
     if (ext != ".exr" && ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp")
       return usage("output '" + out + "': unknown image format '" + ext + "'; use .exr, .png, .jpg or .bmp");
     try {
-      if (!isCoefficientImage(in)) return convertImage(in, out, gamma, colorGiven);
-      CoefficientImage ci = readCoefficientExr(in);
+      Image src = readImage(in);
+      if (!hasCoefficientChannels(src)) return convertImage(src, in, out, gamma, colorGiven);
+      CoefficientImage ci = coefficientImageOf(std::move(src), in);
       const fourier::CoeffFramebuffer& fb = ci.fb;
       ParamSet none;
       FourierSetup setup(none);
@@ -87,19 +88,15 @@ struct ConvertCommand : Command {
   }
 
  private:
-  // An EXR with a channel c00..cMM is a coefficient image; anything else is an ordinary image.
-  static bool isCoefficientImage(const std::string& in) {
-    std::string ext = std::filesystem::path(in).extension().string();
-    for (char& c : ext) c = char(std::tolower((unsigned char)c));
-    if (ext != ".exr") return false;
-    const Image img = readImage(in);
+  // An image with a channel c00..cMM is a coefficient image; anything else is an ordinary image.
+  static bool hasCoefficientChannels(const Image& img) {
     for (const std::string& n : img.channelNames)
       if (parseCoefficientChannel(n) >= 0) return true;
     return false;
   }
   // R, G, B (and A) by name, or Y; the exact-sum layer and other channels are dropped.
-  static int convertImage(const std::string& in, const std::string& out, float gamma, bool colorGiven) {
-    const Image src = readImage(in);
+  static int convertImage(const Image& src, const std::string& in, const std::string& out, float gamma,
+                          bool colorGiven) {
     auto index = [&](const char* name) {
       for (size_t c = 0; c < src.channelNames.size(); ++c)
         if (src.channelNames[c] == name) return int(c);
