@@ -45,4 +45,12 @@ if(Python3_Interpreter_FOUND)
            ${CMAKE_SOURCE_DIR})
   add_test(NAME Repository.CheckFindsPlantedDefects
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_repository.py --self-test)
+  # Every scene in scenes/ rendered 16x16, 2 spp, in each integrator, bit for bit equal to the images
+  # in tests/data/identical_images/ (scripts/check_identical_images.py; --update regenerates them
+  # when a change is meant to change images). The sanitizer build compiles differently: not there.
+  if(TARGET hydra-fourier AND NOT HF_SANITIZE)
+    add_test(NAME Images.IdenticalToReferences
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_identical_images.py
+                     --bin $<TARGET_FILE:hydra-fourier>)
+  endif()
 endif()
