@@ -36,7 +36,10 @@ option(HF_BUILD_FUZZERS "Build the libFuzzer targets (clang only; scripts/fuzz.s
 add_subdirectory(external)      # find_package glue for the Debian packages
 add_subdirectory(hydra_fourier) # coefficient-space library (no dependency on hydra_core)
 add_subdirectory(hydra_core)    # renderer core
-add_subdirectory(materials)     # material plugins (OBJECT library: static registration survives linking)
+add_subdirectory(scene_io)      # scene description and file formats (Hydra XML, glTF, images)
+add_subdirectory(lights)        # light plugins
+add_subdirectory(textures)      # procedural texture plugins
+add_subdirectory(materials)     # material plugins (whole-archive: static registration survives linking)
 add_subdirectory(integrators)   # integrator plugins
 add_subdirectory(tools)         # the hydra-fourier executable and its sub-commands
 

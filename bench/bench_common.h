@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/integrator.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/render/integrator.h"
 
 namespace hf::bench {
 

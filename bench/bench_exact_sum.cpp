@@ -1,4 +1,4 @@
-// The exact film sums (hydra_core/exact_sum.h): ns per addFixed call of n channels on every
+// The exact film sums (hydra_core/base/exact_sum.h): ns per addFixed call of n channels on every
 // level this CPU runs (scalar, avx2, avx512), and the per-pixel normalisation (fixedToDouble).
 // Not a test: run on an idle machine, e.g.
 //   build/bench/bench_exact_sum --benchmark_filter='AddFixed/.*/21'
@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "hydra_core/exact_sum.h"
+#include "hydra_core/base/exact_sum.h"
 
 using namespace hf;
 

@@ -3,7 +3,7 @@
 //   fourier (M+1 = --coefficients) x {exact, schlick, belcour}   and   spec32 x {exact, schlick, belcour}
 // at --spp and at --ref-spp, and compares each with a spec32 exact reference at --ref-spp (another
 // seed). Also the mean ΔE against the exact-Fresnel render of the same integrator, spp and seed
-// ("vs exact"): the same paths, so it isolates the Fresnel model's bias from the noise. Reports mean / max ΔE76 (hydra_core/image_metrics.h, as `hydra-fourier compare`), the render
+// ("vs exact"): the same paths, so it isolates the Fresnel model's bias from the noise. Reports mean / max ΔE76 (hydra_core/film/image_metrics.h, as `hydra-fourier compare`), the render
 // time (best of --repeats, prepare included) and the coefficient memory of the conductors
 // (CoefficientMaterial::coefficientMemoryBytes, summed over the 4 conductors).
 // The Fresnel choice is switched by rewriting <fresnel type="exact"/> in the scene text in memory
@@ -16,10 +16,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "hydra_core/error.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/image_metrics.h"
-#include "hydra_core/integrator.h"
+#include "hydra_core/base/error.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/film/image_metrics.h"
+#include "hydra_core/render/integrator.h"
 #include "materials/coefficient_material.h"
 
 using namespace hf;

@@ -26,11 +26,12 @@
 #include <regex>
 #include <sstream>
 
-#include "hydra_core/error.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/image.h"
-#include "hydra_core/image_metrics.h"
-#include "hydra_core/integrator.h"
+#include "hydra_core/base/error.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/film/image.h"
+#include "scene_io/image/image_files.h"
+#include "hydra_core/film/image_metrics.h"
+#include "hydra_core/render/integrator.h"
 #include "hydra_fourier/projection.h"
 #include "materials/airy.h"
 #include "materials/coefficient_material.h"

@@ -11,10 +11,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "hydra_core/accel.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/integrator.h"
-#include "hydra_core/sampler.h"
+#include "hydra_core/geometry/accel.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/render/integrator.h"
+#include "hydra_core/sampling/sampler.h"
 
 using namespace hf;
 

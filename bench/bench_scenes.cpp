@@ -16,7 +16,7 @@
 // Writes CSV files into --out (table.csv, spp.csv, m.csv) and the reference EXR (cached: reused
 // if it exists with the same size and spp). Every configuration renders the same scene, same
 // resolution, same seed, in this one process. Metrics are those of `hydra-fourier compare`
-// (hydra_core/image_metrics.h) plus the relative deviation of the image's mean colour per channel.
+// (hydra_core/film/image_metrics.h) plus the relative deviation of the image's mean colour per channel.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -27,8 +27,9 @@
 #include <sstream>
 
 #include "bench_common.h"
-#include "hydra_core/image_metrics.h"
+#include "hydra_core/film/image_metrics.h"
 #include "hydra_fourier/simd.h"
+#include "scene_io/image/image_files.h"
 
 using namespace hf;
 

@@ -27,8 +27,9 @@
 #include <vector>
 
 #include "bench_common.h"
-#include "hydra_core/color.h"
-#include "hydra_core/image_metrics.h"
+#include "hydra_core/spectra/color.h"
+#include "hydra_core/film/image_metrics.h"
+#include "scene_io/image/image_files.h"
 
 using namespace hf;
 

@@ -21,17 +21,20 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/error.h"
-#include "hydra_core/gltf_loader.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/ies.h"
-#include "hydra_core/image.h"
-#include "hydra_core/light.h"
-#include "hydra_core/spectral_texture.h"
-#include "hydra_core/spectrum.h"
-#include "hydra_core/texture.h"
-#include "hydra_core/vsgf.h"
+#include "hydra_core/base/error.h"
+#include "scene_io/gltf/gltf_loader.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "scene_io/hydra/ies.h"
+#include "hydra_core/film/image.h"
+#include "hydra_core/shading/light.h"
+#include "hydra_core/shading/spectral_texture.h"
+#include "hydra_core/spectra/spectrum.h"
+#include "hydra_core/shading/texture.h"
+#include "scene_io/hydra/vsgf.h"
 #include "integrators/fourier_common.h"
+#include "scene_io/hydra/spectrum_files.h"
+#include "scene_io/image/spectral_texture_files.h"
+#include "scene_io/image/texture_files.h"
 
 namespace hf::fuzz {
 

@@ -7,7 +7,7 @@
 #include <cstdlib>
 
 #include "fuzz/fuzz_entries.h"
-#include "hydra_core/spectral_texture.h"
+#include "hydra_core/shading/spectral_texture.h"
 
 namespace {
 const hf::fuzz::Target* gTarget = nullptr;

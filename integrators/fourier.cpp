@@ -21,8 +21,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "hydra_core/scene.h"
-#include "hydra_core/wavelength_integrator.h"
+#include "hydra_core/render/scene.h"
+#include "hydra_core/render/wavelength_integrator.h"
 #include "integrators/fourier_common.h"
 #include "integrators/fourier_rep.h"
 

@@ -26,8 +26,8 @@
 #include <map>
 #include <unordered_map>
 
-#include "hydra_core/color.h"
-#include "hydra_core/spectral_texture.h"
+#include "hydra_core/spectra/color.h"
+#include "hydra_core/shading/spectral_texture.h"
 #include "integrators/fourier_common.h"
 
 namespace hf {

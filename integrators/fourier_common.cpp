@@ -9,9 +9,11 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "hydra_core/color.h"
-#include "hydra_core/output_files.h"
-#include "hydra_core/spectral_texture.h"
+#include "hydra_core/spectra/color.h"
+#include "scene_io/image/output_files.h"
+#include "hydra_core/shading/spectral_texture.h"
+#include "scene_io/image/image_files.h"
+#include "scene_io/image/spectral_texture_files.h"
 
 namespace hf {
 

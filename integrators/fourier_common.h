@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/film.h"
-#include "hydra_core/image.h"
-#include "hydra_core/params.h"
-#include "hydra_core/scene.h"
+#include "hydra_core/film/film.h"
+#include "hydra_core/film/image.h"
+#include "hydra_core/base/params.h"
+#include "hydra_core/render/scene.h"
 #include "hydra_fourier/fourier.h"
 #include "integrators/fourier_rep.h"
 
@@ -94,7 +94,7 @@ using Attributes = std::vector<std::pair<std::string, std::string>>;
 std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& normalized, const std::string& outPath,
                                                  const Attributes& attributes = {}, const SampleFilm* sums = nullptr);
 // The same two files as (path, image), not written: what the integrator hands to the command line,
-// which commits them together with the main image (hydra_core/output_files.h).
+// which commits them together with the main image (scene_io/image/output_files.h).
 std::vector<std::pair<std::string, Image>> coefficientOutputs(const fourier::CoeffFramebuffer& normalized,
                                                              const std::string& outPath,
                                                              const Attributes& attributes = {},

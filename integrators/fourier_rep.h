@@ -1,4 +1,4 @@
-// The coefficient-space representation for the shared path tracer (hydra_core/path_tracer.h):
+// The coefficient-space representation for the shared path tracer (hydra_core/render/path_tracer.h):
 // path throughput and radiance are M+1 Fourier coefficients (convention P, hydra_fourier), every
 // spectral product is the truncated product, emitters and reflectances are projected once.
 // Used by the "fourier" integrator (integrators/fourier.cpp) and the control-variate integrator.
@@ -7,8 +7,8 @@
 #include <memory>
 #include <vector>
 
-#include "hydra_core/film.h"
-#include "hydra_core/path_tracer.h"
+#include "hydra_core/film/film.h"
+#include "hydra_core/render/path_tracer.h"
 #include "hydra_fourier/fourier.h"
 #include "materials/coefficient_material.h"
 #include "materials/spectral_coeffs.h"

@@ -1,7 +1,7 @@
 // "rgb": three linear-sRGB channels, what HydraCore3 renders without --spectral. Spectral inputs
 // are converted to RGB once. Parameters: mode, max_depth, max_diffuse_depth.
-#include "hydra_core/sampled_spectrum.h"
-#include "hydra_core/wavelength_integrator.h"
+#include "hydra_core/sampling/sampled_spectrum.h"
+#include "hydra_core/render/wavelength_integrator.h"
 
 namespace hf {
 namespace {

@@ -1,8 +1,8 @@
 // "spec32": 32 stratified wavelengths per path (HydraCore3 fourier branch's SpecN<32> comparison
 // mode). The 32-wide arithmetic is plain fixed-size loops that the compiler vectorises.
 // Parameters as "spectral".
-#include "hydra_core/sampled_spectrum.h"
-#include "hydra_core/wavelength_integrator.h"
+#include "hydra_core/sampling/sampled_spectrum.h"
+#include "hydra_core/render/wavelength_integrator.h"
 
 namespace hf {
 namespace {

@@ -2,8 +2,8 @@
 // NSpectrumSamples = 4). Baseline for every Fourier comparison.
 // Parameters: mode (mispt|naivept|shadowpt), wavelengths (uniform|visible), max_depth,
 // max_diffuse_depth.
-#include "hydra_core/sampled_spectrum.h"
-#include "hydra_core/wavelength_integrator.h"
+#include "hydra_core/sampling/sampled_spectrum.h"
+#include "hydra_core/render/wavelength_integrator.h"
 
 namespace hf {
 namespace {

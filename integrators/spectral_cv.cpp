@@ -39,8 +39,8 @@
 #include <chrono>
 #include <cmath>
 
-#include "hydra_core/scene.h"
-#include "hydra_core/wavelength_integrator.h"
+#include "hydra_core/render/scene.h"
+#include "hydra_core/render/wavelength_integrator.h"
 #include "integrators/fourier_common.h"
 #include "integrators/fourier_rep.h"
 #include "integrators/spectral_cv.h"
@@ -235,7 +235,7 @@ struct CVRep {
   }
 };
 
-// The wavelength integrators' film and progressive passes (hydra_core/wavelength_integrator.h),
+// The wavelength integrators' film and progressive passes (hydra_core/render/wavelength_integrator.h),
 // with the α statistics and the α blocks of its own.
 class SpectralCVIntegrator : public WavelengthIntegrator<CVRep> {
  public:

@@ -19,8 +19,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "hydra_core/color.h"
-#include "hydra_core/sampler.h"
+#include "hydra_core/spectra/color.h"
+#include "hydra_core/sampling/sampler.h"
 #include "hydra_fourier/fourier.h"
 
 namespace hf::cv {

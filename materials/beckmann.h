@@ -10,7 +10,7 @@
 // pbrt-v3): tan²θ = −log(1 − u1) / (cos²φ/ax² + sin²φ/ay²), φ = atan(ay/ax tan(2π u2 + π/2)) (+π
 // for u2 > 1/2). Reflection: pdf(wi) = D(m) cos θm / (4 |wo·m|), f cos θi = D G2 / (4 cos θo).
 #pragma once
-#include "hydra_core/math.h"
+#include "hydra_core/base/math.h"
 
 namespace hf {
 

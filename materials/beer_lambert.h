@@ -8,7 +8,7 @@
 #pragma once
 #include <vector>
 
-#include "hydra_core/spectral_param.h"
+#include "hydra_core/spectra/spectral_param.h"
 #include "hydra_fourier/coeffs.h"
 
 namespace hf {

@@ -14,8 +14,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hydra_core/error.h"
-#include "hydra_core/material.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/shading/material.h"
 #include "materials/coefficient_material.h"
 #include "materials/sampling_util.h"
 

@@ -3,7 +3,7 @@
 // (a function of wo only, so that sample() and pdf() agree), a smooth coat is a mirror (delta).
 // The spectral weights stay in each material (their Fresnel models differ).
 #pragma once
-#include "hydra_core/material.h"
+#include "hydra_core/shading/material.h"
 #include "materials/microfacet.h"
 #include "materials/sampling_util.h"
 

@@ -3,7 +3,7 @@
 // per material (dynamic_cast) and fails with a clear error for a material that has no coefficient
 // form. hydra_core knows nothing of this interface.
 //
-// Conventions are those of Material::eval (hydra_core/material.h): the value is f(wo,wi)·|cos θi|
+// Conventions are those of Material::eval (hydra_core/shading/material.h): the value is f(wo,wi)·|cos θi|
 // (for a delta lobe chosen by sample(), the lobe weight), here as M+1 convention-P coefficients
 // (hydra_fourier/coeffs.h) of its spectrum. Directional sampling and pdfs are shared with the
 // wavelength domain (Material::sample / Material::pdf).
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/material.h"
+#include "hydra_core/shading/material.h"
 #include "hydra_fourier/coeffs.h"
 
 namespace hf {

@@ -13,7 +13,7 @@
 // Dispersion: when η(λ) is not constant, the refracted direction depends on λ. sample() uses the
 // hero wavelength's η for the transmitted direction and sets wavelengthDependentDirection; the
 // path tracer then terminates the secondary wavelengths (the Fourier integrator collapses the path
-// to the hero) BEFORE evaluating this sample (hydra_core/path_tracer.h). Reflection keeps all
+// to the hero) BEFORE evaluating this sample (hydra_core/render/path_tracer.h). Reflection keeps all
 // wavelengths (its direction does not depend on λ; the lobe probability F(λ_hero) enters the pdf
 // and value/pdf = F(λ)/F(λ_hero) keeps every wavelength unbiased).
 // RGB domain (heroLambda = 0): the scalar η(550 nm) for all three channels (no dispersion).
@@ -24,8 +24,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hydra_core/error.h"
-#include "hydra_core/material.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/shading/material.h"
 #include "materials/airy.h"
 #include "materials/coefficient_material.h"
 #include "materials/fresnel.h"

@@ -3,8 +3,8 @@
 // hemisphere sampling. The reflectance is clamped to [0, 1] per channel at evaluation.
 #include <algorithm>
 
-#include "hydra_core/error.h"
-#include "hydra_core/material.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/shading/material.h"
 #include "materials/coefficient_material.h"
 #include "materials/lambert.h"
 #include "materials/spectral_coeffs.h"

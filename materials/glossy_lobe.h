@@ -19,8 +19,8 @@
 #include <memory>
 #include <string>
 
-#include "hydra_core/math.h"
-#include "hydra_core/registry.h"
+#include "hydra_core/base/math.h"
+#include "hydra_core/base/registry.h"
 
 namespace hf {
 

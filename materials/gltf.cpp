@@ -35,10 +35,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hydra_core/error.h"
-#include "hydra_core/material.h"
-#include "hydra_core/opacity.h"
-#include "hydra_core/shading_normal.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/shading/material.h"
+#include "hydra_core/shading/opacity.h"
+#include "hydra_core/shading/shading_normal.h"
 #include "materials/coefficient_material.h"
 #include "materials/fresnel.h"
 #include "materials/microfacet.h"

@@ -13,7 +13,7 @@
 // materials (blends nest); the mixing itself is materials/material_mix.h.
 #include <algorithm>
 
-#include "hydra_core/error.h"
+#include "hydra_core/base/error.h"
 #include "materials/fresnel.h"
 #include "materials/material_mix.h"
 

@@ -9,9 +9,9 @@
 //   <translucency><color/></translucency>                                            translucency.h
 //   <emission><color/><multiplier/><cast_gi/></emission>                             (the area light / surface emits;
 //                                                                                    cast_gi 0: not after a diffuse bounce)
-//   <opacity smooth skip_shadow><texture/></opacity>                                 hydra_core/opacity.h
+//   <opacity smooth skip_shadow><texture/></opacity>                                 hydra_core/shading/opacity.h
 //   <displacement type="height_bump|normal_bump"><height_map amount/>|<normal_map><invert/></normal_map>
-//                                                                                    hydra_core/shading_normal.h
+//                                                                                    hydra_core/shading/shading_normal.h
 //   and HydraCore3's simple form <bsdf type="lambert"/><reflectance/>.
 //
 // Composition (HydraCore2's blend tree, written out as per-point scalar weights of four lobes):
@@ -44,10 +44,10 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "hydra_core/error.h"
-#include "hydra_core/material.h"
-#include "hydra_core/opacity.h"
-#include "hydra_core/shading_normal.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/shading/material.h"
+#include "hydra_core/shading/opacity.h"
+#include "hydra_core/shading/shading_normal.h"
 #include "materials/beer_lambert.h"
 #include "materials/coefficient_material.h"
 #include "materials/fresnel.h"

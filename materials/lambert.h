@@ -3,7 +3,7 @@
 #pragma once
 #include <algorithm>
 
-#include "hydra_core/material.h"
+#include "hydra_core/shading/material.h"
 #include "materials/sampling_util.h"
 
 namespace hf {

@@ -17,7 +17,7 @@
 #pragma once
 #include <algorithm>
 
-#include "hydra_core/math.h"
+#include "hydra_core/base/math.h"
 
 namespace hf {
 

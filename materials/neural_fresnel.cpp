@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "hydra_core/error.h"
+#include "hydra_core/base/error.h"
 #include "materials/airy.h"
 #include "materials/fresnel.h"
 

@@ -41,7 +41,7 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/material.h"
+#include "hydra_core/shading/material.h"
 #include "hydra_fourier/coeffs.h"
 #include "hydra_fourier/sine_mlp.h"
 

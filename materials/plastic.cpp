@@ -24,8 +24,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hydra_core/error.h"
-#include "hydra_core/material.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/shading/material.h"
 #include "hydra_fourier/projection.h"
 #include "materials/belcour.h"
 #include "materials/coefficient_material.h"

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hydra_core/math.h"
+#include "hydra_core/base/math.h"
 
 namespace hf {
 

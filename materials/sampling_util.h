@@ -5,9 +5,9 @@
 #include <limits>
 #include <vector>
 
-#include "hydra_core/material.h"
-#include "hydra_core/math.h"
-#include "hydra_core/sampler.h"
+#include "hydra_core/shading/material.h"
+#include "hydra_core/base/math.h"
+#include "hydra_core/sampling/sampler.h"
 
 namespace hf {
 
@@ -104,7 +104,7 @@ inline bool twoSidedLocal(const ShadingContext& sc, const Vec3& wo, Frame& f, Ve
   return lo.z > 0;
 }
 
-// Cosine-weighted hemisphere sampling: hf::sampleCosineHemisphere (hydra_core/sampler.h).
+// Cosine-weighted hemisphere sampling: hf::sampleCosineHemisphere (hydra_core/sampling/sampler.h).
 inline float cosineHemispherePdf(float cosTheta) { return cosTheta > 0 ? cosTheta * kInvPi : 0.0f; }
 
 // Mirror reflection of w about the unit normal n (both pointing away from the surface).

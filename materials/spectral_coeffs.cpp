@@ -5,7 +5,7 @@
 #include <cstring>
 #include <unordered_map>
 
-#include "hydra_core/spectral_texture.h"
+#include "hydra_core/shading/spectral_texture.h"
 #include "hydra_fourier/projection.h"
 
 #include <cstdio>

@@ -20,7 +20,7 @@
 #include <memory>
 #include <vector>
 
-#include "hydra_core/spectral_param.h"
+#include "hydra_core/spectra/spectral_param.h"
 #include "hydra_fourier/coeffs.h"
 
 namespace hf {

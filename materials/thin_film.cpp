@@ -30,8 +30,8 @@
 #include <cmath>
 #include <memory>
 
-#include "hydra_core/error.h"
-#include "hydra_core/material.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/shading/material.h"
 #include "materials/airy.h"
 #include "materials/coefficient_material.h"
 #include "materials/microfacet.h"

@@ -6,8 +6,8 @@
 #pragma once
 #include <cmath>
 
-#include "hydra_core/math.h"
-#include "hydra_core/sampler.h"
+#include "hydra_core/base/math.h"
+#include "hydra_core/sampling/sampler.h"
 
 namespace hf {
 

@@ -11,7 +11,7 @@
 #     in hf::fourier's anonymous namespace (the kernels themselves), or is one of the
 #     function-level dispatched kernels below.
 # Function-level dispatch: hydra_core (which may not use hydra_fourier's kernel table) has two
-# kernels in hydra_core/exact_sum.cpp, compiled with __attribute__((target("avx2"))) and
+# kernels in hydra_core/base/exact_sum.cpp, compiled with __attribute__((target("avx2"))) and
 # __attribute__((target("avx512f,avx512vl"))), chosen by __builtin_cpu_supports. Such an object may hold VEX code only in functions of an anonymous
 # namespace whose names end in Avx2 or Avx512 (the attribute applies to that function alone, so
 # no inline or template copy in the object is compiled for the wider ISA).
@@ -20,7 +20,7 @@ set -euo pipefail
 B=${1:-build}
 [[ $(uname -m) == x86_64 ]] || { echo "check_baseline_isa: not x86-64, nothing to check"; exit 0; }
 fail=0
-fnlevel_objs='*/hydra_core.dir/exact_sum.cpp.o'
+fnlevel_objs='*/hydra_core.dir/base/exact_sum.cpp.o'
 fnlevel_fns='hf::\(anonymous namespace\)::[A-Za-z0-9_]*(Avx2|Avx512)\('
 vex='^[ ]*[0-9a-f]+:[ 	]+(v[a-z0-9]+|k[a-z]+[bwdq])[ 	].*%([xyz]mm[0-9]+|k[0-7])'
 # 1. compile flags
@@ -77,5 +77,5 @@ if [[ -x "$exe" ]]; then
 else
   echo "check_baseline_isa: $exe not built (objects checked only)"
 fi
-[[ $fail == 0 ]] && echo "check_baseline_isa: OK (baseline x86-64 outside hydra_fourier/kernels_avx2.cpp, kernels_avx512.cpp and the dispatched *Avx2/*Avx512 functions of hydra_core/exact_sum.cpp)"
+[[ $fail == 0 ]] && echo "check_baseline_isa: OK (baseline x86-64 outside hydra_fourier/kernels_avx2.cpp, kernels_avx512.cpp and the dispatched *Avx2/*Avx512 functions of hydra_core/base/exact_sum.cpp)"
 exit $fail

@@ -115,10 +115,10 @@ mkdir -p "$OUT"
 echo "target,seconds,executions,exec_per_s,cov,ft,corpus,crashes,line_coverage_percent" >"$OUT/summary.csv"
 : >"$OUT/coverage.txt"
 declare -A SRC=(
-  [scene_xml]=hydra_core/hydra_loader.cpp [vsgf]=hydra_core/vsgf.cpp [spd]=hydra_core/spectrum.cpp
-  [csv]=hydra_core/spectrum.cpp [image4ub]=hydra_core/texture.cpp [ies]=hydra_core/ies.cpp
-  [exr_coeffs]=integrators/fourier_common.cpp [spectral_exr]=hydra_core/spectral_texture.cpp
-  [gltf]=hydra_core/gltf_loader.cpp)
+  [scene_xml]=scene_io/hydra/hydra_loader.cpp [vsgf]=scene_io/hydra/vsgf.cpp [spd]=scene_io/hydra/spectrum_files.cpp
+  [csv]=scene_io/hydra/spectrum_files.cpp [image4ub]=scene_io/image/texture_files.cpp [ies]=scene_io/hydra/ies.cpp
+  [exr_coeffs]=integrators/fourier_common.cpp [spectral_exr]=scene_io/image/spectral_texture_files.cpp
+  [gltf]=scene_io/gltf/gltf_loader.cpp)
 declare -A MAXLEN=([scene_xml]=65536 [vsgf]=65536 [image4ub]=65536 [exr_coeffs]=8192 [spectral_exr]=16384 [gltf]=65536)
 fail=0
 for t in "${TARGETS[@]}"; do

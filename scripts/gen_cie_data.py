@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Generates hydra_core/cie_data.cpp: the CIE 1931 2-degree colour-matching functions and the CIE
+"""Generates hydra_core/spectra/cie_data.cpp: the CIE 1931 2-degree colour-matching functions and the CIE
 standard illuminant D65, both at 1 nm from 360 to 830 nm (471 samples), as float arrays.
 
 Sources (in the repository, copied from the CIE data sets):
@@ -7,7 +7,7 @@ Sources (in the repository, copied from the CIE data sets):
     data/spectra/illuminants/cie_std_illum_D65_1nm.csv    wavelength_nm,D65 (300..830)
 
 Usage (from the repository root):
-    python3 scripts/gen_cie_data.py            # rewrites hydra_core/cie_data.cpp
+    python3 scripts/gen_cie_data.py            # rewrites hydra_core/spectra/cie_data.cpp
     python3 scripts/gen_cie_data.py --check    # exits 1 if the committed file is out of date
 
 The generated file is committed; the build does not run Python. It is self-contained (only
@@ -20,7 +20,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CMF = os.path.join(ROOT, "data/spectra/cmf/cie1931_2deg_xyz_1nm.csv")
 D65 = os.path.join(ROOT, "data/spectra/illuminants/cie_std_illum_D65_1nm.csv")
-OUT = os.path.join(ROOT, "hydra_core/cie_data.cpp")
+OUT = os.path.join(ROOT, "hydra_core/spectra/cie_data.cpp")
 LMIN, LMAX = 360, 830
 
 
@@ -92,7 +92,7 @@ def main():
     if "--check" in sys.argv:
         with open(OUT) as f:
             if f.read() != text:
-                sys.exit("hydra_core/cie_data.cpp is out of date: run scripts/gen_cie_data.py")
+                sys.exit("hydra_core/spectra/cie_data.cpp is out of date: run scripts/gen_cie_data.py")
         return
     with open(OUT, "w") as f:
         f.write(text)

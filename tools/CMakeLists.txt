@@ -38,7 +38,8 @@ add_library(hf_commands STATIC ${HF_TOOL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/em
   ${CMAKE_CURRENT_SOURCE_DIR}/render_driver.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render_output.cpp
   ${HF_EMBED_DIR}/embedded_scene_files.S)
 target_include_directories(hf_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${HF_EMBED_DIR})
-target_link_libraries(hf_commands PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,hydra_core,hf_materials>" hydra_fourier)
+target_link_libraries(hf_commands PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,hydra_core,hf_materials,hf_lights,hf_textures>"
+  hf_scene_io hydra_fourier)
 
 add_executable(hydra-fourier ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 target_link_libraries(hydra-fourier PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,hf_commands>" hf_everything)

@@ -1,7 +1,7 @@
 // `hydra-fourier compare A B [--json] [--heatmap out.png] [--heatmap-max DE] [--crop x0 y0 x1 y1]`
 // `hydra-fourier compare A B --exact`: bit-for-bit equality of every channel (but the exact-sum
 // layer); exit 0 when identical, 1 when not.
-// Colour difference of two renders (metrics defined in hydra_core/image_metrics.h and
+// Colour difference of two renders (metrics defined in hydra_core/film/image_metrics.h and
 // docs/fourier.md). Exit code 0 on success, 1 on an error (unreadable file, size mismatch, ...),
 // 2 on a usage error.
 #include <cctype>
@@ -14,10 +14,11 @@
 #include <filesystem>
 #include <string>
 
-#include "hydra_core/error.h"
-#include "hydra_core/image.h"
-#include "hydra_core/image_metrics.h"
-#include "hydra_core/integrator.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/film/image.h"
+#include "scene_io/image/image_files.h"
+#include "hydra_core/film/image_metrics.h"
+#include "hydra_core/render/integrator.h"
 
 namespace hf {
 namespace {

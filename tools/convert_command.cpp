@@ -14,9 +14,10 @@
 #include <vector>
 
 #include "gltf_convert.h"
-#include "hydra_core/gltf_loader.h"
-#include "hydra_core/image.h"
-#include "hydra_core/integrator.h"
+#include "scene_io/gltf/gltf_loader.h"
+#include "hydra_core/film/image.h"
+#include "scene_io/image/image_files.h"
+#include "hydra_core/render/integrator.h"
 #include "integrators/fourier_common.h"
 
 namespace hf {

@@ -31,13 +31,14 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/color.h"
-#include "hydra_core/error.h"
-#include "hydra_core/integrator.h"
-#include "hydra_core/spectrum.h"
+#include "hydra_core/spectra/color.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/render/integrator.h"
+#include "hydra_core/spectra/spectrum.h"
 #include "integrators/fourier_common.h"
 #include "integrators/spectral_cv.h"
 #include "tools/data_dir.h"
+#include "scene_io/hydra/spectrum_files.h"
 
 namespace hf {
 namespace {

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <string>
 
-#include "hydra_core/error.h"
+#include "hydra_core/base/error.h"
 
 namespace hf {
 

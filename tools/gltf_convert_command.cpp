@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "hydra_core/gltf_loader.h"
-#include "hydra_core/render_settings_file.h"
+#include "scene_io/gltf/gltf_loader.h"
+#include "scene_io/hydra/render_settings_file.h"
 
 namespace hf {
 

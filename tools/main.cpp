@@ -34,18 +34,18 @@
 
 #include "embedded_scene.h"
 #include "render_driver.h"
-#include "hydra_core/error.h"
-#include "hydra_core/exact_sum.h"
-#include "hydra_core/gltf_loader.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/render_settings_file.h"
-#include "hydra_core/spectral_texture.h"
-#include "hydra_core/image.h"
-#include "hydra_core/integrator.h"
-#include "hydra_core/output_files.h"
-#include "hydra_core/light.h"
-#include "hydra_core/material.h"
-#include "hydra_core/scene.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/base/exact_sum.h"
+#include "scene_io/gltf/gltf_loader.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "scene_io/hydra/render_settings_file.h"
+#include "hydra_core/shading/spectral_texture.h"
+#include "hydra_core/film/image.h"
+#include "hydra_core/render/integrator.h"
+#include "scene_io/image/output_files.h"
+#include "hydra_core/shading/light.h"
+#include "hydra_core/shading/material.h"
+#include "hydra_core/render/scene.h"
 #include "hydra_fourier/simd.h"
 
 namespace fs = std::filesystem;
@@ -483,7 +483,7 @@ int main(int argc, char** argv) {
     if (a.cpuFeatures) {
       std::cout << hf::fourier::cpuFeatureReport();
       std::cout << "exact sums    " << hf::addFixedLevel()
-                << " (the film's 128-bit fixed-point sums, hydra_core/exact_sum.h; HF_SIMD caps it alike)\n";
+                << " (the film's 128-bit fixed-point sums, hydra_core/base/exact_sum.h; HF_SIMD caps it alike)\n";
       return 0;
     }
     return render(a);

@@ -16,10 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/error.h"
-#include "hydra_core/film.h"
-#include "hydra_core/image.h"
-#include "hydra_core/integrator.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/film/film.h"
+#include "hydra_core/film/image.h"
+#include "scene_io/image/image_files.h"
+#include "hydra_core/render/integrator.h"
 #include "integrators/fourier_common.h"
 #include "render_output.h"
 

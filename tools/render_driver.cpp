@@ -21,11 +21,11 @@
 #include <thread>
 #include <vector>
 
-#include "hydra_core/error.h"
-#include "hydra_core/film.h"
-#include "hydra_core/interrupt.h"
-#include "hydra_core/output_files.h"
-#include "hydra_core/spectral_texture.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/film/film.h"
+#include "hydra_core/base/interrupt.h"
+#include "scene_io/image/output_files.h"
+#include "hydra_core/shading/spectral_texture.h"
 #include "hydra_fourier/simd.h"
 #include "materials/coefficient_material.h"
 
@@ -240,7 +240,7 @@ std::vector<std::string> writeOutputs(Integrator& integ, const RenderOptions& op
   eo.attributes = attrs;
   eo.sumLayer = job.sampleRange;
   // The image and every extra output are committed together, or none is (final, partial and
-  // checkpoint images alike; hydra_core/output_files.h).
+  // checkpoint images alike; scene_io/image/output_files.h).
   OutputFiles files;
   files.addImage(job.out, img, job.gamma);
   for (const auto& [path, extra] : integ.extraOutputs(job.out, eo)) files.addImage(path, extra);

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "hydra_core/integrator.h"
-#include "hydra_core/scene.h"
+#include "hydra_core/render/integrator.h"
+#include "hydra_core/render/scene.h"
 #include "render_output.h"
 
 namespace hf::cli {

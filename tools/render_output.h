@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "hydra_core/image.h"
+#include "hydra_core/film/image.h"
 
 namespace hf::cli {
 

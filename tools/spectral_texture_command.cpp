@@ -24,14 +24,15 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/color.h"
-#include "hydra_core/error.h"
-#include "hydra_core/integrator.h"
-#include "hydra_core/output_files.h"
-#include "hydra_core/scene.h"
-#include "hydra_core/spectral_texture.h"
-#include "hydra_core/vsgf.h"
+#include "hydra_core/spectra/color.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/render/integrator.h"
+#include "scene_io/image/output_files.h"
+#include "hydra_core/render/scene.h"
+#include "hydra_core/shading/spectral_texture.h"
+#include "scene_io/hydra/vsgf.h"
 #include "hydra_fourier/fourier.h"
+#include "scene_io/image/spectral_texture_files.h"
 
 namespace hf {
 namespace {

@@ -17,12 +17,13 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/color.h"
-#include "hydra_core/error.h"
-#include "hydra_core/integrator.h"
-#include "hydra_core/output_files.h"
-#include "hydra_core/spectrum.h"
+#include "hydra_core/spectra/color.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/render/integrator.h"
+#include "scene_io/image/output_files.h"
+#include "hydra_core/spectra/spectrum.h"
 #include "hydra_fourier/fourier.h"
+#include "scene_io/hydra/spectrum_files.h"
 
 namespace hf {
 namespace {

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/error.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/integrator.h"
+#include "hydra_core/base/error.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/render/integrator.h"
 #include "materials/neural_fresnel.h"
 #include "materials/neural_fresnel_train.h"
 

@@ -6,10 +6,10 @@
 #include <cstring>
 #include <iostream>
 
-#include "hydra_core/diagnostics.h"
-#include "hydra_core/gltf_loader.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/integrator.h"
+#include "hydra_core/base/diagnostics.h"
+#include "scene_io/gltf/gltf_loader.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/render/integrator.h"
 #include "embedded_scene.h"
 
 namespace hf {

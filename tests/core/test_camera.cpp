@@ -1,13 +1,13 @@
-// Camera ray generation (hydra_core/camera.h): pinhole, thin-lens depth of field (analytic focus and
+// Camera ray generation (hydra_core/geometry/camera.h): pinhole, thin-lens depth of field (analytic focus and
 // blur), HydraCore2's tilt correction (vertical lines stay vertical), and the loader's camera
 // elements (two_matrices, tilt shift warning, unknown elements).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "hydra_core/camera.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/vsgf.h"
+#include "hydra_core/geometry/camera.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "scene_io/hydra/vsgf.h"
 #include "test_loader_util.h"
 
 namespace hf {

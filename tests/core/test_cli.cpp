@@ -10,7 +10,8 @@
 #include <sstream>
 #include <string>
 
-#include "hydra_core/image.h"
+#include "hydra_core/film/image.h"
+#include "scene_io/image/image_files.h"
 #include "tests/core/cli_util.h"
 
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 
 #include <regex>
 
-#include "hydra_core/image.h"
+#include "hydra_core/film/image.h"
 #include "tests/core/cli_util.h"
 
 using namespace hf::test;
@@ -15,7 +15,7 @@ namespace {
 
 const std::string kTiny = " -spp 1 -width 8 -height 8 ";
 
-// Files in dir whose name marks a temporary of hydra_core/output_files.h.
+// Files in dir whose name marks a temporary of scene_io/image/output_files.h.
 size_t temporaries(const fs::path& dir) {
   size_t n = 0;
   for (auto& e : fs::recursive_directory_iterator(dir))

@@ -19,7 +19,8 @@
 #include <thread>
 
 #include "cli_util.h"
-#include "hydra_core/image.h"
+#include "hydra_core/film/image.h"
+#include "scene_io/image/image_files.h"
 
 extern char** environ;
 using namespace hf::test;

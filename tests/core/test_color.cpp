@@ -5,7 +5,8 @@
 #include <functional>
 #include <string>
 
-#include "hydra_core/color.h"
+#include "hydra_core/spectra/color.h"
+#include "scene_io/hydra/spectrum_files.h"
 
 using namespace hf;
 

@@ -1,9 +1,9 @@
-// Located warnings (hydra_core/diagnostics.h): recorded with their location, summarised once per
+// Located warnings (hydra_core/base/diagnostics.h): recorded with their location, summarised once per
 // kind, and errors under strict.
 #include <gtest/gtest.h>
 
-#include "hydra_core/diagnostics.h"
-#include "hydra_core/error.h"
+#include "hydra_core/base/diagnostics.h"
+#include "hydra_core/base/error.h"
 
 namespace hf {
 namespace {

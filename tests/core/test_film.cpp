@@ -1,4 +1,4 @@
-// Exact film sums (hydra_core/exact_sum.h, film.h): the fixed-point conversion is exact over the
+// Exact film sums (hydra_core/base/exact_sum.h, film.h): the fixed-point conversion is exact over the
 // documented range, sums do not depend on the order or the grouping of the samples (while double
 // sums do), the 24-bit chunk form round-trips, films merge exactly, and the EXR sum layer reads back
 // what was written and refuses damage naming the channel.
@@ -11,9 +11,9 @@
 #include <random>
 #include <string>
 
-#include "hydra_core/error.h"
-#include "hydra_core/exact_sum.h"
-#include "hydra_core/film.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/base/exact_sum.h"
+#include "hydra_core/film/film.h"
 
 using namespace hf;
 

@@ -1,4 +1,4 @@
-// Film storage (hydra_core/zeroed_array.h, film.h): an array starts as zeros without a memset
+// Film storage (hydra_core/base/zeroed_array.h, film.h): an array starts as zeros without a memset
 // (large ones are anonymous mappings, small ones calloc), resizing a used film gives zeros again
 // (same and different size), copies are deep and equal, moves keep the contents.
 #include <gtest/gtest.h>
@@ -8,9 +8,9 @@
 #include <utility>
 #include <vector>
 
-#include "hydra_core/exact_sum.h"
-#include "hydra_core/film.h"
-#include "hydra_core/zeroed_array.h"
+#include "hydra_core/base/exact_sum.h"
+#include "hydra_core/film/film.h"
+#include "hydra_core/base/zeroed_array.h"
 
 using namespace hf;
 

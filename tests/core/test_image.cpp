@@ -7,10 +7,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "hydra_core/color.h"
-#include "hydra_core/image.h"
-#include "hydra_core/output_files.h"
-#include "hydra_core/image_metrics.h"
+#include "hydra_core/spectra/color.h"
+#include "hydra_core/film/image.h"
+#include "scene_io/image/image_files.h"
+#include "scene_io/image/output_files.h"
+#include "hydra_core/film/image_metrics.h"
 #include "tests/core/temp_dir.h"
 
 using namespace hf;
@@ -182,7 +183,7 @@ TEST(Compare, HeatmapRamp) {
   EXPECT_NEAR(srgbEncode(r.at(1, 0)[2]), 0.5f, 0.003f);
 }
 
-// Several outputs together (hydra_core/output_files.h): one that cannot be written (a directory of
+// Several outputs together (scene_io/image/output_files.h): one that cannot be written (a directory of
 // that name, an unknown format, a failing writer) leaves every existing target byte-identical and
 // no temporary file behind; otherwise all are replaced.
 TEST(OutputFiles, AllOrNothing) {

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <random>
 
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/ies.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "scene_io/hydra/ies.h"
 #include "test_loader_util.h"
 
 namespace hf {

@@ -7,8 +7,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/vsgf.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "scene_io/hydra/vsgf.h"
 #include "test_loader_util.h"
 
 namespace hf {

@@ -4,8 +4,8 @@
 #include <memory>
 #include <string>
 
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/vsgf.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "scene_io/hydra/vsgf.h"
 
 namespace hf::test {
 

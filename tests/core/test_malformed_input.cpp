@@ -21,8 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/image.h"
-#include "hydra_core/vsgf.h"
+#include "hydra_core/film/image.h"
+#include "scene_io/image/image_files.h"
+#include "scene_io/hydra/vsgf.h"
 
 namespace fs = std::filesystem;
 
@@ -145,7 +146,7 @@ hf::Mesh quadMesh() {
   m.materialIds = {0, 1};
   return m;
 }
-// .vsgf layout (hydra_core/vsgf.h): 24-byte header, then float4 positions.
+// .vsgf layout (scene_io/hydra/vsgf.h): 24-byte header, then float4 positions.
 constexpr size_t kVsgfPositions = 24;
 size_t vsgfIndicesOffset(const hf::Mesh& m) { return 24 + m.positions.size() * (16 + 16 + 8); }
 
@@ -361,7 +362,7 @@ const std::vector<Defect> kSceneXmlCases = {
     {"MeshFileIsADevice", replaceXml("loc=\"quad.vsgf\"", "loc=\"/dev/zero\""), line("loc=\"/dev/zero\""), "/dev/zero"},
 };
 
-// .vsgf layout (hydra_core/vsgf.h): 24-byte header (vertex count at 8, index count at 12), then
+// .vsgf layout (scene_io/hydra/vsgf.h): 24-byte header (vertex count at 8, index count at 12), then
 // float4 positions.
 const float kNan = std::numeric_limits<float>::quiet_NaN();
 const float kMinusInf = -std::numeric_limits<float>::infinity();

@@ -1,13 +1,13 @@
-// The cut-out opacity hook (hydra_core/opacity.h): Embree filters reject the candidate hits that a
+// The cut-out opacity hook (hydra_core/shading/opacity.h): Embree filters reject the candidate hits that a
 // material's OpacityMask does not block, for intersect() and occluded(); surfaces without a mask are
 // untouched.
 #include <gtest/gtest.h>
 
 #include <memory>
 
-#include "hydra_core/accel.h"
-#include "hydra_core/opacity.h"
-#include "hydra_core/scene.h"
+#include "hydra_core/geometry/accel.h"
+#include "hydra_core/shading/opacity.h"
+#include "hydra_core/render/scene.h"
 
 namespace hf {
 namespace {

@@ -1,4 +1,4 @@
-// Procedural textures of the 3ds Max exporter (hydra_core/textures/*.cpp), loaded through the real
+// Procedural textures of the 3ds Max exporter (textures/*.cpp), loaded through the real
 // XML loader from texref_proc references and checked against hand computations; AmbOcc against a
 // fake ray query and against the real BVH (analytic occlusion under a ceiling); the coefficient
 // lattice of a procedurally textured parameter against the projected wavelength value.
@@ -7,10 +7,10 @@
 #include <cmath>
 #include <cstring>
 
-#include "hydra_core/accel.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/procedural_texture.h"
-#include "hydra_core/vsgf.h"
+#include "hydra_core/geometry/accel.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/shading/procedural_texture.h"
+#include "scene_io/hydra/vsgf.h"
 #include "hydra_fourier/projection.h"
 #include "materials/spectral_coeffs.h"
 #include "test_loader_util.h"

@@ -1,12 +1,12 @@
-// Robust ray spawning (hydra_core/ray_offset.h), the identity-based shadow test of Accel, normal
+// Robust ray spawning (hydra_core/geometry/ray_offset.h), the identity-based shadow test of Accel, normal
 // transformation (Mat4::normal) and camera visibility of lights.
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "hydra_core/accel.h"
-#include "hydra_core/path_tracer.h"
-#include "hydra_core/ray_offset.h"
+#include "hydra_core/geometry/accel.h"
+#include "hydra_core/render/path_tracer.h"
+#include "hydra_core/geometry/ray_offset.h"
 #include "test_loader_util.h"
 
 namespace hf {

@@ -9,9 +9,9 @@
 #include <set>
 #include <sstream>
 
-#include "hydra_core/integrator.h"
-#include "hydra_core/light.h"
-#include "hydra_core/material.h"
+#include "hydra_core/render/integrator.h"
+#include "hydra_core/shading/light.h"
+#include "hydra_core/shading/material.h"
 #include "tests/core/cli_util.h"
 
 using namespace hf;

@@ -1,11 +1,11 @@
-// The shading-normal perturbation hook (hydra_core/shading_normal.h): height bumps by finite
+// The shading-normal perturbation hook (hydra_core/shading/shading_normal.h): height bumps by finite
 // differences tilt the normal analytically for a linear height field; normal maps decode tangent
 // space; the frame follows dp/du, dp/dv.
 #include <gtest/gtest.h>
 
 #include <memory>
 
-#include "hydra_core/shading_normal.h"
+#include "hydra_core/shading/shading_normal.h"
 
 namespace hf {
 namespace {

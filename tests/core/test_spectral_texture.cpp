@@ -12,14 +12,15 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/image_metrics.h"
-#include "hydra_core/spectral_param.h"
-#include "hydra_core/spectral_texture.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/film/image_metrics.h"
+#include "hydra_core/spectra/spectral_param.h"
+#include "hydra_core/shading/spectral_texture.h"
 #include "hydra_fourier/fourier.h"
 #include "materials/spectral_coeffs.h"
 #include "tests/core/test_loader_util.h"
 #include "tests/integrators/render_util.h"
+#include "scene_io/image/spectral_texture_files.h"
 
 namespace hf {
 namespace {

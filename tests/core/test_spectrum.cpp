@@ -7,8 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "hydra_core/spectrum.h"
+#include "hydra_core/spectra/spectrum.h"
 #include "tests/core/temp_dir.h"
+#include "scene_io/hydra/spectrum_files.h"
 
 using namespace hf;
 namespace fs = std::filesystem;

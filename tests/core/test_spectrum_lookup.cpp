@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <random>
 
-#include "hydra_core/spectrum.h"
+#include "hydra_core/spectra/spectrum.h"
 
 using namespace hf;
 

@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <fstream>
 
-#include "hydra_core/image.h"
-#include "hydra_core/spectral_param.h"
-#include "hydra_core/texture.h"
+#include "hydra_core/film/image.h"
+#include "scene_io/image/image_files.h"
+#include "hydra_core/spectra/spectral_param.h"
+#include "hydra_core/shading/texture.h"
 #include "tests/core/temp_dir.h"
+#include "scene_io/image/texture_files.h"
 
 using namespace hf;
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-// Wavelength sampling of the stock spectral integrators (hydra_core/sampled_spectrum.h):
+// Wavelength sampling of the stock spectral integrators (hydra_core/sampling/sampled_spectrum.h):
 // pdfs integrate to 1, the inverse CDF of pbrt-v4's visible distribution is consistent with its pdf,
 // the hero rotation makes every wavelength marginally uniform, and the XYZ estimator is unbiased.
 #include <gtest/gtest.h>
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "hydra_core/color.h"
-#include "hydra_core/sampled_spectrum.h"
+#include "hydra_core/spectra/color.h"
+#include "hydra_core/sampling/sampled_spectrum.h"
 
 using namespace hf;
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/vsgf.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "scene_io/hydra/vsgf.h"
 #include "tests/integrators/render_util.h"
 
 namespace hf::test::direct_light {
@@ -68,7 +68,7 @@ inline std::string lightDisk(double r, double mult) {
   return s.str();
 }
 inline std::vector<V3> rectPolygon(double hl, double hw) { return {{-hl, 0, -hw}, {hl, 0, -hw}, {hl, 0, hw}, {-hl, 0, hw}}; }
-inline std::vector<V3> diskPolygon(double r) {  // as hydra_core/lights/area.cpp builds it
+inline std::vector<V3> diskPolygon(double r) {  // as lights/area.cpp builds it
   std::vector<V3> q;
   for (int i = 0; i < 64; ++i) {
     float a = 2 * kPi * i / 64;

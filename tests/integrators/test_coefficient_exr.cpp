@@ -12,12 +12,15 @@
 #include <filesystem>
 #include <limits>
 
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/image.h"
-#include "hydra_core/integrator.h"
-#include "hydra_core/spectral_texture.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/film/image.h"
+#include "scene_io/image/image_files.h"
+#include "hydra_core/render/integrator.h"
+#include "hydra_core/shading/spectral_texture.h"
 #include "integrators/fourier_common.h"
+#include "scene_io/image/output_files.h"
 #include "tests/integrators/render_util.h"
+#include "scene_io/image/spectral_texture_files.h"
 
 using namespace hf;
 namespace fs = std::filesystem;
@@ -119,7 +122,7 @@ TEST(CoefficientExr, RenderWriteConvertRoundTripIsBitIdenticalForEveryMAndMethod
       integ->render(*scene, opt);
       Image rendered = integ->image();
       const std::string out = dir / "f.exr";
-      std::vector<std::string> files = integ->writeExtraOutputs(out);
+      std::vector<std::string> files = writeExtraOutputs(*integ, out);
       ASSERT_EQ(files.size(), 2u);
       const std::string coeffs = dir / "f.coeffs.exr";
       ASSERT_EQ(files[0], coeffs);
@@ -228,7 +231,7 @@ TEST(CoefficientExr, SpectralExrReadsBackBandForBand) {
   opt.spp = 2;
   integ->prepare(*scene, opt);
   integ->render(*scene, opt);
-  integ->writeExtraOutputs(dir / "s.exr");
+  writeExtraOutputs(*integ, dir / "s.exr");
   auto fb = readCoefficientImage(dir / "s.coeffs.exr");
   auto tex = loadSpectralEXR(dir / "s.spectral.exr", SourceLoc{});
   ASSERT_EQ(tex->bands(), 95);

@@ -21,8 +21,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/vsgf.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "scene_io/hydra/vsgf.h"
 #include "tests/integrators/direct_light_scenes.h"
 #include "tests/integrators/render_util.h"
 

@@ -10,8 +10,8 @@
 #include <random>
 #include <vector>
 
-#include "hydra_core/color.h"
-#include "hydra_core/film.h"
+#include "hydra_core/spectra/color.h"
+#include "hydra_core/film/film.h"
 #include "integrators/fourier_common.h"
 
 using namespace hf;

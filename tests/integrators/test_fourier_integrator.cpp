@@ -1,8 +1,8 @@
 // The fourier integrator against the stock wavelength integrators.
 #include <gtest/gtest.h>
 
-#include "hydra_core/color.h"
-#include "hydra_core/image_metrics.h"
+#include "hydra_core/spectra/color.h"
+#include "hydra_core/film/image_metrics.h"
 #include "tests/integrators/render_util.h"
 
 using namespace hf;

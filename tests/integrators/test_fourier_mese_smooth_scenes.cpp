@@ -6,7 +6,7 @@
 
 #include <cstdio>
 
-#include "hydra_core/image_metrics.h"
+#include "hydra_core/film/image_metrics.h"
 #include "tests/integrators/render_util.h"
 
 using namespace hf;

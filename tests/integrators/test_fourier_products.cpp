@@ -15,8 +15,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/integrator.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/render/integrator.h"
 #include "tests/integrators/render_util.h"
 
 namespace hf {

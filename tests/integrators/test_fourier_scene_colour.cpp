@@ -12,9 +12,10 @@
 
 #include <unistd.h>
 
-#include "hydra_core/color.h"
-#include "hydra_core/image_metrics.h"
+#include "hydra_core/spectra/color.h"
+#include "hydra_core/film/image_metrics.h"
 #include "integrators/fourier_common.h"
+#include "scene_io/image/output_files.h"
 #include "tests/integrators/render_util.h"
 
 using namespace hf;
@@ -152,7 +153,7 @@ TEST(FourierSceneColour, MeseCountsSurviveProgressivePassesAndConvert) {
       auto w = makeIntegrator("fourier", {{"color", "mese"}, {"write_coefficients", "true"}});
       w->prepare(*scene, opt);
       w->render(*scene, opt);
-      const std::vector<std::string> paths = w->writeExtraOutputs((dir / "m.exr").string());
+      const std::vector<std::string> paths = writeExtraOutputs(*w, (dir / "m.exr").string());
       ASSERT_FALSE(paths.empty());
       ParamSet none;
       FourierSetup setup(none);

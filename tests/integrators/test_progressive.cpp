@@ -7,9 +7,9 @@
 
 #include <optional>
 
-#include "hydra_core/film.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/integrator.h"
+#include "hydra_core/film/film.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/render/integrator.h"
 #include "tests/integrators/render_util.h"
 
 using namespace hf;

@@ -10,8 +10,8 @@
 #include <cstring>
 #include <optional>
 
-#include "hydra_core/integrator.h"
-#include "hydra_core/vsgf.h"
+#include "hydra_core/render/integrator.h"
+#include "scene_io/hydra/vsgf.h"
 #include "tests/core/test_loader_util.h"
 #include "tests/integrators/render_util.h"
 

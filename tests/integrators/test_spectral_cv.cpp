@@ -11,7 +11,7 @@
 #include <optional>
 #include <sstream>
 
-#include "hydra_core/film.h"
+#include "hydra_core/film/film.h"
 #include "render_util.h"
 
 namespace hf {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/material.h"
+#include "hydra_core/shading/material.h"
 
 namespace hf::test {
 

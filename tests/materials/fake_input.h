@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/diagnostics.h"
-#include "hydra_core/material.h"
+#include "hydra_core/base/diagnostics.h"
+#include "hydra_core/shading/material.h"
 
 namespace hf::test {
 

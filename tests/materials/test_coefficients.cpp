@@ -6,7 +6,7 @@
 
 #include "hydra_fourier/coeffs.h"
 #include "hydra_fourier/projection.h"
-#include "hydra_core/texture.h"
+#include "hydra_core/shading/texture.h"
 #include "materials/coefficient_material.h"
 #include "tests/materials/bsdf_test_util.h"
 #include "tests/materials/fake_input.h"

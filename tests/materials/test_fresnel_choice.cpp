@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "hydra_core/error.h"
-#include "hydra_core/spectrum.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/spectra/spectrum.h"
 #include "hydra_fourier/coeffs.h"
 #include "hydra_fourier/projection.h"
 #include "materials/belcour.h"
@@ -21,6 +21,7 @@
 #include "materials/fresnel_coeffs.h"
 #include "tests/materials/bsdf_test_util.h"
 #include "tests/materials/fake_input.h"
+#include "scene_io/hydra/spectrum_files.h"
 
 namespace hf {
 namespace {

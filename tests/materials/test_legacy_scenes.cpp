@@ -18,12 +18,12 @@
 #include <iostream>
 #include <map>
 
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/image_metrics.h"
-#include "hydra_core/integrator.h"
-#include "hydra_core/opacity.h"
-#include "hydra_core/scene.h"
-#include "hydra_core/shading_normal.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/film/image_metrics.h"
+#include "hydra_core/render/integrator.h"
+#include "hydra_core/shading/opacity.h"
+#include "hydra_core/render/scene.h"
+#include "hydra_core/shading/shading_normal.h"
 #include "hydra_fourier/projection.h"
 #include "materials/coefficient_material.h"
 #include "tests/core/test_loader_util.h"

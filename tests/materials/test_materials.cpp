@@ -6,7 +6,7 @@
 #include <cmath>
 #include <memory>
 
-#include "hydra_core/material.h"
+#include "hydra_core/shading/material.h"
 #include "materials/fresnel.h"
 #include "tests/materials/bsdf_test_util.h"
 #include "tests/materials/fake_input.h"

@@ -11,10 +11,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "hydra_core/error.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/image_metrics.h"
-#include "hydra_core/integrator.h"
+#include "hydra_core/base/error.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/film/image_metrics.h"
+#include "hydra_core/render/integrator.h"
 #include <regex>
 #include "hydra_fourier/projection.h"
 #include "hydra_fourier/simd.h"

@@ -3,7 +3,7 @@
 
 #include <tuple>
 
-#include "hydra_core/hydra_loader.h"
+#include "scene_io/hydra/hydra_loader.h"
 
 namespace hf {
 namespace {

@@ -9,10 +9,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "hydra_core/color.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/integrator.h"
-#include "hydra_core/scene.h"
+#include "hydra_core/spectra/color.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/render/integrator.h"
+#include "hydra_core/render/scene.h"
 #include "tests/integrators/render_util.h"
 
 namespace hf {

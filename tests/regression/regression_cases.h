@@ -9,9 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/error.h"
-#include "hydra_core/image.h"
-#include "hydra_core/image_metrics.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/film/image.h"
+#include "scene_io/image/image_files.h"
+#include "hydra_core/film/image_metrics.h"
 #include "materials/coefficient_material.h"
 #include "tests/integrators/render_util.h"
 

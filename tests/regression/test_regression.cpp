@@ -1,7 +1,7 @@
 // Image regression tests: low-spp renders against the stored high-spp references in
 // tests/data/references/ (written by scripts/make_references.py with the hydra-fourier CLI;
 // docs/contributing.md). Each case renders a scene at the reference's size with a fixed seed and
-// compares it with compareImages (hydra_core/image_metrics.h, the metrics of `hydra-fourier
+// compares it with compareImages (hydra_core/film/image_metrics.h, the metrics of `hydra-fourier
 // compare`) twice:
 //   * full resolution: mean ΔE76 and PSNR, dominated by the low-spp render's own noise;
 //   * 4×4 block averages of both images (16×16 for a 64×64 image): the noise shrinks about 4×
@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/error.h"
-#include "hydra_core/image.h"
-#include "hydra_core/image_metrics.h"
+#include "hydra_core/base/error.h"
+#include "hydra_core/film/image.h"
+#include "hydra_core/film/image_metrics.h"
 #include "materials/coefficient_material.h"
 #include "tests/integrators/render_util.h"
 #include "tests/regression/regression_cases.h"

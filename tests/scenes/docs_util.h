@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/integrator.h"
-#include "hydra_core/scene.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/render/integrator.h"
+#include "hydra_core/render/scene.h"
 
 namespace hf::test {
 

@@ -1,4 +1,4 @@
-// glTF 2.0 scenes (hydra_core/gltf_loader.h) on the project's own small files (tests/data/gltf,
+// glTF 2.0 scenes (scene_io/gltf/gltf_loader.h) on the project's own small files (tests/data/gltf,
 // written by scripts/make_gltf_tests.py): what each loads into, renders in every integrator, the
 // gltf material's white furnace from a glTF file, direct glTF vs converted Hydra XML bit identity,
 // alpha cut-outs for intersect and occlusion rays, and the located errors of malformed files.
@@ -10,12 +10,12 @@
 #include <map>
 #include <string>
 
-#include "hydra_core/accel.h"
-#include "hydra_core/gltf_loader.h"
-#include "hydra_core/hydra_loader.h"
-#include "hydra_core/integrator.h"
-#include "hydra_core/opacity.h"
-#include "hydra_core/scene_description.h"
+#include "hydra_core/geometry/accel.h"
+#include "scene_io/gltf/gltf_loader.h"
+#include "scene_io/hydra/hydra_loader.h"
+#include "hydra_core/render/integrator.h"
+#include "hydra_core/shading/opacity.h"
+#include "scene_io/scene_description.h"
 
 namespace fs = std::filesystem;
 

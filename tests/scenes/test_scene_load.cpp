@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <pugixml.hpp>
 
-#include "hydra_core/hydra_loader.h"
+#include "scene_io/hydra/hydra_loader.h"
 
 namespace hf {
 namespace {
