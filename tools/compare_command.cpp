@@ -18,7 +18,7 @@
 #include "hydra_core/film/image.h"
 #include "scene_io/image/image_files.h"
 #include "hydra_core/film/image_metrics.h"
-#include "hydra_core/render/integrator.h"
+#include "tools/command.h"
 
 namespace hf {
 namespace {

@@ -17,7 +17,7 @@
 #include "scene_io/gltf/gltf_loader.h"
 #include "hydra_core/film/image.h"
 #include "scene_io/image/image_files.h"
-#include "hydra_core/render/integrator.h"
+#include "tools/command.h"
 #include "integrators/fourier_common.h"
 
 namespace hf {

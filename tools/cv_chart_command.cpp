@@ -33,7 +33,7 @@
 
 #include "hydra_core/spectra/color.h"
 #include "hydra_core/base/error.h"
-#include "hydra_core/render/integrator.h"
+#include "tools/command.h"
 #include "hydra_core/spectra/spectrum.h"
 #include "integrators/fourier_common.h"
 #include "integrators/spectral_cv.h"

@@ -47,6 +47,7 @@
 #include "hydra_core/shading/material.h"
 #include "hydra_core/render/scene.h"
 #include "hydra_fourier/simd.h"
+#include "tools/command.h"
 
 namespace fs = std::filesystem;
 

@@ -20,7 +20,7 @@
 #include "hydra_core/film/film.h"
 #include "hydra_core/film/image.h"
 #include "scene_io/image/image_files.h"
-#include "hydra_core/render/integrator.h"
+#include "tools/command.h"
 #include "integrators/fourier_common.h"
 #include "render_output.h"
 

@@ -26,7 +26,7 @@
 
 #include "hydra_core/spectra/color.h"
 #include "hydra_core/base/error.h"
-#include "hydra_core/render/integrator.h"
+#include "tools/command.h"
 #include "scene_io/image/output_files.h"
 #include "hydra_core/render/scene.h"
 #include "hydra_core/shading/spectral_texture.h"

@@ -19,7 +19,7 @@
 
 #include "hydra_core/spectra/color.h"
 #include "hydra_core/base/error.h"
-#include "hydra_core/render/integrator.h"
+#include "tools/command.h"
 #include "scene_io/image/output_files.h"
 #include "hydra_core/spectra/spectrum.h"
 #include "hydra_fourier/fourier.h"

@@ -21,7 +21,7 @@
 
 #include "hydra_core/base/error.h"
 #include "scene_io/hydra/hydra_loader.h"
-#include "hydra_core/render/integrator.h"
+#include "tools/command.h"
 #include "materials/neural_fresnel.h"
 #include "materials/neural_fresnel_train.h"
 

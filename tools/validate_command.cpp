@@ -10,6 +10,7 @@
 #include "scene_io/gltf/gltf_loader.h"
 #include "scene_io/hydra/hydra_loader.h"
 #include "hydra_core/render/integrator.h"
+#include "tools/command.h"
 #include "embedded_scene.h"
 
 namespace hf {

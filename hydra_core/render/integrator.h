@@ -109,12 +109,4 @@ class Integrator {
 using IntegratorRegistry = Registry<Integrator, const ParamSet&>;
 #define HF_REGISTER_INTEGRATOR(CLASS, NAME, DESC) HF_REGISTER(::hf::IntegratorRegistry, CLASS, NAME, DESC)
 
-// Sub-commands of the hydra-fourier executable ("validate", "compare", "spectrum", ...).
-struct Command {
-  virtual ~Command() = default;
-  virtual int run(int argc, char** argv) = 0;  // argv[0] is the command name
-};
-using CommandRegistry = Registry<Command>;
-#define HF_REGISTER_COMMAND(CLASS, NAME, DESC) HF_REGISTER(::hf::CommandRegistry, CLASS, NAME, DESC)
-
 }  // namespace hf
