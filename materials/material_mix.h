@@ -3,9 +3,11 @@
 // in both the wavelength and the coefficient domain. Sampling picks the second with probability w
 // (else the first) and samples it; a non-delta sample gets the mixture pdf, a delta sample the
 // chosen child's lobe probability times its selection probability (value/pdf is the child's).
-// BSDFSample::lobe remembers the child (child lobe · 2 + child index). A child's own normal
-// perturbation (bump / normal map) is applied to its copy of the shading context, as HydraCore2
-// pushes normal maps down to the leaves of its blends. Used by hydra_blend (hydra_blend.cpp).
+// BSDFSample::lobe remembers the child (child lobe · 2 + child index). With
+// ChildNormals::Perturbed a child's own normal perturbation (bump / normal map) is applied to its
+// copy of the shading context, as HydraCore2 pushes normal maps down to the leaves of its blends
+// (hydra_blend, hydra_blend.cpp); with ChildNormals::Shared every child sees the mixture's shading
+// context as it is (blend, blend.cpp, as HydraCore3).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -20,8 +22,10 @@ namespace hf {
 
 class MaterialMix : public Material, public CoefficientMaterial {
  public:
-  MaterialMix(const Material* first, const Material* second, SourceLoc loc, std::string who)
-      : loc_(std::move(loc)), who_(std::move(who)) {
+  enum class ChildNormals { Perturbed, Shared };
+  MaterialMix(const Material* first, const Material* second, SourceLoc loc, std::string who,
+              ChildNormals normals = ChildNormals::Perturbed)
+      : perturbChildren_(normals == ChildNormals::Perturbed), loc_(std::move(loc)), who_(std::move(who)) {
     child_[0] = first;
     child_[1] = second;
     flags_ = first->flags() | second->flags();
@@ -131,7 +135,7 @@ class MaterialMix : public Material, public CoefficientMaterial {
   }
   ShadingContext childContext(const ShadingContext& sc, int k) const {
     ShadingContext c = sc;
-    applyNormalPerturbation(*child_[k], c);
+    if (perturbChildren_) applyNormalPerturbation(*child_[k], c);
     return c;
   }
   float mixturePdf(const ShadingContext& sc, const Vec3& wo, const Vec3& wi, float w) const {
@@ -145,6 +149,7 @@ class MaterialMix : public Material, public CoefficientMaterial {
   const CoefficientMaterial* cchild_[2] = {nullptr, nullptr};
   uint32_t flags_ = 0;
   int n_ = 0;
+  bool perturbChildren_ = true;
   SourceLoc loc_;
   std::string who_;
 };
