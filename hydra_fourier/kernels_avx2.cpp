@@ -140,7 +140,7 @@ void addScaledK(float* acc, const float* a, float s, int n) {
     _mm256_storeu_ps(acc + k, _mm256_blendv_ps(old, nw, _mm256_castsi256_ps(idx(kMask8.v[n - k]))));
   }
 }
-HF_INLINE __m128 fold(__m256 v) { return _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1)); }
+#include "horizontal_sum_kernel.inc"
 void dot3K(const float* w0, const float* w1, const float* w2, const float* c, int n, float* out) {
   __m256 ax = _mm256_setzero_ps(), ay = ax, az = ax;
   for (int k = 0; k < n; k += 8) {  // c is zero from n to ⌈n/8⌉·8 (padding); rows have 64 entries
@@ -149,14 +149,7 @@ void dot3K(const float* w0, const float* w1, const float* w2, const float* c, in
     ay = _mm256_fmadd_ps(_mm256_loadu_ps(w1 + k), v, ay);
     az = _mm256_fmadd_ps(_mm256_loadu_ps(w2 + k), v, az);
   }
-  const __m128 x = fold(ax), y = fold(ay), z = fold(az);
-  const __m128 s = _mm_add_ps(_mm_unpacklo_ps(x, y), _mm_unpackhi_ps(x, y));  // x02 y02 x13 y13
-  const __m128 xy = _mm_add_ps(s, _mm_movehl_ps(s, s));
-  const __m128 z2 = _mm_add_ps(z, _mm_movehl_ps(z, z));
-  const __m128 z1 = _mm_add_ss(z2, _mm_shuffle_ps(z2, z2, 1));
-  out[0] = _mm_cvtss_f32(xy);
-  out[1] = _mm_cvtss_f32(_mm_shuffle_ps(xy, xy, 1));
-  out[2] = _mm_cvtss_f32(z1);
+  sum3(ax, ay, az, out);  // horizontal_sum_kernel.inc
 }
 void blend4K(const float* c0, const float* c1, const float* c2, const float* c3, const float* w, int n,
              float* out) {

@@ -143,14 +143,7 @@ void productKernel(const float* a, const float* b, float* p) {
 // ------------------------------------------------------------------ linear kernels (masked tails)
 // (addScaled: the AVX2 kernel, set by simd.cpp; its whole 8-lane stores and one blend beat masked
 // 512-bit loads and stores on these 4..64-float vectors.)
-HF_INLINE __m128 fold(__m512 v) {
-  // (merge-masked extracts with all-ones masks: GCC 12's casts and plain extracts trip
-  // -Wuninitialized, see permute)
-  const __m256 z = _mm256_setzero_ps();
-  const __m256 h = _mm256_add_ps(_mm512_mask_extractf32x8_ps(z, __mmask8(0xFF), v, 0),
-                                 _mm512_mask_extractf32x8_ps(z, __mmask8(0xFF), v, 1));
-  return _mm_add_ps(_mm256_castps256_ps128(h), _mm256_extractf128_ps(h, 1));
-}
+#include "horizontal_sum_kernel.inc"
 void dot3K(const float* w0, const float* w1, const float* w2, const float* c, int n, float* out) {
   __m512 ax = _mm512_setzero_ps(), ay = ax, az = ax;
   for (int k = 0; k < n; k += 16) {  // rows have 64 entries
@@ -159,14 +152,7 @@ void dot3K(const float* w0, const float* w1, const float* w2, const float* c, in
     ay = _mm512_fmadd_ps(_mm512_loadu_ps(w1 + k), v, ay);
     az = _mm512_fmadd_ps(_mm512_loadu_ps(w2 + k), v, az);
   }
-  const __m128 x = fold(ax), y = fold(ay), z = fold(az);
-  const __m128 s = _mm_add_ps(_mm_unpacklo_ps(x, y), _mm_unpackhi_ps(x, y));  // x02 y02 x13 y13
-  const __m128 xy = _mm_add_ps(s, _mm_movehl_ps(s, s));
-  const __m128 z2 = _mm_add_ps(z, _mm_movehl_ps(z, z));
-  const __m128 z1 = _mm_add_ss(z2, _mm_shuffle_ps(z2, z2, 1));
-  out[0] = _mm_cvtss_f32(xy);
-  out[1] = _mm_cvtss_f32(_mm_shuffle_ps(xy, xy, 1));
-  out[2] = _mm_cvtss_f32(z1);
+  sum3(ax, ay, az, out);  // horizontal_sum_kernel.inc
 }
 void blend4K(const float* c0, const float* c1, const float* c2, const float* c3, const float* w, int n,
              float* out) {

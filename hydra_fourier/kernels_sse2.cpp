@@ -88,6 +88,7 @@ void addScaledK(float* acc, const float* a, float s, int n) {
     _mm_storeu_ps(acc + k, _mm_add_ps(_mm_loadu_ps(acc + k), _mm_mul_ps(vs, _mm_loadu_ps(a + k))));
   for (; k < n; ++k) acc[k] += s * a[k];
 }
+#include "horizontal_sum_kernel.inc"
 void dot3K(const float* w0, const float* w1, const float* w2, const float* c, int n, float* out) {
   const int np = (n + 3) & ~3;
   __m128 ax = _mm_setzero_ps(), ay = ax, az = ax;
@@ -97,14 +98,7 @@ void dot3K(const float* w0, const float* w1, const float* w2, const float* c, in
     ay = _mm_add_ps(ay, _mm_mul_ps(_mm_loadu_ps(w1 + k), v));
     az = _mm_add_ps(az, _mm_mul_ps(_mm_loadu_ps(w2 + k), v));
   }
-  // Horizontal sums of the three packets.
-  const __m128 s = _mm_add_ps(_mm_unpacklo_ps(ax, ay), _mm_unpackhi_ps(ax, ay));  // x02 y02 x13 y13
-  const __m128 xy = _mm_add_ps(s, _mm_movehl_ps(s, s));                           // x y . .
-  const __m128 z2 = _mm_add_ps(az, _mm_movehl_ps(az, az));
-  const __m128 z1 = _mm_add_ss(z2, _mm_shuffle_ps(z2, z2, 1));
-  out[0] = _mm_cvtss_f32(xy);
-  out[1] = _mm_cvtss_f32(_mm_shuffle_ps(xy, xy, 1));
-  out[2] = _mm_cvtss_f32(z1);
+  sum3(ax, ay, az, out);  // horizontal_sum_kernel.inc
 }
 void blend4K(const float* c0, const float* c1, const float* c2, const float* c3, const float* w, int n,
              float* out) {
