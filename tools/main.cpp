@@ -1,4 +1,5 @@
-// hydra-fourier: the command-line renderer. docs/cli.md documents every flag.
+// hydra-fourier: the command-line renderer. docs/cli.md documents every flag; the options are one
+// table (render_options.h) that drives the parser and --help.
 //
 //   hydra-fourier                                  render the embedded Cornell box -> ./hydra_fourier_default.png
 //   hydra-fourier -in scene.xml -out img.exr [-spp N] [-width W -height H] [-integrator NAME] [-D k=v]...
@@ -34,10 +35,10 @@
 
 #include "embedded_scene.h"
 #include "render_driver.h"
+#include "tools/render_options.h"
+#include "tools/scene_file.h"
 #include "hydra_core/base/error.h"
 #include "hydra_core/base/exact_sum.h"
-#include "scene_io/gltf/gltf_loader.h"
-#include "scene_io/hydra/hydra_loader.h"
 #include "scene_io/hydra/render_settings_file.h"
 #include "hydra_core/shading/spectral_texture.h"
 #include "hydra_core/film/image.h"
@@ -54,157 +55,11 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kProgram = "hydra-fourier";
-constexpr const char* kDefaultOutput = "hydra_fourier_default.png";
+using hf::cli::kDefaultOutput;
 // HydraCore3's -integrator values; for us they are the `mode` parameter of the path integrators.
 const std::vector<std::string> kHydraModes = {"naivept", "shadowpt", "mispt"};
 
-// A bad command line: reported with a pointer to --help, exit status 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-struct Args {
-  std::string in, out, scnDir, integrator, camera, settings;
-  std::optional<int> spp, width, height, threads, channels, camId;
-  std::optional<uint64_t> seed;
-  std::optional<std::string> sppRange;              // --spp-range A:B
-  std::optional<double> timeLimit, checkpoint;      // seconds
-  std::optional<uint64_t> maxMemory;                // bytes
-  std::vector<std::pair<std::string, std::string>> defines;  // -D k=v, in order
-  bool spectral = false, quiet = false, help = false, version = false, listPlugins = false, strict = false, noDefaultLight = false;
-  bool cpuFeatures = false;
-  float gamma = 0;  // 0 = sRGB curve for 8-bit outputs
-  std::map<std::string, std::string> spelled;  // option name -> as typed ("--channels"), for messages
-  std::string flag(const std::string& name) const {
-    auto it = spelled.find(name);
-    return it == spelled.end() ? "-" + name : it->second;
-  }
-};
-
-long long parseInteger(const std::string& flag, const std::string& v, long long lo, long long hi) {
-  char* end = nullptr;
-  errno = 0;
-  long long x = std::strtoll(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || errno == ERANGE)
-    throw UsageError("option " + flag + " expects an integer, got '" + v + "'");
-  if (x < lo || x > hi)
-    throw UsageError("option " + flag + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                     "], got " + v);
-  return x;
-}
-
-double parseSeconds(const std::string& flag, const std::string& v) {
-  char* end = nullptr;
-  double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(x > 0) || !std::isfinite(x))
-    throw UsageError("option " + flag + " expects a positive number of seconds, got '" + v + "'");
-  return x;
-}
-
-Args parseArgs(int argc, char** argv) {
-  Args a;
-  std::vector<std::string> positional;
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    auto value = [&](const std::string& flag) -> std::string {
-      if (i + 1 >= argc) throw UsageError("option " + flag + " needs a value");
-      return argv[++i];
-    };
-    if (arg.size() < 2 || arg[0] != '-') {
-      positional.push_back(arg);
-      continue;
-    }
-    // -D k=v, -Dk=v
-    if (arg == "-D" || (arg.rfind("-D", 0) == 0 && arg.rfind("--", 0) != 0)) {
-      std::string kv = arg == "-D" ? value("-D") : arg.substr(2);
-      size_t eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw UsageError("-D expects name=value, got '" + kv + "'");
-      a.defines.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-      continue;
-    }
-    // Every other option may be written with one dash or two (HydraCore3 mixes both).
-    std::string name = arg.substr(arg[1] == '-' ? 2 : 1);
-    std::string inlineValue;
-    bool hasInline = false;
-    if (size_t eq = name.find('='); eq != std::string::npos) {  // --spp=64
-      inlineValue = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      hasInline = true;
-    }
-    // Messages name the option as it was typed (-spp, --spp or --spp=...).
-    const std::string flag = hasInline ? arg.substr(0, arg.find('=')) : arg;
-    auto val = [&]() { return hasInline ? inlineValue : value(flag); };
-    a.spelled[name] = flag;
-    if (name == "in") a.in = val();
-    else if (name == "out") a.out = val();
-    else if (name == "scn_dir") a.scnDir = val();
-    else if (name == "integrator") a.integrator = val();
-    else if (name == "spp") a.spp = int(parseInteger(flag, val(), 1, 1 << 24));
-    else if (name == "width") a.width = int(parseInteger(flag, val(), 1, 1 << 15));
-    else if (name == "height") a.height = int(parseInteger(flag, val(), 1, 1 << 15));
-    else if (name == "threads") a.threads = int(parseInteger(flag, val(), 1, 4096));
-    else if (name == "seed") a.seed = uint64_t(parseInteger(flag, val(), 0, (1LL << 62)));
-    else if (name == "channels") a.channels = int(parseInteger(flag, val(), 1, 1024));
-    else if (name == "cam_id") a.camId = int(parseInteger(flag, val(), 0, 1 << 20));
-    else if (name == "camera") a.camera = val();
-    else if (name == "settings") a.settings = val();
-    else if (name == "spp-range" || name == "spp_range") {
-      std::string r = val();
-      hf::cli::SampleRange sr;
-      if (!hf::cli::parseSampleRange(r, sr))
-        throw UsageError("option " + flag + " expects A:B with 0 <= A < B <= 16777216 (samples A..B-1), got '" + r + "'");
-      a.sppRange = r;
-    } else if (name == "time-limit" || name == "time_limit") a.timeLimit = parseSeconds(flag, val());
-    else if (name == "checkpoint") a.checkpoint = parseSeconds(flag, val());
-    else if (name == "max-memory" || name == "max_memory") {
-      std::string m = val();
-      uint64_t b = 0;
-      if (!hf::cli::parseBytes(m, b))
-        throw UsageError("option " + flag + " expects a size such as 8G, 512M or 1000000 (bytes), got '" + m + "'");
-      a.maxMemory = b;
-    }
-    else if (name == "gamma") {
-      std::string g = val();
-      if (g == "srgb" || g == "sRGB") {
-        a.gamma = 0;
-      } else {
-        char* end = nullptr;
-        float x = std::strtof(g.c_str(), &end);
-        if (g.empty() || *end != '\0' || !(x > 0.0f) || !std::isfinite(x))
-          throw UsageError("option " + flag + " expects 'srgb' or a positive number (e.g. 2.2), got '" + g + "'");
-        a.gamma = x;
-      }
-    } else if (hasInline) {
-      throw UsageError("option " + arg.substr(0, arg.find('=')) + " takes no value");
-    } else if (name == "spectral") a.spectral = true;
-    else if (name == "no-default-light" || name == "no_default_light") a.noDefaultLight = true;
-    else if (name == "quiet" || name == "q") a.quiet = true;
-    else if (name == "strict") a.strict = true;
-    else if (name == "help" || name == "h") a.help = true;
-    else if (name == "version") a.version = true;
-    else if (name == "list-plugins" || name == "list_plugins") a.listPlugins = true;
-    else if (name == "cpu-features" || name == "cpu_features") a.cpuFeatures = true;
-    else throw UsageError("unknown option '" + arg + "'");
-  }
-  if (!positional.empty()) {
-    // `hydra-fourier scene.xml` is accepted as `-in scene.xml`.
-    if (positional.size() > 1 || !a.in.empty())
-      throw UsageError("unexpected argument '" + positional.back() + "' (sub-commands are: " +
-                       hf::joinNames(hf::CommandRegistry::instance().names()) + ")");
-    if (positional[0] == "help") {
-      a.help = true;
-    } else {
-      std::error_code ec;
-      // A bare word that is no file and has no extension is most likely a mistyped sub-command.
-      if (fs::path(positional[0]).extension().empty() && !fs::exists(positional[0], ec))
-        throw UsageError("unknown command '" + positional[0] + "'; commands are: " +
-                         hf::joinNames(hf::CommandRegistry::instance().names()));
-      a.in = positional[0];
-    }
-  }
-  return a;
-}
+using hf::cli::UsageError;
 
 // ------------------------------------------------------------------------------------------------
 // Help and plugin listing
@@ -231,42 +86,9 @@ void printUsage(std::ostream& os) {
      << "       " << kProgram << " COMMAND [args]           run a sub-command (" << kProgram
      << " COMMAND --help for its usage)\n"
      << "       " << kProgram << " --list-plugins | --help\n\n"
-     << "Render options (one or two leading dashes; HydraCore3 command lines work unchanged):\n"
-     << "  -in FILE             Hydra XML scene, or a glTF 2.0 .gltf/.glb (default: the embedded spectral\n"
-     << "                       Cornell box,\n"
-     << "                       " << hf::embedded::kDefaultScene << ")\n"
-     << "  -out FILE            output image by extension: .exr (linear float), .png/.jpg/.bmp (8 bit,\n"
-     << "                       sRGB, clamped); default: <scene name>.png, or " << kDefaultOutput << "\n"
-     << "                       for the built-in scene\n"
-     << "  -spp N               samples per pixel (overrides <maxRaysPerPixel>)\n"
-     << "  -width W -height H   image size (override <width>/<height> of <render_settings>)\n"
-     << "  -integrator NAME     a registered integrator (see below), or HydraCore3's naivept|shadowpt|mispt,\n"
-     << "                       which sets the integrator's `mode` parameter\n"
-     << "  -D name=value        integrator parameter (repeatable; unknown names are an error)\n"
-     << "  --spectral           HydraCore3 compatibility: render spectrally (an 'rgb' scene integrator\n"
-     << "                       becomes 'spectral'); the default is already spectral\n"
-     << "  -scn_dir DIR         base folder of the scene's relative paths (default: the scene's folder)\n"
-     << "  -gamma 2.2|srgb      8-bit output curve: pure power 2.2, or the sRGB curve (default)\n"
-     << "  -channels N          1: luminance, 3: RGB (default), 4: RGBA (alpha 1)\n"
-     << "  -cam_id K            camera (Hydra XML: only 0; glTF: index into the file's cameras)\n"
-     << "  --camera NAME        glTF: the camera (or camera node) of that name\n"
-     << "  -settings FILE       XML with <render_settings> (width, height, trace_depth, diff_trace_depth,\n"
-     << "                       maxRaysPerPixel, <integrator>), overriding the scene's\n"
-     << "  --no-default-light   glTF without lights: do not add the default white environment\n"
-     << "  --threads N          worker threads (default: all cores)\n"
-     << "  --seed S             random seed (default 0; renders are deterministic per seed)\n"
-     << "  --quiet              no progress bar, no summary\n"
-     << "  --spp-range A:B      render only samples A..B-1 of every pixel (a part of a split render;\n"
-     << "                       EXR outputs carry exact sums: `merge` of the parts = the unsplit render)\n"
-     << "  --time-limit SECONDS stop at this time (from the start), write the image, report the spp reached\n"
-     << "  --checkpoint SECONDS write the current image (and coefficient EXR) every SECONDS\n"
-     << "  --max-memory SIZE    refuse a render estimated above SIZE (8G, 512M; default: available memory)\n"
-     << "  --strict             a recognised but unimplemented scene feature is an error, not a warning\n"
-     << "  --list-plugins       list integrators, materials, lights and commands\n"
-     << "  --version            the version, the compiler and the coefficient kernels in use\n"
-     << "  --cpu-features       the CPU's SIMD features and the coefficient kernels in use (HF_SIMD=sse2|avx2|\n"
-     << "                       avx512|auto caps the level; see docs/cli.md)\n"
-     << "  --help               this text\n\n"
+     << "Render options (one or two leading dashes; HydraCore3 command lines work unchanged):\n";
+  hf::cli::printRenderOptions(os);
+  os << "\n"
      << "Scene integrator: <render_settings><integrator type=\"NAME\"> chooses it (default 'spectral');\n"
      << "its child elements are its parameters, -D overrides them.\n\n"
      << "Progressive: passes of increasing spp; SIGINT/SIGTERM writes the image of the passes done (marked\n"
@@ -298,14 +120,7 @@ void checkOutputPath(const std::string& out) {
     hf::fail("cannot write '" + out + "': folder '" + dir.string() + "' does not exist");
 }
 
-// The loader's virtual file system: "<embedded>/..." from the executable, everything else from disk
-// (nullopt = let the loader read the disk itself).
-std::optional<std::string> readVirtual(const std::string& path) {
-  if (hf::embedded::isEmbeddedPath(path)) return hf::embedded::read(path);
-  return std::nullopt;
-}
-
-int render(const Args& a) {
+int render(const hf::cli::RenderArgs& a) {
   using clock = std::chrono::steady_clock;
   if (const std::string& note = hf::fourier::simdSelection().note; !note.empty())
     std::cerr << kProgram << ": warning: " << note << "\n";
@@ -320,7 +135,7 @@ int render(const Args& a) {
     throw UsageError(a.flag("channels") + " " + std::to_string(channels) +
                      ": only 1 (luminance), 3 (RGB) and 4 (RGBA) are supported (HydraCore3's multi-spectral "
                      "channel output is not)");
-  const bool gltf = !builtin && hf::isGltfPath(scenePath);
+  const bool gltf = !builtin && hf::cli::isGltfScene(scenePath);
   if (a.camId && *a.camId != 0 && !gltf)
     throw UsageError(a.flag("cam_id") + " " + std::to_string(*a.camId) + ": only camera 0 is supported (the scene's first camera)");
   if (!a.camera.empty() && !gltf) throw UsageError("--camera NAME applies to glTF scenes only");
@@ -343,26 +158,16 @@ int render(const Args& a) {
   if (a.threads) threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(*a.threads));
 
   auto t0 = clock::now();
-  hf::LoadOptions lo;
-  lo.sceneDir = a.scnDir;
-  if (builtin && lo.sceneDir.empty()) lo.sceneDir = "<embedded>/cornell";
-  lo.readFile = readVirtual;
-  lo.strict = a.strict;
-  std::unique_ptr<hf::Scene> scene;
-  if (gltf) {
-    hf::GltfOptions go;
-    if (a.camId) go.cameraIndex = *a.camId;
-    go.camera = a.camera;
-    go.defaultLight = !a.noDefaultLight;
-    go.strict = a.strict;
-    hf::SceneDescription desc = hf::describeGltf(scenePath, go);
-    if (!a.quiet)
-      for (const auto& n : desc.notes) std::cerr << kProgram << ": " << n << "\n";
-    std::string dir = fs::path(scenePath).parent_path().string();
-    scene = hf::buildScene(std::move(desc), dir.empty() ? "." : dir);
-  } else {
-    scene = hf::loadHydraScene(scenePath, lo);
-  }
+  hf::cli::SceneFileOptions so;
+  so.hydra.sceneDir = a.scnDir;
+  if (builtin && so.hydra.sceneDir.empty()) so.hydra.sceneDir = "<embedded>/cornell";
+  so.hydra.strict = a.strict;
+  if (a.camId) so.gltf.cameraIndex = *a.camId;
+  so.gltf.camera = a.camera;
+  so.gltf.defaultLight = !a.noDefaultLight;
+  so.gltf.strict = a.strict;
+  if (!a.quiet) so.note = [](const std::string& n) { std::cerr << kProgram << ": " << n << "\n"; };
+  std::unique_ptr<hf::Scene> scene = hf::cli::loadSceneFile(scenePath, so);
   if (!a.settings.empty()) hf::applyRenderSettingsFile(a.settings, scene->settings, scene->integrator);
   // Warnings are part of the result, printed even with --quiet.
   for (const std::string& w : hf::summarizeWarnings(scene->warnings)) std::cerr << kProgram << ": " << w << "\n";
@@ -421,7 +226,7 @@ int render(const Args& a) {
   job.program = kProgram;
   job.scenePath = scenePath;
   {
-    std::optional<std::string> text = readVirtual(scenePath);
+    std::optional<std::string> text = hf::cli::readEmbedded(scenePath);
     if (!text) {
       std::ifstream f(scenePath, std::ios::binary);
       std::stringstream ss;
@@ -462,7 +267,7 @@ int main(int argc, char** argv) {
       auto cmd = hf::CommandRegistry::instance().create("command", argv[1], hf::SourceLoc{});
       return cmd->run(argc - 1, argv + 1);
     }
-    Args a = parseArgs(argc, argv);
+    hf::cli::RenderArgs a = hf::cli::parseRenderArgs(argc, argv, hf::CommandRegistry::instance().names());
     if (a.help) {
       printUsage(std::cout);
       return 0;

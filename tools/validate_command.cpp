@@ -7,11 +7,9 @@
 #include <iostream>
 
 #include "hydra_core/base/diagnostics.h"
-#include "scene_io/gltf/gltf_loader.h"
-#include "scene_io/hydra/hydra_loader.h"
 #include "hydra_core/render/integrator.h"
 #include "tools/command.h"
-#include "embedded_scene.h"
+#include "tools/scene_file.h"
 
 namespace hf {
 namespace {
@@ -19,12 +17,8 @@ namespace {
 struct ValidateCommand : Command {
   int run(int argc, char** argv) override {
     std::string scenePath;
-    LoadOptions opt;
-    // "<embedded>/..." paths name the default scene compiled into the executable.
-    opt.readFile = [](const std::string& p) -> std::optional<std::string> {
-      if (embedded::isEmbeddedPath(p)) return embedded::read(p);
-      return std::nullopt;
-    };
+    cli::SceneFileOptions so;  // "<embedded>/..." paths name the default scene compiled into the executable
+    LoadOptions& opt = so.hydra;
     for (int i = 1; i < argc; ++i) {
       std::string a = argv[i];
       if ((a == "-scn_dir" || a == "--scn_dir") && i + 1 < argc) {
@@ -49,14 +43,8 @@ struct ValidateCommand : Command {
     }
     if (scenePath.empty()) return usage("missing the scene file");
     try {
-      std::unique_ptr<Scene> s;
-      if (isGltfPath(scenePath)) {  // a glTF 2.0 file (docs/gltf.md)
-        GltfOptions go;
-        go.strict = opt.strict;
-        s = loadGltfScene(scenePath, go);
-      } else {
-        s = loadHydraScene(scenePath, opt);
-      }
+      so.gltf.strict = opt.strict;
+      std::unique_ptr<Scene> s = cli::loadSceneFile(scenePath, so);
       size_t meshTris = 0;
       for (const auto& m : s->meshes) meshTris += m.triangleCount();
       std::printf("scene:       %s (paths relative to %s)\n", scenePath.c_str(), s->dir.c_str());
