@@ -32,10 +32,10 @@ file(CONFIGURE OUTPUT ${HF_EMBED_DIR}/embedded_scene_files.S CONTENT "${asm}" @O
 file(CONFIGURE OUTPUT ${HF_EMBED_DIR}/embedded_scene_files.inc CONTENT "${inc}" @ONLY)
 set_source_files_properties(${HF_EMBED_DIR}/embedded_scene_files.S PROPERTIES OBJECT_DEPENDS "${deps}")
 
-# render_options.cpp: the render command line's option table and parser; scene_file.cpp: the loader by
+# args.cpp: the sub-commands' argument parser; render_options.cpp: the render command line's option table and parser; scene_file.cpp: the loader by
 # extension (render and validate); render_driver.cpp: the render loop of the command line (passes,
 # interrupts, outputs); render_output.cpp: what renders write besides pixels (shared with the merge command).
-add_library(hf_commands STATIC ${HF_TOOL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/embedded_scene.cpp
+add_library(hf_commands STATIC ${HF_TOOL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/embedded_scene.cpp ${CMAKE_CURRENT_SOURCE_DIR}/args.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render_options.cpp ${CMAKE_CURRENT_SOURCE_DIR}/scene_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render_driver.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render_output.cpp
   ${HF_EMBED_DIR}/embedded_scene_files.S)

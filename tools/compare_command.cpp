@@ -12,12 +12,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "hydra_core/base/error.h"
 #include "hydra_core/film/image.h"
 #include "scene_io/image/image_files.h"
 #include "hydra_core/film/image_metrics.h"
+#include "tools/args.h"
 #include "tools/command.h"
 
 namespace hf {
@@ -169,62 +171,58 @@ class CompareCommand : public Command {
     int block = 0, furnace = 0;
     double maxDE = -1, minPSNR = -1e300, maxBias = -1;
     CropRect crop;
-    for (int i = 1; i < argc; ++i) {
-      std::string arg = argv[i];
-      if (arg == "--json") {
-        json = true;
-      } else if (arg == "--exact") {
-        exact = true;
-      } else if (arg == "--heatmap" && i + 1 < argc) {
-        heatmap = argv[++i];
-      } else if (arg == "--heatmap-max" && i + 1 < argc) {
+    using Values = cli::CommandArgs::Values;
+    cli::CommandArgs args("hydra-fourier compare", kUsage);
+    // A reader of one number into `x`: "" when ok(x), else the message.
+    auto number = [](double& x, std::function<bool(double)> ok, std::string message) {
+      return [&x, ok, message](const std::string& flag, const Values& v) {
+        return parseNumber(v[0].c_str(), x) && ok(x) ? std::string() : flag + message;
+      };
+    };
+    auto positiveInt = [](int& x) {
+      return [&x](const std::string& flag, const Values& v) {
+        return parseInt(v[0].c_str(), x) && x >= 1 ? std::string() : flag + " needs a positive integer";
+      };
+    };
+    auto positiveFloat = [](float& x) {
+      return [&x](const std::string& flag, const Values& v) {
         char* end = nullptr;
-        heatMax = std::strtof(argv[++i], &end);
-        if (!end || *end || !(heatMax > 0)) return usage("--heatmap-max needs a positive number");
-      } else if (arg == "--crop" && i + 4 < argc) {
-        crop.enabled = true;
-        if (!parseInt(argv[i + 1], crop.x0) || !parseInt(argv[i + 2], crop.y0) || !parseInt(argv[i + 3], crop.x1) ||
-            !parseInt(argv[i + 4], crop.y1))
-          return usage("--crop needs four integers x0 y0 x1 y1");
-        i += 4;
-      } else if ((arg == "--max-de" || arg == "--max-dE") && i + 1 < argc) {
-        if (!parseNumber(argv[++i], maxDE) || maxDE < 0) return usage(arg + " needs a number >= 0");
-      } else if (arg == "--min-psnr" && i + 1 < argc) {
-        if (!parseNumber(argv[++i], minPSNR)) return usage("--min-psnr needs a number (dB)");
-      } else if (arg == "--max-bias" && i + 1 < argc) {
-        if (!parseNumber(argv[++i], maxBias) || maxBias < 0) return usage("--max-bias needs a number >= 0");
-      } else if (arg == "--fit") {
-        fit = true;
-      } else if (arg == "--block" && i + 1 < argc) {
-        if (!parseInt(argv[++i], block) || block < 1) return usage("--block needs a positive integer");
-      } else if ((arg == "--gamma-a" || arg == "--gamma-b") && i + 1 < argc) {
-        char* end = nullptr;
-        float g = std::strtof(argv[++i], &end);
-        if (!end || *end || !(g > 0)) return usage(arg + " needs a positive number");
-        (arg == "--gamma-a" ? gammaA : gammaB) = g;
-      } else if (arg == "--furnace" && i + 1 < argc) {
-        if (!parseInt(argv[++i], furnace) || furnace < 1) return usage("--furnace needs a positive integer");
-      } else if (arg == "--side-by-side" && i + 1 < argc) {
-        sideBySidePath = argv[++i];
-      } else if (arg == "-h" || arg == "--help") {
-        std::fputs(kUsage, stdout);
-        return 0;
-      } else if (!arg.empty() && arg[0] == '-') {
-        return usage("unknown or incomplete option '" + arg + "'");
-      } else if (a.empty()) {
-        a = arg;
-      } else if (b.empty()) {
-        b = arg;
-      } else {
-        return usage("too many file names");
-      }
-    }
-    if (b.empty()) return usage("two images are needed");
+        x = std::strtof(v[0].c_str(), &end);
+        return !end || *end || !(x > 0) ? flag + " needs a positive number" : std::string();
+      };
+    };
+    auto nonNegative = [](double x) { return x >= 0; };
+    args.flag({"--json"}, json)
+        .flag({"--exact"}, exact)
+        .text({"--heatmap"}, heatmap)
+        .option({"--heatmap-max"}, 1, positiveFloat(heatMax))
+        .option({"--crop"}, 4,
+                [&](const std::string&, const Values& v) {
+                  crop.enabled = true;
+                  if (!parseInt(v[0].c_str(), crop.x0) || !parseInt(v[1].c_str(), crop.y0) ||
+                      !parseInt(v[2].c_str(), crop.x1) || !parseInt(v[3].c_str(), crop.y1))
+                    return std::string("--crop needs four integers x0 y0 x1 y1");
+                  return std::string();
+                })
+        .option({"--max-de", "--max-dE"}, 1, number(maxDE, nonNegative, " needs a number >= 0"))
+        .option({"--min-psnr"}, 1, number(minPSNR, [](double) { return true; }, " needs a number (dB)"))
+        .option({"--max-bias"}, 1, number(maxBias, nonNegative, " needs a number >= 0"))
+        .flag({"--fit"}, fit)
+        .option({"--block"}, 1, positiveInt(block))
+        .option({"--gamma-a"}, 1, positiveFloat(gammaA))
+        .option({"--gamma-b"}, 1, positiveFloat(gammaB))
+        .option({"--furnace"}, 1, positiveInt(furnace))
+        .text({"--side-by-side"}, sideBySidePath)
+        .positional(a)
+        .positional(b)
+        .extraArgument([](const std::string&) { return "too many file names"; });
+    if (auto status = args.parse(argc, argv)) return *status;
+    if (b.empty()) return args.usageError("two images are needed");
     if (!heatmap.empty()) {
       std::string ext = std::filesystem::path(heatmap).extension().string();
       for (char& c : ext) c = char(std::tolower((unsigned char)c));
       if (ext != ".png" && ext != ".exr" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp")
-        return usage("--heatmap '" + heatmap + "': unknown image format '" + ext + "'; use .png, .exr, .jpg or .bmp");
+        return args.usageError("--heatmap '" + heatmap + "': unknown image format '" + ext + "'; use .png, .exr, .jpg or .bmp");
     }
     try {
       if (exact) return compareExact(a, b);
@@ -359,12 +357,6 @@ class CompareCommand : public Command {
       std::fprintf(stderr, "hydra-fourier compare: %s\n", e.what());
       return 1;
     }
-  }
-
- private:
-  static int usage(const std::string& msg) {
-    std::fprintf(stderr, "hydra-fourier compare: %s\n%s", msg.c_str(), kUsage);
-    return 2;
   }
 };
 

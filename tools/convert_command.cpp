@@ -17,6 +17,7 @@
 #include "scene_io/gltf/gltf_loader.h"
 #include "hydra_core/film/image.h"
 #include "scene_io/image/image_files.h"
+#include "tools/args.h"
 #include "tools/command.h"
 #include "integrators/fourier_common.h"
 
@@ -33,37 +34,32 @@ struct ConvertCommand : Command {
     std::string in, out, color = "zeroth";
     bool colorGiven = false;
     float gamma = 0;
-    for (int i = 1; i < argc; ++i) {
-      std::string a = argv[i];
-      if (a == "--color" && i + 1 < argc) {
-        color = argv[++i];
-        colorGiven = true;
-      } else if ((a == "-gamma" || a == "--gamma") && i + 1 < argc) {
-        std::string g = argv[++i];
-        char* end = nullptr;
-        gamma = g == "srgb" ? 0.0f : std::strtof(g.c_str(), &end);
-        if (g != "srgb" && (end == g.c_str() || *end != '\0' || !(gamma > 0) || !std::isfinite(gamma)))
-          return usage(a + " expects 'srgb' or a positive number (e.g. 2.2), got '" + g + "'");
-      } else if (a == "--help" || a == "-h") {
-        std::fputs(kUsage, stdout);
-        return 0;
-      } else if (!a.empty() && a[0] == '-') {
-        return usage("unknown or incomplete option '" + a + "'");
-      } else if (in.empty()) {
-        in = a;
-      } else if (out.empty()) {
-        out = a;
-      } else {
-        return usage("unexpected argument '" + a + "'");
-      }
-    }
-    if (in.empty() || out.empty()) return usage("needs an input and an output file");
+    cli::CommandArgs args("hydra-fourier convert", kUsage);
+    args.option({"--color"}, 1,
+                [&](const std::string&, const cli::CommandArgs::Values& v) {
+                  color = v[0];
+                  colorGiven = true;
+                  return std::string();
+                })
+        .option({"-gamma", "--gamma"}, 1,
+                [&](const std::string& flag, const cli::CommandArgs::Values& v) {
+                  const std::string& g = v[0];
+                  char* end = nullptr;
+                  gamma = g == "srgb" ? 0.0f : std::strtof(g.c_str(), &end);
+                  if (g != "srgb" && (end == g.c_str() || *end != '\0' || !(gamma > 0) || !std::isfinite(gamma)))
+                    return flag + " expects 'srgb' or a positive number (e.g. 2.2), got '" + g + "'";
+                  return std::string();
+                })
+        .positional(in)
+        .positional(out);
+    if (auto status = args.parse(argc, argv)) return *status;
+    if (in.empty() || out.empty()) return args.usageError("needs an input and an output file");
     if (color != "series" && color != "lut" && color != "zeroth" && color != "mese")
-      return usage("unknown --color '" + color + "'; valid choices are: series, lut, zeroth, mese");
+      return args.usageError("unknown --color '" + color + "'; valid choices are: series, lut, zeroth, mese");
     std::string ext = std::filesystem::path(out).extension().string();
     for (char& c : ext) c = char(std::tolower((unsigned char)c));
     if (ext != ".exr" && ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp")
-      return usage("output '" + out + "': unknown image format '" + ext + "'; use .exr, .png, .jpg or .bmp");
+      return args.usageError("output '" + out + "': unknown image format '" + ext + "'; use .exr, .png, .jpg or .bmp");
     try {
       Image src = readImage(in);
       if (!hasCoefficientChannels(src)) return convertImage(src, in, out, gamma, colorGiven);
@@ -137,10 +133,6 @@ struct ConvertCommand : Command {
       "                             [-gamma 2.2|srgb]\n"
       "       hydra-fourier convert IMAGE.{exr,png,...} OUT.{exr,png,jpg,bmp} [-gamma 2.2|srgb]\n"
       "       hydra-fourier convert SCENE.{gltf,glb} OUT_DIR/ ...\n";
-  static int usage(const std::string& msg) {
-    std::fprintf(stderr, "hydra-fourier convert: %s\n%s", msg.c_str(), kUsage);
-    return 2;
-  }
 };
 
 }  // namespace

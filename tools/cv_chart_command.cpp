@@ -33,6 +33,7 @@
 
 #include "hydra_core/spectra/color.h"
 #include "hydra_core/base/error.h"
+#include "tools/args.h"
 #include "tools/command.h"
 #include "hydra_core/spectra/spectrum.h"
 #include "integrators/fourier_common.h"
@@ -124,32 +125,28 @@ class CvChartCommand : public Command {
     std::string data, out = "out/cv_chart";
     int trials = 64, maxSpp = 256;
     uint64_t seed = 1;
-    for (int i = 1; i < argc; ++i) {
-      std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) {
-          std::fprintf(stderr, "cv-chart: %s needs a value\n%s", a.c_str(), kUsage);
-          std::exit(2);
-        }
-        return argv[++i];
+    using Values = cli::CommandArgs::Values;
+    cli::CommandArgs args("cv-chart", kUsage);
+    auto intValue = [](int& dst) {
+      return [&dst](const std::string&, const Values& v) {
+        dst = std::atoi(v[0].c_str());
+        return std::string();
       };
-      if (a == "--data") data = next();
-      else if (a == "--out" || a == "-out") out = next();
-      else if (a == "--trials") trials = std::atoi(next().c_str());
-      else if (a == "--max-spp") maxSpp = std::atoi(next().c_str());
-      else if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
-      else if (a == "--help" || a == "-h") {
-        std::fputs(kUsage, stdout);
-        return 0;
-      } else {
-        std::fprintf(stderr, "cv-chart: unknown argument '%s'\n%s", a.c_str(), kUsage);
-        return 2;
-      }
-    }
-    if (trials < 1 || maxSpp < 1) {
-      std::fprintf(stderr, "cv-chart: --trials and --max-spp must be >= 1\n");
-      return 2;
-    }
+    };
+    args.text({"--data"}, data)
+        .text({"--out", "-out"}, out)
+        .option({"--trials"}, 1, intValue(trials))
+        .option({"--max-spp"}, 1, intValue(maxSpp))
+        .option({"--seed"}, 1,
+                [&](const std::string&, const Values& v) {
+                  seed = std::strtoull(v[0].c_str(), nullptr, 10);
+                  return std::string();
+                })
+        .unknownOption([](const std::string& a) { return "unknown argument '" + a + "'"; })
+        .missingValue([](const std::string& a) { return a + " needs a value"; })
+        .extraArgument([](const std::string& a) { return "unknown argument '" + a + "'"; });
+    if (auto status = args.parse(argc, argv)) return *status;
+    if (trials < 1 || maxSpp < 1) return args.usageError("--trials and --max-spp must be >= 1");
     try {
       return runAll(findDataDir(data, kChart), out, trials, maxSpp, seed);
     } catch (const std::exception& e) {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "scene_io/gltf/gltf_loader.h"
+#include "tools/args.h"
 #include "scene_io/hydra/render_settings_file.h"
 
 namespace hf {
@@ -22,49 +23,29 @@ int runGltfConvert(int argc, char** argv) {
   std::string in, out, settings;
   GltfOptions opt;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "hydra-fourier convert: option %s needs a value\n%s", a.c_str(), usage);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "-cam_id" || a == "--cam_id") {
-      std::string v = value();
-      char* end = nullptr;
-      long k = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end || k < 0) {
-        std::fprintf(stderr, "hydra-fourier convert: -cam_id expects a non-negative integer, got '%s'\n", v.c_str());
-        return 2;
-      }
-      opt.cameraIndex = int(k);
-    } else if (a == "--camera" || a == "-camera") {
-      opt.camera = value();
-    } else if (a == "--no-default-light" || a == "-no-default-light") {
-      opt.defaultLight = false;
-    } else if (a == "-settings" || a == "--settings") {
-      settings = value();
-    } else if (a == "--strict" || a == "-strict") {
-      opt.strict = true;
-    } else if (a == "--quiet" || a == "-quiet" || a == "-q") {
-      quiet = true;
-    } else if (a == "--help" || a == "-h") {
-      std::fputs(usage, stdout);
-      return 0;
-    } else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "hydra-fourier convert: unknown option '%s'\n%s", a.c_str(), usage);
-      return 2;
-    } else if (in.empty()) {
-      in = a;
-    } else if (out.empty()) {
-      out = a;
-    } else {
-      std::fprintf(stderr, "hydra-fourier convert: unexpected argument '%s'\n%s", a.c_str(), usage);
-      return 2;
-    }
-  }
+  cli::CommandArgs args("hydra-fourier convert", usage);
+  args.option({"-cam_id", "--cam_id"}, 1,
+              [&](const std::string&, const cli::CommandArgs::Values& v) {
+                char* end = nullptr;
+                long k = std::strtol(v[0].c_str(), &end, 10);
+                if (v[0].empty() || *end || k < 0) return "-cam_id expects a non-negative integer, got '" + v[0] + "'";
+                opt.cameraIndex = int(k);
+                return std::string();
+              })
+      .text({"--camera", "-camera"}, opt.camera)
+      .option({"--no-default-light", "-no-default-light"}, 0,
+              [&](const std::string&, const cli::CommandArgs::Values&) {
+                opt.defaultLight = false;
+                return std::string();
+              })
+      .text({"-settings", "--settings"}, settings)
+      .flag({"--strict", "-strict"}, opt.strict)
+      .flag({"--quiet", "-quiet", "-q"}, quiet)
+      .unknownOption([](const std::string& a) { return "unknown option '" + a + "'"; })
+      .missingValue([](const std::string& a) { return "option " + a + " needs a value"; })
+      .positional(in)
+      .positional(out);
+  if (auto status = args.parse(argc, argv)) return *status;
   if (in.empty() || out.empty()) {
     std::fputs(usage, stderr);
     return 2;

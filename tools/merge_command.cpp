@@ -20,6 +20,7 @@
 #include "hydra_core/film/film.h"
 #include "hydra_core/film/image.h"
 #include "scene_io/image/image_files.h"
+#include "tools/args.h"
 #include "tools/command.h"
 #include "integrators/fourier_common.h"
 #include "render_output.h"
@@ -195,30 +196,19 @@ struct MergeCommand : Command {
     std::vector<std::string> paths;
     std::string out;
     bool quiet = false;
-    for (int i = 1; i < argc; ++i) {
-      std::string a = argv[i];
-      if (a == "-out" || a == "--out") {
-        if (i + 1 >= argc) return usage("-out needs a file name");
-        out = argv[++i];
-      } else if (a.rfind("--out=", 0) == 0) {
-        out = a.substr(6);
-      } else if (a == "--quiet" || a == "-q") {
-        quiet = true;
-      } else if (a == "--help" || a == "-h") {
-        std::fputs(kUsage, stdout);
-        return 0;
-      } else if (!a.empty() && a[0] == '-') {
-        return usage("unknown option '" + a + "'");
-      } else {
-        paths.push_back(a);
-      }
-    }
-    if (out.empty()) return usage("-out C.exr is needed");
-    if (paths.size() < 2) return usage("at least two images are needed");
+    cli::CommandArgs args("hydra-fourier merge", kUsage);
+    args.text({"-out", "--out", "--out="}, out)
+        .flag({"--quiet", "-q"}, quiet)
+        .positionals(paths)
+        .unknownOption([](const std::string& a) { return "unknown option '" + a + "'"; })
+        .missingValue([](const std::string&) { return "-out needs a file name"; });
+    if (auto status = args.parse(argc, argv)) return *status;
+    if (out.empty()) return args.usageError("-out C.exr is needed");
+    if (paths.size() < 2) return args.usageError("at least two images are needed");
     {
       std::string e = out.size() >= 4 ? out.substr(out.size() - 4) : out;
       for (char& c : e) c = char(std::tolower((unsigned char)c));
-      if (e != ".exr") return usage("-out must be an .exr file (got '" + out + "')");
+      if (e != ".exr") return args.usageError("-out must be an .exr file (got '" + out + "')");
     }
     std::vector<Input> ins;
     for (const auto& p : paths) ins.push_back(readInput(p));
@@ -338,10 +328,6 @@ struct MergeCommand : Command {
     float* w = out.plane(f.size());
     for (size_t p = 0; p < f.pixelCount(); ++p) w[p] = 1.0f;
     return out;
-  }
-  static int usage(const std::string& msg) {
-    std::fprintf(stderr, "hydra-fourier merge: %s\n%s", msg.c_str(), kUsage);
-    return 2;
   }
 };
 

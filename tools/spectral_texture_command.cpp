@@ -26,6 +26,7 @@
 
 #include "hydra_core/spectra/color.h"
 #include "hydra_core/base/error.h"
+#include "tools/args.h"
 #include "tools/command.h"
 #include "scene_io/image/output_files.h"
 #include "hydra_core/render/scene.h"
@@ -84,43 +85,38 @@ class MakeSpectralTextureCommand : public Command {
     std::string csv, out, bandsDir, planeMesh;
     int W = 256, H = 192, cols = 6, rows = 4;
     double lo = 380, hi = 780;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto has = [&](int n) { return i + n < argc; };
-      if (a == "-h" || a == "--help") {
-        std::fputs(kMakeUsage, stdout);
-        return 0;
-      } else if ((a == "-out" || a == "--out") && has(1)) {
-        out = argv[++i];
-      } else if (a == "--size" && has(1)) {
-        if (!parseDims(argv[++i], W, H)) return usage("--size expects WxH with positive integers, got '" + std::string(argv[i]) + "'");
-      } else if (a == "--grid" && has(1)) {
-        if (!parseDims(argv[++i], cols, rows))
-          return usage("--grid expects COLSxROWS with positive integers, got '" + std::string(argv[i]) + "'");
-      } else if (a == "--range" && has(2)) {
-        if (!parseNumber(argv[i + 1], lo) || !parseNumber(argv[i + 2], hi))
-          return usage("--range expects two numbers (nm), got '" + std::string(argv[i + 1]) + " " + argv[i + 2] + "'");
-        i += 2;
-        if (!(lo < hi)) return usage("--range LO HI needs LO < HI, got " + num(lo) + " " + num(hi));
-      } else if (a == "--bands-dir" && has(1)) {
-        bandsDir = argv[++i];
-      } else if (a == "--plane-mesh" && has(1)) {
-        planeMesh = argv[++i];
-      } else if (!a.empty() && a[0] == '-') {
-        return usage("unknown or incomplete option '" + a + "'");
-      } else if (csv.empty()) {
-        csv = a;
-      } else {
-        return usage("unexpected argument '" + a + "'");
-      }
-    }
-    if (csv.empty() != out.empty()) return usage(csv.empty() ? "missing the CSV file" : "missing -out FILE.exr");
-    if (csv.empty() && planeMesh.empty()) return usage("nothing to do");
+    using Values = cli::CommandArgs::Values;
+    cli::CommandArgs args("hydra-fourier make-spectral-texture", kMakeUsage);
+    args.text({"-out", "--out"}, out)
+        .option({"--size"}, 1,
+                [&](const std::string&, const Values& v) {
+                  return parseDims(v[0], W, H) ? std::string()
+                                               : "--size expects WxH with positive integers, got '" + v[0] + "'";
+                })
+        .option({"--grid"}, 1,
+                [&](const std::string&, const Values& v) {
+                  return parseDims(v[0], cols, rows)
+                             ? std::string()
+                             : "--grid expects COLSxROWS with positive integers, got '" + v[0] + "'";
+                })
+        .option({"--range"}, 2,
+                [&](const std::string&, const Values& v) {
+                  if (!parseNumber(v[0], lo) || !parseNumber(v[1], hi))
+                    return "--range expects two numbers (nm), got '" + v[0] + " " + v[1] + "'";
+                  if (!(lo < hi)) return "--range LO HI needs LO < HI, got " + num(lo) + " " + num(hi);
+                  return std::string();
+                })
+        .text({"--bands-dir"}, bandsDir)
+        .text({"--plane-mesh"}, planeMesh)
+        .positional(csv);
+    if (auto status = args.parse(argc, argv)) return *status;
+    if (csv.empty() != out.empty()) return args.usageError(csv.empty() ? "missing the CSV file" : "missing -out FILE.exr");
+    if (csv.empty() && planeMesh.empty()) return args.usageError("nothing to do");
     if (!out.empty()) {
       std::string ext = std::filesystem::path(out).extension().string();
       for (char& c : ext) c = char(std::tolower((unsigned char)c));
       if (ext != ".exr")
-        return usage("-out must be an OpenEXR file (.exr): a spectral texture has one channel per band, got '" + out + "'");
+        return args.usageError("-out must be an OpenEXR file (.exr): a spectral texture has one channel per band, got '" + out + "'");
     }
     try {
       return make(csv, out, W, H, cols, rows, lo, hi, bandsDir, planeMesh);
@@ -135,10 +131,6 @@ class MakeSpectralTextureCommand : public Command {
     char b[32];
     std::snprintf(b, sizeof b, "%g", v);
     return b;
-  }
-  static int usage(const std::string& msg) {
-    std::fprintf(stderr, "hydra-fourier make-spectral-texture: %s\n%s", msg.c_str(), kMakeUsage);
-    return 2;
   }
 
   int make(const std::string& csv, const std::string& out, int W, int H, int cols, int rows, double lo, double hi,
@@ -242,33 +234,26 @@ class SpectralTextureTableCommand : public Command {
   int run(int argc, char** argv) override {
     std::string file;
     std::vector<int> counts = {8, 12, 16, 32};
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        std::fputs(kTableUsage, stdout);
-        return 0;
-      } else if (a == "--coeffs" && i + 1 < argc) {
-        counts.clear();
-        std::stringstream ss(argv[++i]);
-        std::string c;
-        while (std::getline(ss, c, ',')) {
-          char* end = nullptr;
-          long n = std::strtol(c.c_str(), &end, 10);
-          if (end == c.c_str() || *end != '\0' || n < 1 || n > fo::kMaxCoeffs)
-            return usage("--coeffs expects a comma-separated list of counts in 1.." + std::to_string(fo::kMaxCoeffs) +
-                         ", got '" + std::string(argv[i]) + "'");
-          counts.push_back(int(n));
-        }
-        if (counts.empty()) return usage("--coeffs expects at least one count");
-      } else if (!a.empty() && a[0] == '-') {
-        return usage("unknown or incomplete option '" + a + "'");
-      } else if (file.empty()) {
-        file = a;
-      } else {
-        return usage("unexpected argument '" + a + "'");
-      }
-    }
-    if (file.empty()) return usage("missing the spectral EXR file");
+    cli::CommandArgs args("hydra-fourier spectral-texture-table", kTableUsage);
+    args.option({"--coeffs"}, 1,
+                [&](const std::string&, const cli::CommandArgs::Values& v) {
+                  counts.clear();
+                  std::stringstream ss(v[0]);
+                  std::string c;
+                  while (std::getline(ss, c, ',')) {
+                    char* end = nullptr;
+                    long n = std::strtol(c.c_str(), &end, 10);
+                    if (end == c.c_str() || *end != '\0' || n < 1 || n > fo::kMaxCoeffs)
+                      return "--coeffs expects a comma-separated list of counts in 1.." +
+                             std::to_string(fo::kMaxCoeffs) + ", got '" + v[0] + "'";
+                    counts.push_back(int(n));
+                  }
+                  if (counts.empty()) return std::string("--coeffs expects at least one count");
+                  return std::string();
+                })
+        .positional(file);
+    if (auto status = args.parse(argc, argv)) return *status;
+    if (file.empty()) return args.usageError("missing the spectral EXR file");
     try {
       table(file, counts);
     } catch (const Error& e) {
@@ -279,11 +264,6 @@ class SpectralTextureTableCommand : public Command {
   }
 
  private:
-  static int usage(const std::string& msg) {
-    std::fprintf(stderr, "hydra-fourier spectral-texture-table: %s\n%s", msg.c_str(), kTableUsage);
-    return 2;
-  }
-
   void table(const std::string& file, const std::vector<int>& counts) {
     auto st = loadSpectralEXR(file, SourceLoc{file, 0});
     const int W = st->width(), H = st->height(), B = st->bands();

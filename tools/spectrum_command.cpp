@@ -19,6 +19,7 @@
 
 #include "hydra_core/spectra/color.h"
 #include "hydra_core/base/error.h"
+#include "tools/args.h"
 #include "tools/command.h"
 #include "scene_io/image/output_files.h"
 #include "hydra_core/spectra/spectrum.h"
@@ -169,31 +170,21 @@ class SpectrumCommand : public Command {
     std::string file, plot;
     int n = 16;
     bool json = false, wantMinM = false;
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      if ((arg == "--coefficients" || arg == "--coeffs") && i + 1 < argc) {
-        char* end = nullptr;
-        const long v = std::strtol(argv[++i], &end, 10);
-        if (!end || *end || v < 1 || v > fo::kMaxCoeffs) return usage(arg + " expects an integer in 1..64");
-        n = int(v);
-      } else if (arg == "--json") {
-        json = true;
-      } else if (arg == "--min-m") {
-        wantMinM = true;
-      } else if (arg == "--plot" && i + 1 < argc) {
-        plot = argv[++i];
-      } else if (arg == "-h" || arg == "--help") {
-        std::fputs(kUsage, stdout);
-        return 0;
-      } else if (!arg.empty() && arg[0] == '-') {
-        return usage("unknown or incomplete option '" + arg + "'");
-      } else if (file.empty()) {
-        file = arg;
-      } else {
-        return usage("unexpected argument '" + arg + "'");
-      }
-    }
-    if (file.empty()) return usage("missing spectrum file");
+    cli::CommandArgs args("hydra-fourier spectrum", kUsage);
+    args.option({"--coefficients", "--coeffs"}, 1,
+                [&](const std::string& flag, const cli::CommandArgs::Values& v) {
+                  char* end = nullptr;
+                  const long x = std::strtol(v[0].c_str(), &end, 10);
+                  if (!end || *end || x < 1 || x > fo::kMaxCoeffs) return flag + " expects an integer in 1..64";
+                  n = int(x);
+                  return std::string();
+                })
+        .flag({"--json"}, json)
+        .flag({"--min-m"}, wantMinM)
+        .text({"--plot"}, plot)
+        .positional(file);
+    if (auto status = args.parse(argc, argv)) return *status;
+    if (file.empty()) return args.usageError("missing spectrum file");
     try {
       return runFor(file, n, json, plot, wantMinM);
     } catch (const fo::FourierError& e) {
@@ -207,11 +198,6 @@ class SpectrumCommand : public Command {
   }
 
  private:
-  static int usage(const std::string& msg) {
-    std::fprintf(stderr, "hydra-fourier spectrum: %s\n%s", msg.c_str(), kUsage);
-    return 2;
-  }
-
   int runFor(const std::string& file, int n, bool json, const std::string& plot, bool wantMinM) {
     const TabulatedSpectrum spec = loadSpectrumFile(file);
     std::vector<double> l(spec.lambdas().begin(), spec.lambdas().end());

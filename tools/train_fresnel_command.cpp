@@ -10,6 +10,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <functional>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,6 +22,7 @@
 
 #include "hydra_core/base/error.h"
 #include "scene_io/hydra/hydra_loader.h"
+#include "tools/args.h"
 #include "tools/command.h"
 #include "materials/neural_fresnel.h"
 #include "materials/neural_fresnel_train.h"
@@ -138,11 +140,7 @@ class TrainFresnelCommand : public Command {
     bool quiet = false;
     std::string cmdline = "hydra-fourier";
     for (int i = 0; i < argc; ++i) cmdline += std::string(" ") + argv[i];
-    auto usage = [](const std::string& msg) {
-      std::fprintf(stderr, "train-fresnel: %s\n%s", msg.c_str(), kUsage);
-      return 2;
-    };
-    auto intArg = [](const std::string&, const char* v, int lo, int hi, int& dst) {
+    auto intArg = [](const char* v, int lo, int hi, int& dst) {
       char* e = nullptr;
       long x = std::strtol(v, &e, 10);
       if (!*v || *e || x < lo || x > hi) return false;
@@ -156,69 +154,71 @@ class TrainFresnelCommand : public Command {
       dst = x;
       return true;
     };
-    for (int i = 1; i < argc; ++i) {
-      std::string a = argv[i];
-      std::string inlineValue;  // --opt=value
-      bool hasInline = false;
-      if (a.size() > 2 && a[0] == '-' && a[1] == '-' && a.find('=') != std::string::npos) {
-        inlineValue = a.substr(a.find('=') + 1);
-        a = a.substr(0, a.find('='));
-        hasInline = true;
-      }
-      auto value = [&]() -> const char* {
-        if (hasInline) return inlineValue.c_str();
-        return i + 1 < argc ? argv[++i] : nullptr;
-      };
-      if (a == "-h" || a == "--help") {
-        std::fputs(kUsage, stdout);
-        return 0;
-      }
-      if (a == "--quiet") {
-        quiet = true;
-        continue;
-      }
-      const char* v = value();
-      if (!v) return usage("option '" + a + "' needs a value");
+    using Values = cli::CommandArgs::Values;
+    cli::CommandArgs args("train-fresnel", kUsage);
+    // Every option with a value may be written --name=value too; a bad value is "bad value 'V' for --name".
+    auto valued = [&](std::vector<std::string> names, std::function<bool(const std::string&)> read) {
+      std::vector<std::string> all = names;
+      for (const std::string& n : names)
+        if (n.rfind("--", 0) == 0) all.push_back(n + "=");
+      args.option(all, 1, [read](const std::string& flag, const Values& v) {
+        return read(v[0]) ? std::string() : "bad value '" + v[0] + "' for " + flag;
+      });
+    };
+    auto textArg = [&](std::vector<std::string> names, std::string& dst) {
+      valued(std::move(names), [&dst](const std::string& v) {
+        dst = v;
+        return true;
+      });
+    };
+    auto intOption = [&](const char* name, int lo, int hi, int& dst) {
+      valued({name}, [=, &dst](const std::string& v) { return intArg(v.c_str(), lo, hi, dst); });
+    };
+    auto positiveOption = [&](const char* name, double& dst) {
+      valued({name}, [=, &dst](const std::string& v) { return numArg(v.c_str(), dst) && dst > 0; });
+    };
+    args.flag({"--quiet"}, quiet);
+    textArg({"--scene"}, scenePath);
+    textArg({"--material"}, material);
+    textArg({"-out", "--out"}, out);
+    textArg({"-scn_dir", "--scn_dir"}, sceneDir);
+    textArg({"--loss-csv"}, lossCsv);
+    textArg({"--plot"}, plot);
+    textArg({"--thickness"}, thickness);
+    textArg({"--film-eta"}, filmEta);
+    intOption("--coefficients", 1, fourier::kMaxCoeffs, o.coefficients);
+    intOption("--samples", 1, 1 << 24, o.samples);
+    intOption("--held-out", 1, 1 << 24, o.heldOut);
+    intOption("--steps", 1, 1 << 30, o.steps);
+    intOption("--batch", 1, 1 << 20, o.batch);
+    intOption("--threads", 1, 1024, threads);
+    intOption("--log-every", 1, 1 << 30, o.logEvery);
+    positiveOption("--lr", o.lr);
+    positiveOption("--lr-end", o.lrEnd);
+    positiveOption("--omega-first", o.omegaFirst);
+    positiveOption("--omega-hidden", o.omegaHidden);
+    valued({"--seed"}, [&](const std::string& v) {
+      char* e = nullptr;
+      o.seed = std::strtoull(v.c_str(), &e, 10);
+      return !v.empty() && !*e;
+    });
+    valued({"--hidden"}, [&](const std::string& v) {
+      o.hidden.clear();
+      std::stringstream ss(v);
+      std::string w;
       bool ok = true;
-      if (a == "--scene") scenePath = v;
-      else if (a == "--material") material = v;
-      else if (a == "-out" || a == "--out") out = v;
-      else if (a == "-scn_dir" || a == "--scn_dir") sceneDir = v;
-      else if (a == "--loss-csv") lossCsv = v;
-      else if (a == "--plot") plot = v;
-      else if (a == "--thickness") thickness = v;
-      else if (a == "--film-eta") filmEta = v;
-      else if (a == "--coefficients") ok = intArg(a, v, 1, fourier::kMaxCoeffs, o.coefficients);
-      else if (a == "--samples") ok = intArg(a, v, 1, 1 << 24, o.samples);
-      else if (a == "--held-out") ok = intArg(a, v, 1, 1 << 24, o.heldOut);
-      else if (a == "--steps") ok = intArg(a, v, 1, 1 << 30, o.steps);
-      else if (a == "--batch") ok = intArg(a, v, 1, 1 << 20, o.batch);
-      else if (a == "--threads") ok = intArg(a, v, 1, 1024, threads);
-      else if (a == "--log-every") ok = intArg(a, v, 1, 1 << 30, o.logEvery);
-      else if (a == "--lr") ok = numArg(v, o.lr) && o.lr > 0;
-      else if (a == "--lr-end") ok = numArg(v, o.lrEnd) && o.lrEnd > 0;
-      else if (a == "--omega-first") ok = numArg(v, o.omegaFirst) && o.omegaFirst > 0;
-      else if (a == "--omega-hidden") ok = numArg(v, o.omegaHidden) && o.omegaHidden > 0;
-      else if (a == "--seed") {
-        char* e = nullptr;
-        o.seed = std::strtoull(v, &e, 10);
-        ok = *v && !*e;
-      } else if (a == "--hidden") {
-        o.hidden.clear();
-        std::stringstream ss(v);
-        std::string w;
-        while (ok && std::getline(ss, w, ',')) {
-          int h = 0;
-          ok = intArg(a, w.c_str(), 1, 128, h);
-          o.hidden.push_back(h);
-        }
-        ok = ok && !o.hidden.empty() && o.hidden.size() <= 8;
-      } else {
-        return usage("unknown option '" + a + "'");
+      while (ok && std::getline(ss, w, ',')) {
+        int h = 0;
+        ok = intArg(w.c_str(), 1, 128, h);
+        o.hidden.push_back(h);
       }
-      if (!ok) return usage("bad value '" + std::string(v) + "' for " + a);
-    }
-    if (scenePath.empty() || material.empty() || out.empty()) return usage("--scene, --material and --out are required");
+      return ok && !o.hidden.empty() && o.hidden.size() <= 8;
+    });
+    args.unknownOption([](const std::string& a) { return "unknown option '" + a.substr(0, a.find('=')) + "'"; })
+        .missingValue([](const std::string& a) { return "option '" + a + "' needs a value"; })
+        .extraArgument([](const std::string& a) { return "unknown option '" + a + "'"; });
+    if (auto status = args.parse(argc, argv)) return *status;
+    if (scenePath.empty() || material.empty() || out.empty()) return args.usageError("--scene, --material and --out are required");
     o.command = cmdline;
 
     try {
@@ -252,8 +252,8 @@ class TrainFresnelCommand : public Command {
         o.dMin = stack.dMin;
         o.dMax = stack.dMax;
         o.etaMin = o.etaMax = stack.eta;
-        if (!thickness.empty() && !parseRange(thickness, o.dMin, o.dMax)) return usage("bad --thickness '" + thickness + "'");
-        if (!filmEta.empty() && !parseRange(filmEta, o.etaMin, o.etaMax)) return usage("bad --film-eta '" + filmEta + "'");
+        if (!thickness.empty() && !parseRange(thickness, o.dMin, o.dMax)) return args.usageError("bad --thickness '" + thickness + "'");
+        if (!filmEta.empty() && !parseRange(filmEta, o.etaMin, o.etaMax)) return args.usageError("bad --film-eta '" + filmEta + "'");
         if (o.dMin > stack.dMin || o.dMax < stack.dMax || o.etaMin > stack.eta || o.etaMax < stack.eta)
           std::fprintf(stderr,
                        "train-fresnel: warning: the ranges (thickness %g..%g nm, eta %g..%g) do not cover what the "
@@ -263,7 +263,7 @@ class TrainFresnelCommand : public Command {
           std::fprintf(stderr, "train-fresnel: warning: the top layer's eta is a spectrum; the network takes one "
                                "real index (the scene will refuse this network)\n");
       } else if (!thickness.empty() || !filmEta.empty()) {
-        return usage("--thickness and --film-eta are for thin films; '" + material + "' is a " + type);
+        return args.usageError("--thickness and --film-eta are for thin films; '" + material + "' is a " + type);
       }
       if (!quiet) {
         std::printf("train-fresnel: %s '%s': %s, %d block(s) x %d coefficients, hidden", type.c_str(), material.c_str(),

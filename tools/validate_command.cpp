@@ -8,6 +8,7 @@
 
 #include "hydra_core/base/diagnostics.h"
 #include "hydra_core/render/integrator.h"
+#include "tools/args.h"
 #include "tools/command.h"
 #include "tools/scene_file.h"
 
@@ -19,29 +20,16 @@ struct ValidateCommand : Command {
     std::string scenePath;
     cli::SceneFileOptions so;  // "<embedded>/..." paths name the default scene compiled into the executable
     LoadOptions& opt = so.hydra;
-    for (int i = 1; i < argc; ++i) {
-      std::string a = argv[i];
-      if ((a == "-scn_dir" || a == "--scn_dir") && i + 1 < argc) {
-        opt.sceneDir = argv[++i];
-      } else if (a == "--strict" || a == "-strict") {
-        opt.strict = true;
-      } else if (a == "-in" && i + 1 < argc) {
-        scenePath = argv[++i];
-      } else if (a == "-h" || a == "--help") {
-        std::printf("usage: hydra-fourier validate scene.xml|scene.gltf|scene.glb [-scn_dir DIR] [--strict]\n"
-                    "Loads the scene, builds every material and light, renders nothing; prints the\n"
-                    "warnings (recognised features that are not implemented, and what is done instead).\n"
-                    "--strict makes every such warning an error.\n");
-        return 0;
-      } else if (!a.empty() && a[0] == '-') {
-        return usage("unknown or incomplete option '" + a + "'");
-      } else if (scenePath.empty()) {
-        scenePath = a;
-      } else {
-        return usage("more than one scene file given ('" + scenePath + "', '" + a + "')");
-      }
-    }
-    if (scenePath.empty()) return usage("missing the scene file");
+    cli::CommandArgs args("hydra-fourier validate", kUsage, kHelp);
+    args.text({"-scn_dir", "--scn_dir"}, opt.sceneDir)
+        .flag({"--strict", "-strict"}, opt.strict)
+        .text({"-in"}, scenePath)
+        .positional(scenePath)
+        .extraArgument([&](const std::string& a) {
+          return "more than one scene file given ('" + scenePath + "', '" + a + "')";
+        });
+    if (auto status = args.parse(argc, argv)) return *status;
+    if (scenePath.empty()) return args.usageError("missing the scene file");
     try {
       so.gltf.strict = opt.strict;
       std::unique_ptr<Scene> s = cli::loadSceneFile(scenePath, so);
@@ -99,10 +87,12 @@ struct ValidateCommand : Command {
   }
 
  private:
-  static int usage(const std::string& msg) {
-    std::fprintf(stderr, "hydra-fourier validate: %s\nusage: hydra-fourier validate scene.xml [-scn_dir DIR]\n", msg.c_str());
-    return 2;
-  }
+  static constexpr const char* kUsage = "usage: hydra-fourier validate scene.xml [-scn_dir DIR]\n";
+  static constexpr const char* kHelp =
+      "usage: hydra-fourier validate scene.xml|scene.gltf|scene.glb [-scn_dir DIR] [--strict]\n"
+      "Loads the scene, builds every material and light, renders nothing; prints the\n"
+      "warnings (recognised features that are not implemented, and what is done instead).\n"
+      "--strict makes every such warning an error.\n";
 };
 
 }  // namespace
