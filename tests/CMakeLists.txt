@@ -23,6 +23,14 @@ foreach(dir ${HF_TEST_DIRS})
   endif()
 endforeach()
 
+# tests_architecture also compiles the worked examples of docs/architecture.md (docs/examples/*.cpp:
+# an integrator, a material, a light, a procedural texture, a sub-command, an input format) and
+# checks that the page quotes them as they are.
+if(TARGET tests_architecture)
+  file(GLOB HF_DOC_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/docs/examples/*.cpp)
+  target_sources(tests_architecture PRIVATE ${HF_DOC_EXAMPLES})
+endif()
+
 # tests_core runs the hydra-fourier executable (tests/core/test_cli.cpp): build it first.
 if(TARGET tests_core AND TARGET hydra-fourier)
   add_dependencies(tests_core hydra-fourier)
