@@ -35,7 +35,7 @@ std::string readText(const fs::path& p) {
   return s.str();
 }
 
-// The ```cpp blocks of a Markdown text whose first line is "// docs/examples/NAME.cpp...": NAME.cpp
+// The ```cpp blocks of a Markdown text whose first line is "// docs/examples/<name>.cpp...": <name>.cpp
 // -> the block's text (every line with its newline).
 std::map<std::string, std::vector<std::string>> quotedExamples(const std::string& md) {
   std::map<std::string, std::vector<std::string>> blocks;
