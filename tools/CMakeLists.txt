@@ -34,10 +34,12 @@ set_source_files_properties(${HF_EMBED_DIR}/embedded_scene_files.S PROPERTIES OB
 
 # args.cpp: the sub-commands' argument parser; render_options.cpp: the render command line's option table and parser; scene_file.cpp: the loader by
 # extension (render and validate); render_driver.cpp: the render loop of the command line (passes,
-# interrupts, outputs); render_output.cpp: what renders write besides pixels (shared with the merge command).
+# interrupts, outputs), with resource_estimate.cpp (the memory check) and render_report.cpp (progress
+# bar, summary); render_output.cpp: what renders write besides pixels (shared with the merge command).
 add_library(hf_commands STATIC ${HF_TOOL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/embedded_scene.cpp ${CMAKE_CURRENT_SOURCE_DIR}/args.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render_options.cpp ${CMAKE_CURRENT_SOURCE_DIR}/scene_file.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/render_driver.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render_output.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/render_driver.cpp ${CMAKE_CURRENT_SOURCE_DIR}/resource_estimate.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/render_report.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render_output.cpp
   ${HF_EMBED_DIR}/embedded_scene_files.S)
 target_include_directories(hf_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${HF_EMBED_DIR})
 target_link_libraries(hf_commands PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,hydra_core,hf_materials,hf_lights,hf_textures>"

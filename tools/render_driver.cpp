@@ -1,33 +1,26 @@
 // The render driver (render_driver.h; docs/cli.md "Progressive rendering, interrupts, time limits, checkpoints" and
-// "Split renders and merging").
-#include "render_driver.h"
+// "Split renders and merging"): the pass loop and the outputs. The memory check is in
+// resource_estimate.cpp, the progress bar and the summary in render_report.cpp.
+#include "tools/render_driver.h"
 
 #include <signal.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <mutex>
-#include <set>
 #include <sstream>
-#include <thread>
 #include <vector>
 
 #include "hydra_core/base/error.h"
 #include "hydra_core/film/film.h"
 #include "hydra_core/base/interrupt.h"
 #include "scene_io/image/output_files.h"
-#include "hydra_core/shading/spectral_texture.h"
-#include "hydra_fourier/simd.h"
-#include "materials/coefficient_material.h"
+#include "tools/render_report.h"
+#include "tools/resource_estimate.h"
 
 namespace fs = std::filesystem;
 
@@ -87,106 +80,6 @@ std::vector<RaiseAt> testRaises() {
 }
 
 // ------------------------------------------------------------------------------------------------
-// Progress bar (stderr, only when it is a terminal)
-
-class ProgressBar {
- public:
-  ProgressBar(uint64_t total, bool enabled) : total_(std::max<uint64_t>(total, 1)), enabled_(enabled) {
-    if (enabled_) thread_ = std::thread([this] { loop(); });
-  }
-  ~ProgressBar() { finish(); }
-  void add(uint64_t n) { done_.fetch_add(n, std::memory_order_relaxed); }
-  void setPass(uint32_t spp) { spp_.store(spp, std::memory_order_relaxed); }
-  // Clears the bar's line (before printing a message); it is redrawn at the next tick.
-  void clearLine() {
-    if (!enabled_) return;
-    std::lock_guard<std::mutex> l(m_);
-    std::fprintf(stderr, "\r%*s\r", 78, "");
-  }
-  void finish() {
-    if (!thread_.joinable()) return;
-    {
-      std::lock_guard<std::mutex> l(m_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-    std::fprintf(stderr, "\r%*s\r", 78, "");
-    std::fflush(stderr);
-  }
-
- private:
-  void loop() {
-    auto t0 = clock::now();
-    std::unique_lock<std::mutex> l(m_);
-    while (!cv_.wait_for(l, std::chrono::milliseconds(200), [this] { return stop_; })) {
-      double f = std::min(1.0, double(done_.load(std::memory_order_relaxed)) / double(total_));
-      double el = secondsSince(t0);
-      const int W = 32;
-      int fill = int(f * W);
-      std::string bar = std::string(fill, '#') + std::string(W - fill, '.');
-      char eta[32] = "--";
-      if (f > 0.005) std::snprintf(eta, sizeof eta, "%.0f s", el * (1.0 - f) / f);
-      std::fprintf(stderr, "\r[%s] %5.1f%%  %u spp  %.0f s, ETA %s   ", bar.c_str(), 100.0 * f,
-                   spp_.load(std::memory_order_relaxed), el, eta);
-      std::fflush(stderr);
-    }
-  }
-  uint64_t total_;
-  bool enabled_;
-  std::atomic<uint64_t> done_{0};
-  std::atomic<uint32_t> spp_{0};
-  std::thread thread_;
-  std::mutex m_;
-  std::condition_variable cv_;
-  bool stop_ = false;
-};
-
-std::string humanCount(double x) {
-  char b[32];
-  if (x >= 1e9) std::snprintf(b, sizeof b, "%.2f G", x / 1e9);
-  else if (x >= 1e6) std::snprintf(b, sizeof b, "%.2f M", x / 1e6);
-  else if (x >= 1e3) std::snprintf(b, sizeof b, "%.2f k", x / 1e3);
-  else std::snprintf(b, sizeof b, "%.0f ", x);
-  return b;
-}
-
-double peakMemoryMiB() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return double(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
-}
-
-// ------------------------------------------------------------------------------------------------
-// Memory
-
-// A "Key:   123 kB" line of a /proc file, in bytes (0 if absent).
-uint64_t procKiB(const std::string& file, const std::string& key) {
-  std::ifstream f(file);
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind(key + ":", 0) == 0) return std::strtoull(line.c_str() + key.size() + 1, nullptr, 10) * 1024;
-  return 0;
-}
-
-bool readNumber(const std::string& file, uint64_t& v) {
-  std::ifstream f(file);
-  std::string s;
-  if (!(f >> s) || s == "max") return false;
-  char* end = nullptr;
-  v = std::strtoull(s.c_str(), &end, 10);
-  return end && *end == '\0';
-}
-
-std::string cgroupV2Dir() {
-  std::ifstream f("/proc/self/cgroup");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("0::", 0) == 0) return "/sys/fs/cgroup" + line.substr(3);
-  return {};
-}
-
-// ------------------------------------------------------------------------------------------------
 // Outputs
 
 struct Progress {
@@ -209,12 +102,6 @@ Attributes outputAttributes(const Integrator& integ, const RenderOptions& opt, c
   return a;
 }
 
-std::string lowerExt(const std::string& path) {
-  std::string e = fs::path(path).extension().string();
-  for (char& c : e) c = char(std::tolower((unsigned char)c));
-  return e;
-}
-
 // The image and the integrator's extra outputs; returns the extra paths.
 std::vector<std::string> writeOutputs(Integrator& integ, const RenderOptions& opt, const RenderJob& job,
                                       const Progress& pr) {
@@ -231,7 +118,7 @@ std::vector<std::string> writeOutputs(Integrator& integ, const RenderOptions& op
   if (bad)
     std::cerr << job.program << ": warning: integrator '" << integ.typeName() << "' produced " << bad
               << " non-finite pixel values (written as 0)\n";
-  const bool exr = lowerExt(job.out) == ".exr";
+  const bool exr = isExrPath(job.out);
   img = shapeChannels(img, job.channels, !exr);
   const Attributes attrs = outputAttributes(integ, opt, job, pr);
   img.attributes.insert(img.attributes.end(), attrs.begin(), attrs.end());
@@ -248,118 +135,9 @@ std::vector<std::string> writeOutputs(Integrator& integ, const RenderOptions& op
   return std::vector<std::string>(written.begin() + 1, written.end());
 }
 
-void checkMemory(const Scene& scene, const Integrator& integ, const RenderOptions& opt, const RenderJob& job) {
-  MemoryEstimate est;
-  integ.estimateMemory(scene, opt, est);
-  const uint64_t P = uint64_t(opt.width) * opt.height;
-  const bool exr = lowerExt(job.out) == ".exr";
-  // The output image: the integrator's RGB image, its shaped copy and the writer's own copy (EXR:
-  // float; 8-bit: bytes), plus the exact-sum layer of a split-render part.
-  uint64_t outBytes = P * 4 * (3 + 4) + (exr ? P * 4 * 4 : P * 3);
-  if (exr && job.sampleRange && integ.film()) outBytes += P * 4 * uint64_t(integ.filmChannels().size() * kFixedChunks + 1) * 2;
-  est.push_back({"output image " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
-                     (exr ? " (float" + std::string(job.sampleRange ? ", with exact sums" : "") + ")" : " (8 bit)"),
-                 outBytes});
-  uint64_t total = 0;
-  for (const auto& e : est) total += e.bytes;
-  std::string source;
-  uint64_t limit = job.maxMemory;
-  if (limit) source = "--max-memory";
-  else limit = availableMemory(&source);
-  if (limit == 0 || total <= limit) return;
-  std::sort(est.begin(), est.end(), [](const MemoryItem& a, const MemoryItem& b) { return a.bytes > b.bytes; });
-  std::ostringstream m;
-  m << "the render needs an estimated " << formatBytes(total) << " beyond the loaded scene, more than the "
-    << formatBytes(limit) << " available (" << source << "); refused before allocating. Mostly "
-    << est[0].what << ": " << formatBytes(est[0].bytes) << " (" << int(std::lround(100.0 * est[0].bytes / total))
-    << " %).";
-  for (const auto& e : est)
-    if (e.bytes) m << "\n  " << formatBytes(e.bytes) << "  " << e.what;
-  // What loading allocated already (inside the process, so outside `limit`): for the picture.
-  uint64_t meshes = 0, textures = 0;
-  for (const Mesh& me : scene.meshes)
-    meshes += me.positions.size() * 12 + me.normals.size() * 12 + me.tangents.size() * 12 + me.texcoords.size() * 8 +
-              me.indices.size() * 4 + me.materialIds.size() * 4;
-  std::set<const void*> seen;
-  for (const auto& t : scene.textures)
-    if (t && seen.insert(t.get()).second) textures += t->memoryBytes();
-  for (const auto& mat : scene.materials)
-    if (auto* cm = dynamic_cast<const CoefficientMaterial*>(mat.get()))
-      for (const SpectralParam& sp : cm->spectralParams())
-        if (sp.hasTexture() && sp.texture().spectral && seen.insert(sp.texture().spectral.get()).second)
-          textures += sp.texture().spectral->memoryBytes();
-  m << "\n  (already loaded, not counted: meshes " << formatBytes(meshes) << ", textures " << formatBytes(textures)
-    << ")";
-  m << "\nA smaller image (-width/-height), fewer coefficients (-D coefficients=N) or --max-memory SIZE "
-       "(to allow more) changes this.";
-  failLines(m.str());
-}
-
 }  // namespace
 
 // ------------------------------------------------------------------------------------------------
-
-std::string formatBytes(uint64_t b) {
-  char s[32];
-  if (b >= (1ull << 30)) std::snprintf(s, sizeof s, "%.2f GiB", double(b) / double(1ull << 30));
-  else if (b >= (1ull << 20)) std::snprintf(s, sizeof s, "%.1f MiB", double(b) / double(1ull << 20));
-  else if (b >= 1024) std::snprintf(s, sizeof s, "%.1f KiB", double(b) / 1024.0);
-  else std::snprintf(s, sizeof s, "%llu B", (unsigned long long)b);
-  return s;
-}
-
-bool parseBytes(const std::string& s, uint64_t& bytes) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || !(v > 0) || !std::isfinite(v)) return false;
-  std::string unit(end);
-  for (char& c : unit) c = char(std::tolower((unsigned char)c));
-  if (!unit.empty() && unit.back() == 'b') unit.pop_back();
-  if (unit.size() == 2 && unit[1] == 'i') unit.pop_back();
-  double mul = 1;
-  if (unit.empty()) mul = 1;
-  else if (unit == "k") mul = 1024.0;
-  else if (unit == "m") mul = 1024.0 * 1024;
-  else if (unit == "g") mul = 1024.0 * 1024 * 1024;
-  else if (unit == "t") mul = 1024.0 * 1024 * 1024 * 1024;
-  else return false;
-  const double b = v * mul;
-  if (b >= 1.8e19) return false;
-  bytes = uint64_t(b);
-  return bytes > 0;
-}
-
-uint64_t availableMemory(std::string* source) {
-  uint64_t best = ~0ull;
-  auto consider = [&](uint64_t v, const std::string& what) {
-    if (v < best) {
-      best = v;
-      if (source) *source = what;
-    }
-  };
-  if (uint64_t a = procKiB("/proc/meminfo", "MemAvailable")) consider(a, "MemAvailable in /proc/meminfo");
-  // cgroup v2, then v1.
-  const std::string cg = cgroupV2Dir();
-  uint64_t lim = 0, used = 0;
-  if (!cg.empty() && readNumber(cg + "/memory.max", lim)) {
-    readNumber(cg + "/memory.current", used);
-    consider(lim > used ? lim - used : 0, "the cgroup's memory.max");
-  } else if (readNumber("/sys/fs/cgroup/memory/memory.limit_in_bytes", lim) && lim < (1ull << 60)) {
-    readNumber("/sys/fs/cgroup/memory/memory.usage_in_bytes", used);
-    consider(lim > used ? lim - used : 0, "the cgroup's memory.limit_in_bytes");
-  }
-  rlimit rl{};
-  if (getrlimit(RLIMIT_AS, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY) {
-    const uint64_t vm = procKiB("/proc/self/status", "VmSize");
-    consider(rl.rlim_cur > vm ? rl.rlim_cur - vm : 0, "RLIMIT_AS (ulimit -v)");
-  }
-  if (getrlimit(RLIMIT_DATA, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY) {
-    const uint64_t data = procKiB("/proc/self/status", "VmData");
-    consider(rl.rlim_cur > data ? rl.rlim_cur - data : 0, "RLIMIT_DATA (ulimit -d)");
-  }
-  return best == ~0ull ? 0 : best;
-}
 
 int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const RenderJob& job) {
   interrupt::installHandlers(job.program);
@@ -480,32 +258,18 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
                  timeStop ? "time limit reached" : (sig == SIGTERM ? "SIGTERM" : "interrupted"), reached, requested,
                  job.out.c_str());
   if (!job.quiet) {
-    auto absolute = [](const std::string& p) {
-      std::error_code ec;
-      fs::path q = fs::absolute(p, ec);
-      return (ec ? fs::path(p) : q.lexically_normal()).string();
-    };
-    std::printf("scene        %s (%d x %d, %u spp)\n", job.scenePath.c_str(), opt.width, opt.height, reached);
-    std::printf("integrator   %s\n", integ.describe().c_str());
-    for (const std::string& l : integ.summary()) std::printf("%s\n", l.c_str());
-    if (job.sampleRange || s < end)
-      std::printf("samples      %u..%u of every pixel (%u spp%s), %u passes\n", begin, s - 1, reached,
-                  s < end ? (", stopped early: " + pr.partial).c_str() : "", passes);
-    else
-      std::printf("samples      %u spp in %u passes\n", reached, passes);
-    std::printf("time         %.2f s render, %.2f s prepare, %.2f s load\n", passSeconds + finishSeconds,
-                total.prepareSeconds, job.loadSeconds);
-    const double secs = std::max(passSeconds, 1e-9);
-    std::printf("samples/s    %ssamples/s (%llu samples)\n", humanCount(double(total.samples) / secs).c_str(),
-                (unsigned long long)total.samples);
-    std::printf("rays/s       %srays/s (%llu rays)\n", humanCount(double(total.rays) / secs).c_str(),
-                (unsigned long long)total.rays);
-    std::printf("peak memory  %.1f MiB\n", peakMemoryMiB());
-    std::printf("kernels      %s\n", fourier::kernelSummary().c_str());
-    std::printf("output       %s\n", absolute(job.out).c_str());
-    for (const auto& e : extra) std::printf("extra output %s\n", absolute(e).c_str());
-    if (checkpoints) std::printf("checkpoints  %d\n", checkpoints);
-    std::fflush(stdout);
+    PassReport r;
+    r.begin = begin;
+    r.end = end;
+    r.reached = s;
+    r.passes = passes;
+    r.checkpoints = checkpoints;
+    r.total = total;
+    r.passSeconds = passSeconds;
+    r.finishSeconds = finishSeconds;
+    r.partial = pr.partial;
+    r.extraOutputs = extra;
+    printSummary(job, opt, integ, r);
   }
   if (s < end && !timeStop) return interrupt::kExitInterrupted;
   return 0;

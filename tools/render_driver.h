@@ -1,6 +1,7 @@
-// The render driver of the command line: memory check, progressive passes, time limit,
-// checkpoints, interrupts, outputs with their metadata, the summary (docs/cli.md). main.cpp parses
-// the command line, loads the scene and builds the integrator; everything after is here.
+// The render driver of the command line (docs/cli.md): the memory check (resource_estimate.h), the
+// progressive passes, time limit, checkpoints, interrupts, outputs with their metadata, and the
+// progress bar and summary (render_report.h). main.cpp parses the command line, loads the scene and
+// builds the integrator; everything after is here.
 #pragma once
 #include <chrono>
 #include <cstdint>
@@ -32,13 +33,5 @@ struct RenderJob {
 // signal stopped the render and the partial image was written; 128 + signal when it stopped before
 // anything could be written (or at once, on a second signal).
 int runRender(const Scene& scene, Integrator& integrator, RenderOptions opt, const RenderJob& job);
-
-// Bytes available to this process now: the least of MemAvailable, the cgroup's limit minus its
-// usage, and RLIMIT_AS / RLIMIT_DATA minus what is mapped. `source` names the binding limit.
-uint64_t availableMemory(std::string* source);
-// "1.5 GiB", "320.0 MiB".
-std::string formatBytes(uint64_t bytes);
-// "8G", "512M", "100k", "123456" (bytes); false when malformed.
-bool parseBytes(const std::string& s, uint64_t& bytes);
 
 }  // namespace hf::cli

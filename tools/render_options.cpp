@@ -8,7 +8,7 @@
 #include <ostream>
 
 #include "hydra_core/base/error.h"
-#include "tools/render_driver.h"
+#include "tools/resource_estimate.h"
 #include "tools/render_output.h"
 
 namespace fs = std::filesystem;

@@ -1,9 +1,17 @@
 #include "render_output.h"
 
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 namespace hf::cli {
+
+bool isExrPath(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  for (char& c : e) c = char(std::tolower((unsigned char)c));
+  return e == ".exr";
+}
 
 const std::string* findAttribute(const Attributes& a, const std::string& name) {
   for (const auto& kv : a)

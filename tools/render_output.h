@@ -33,6 +33,9 @@ Image shapeChannels(const Image& rgb, int channels, bool ldr);
 // The -channels value an image was written with, from its channel names (0: not an RGB render image).
 int channelsOf(const Image& img);
 
+// True for a path ending in .exr (any case): the output is float EXR, not 8 bit.
+bool isExrPath(const std::string& path);
+
 // Exact text forms: a float as a C99 hex float ("0x1p+0"), and back.
 std::string hexFloat(float v);
 bool parseHexFloat(const std::string& s, float& v);
