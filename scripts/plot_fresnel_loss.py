@@ -4,7 +4,8 @@
 Input: the CSV written by `hydra-fourier train-fresnel --loss-csv FILE` (columns step, lr, train_rms,
 heldout_rms, heldout_max, seconds). Output: a PNG with the training and held-out spectral RMS errors
 (log scale) over the Adam steps, and the learning rate on a second axis.
-(`train-fresnel --plot FILE.png` draws the same plot with an embedded copy of this script.)
+(`hydra-fourier train-fresnel --plot FILE.png` runs this script, found in the installed layout or the
+source tree, tools/data_dir.h.)
 
 Usage: /usr/bin/python3 scripts/plot_fresnel_loss.py LOSS.csv OUT.png [TITLE]
 """

@@ -5,7 +5,8 @@
 // film index are the default input ranges. The scene's <fresnel type="neural"/> elements are read
 // as type="exact" for this (the network being trained may not exist yet). Writes the weights file
 // (written to a temporary file and renamed when complete), optionally the loss curve as CSV and a
-// PNG plot (/usr/bin/python3 + matplotlib). Exit status 0 done, 1 error, 2 bad command line.
+// PNG plot (scripts/plot_fresnel_loss.py, found like data/ in data_dir.h; /usr/bin/python3 + matplotlib). Exit status 0 done, 1 error, 2 bad command line.
+#include <sys/wait.h>
 #include <tbb/global_control.h>
 
 #include <cctype>
@@ -24,6 +25,7 @@
 #include "scene_io/hydra/hydra_loader.h"
 #include "tools/args.h"
 #include "tools/command.h"
+#include "tools/data_dir.h"
 #include "materials/neural_fresnel.h"
 #include "materials/neural_fresnel_train.h"
 
@@ -54,25 +56,29 @@ const char* kUsage =
     "  --plot FILE.png         the loss curve as a plot (needs /usr/bin/python3 with matplotlib)\n"
     "  --quiet                 no progress lines\n";
 
-const char* kPlotScript = R"PY(
-import csv, sys
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-rows = list(csv.DictReader(open(sys.argv[1])))
-step = [int(r["step"]) for r in rows]
-fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=120)
-ax.semilogy(step, [float(r["train_rms"]) for r in rows], label="training (mini-batch mean)")
-ax.semilogy(step, [float(r["heldout_rms"]) for r in rows], label="held-out RMS")
-ax.semilogy(step, [float(r["heldout_max"]) for r in rows], ":", label="held-out max")
-ax.set_xlabel("Adam step")
-ax.set_ylabel("spectral RMS error of the coefficients")
-ax.set_title(sys.argv[3], fontsize=9)
-ax.grid(True, which="both", alpha=0.3)
-ax.legend()
-fig.tight_layout()
-fig.savefig(sys.argv[2])
-)PY";
+// A shell word: `s` in single quotes.
+std::string shellQuoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// scripts/plot_fresnel_loss.py LOSS.csv OUT.png TITLE; its output is shown only when it fails.
+void plotLoss(const std::string& csv, const std::string& png, const std::string& title) {
+  const std::string cmd = "/usr/bin/python3 " + shellQuoted(findScript("plot_fresnel_loss.py")) + " " +
+                          shellQuoted(csv) + " " + shellQuoted(png) + " " + shellQuoted(title) + " 2>&1";
+  std::string output;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) fail("plot failed: cannot run /usr/bin/python3");
+  char buf[512];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) output.append(buf, n);
+  const int rc = pclose(p);
+  if (rc != 0) {
+    std::fputs(output.c_str(), stderr);
+    fail("plot failed (needs /usr/bin/python3 with matplotlib): exit status " +
+         std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : rc));
+  }
+}
 
 bool parseRange(const std::string& s, double& lo, double& hi) {
   const size_t c = s.find(':');
@@ -298,17 +304,17 @@ class TrainFresnelCommand : public Command {
         }
         writeAtomically(csv, ss.str());
         if (!plot.empty()) {
-          const std::string py = plot + ".tmp.py";
-          writeAtomically(py, kPlotScript);
           std::string title = type + " '" + material + "': " + r.network.describe();
           for (char& c : title)
             if (!(std::isalnum((unsigned char)c) || std::strchr(" ._:,()/+=-'>x", c))) c = '_';
           for (size_t q = title.find('\''); q != std::string::npos; q = title.find('\'')) title[q] = '"';
-          const std::string cmd = "/usr/bin/python3 '" + py + "' '" + csv + "' '" + plot + "' '" + title + "' 2>&1";
-          const int rc = std::system(cmd.c_str());
-          std::remove(py.c_str());
+          try {
+            plotLoss(csv, plot, title);
+          } catch (...) {
+            if (lossCsv.empty()) std::remove(csv.c_str());
+            throw;
+          }
           if (lossCsv.empty()) std::remove(csv.c_str());
-          if (rc != 0) fail("plot failed (needs /usr/bin/python3 with matplotlib): exit status " + std::to_string(rc));
         }
       }
       NeuralFresnelDataset held = makeNeuralFresnelDataset(stack, o, size_t(o.heldOut), 1);

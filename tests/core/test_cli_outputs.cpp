@@ -296,3 +296,24 @@ TEST_F(CliTest, ValidatePrintsTheCoefficientsTheRenderUses) {
     if (*coeffs) EXPECT_EQ(mv[1], "5");
   }
 }
+
+// train-fresnel --plot draws the loss curve with the project's scripts/plot_fresnel_loss.py (a PNG
+// titled by the material) and leaves no temporary CSV; with --loss-csv the CSV stays.
+TEST_F(CliTest, TrainFresnelPlotsTheLossWithTheProjectScript) {
+  REQUIRE_PLUGIN("train-fresnel");
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "needs /usr/bin/python3 with matplotlib";
+  const std::string train = "train-fresnel --scene " + quote(kSrc + "/scenes/materials/neural_thin_film.xml") +
+                            " --material gold --hidden 4 --steps 20 --samples 64 --held-out 16 --batch 16"
+                            " --log-every 10 --quiet -out g.hfnn --plot loss.png";
+  Result r = run(train);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_EQ(slurp(dir_ / "loss.png").substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_NE(r.out.find("loss curve: loss.png"), std::string::npos) << r.out;
+  size_t files = 0;
+  for (auto& e : fs::directory_iterator(dir_)) files += e.path().extension() != ".txt";
+  EXPECT_EQ(files, 2u) << "g.hfnn and loss.png, nothing else";
+  r = run(train + " --loss-csv loss.csv");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_EQ(slurp(dir_ / "loss.csv").rfind("step,lr,train_rms,heldout_rms,heldout_max,seconds\n", 0), 0u);
+}
