@@ -32,11 +32,11 @@ file(CONFIGURE OUTPUT ${HF_EMBED_DIR}/embedded_scene_files.S CONTENT "${asm}" @O
 file(CONFIGURE OUTPUT ${HF_EMBED_DIR}/embedded_scene_files.inc CONTENT "${inc}" @ONLY)
 set_source_files_properties(${HF_EMBED_DIR}/embedded_scene_files.S PROPERTIES OBJECT_DEPENDS "${deps}")
 
-# args.cpp: the sub-commands' argument parser; render_options.cpp: the render command line's option table and parser; scene_file.cpp: the loader by
+# render_options.cpp: the render command line's option table and parser; scene_file.cpp: the loader by
 # extension (render and validate); render_driver.cpp: the render loop of the command line (passes,
 # interrupts, outputs), with resource_estimate.cpp (the memory check) and render_report.cpp (progress
 # bar, summary); render_output.cpp: what renders write besides pixels (shared with the merge command).
-add_library(hf_commands STATIC ${HF_TOOL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/embedded_scene.cpp ${CMAKE_CURRENT_SOURCE_DIR}/args.cpp
+add_library(hf_commands STATIC ${HF_TOOL_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/embedded_scene.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render_options.cpp ${CMAKE_CURRENT_SOURCE_DIR}/scene_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render_driver.cpp ${CMAKE_CURRENT_SOURCE_DIR}/resource_estimate.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render_report.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render_output.cpp

@@ -45,7 +45,9 @@ inline std::string findDataDir(const std::string& given, const std::string& must
   }
   for (const fs::path& d : projectDirCandidates("data")) {
     if (ok(d)) return d.string();
-    tried += " " + d.string() + ",";
+    tried += " ";
+    tried += d.string();
+    tried += ",";
   }
   tried.pop_back();
   fail("cannot find the project's data folder (" + mustContain + ") in:" + tried + "; give --data DIR");
@@ -58,7 +60,9 @@ inline std::string findScript(const std::string& name) {
   for (const fs::path& d : projectDirCandidates("scripts")) {
     std::error_code ec;
     if (fs::is_regular_file(d / name, ec)) return (d / name).string();
-    tried += " " + (d / name).string() + ",";
+    tried += " ";
+    tried += (d / name).string();
+    tried += ",";
   }
   tried.pop_back();
   fail("cannot find the project's script " + name + " in:" + tried);

@@ -9,34 +9,20 @@
 // HydraCore3 command lines work unchanged (-in -out -spp -width -height -scn_dir -integrator mispt
 // --spectral -gamma -channels -cam_id). Exit status: 0 success, 1 error (scene, parameter, I/O; the
 // message is "hydra-fourier: file:line: what is wrong" and no output file is written), 2 bad command line.
-#include <sys/resource.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <tbb/global_control.h>
 
-#include "embedded_scene.h"
-#include "render_driver.h"
-#include "tools/render_options.h"
-#include "tools/scene_file.h"
 #include "hydra_core/base/error.h"
 #include "hydra_core/base/exact_sum.h"
 #include "scene_io/hydra/render_settings_file.h"
@@ -49,6 +35,10 @@
 #include "hydra_core/render/scene.h"
 #include "hydra_fourier/simd.h"
 #include "tools/command.h"
+#include "tools/embedded_scene.h"
+#include "tools/render_driver.h"
+#include "tools/render_options.h"
+#include "tools/scene_file.h"
 
 namespace fs = std::filesystem;
 
