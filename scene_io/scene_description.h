@@ -14,28 +14,9 @@
 #include "hydra_core/base/diagnostics.h"
 #include "hydra_core/base/number_format.h"
 #include "hydra_core/render/scene.h"
+#include "scene_io/param_node.h"
 
 namespace hf {
-
-// One element of a Hydra XML <material>/<light> (or below): name, attributes, children. Values are
-// the attribute "val" as in <color val="0.5 0.5 0.5"/>; texture references are <texture id=...
-// type="texref" input_gamma=... matrix=... addressing_mode_u=.../> children, as in Hydra XML.
-struct ParamNode {
-  std::string name;
-  std::vector<std::pair<std::string, std::string>> attrs;
-  std::vector<ParamNode> children;
-
-  ParamNode() = default;
-  explicit ParamNode(std::string n) : name(std::move(n)) {}
-  ParamNode& add(const std::string& childName);                        // appends a child, returns it
-  ParamNode& set(const std::string& attr, const std::string& value);   // sets (or replaces) an attribute
-  ParamNode& setVal(float v);                                          // val="v"
-  ParamNode& setVal(const Vec3& v);                                    // val="x y z"
-  const std::string* attr(const std::string& a) const;
-  const ParamNode* child(const std::string& n) const;
-  const ParamNode* find(const std::string& path) const;  // "a/b"; "" = this
-};
-
 
 struct TextureSource {
   std::string name;  // a file name with the image's extension (e.g. "image3_albedo.png")
@@ -72,8 +53,13 @@ struct SceneDescription {
   bool strict = false;             // plugins' unsupported() warnings are errors (--strict)
 };
 
-// Builds materials (plugins), lights (plugins), textures (decoded per input_gamma) and the rest.
-// `dir` becomes Scene::dir. Fails with the material's/light's name on a plugin error.
+// The description as a Hydra document (scene_io/param_node.h): textures_lib, materials_lib,
+// geometry_lib, lights_lib, cam_lib, render_lib and scenes, as writeHydraScene writes them.
+ParamNode hydraDocument(const SceneDescription& desc);
+
+// Builds the Scene: hydraDocument(desc) read by the scene builder that reads Hydra XML
+// (scene_io/hydra/hydra_loader.h), with the meshes and textures taken from desc instead of files.
+// `dir` becomes Scene::dir. Errors name desc.path and the material or light.
 std::unique_ptr<Scene> buildScene(SceneDescription desc, const std::string& dir);
 
 // Writes outDir/scene.xml, outDir/meshes/*.vsgf and outDir/textures/* (created as needed).

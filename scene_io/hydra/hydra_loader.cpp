@@ -9,6 +9,9 @@
 
 #include <pugixml.hpp>
 
+#include "scene_io/param_node.h"
+#include "scene_io/scene_description.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -109,38 +112,47 @@ bool isBlank(const char* s) {
 struct XmlDoc {
   std::string file;
   std::string bytes;
-  std::vector<size_t> lineStarts;
-  pugi::xml_document doc;
-  pugi::xml_node top;  // the node whose children are the libraries
-
-  int lineOf(ptrdiff_t off) const {
-    if (off < 0) return 0;
-    return int(std::upper_bound(lineStarts.begin(), lineStarts.end(), size_t(off)) - lineStarts.begin());
-  }
-  SourceLoc loc(const pugi::xml_node& n) const { return SourceLoc{file, n ? lineOf(n.offset_debug()) : 0}; }
+  ParamNode root;     // the document as located nodes (scene_io/param_node.h)
+  ParamNodeView top;  // the node whose children are the libraries
+  SourceLoc loc(const ParamNodeView& n) const { return SourceLoc{file, n ? n.line() : 0}; }
 };
 
 const std::set<std::string> kLibs = {"textures_lib", "materials_lib", "geometry_lib", "lights_lib",
                                      "spectra_lib",  "cam_lib",       "render_lib",   "scenes"};
 
+// One XML element and its element children as located nodes; the character data is that of the
+// first text (or CDATA) child, as pugixml's child_value() gives it. Comments and processing
+// instructions are dropped.
+void toParamNode(const pugi::xml_node& x, ParamNode& out, const std::vector<size_t>& lineStarts) {
+  out.name = x.name();
+  const ptrdiff_t off = x.offset_debug();
+  out.line = off < 0 ? 0 : int(std::upper_bound(lineStarts.begin(), lineStarts.end(), size_t(off)) - lineStarts.begin());
+  for (pugi::xml_attribute a : x.attributes()) out.attrs.emplace_back(a.name(), a.value());
+  out.text = x.child_value();
+  for (pugi::xml_node c : x.children())
+    if (c.type() == pugi::node_element) toParamNode(c, out.children.emplace_back(), lineStarts);
+}
+
 void parseXml(XmlDoc& x) {
-  x.lineStarts.push_back(0);
+  std::vector<size_t> lineStarts{0};
   for (size_t i = 0; i < x.bytes.size(); ++i)
-    if (x.bytes[i] == '\n') x.lineStarts.push_back(i + 1);
+    if (x.bytes[i] == '\n') lineStarts.push_back(i + 1);
+  pugi::xml_document doc;
   pugi::xml_parse_result r =
-      x.doc.load_buffer(x.bytes.data(), x.bytes.size(), pugi::parse_default | pugi::parse_fragment);
-  if (!r) fail(SourceLoc{x.file, x.lineOf(r.offset)}, std::string("malformed XML: ") + r.description());
-  x.top = x.doc;
-  bool anyLib = false;
-  int elements = 0;
-  pugi::xml_node only;
-  for (auto n : x.doc.children()) {
-    if (n.type() != pugi::node_element) continue;
-    ++elements;
-    only = n;
-    if (kLibs.count(n.name())) anyLib = true;
+      doc.load_buffer(x.bytes.data(), x.bytes.size(), pugi::parse_default | pugi::parse_fragment);
+  if (!r) {
+    const int line = int(std::upper_bound(lineStarts.begin(), lineStarts.end(), size_t(std::max<ptrdiff_t>(r.offset, 0))) -
+                         lineStarts.begin());
+    fail(SourceLoc{x.file, r.offset < 0 ? 0 : line}, std::string("malformed XML: ") + r.description());
   }
-  if (!anyLib && elements == 1) x.top = only;  // <root> (or any single wrapper element)
+  for (pugi::xml_node c : doc.children())
+    if (c.type() == pugi::node_element) toParamNode(c, x.root.children.emplace_back(), lineStarts);
+  linkParents(x.root);
+  x.top = &x.root;
+  bool anyLib = false;
+  for (const ParamNode& n : x.root.children)
+    if (kLibs.count(n.name)) anyLib = true;
+  if (!anyLib && x.root.children.size() == 1) x.top = &x.root.children[0];  // <root> (or any single wrapper element)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -149,7 +161,7 @@ void parseXml(XmlDoc& x) {
 // One textures_lib entry. Nothing is read from disk until a material or light references it
 // (Loader::texture): unused entries are skipped without loading.
 struct TexEntry {
-  pugi::xml_node node;
+  ParamNodeView node;
   std::string path;
   bool procedural = false;  // type="proc": <code file="...c" loc="data/proctex_N.c"/>
   bool prepared = false;    // spectral detection / spectral_bands loading done
@@ -162,17 +174,17 @@ struct Loader;
 // Strict reader of one <material>/<light> element: records which elements were read.
 class ElementReader {
  public:
-  ElementReader(Loader& L, pugi::xml_node root) : L_(L), root_(root) {}
-  pugi::xml_node find(const std::string& path) const;
-  void markUsed(pugi::xml_node n);
-  void markSubtree(pugi::xml_node n);
+  ElementReader(Loader& L, ParamNodeView root) : L_(L), root_(root) {}
+  ParamNodeView find(const std::string& path) const;
+  void markUsed(ParamNodeView n);
+  void markSubtree(ParamNodeView n);
   SourceLoc locOf(const std::string& path) const;
   float readFloat(const std::string& path, float def);
   Vec3 readVec3(const std::string& path, const Vec3& def);
   std::string readAttr(const std::string& path, const std::string& attr, const std::string& def);
   SpectralParam readSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage);
   std::shared_ptr<const Texture> readTexture(const std::string& path);
-  TextureRef textureRef(pugi::xml_node tex, float gammaOverride = 0.0f);
+  TextureRef textureRef(ParamNodeView tex, float gammaOverride = 0.0f);
   bool readTextureRef(const std::string& path, TextureRef& out, float gammaOverride);
   // Fails on the first element below root that nothing read. Then every attribute of the root and of
   // the value elements read (<reflectance val=...>) that nothing read is a located warning naming it
@@ -183,9 +195,9 @@ class ElementReader {
   const std::vector<std::string>& readPaths() const { return read_; }
 
  protected:
-  std::vector<float> values(pugi::xml_node n, const std::string& path);
+  std::vector<float> values(ParamNodeView n, const std::string& path);
   Loader& L_;
-  pugi::xml_node root_;
+  ParamNodeView root_;
   std::set<const void*> used_;
   std::vector<std::string> read_;  // paths read, for the error message
   // Elements read through getAttr ("attribute-style", e.g. <size half_length half_width/>): every
@@ -198,16 +210,19 @@ class ElementReader {
 struct Loader {
   LoadOptions opt;
   XmlDoc x;
+  // A description built in memory (buildHydraDocument): geometry_lib mesh i and textures_lib entry
+  // i come from mem->meshes[i] and mem->textures[i] instead of files.
+  SceneDescription* mem = nullptr;
   Scene* scene = nullptr;
   Diagnostics diag;
   std::string dir;
 
-  std::map<int, pugi::xml_node> spectrumNodes, textureNodes, meshNodes, materialNodes, lightNodes;
+  std::map<int, ParamNodeView> spectrumNodes, textureNodes, meshNodes, materialNodes, lightNodes;
   std::map<int, std::shared_ptr<const TabulatedSpectrum>> spectra;
   std::map<int, TexEntry> textures;
   std::map<int, int> meshIndex;
   std::vector<int> materialState;  // 0 = not built, 1 = building, 2 = built
-  std::vector<pugi::xml_node> materialByIndex;
+  std::vector<ParamNodeView> materialByIndex;
 
   std::string resolve(const std::string& loc) const {
     if (loc.empty()) return loc;
@@ -238,18 +253,18 @@ struct Loader {
     return true;
   }
 
-  int intAttr(pugi::xml_node n, const char* a, const std::string& what) {
-    pugi::xml_attribute at = n.attribute(a);
+  int intAttr(ParamNodeView n, const char* a, const std::string& what) {
+    ParamAttrView at = n.attribute(a);
     if (!at) fail(x.loc(n), "<" + std::string(n.name()) + "> needs attribute '" + a + "'" + what);
     return int(toInt(at.value(), x.loc(n), std::string("attribute '") + a + "'"));
   }
-  int intAttrOr(pugi::xml_node n, const char* a, int def) {
-    pugi::xml_attribute at = n.attribute(a);
+  int intAttrOr(ParamNodeView n, const char* a, int def) {
+    ParamAttrView at = n.attribute(a);
     if (!at || isBlank(at.value())) return def;
     return int(toInt(at.value(), x.loc(n), std::string("attribute '") + a + "'"));
   }
 
-  void indexLib(const char* lib, const char* elem, std::map<int, pugi::xml_node>& out) {
+  void indexLib(const char* lib, const char* elem, std::map<int, ParamNodeView>& out) {
     for (auto l : x.top.children(lib))
       for (auto n : l.children(elem)) {
         int id = intAttr(n, "id", "");
@@ -270,7 +285,7 @@ struct Loader {
   TexEntry& textureEntry(int id, const SourceLoc& where);
   void prepareTexture(int id, TexEntry& e);
   std::shared_ptr<const Texture> texture(int id, float gamma, const SourceLoc& where);
-  TextureRef proceduralRef(int id, pugi::xml_node texref);
+  TextureRef proceduralRef(int id, ParamNodeView texref);
   uint32_t proceduralRefs = 0;  // procedural references created so far (their stream keys)
 
   void loadSpectra();
@@ -284,24 +299,24 @@ struct Loader {
   void loadScene();
   void loadCamera();
   void loadRender();
-  Mat4 matrixAttr(pugi::xml_node n, const char* attr);
+  Mat4 matrixAttr(ParamNodeView n, const char* attr);
   // An element whose attributes are all known (<instance>, <instance_light>, a material's value
   // element, ...): an attribute outside `known` is a located warning naming it and the nearest known
   // name (an error under --strict); a `required` one that is absent while a near miss is present is
   // an error. `label` names the element in the message (default <its name>), `context` adds where
   // it is (" in material 'm' (type 'diffuse')").
-  void checkAttributes(pugi::xml_node n, const std::vector<std::string>& known,
+  void checkAttributes(ParamNodeView n, const std::vector<std::string>& known,
                        const std::vector<std::string>& required = {}, const std::string& label = "",
                        const std::string& context = "") {
     const std::string elem = label.empty() ? std::string(n.name()) : label;
     for (const std::string& r : required)
       if (!n.attribute(r.c_str()))
-        for (pugi::xml_attribute a : n.attributes())
+        for (ParamAttrView a : n.attributes())
           if (std::find(known.begin(), known.end(), a.name()) == known.end() &&
               nearestName(a.name(), std::vector<std::string>{r}) == r)
             fail(x.loc(n), "<" + elem + "> has no attribute '" + r + "' but an unknown '" + a.name() +
                                "' (did you mean '" + r + "'?)");
-    for (pugi::xml_attribute a : n.attributes()) {
+    for (ParamAttrView a : n.attributes()) {
       if (std::find(known.begin(), known.end(), a.name()) != known.end()) continue;
       const std::string near = nearestName(a.name(), known);
       diag.unsupported(x.loc(n), elem + "@" + a.name(),
@@ -312,7 +327,7 @@ struct Loader {
 
   // instance_light data for the lights
   struct LightInst {
-    pugi::xml_node node;  // <instance_light>
+    ParamNodeView node;  // <instance_light>
     int id = -1, lightId = -1;
     Mat4 matrix;
   };
@@ -324,8 +339,8 @@ struct Loader {
 // ---------------------------------------------------------------------------------------------
 // ElementReader
 
-pugi::xml_node ElementReader::find(const std::string& path) const {
-  pugi::xml_node n = root_;
+ParamNodeView ElementReader::find(const std::string& path) const {
+  ParamNodeView n = root_;
   if (path.empty()) return n;
   size_t s = 0;
   while (s <= path.size()) {
@@ -338,9 +353,7 @@ pugi::xml_node ElementReader::find(const std::string& path) const {
     if (br != std::string::npos && seg.back() == ']') {
       int k = std::atoi(seg.c_str() + br + 1);
       std::string nm = seg.substr(0, br);
-      pugi::xml_node c = n.child(nm.c_str());
-      for (int i = 0; c && i < k; ++i) c = c.next_sibling(nm.c_str());
-      n = c;
+      n = n.child(nm, k);
     } else {
       n = n.child(seg.c_str());
     }
@@ -350,37 +363,36 @@ pugi::xml_node ElementReader::find(const std::string& path) const {
   return n;
 }
 
-void ElementReader::markUsed(pugi::xml_node n) {
-  for (; n && n != root_; n = n.parent()) used_.insert(n.internal_object());
+void ElementReader::markUsed(ParamNodeView n) {
+  for (; n && n != root_; n = n.parent()) used_.insert(n.key());
 }
-void ElementReader::markSubtree(pugi::xml_node n) {
-  used_.insert(n.internal_object());
-  for (auto c : n.children())
-    if (c.type() == pugi::node_element) markSubtree(c);
+void ElementReader::markSubtree(ParamNodeView n) {
+  used_.insert(n.key());
+  for (auto c : n.children()) markSubtree(c);
 }
 
 SourceLoc ElementReader::locOf(const std::string& path) const {
-  pugi::xml_node n = find(path);
+  ParamNodeView n = find(path);
   return L_.x.loc(n ? n : root_);
 }
 
-std::vector<float> ElementReader::values(pugi::xml_node n, const std::string& path) {
-  pugi::xml_attribute v = n.attribute("val");
-  readAttrs_[n.internal_object()].insert("val");
-  valueNodes_.insert(n.internal_object());
+std::vector<float> ElementReader::values(ParamNodeView n, const std::string& path) {
+  ParamAttrView v = n.attribute("val");
+  readAttrs_[n.key()].insert("val");
+  valueNodes_.insert(n.key());
   // No value at all, but an attribute that is a near miss of 'val' (<reflectance vall="0.8"/>): an
   // error, since the value would otherwise silently be the default.
-  if (!v && isBlank(n.child_value()) && !n.child("spectrum") && !n.child("texture"))
-    for (pugi::xml_attribute a : n.attributes())
+  if (!v && isBlank(n.text()) && !n.child("spectrum") && !n.child("texture"))
+    for (ParamAttrView a : n.attributes())
       if (nearestName(a.name(), std::vector<std::string>{"val"}) == "val")
         fail(L_.x.loc(n), "'" + path + "' has no value: attribute '" + a.name() + "' is not read (did you mean 'val'?)");
-  const char* s = v ? v.value() : n.child_value();
+  const char* s = v ? v.value() : n.text();
   return toFloats(s, L_.x.loc(n), "'" + path + "'");
 }
 
 float ElementReader::readFloat(const std::string& path, float def) {
   read_.push_back(path);
-  pugi::xml_node n = find(path);
+  ParamNodeView n = find(path);
   if (!n) return def;
   markUsed(n);
   auto v = values(n, path);
@@ -392,7 +404,7 @@ float ElementReader::readFloat(const std::string& path, float def) {
 
 Vec3 ElementReader::readVec3(const std::string& path, const Vec3& def) {
   read_.push_back(path);
-  pugi::xml_node n = find(path);
+  ParamNodeView n = find(path);
   if (!n) return def;
   markUsed(n);
   auto v = values(n, path);
@@ -404,33 +416,33 @@ Vec3 ElementReader::readVec3(const std::string& path, const Vec3& def) {
 
 std::string ElementReader::readAttr(const std::string& path, const std::string& attr, const std::string& def) {
   read_.push_back(path.empty() ? "@" + attr : path + "@" + attr);
-  pugi::xml_node n = find(path);
+  ParamNodeView n = find(path);
   if (!n) return def;
   markUsed(n);
-  if (n != root_) attrStyle_.insert(n.internal_object());
-  readAttrs_[n.internal_object()].insert(attr);
-  pugi::xml_attribute a = n.attribute(attr.c_str());
+  if (n != root_) attrStyle_.insert(n.key());
+  readAttrs_[n.key()].insert(attr);
+  ParamAttrView a = n.attribute(attr.c_str());
   return a ? std::string(a.value()) : def;
 }
 
-TextureRef ElementReader::textureRef(pugi::xml_node t, float gammaOverride) {
+TextureRef ElementReader::textureRef(ParamNodeView t, float gammaOverride) {
   SourceLoc loc = L_.x.loc(t);
   // Every attribute of a texref is read: a misspelt one is an error, not a silent default.
   static const std::vector<std::string> kTexrefAttributes = {"id",          "type",        "matrix",
                                                              "addressing_mode_u", "addressing_mode_v",
                                                              "input_gamma", "input_alpha", "filter"};
-  for (pugi::xml_attribute a : t.attributes())
+  for (ParamAttrView a : t.attributes())
     if (std::find(kTexrefAttributes.begin(), kTexrefAttributes.end(), a.name()) == kTexrefAttributes.end())
       fail(loc, "unknown attribute '" + std::string(a.name()) + "' of <texture>; it reads: " + joinNames(kTexrefAttributes));
   TextureRef r;
   int id = L_.intAttr(t, "id", " (a texture id of textures_lib)");
   if (L_.textureEntry(id, loc).procedural) return L_.proceduralRef(id, t);
-  if (pugi::xml_attribute g = t.attribute("input_gamma")) r.inputGamma = parseInputGamma(g.value(), loc);
+  if (ParamAttrView g = t.attribute("input_gamma")) r.inputGamma = parseInputGamma(g.value(), loc);
   if (gammaOverride > 0) r.inputGamma = gammaOverride;
   if (gammaOverride < 0 && !t.attribute("input_gamma")) r.inputGamma = 1.0f;  // data maps: linear by default
   r.texture = L_.texture(id, r.inputGamma, loc);
   r.spectral = L_.textures.at(id).spectral;
-  if (pugi::xml_attribute m = t.attribute("matrix")) {
+  if (ParamAttrView m = t.attribute("matrix")) {
     auto v = toFloats(m.value(), loc, "texture matrix");
     if (!r.setMatrix(v))
       fail(loc, "texture matrix must have 16 (row-major 4x4) or 6 numbers, got " + std::to_string(v.size()));
@@ -457,11 +469,11 @@ TextureRef ElementReader::textureRef(pugi::xml_node t, float gammaOverride) {
 
 SpectralParam ElementReader::readSpectral(const std::string& path, const SpectralParam& def, RGBUsage usage) {
   read_.push_back(path);
-  pugi::xml_node n = find(path);
+  ParamNodeView n = find(path);
   if (!n) return def;
   markUsed(n);
-  pugi::xml_node spec = n.child("spectrum");
-  pugi::xml_node tex = n.child("texture");
+  ParamNodeView spec = n.child("spectrum");
+  ParamNodeView tex = n.child("texture");
   auto v = values(n, path);
   SpectralParam p;
   if (spec) {
@@ -488,14 +500,14 @@ std::shared_ptr<const Texture> ElementReader::readTexture(const std::string& pat
 
 bool ElementReader::readTextureRef(const std::string& path, TextureRef& out, float gammaOverride) {
   read_.push_back(path + "/texture");
-  pugi::xml_node n = find(path);
+  ParamNodeView n = find(path);
   if (!n) return false;
   markUsed(n);
   // <texture .../> itself, an element that is itself a texref (HydraCore2's
   // <anisotropy><texture_rot id type="texref"/>), or the <texture> child of a parameter.
   const bool isRef = n.name() == std::string("texture") ||
                      (n.attribute("id") && std::string(n.attribute("type").value()).rfind("texref", 0) == 0);
-  pugi::xml_node t = isRef ? n : n.child("texture");
+  ParamNodeView t = isRef ? n : n.child("texture");
   if (!t) return false;
   markSubtree(t);
   out = textureRef(t, gammaOverride);
@@ -504,42 +516,42 @@ bool ElementReader::readTextureRef(const std::string& path, TextureRef& out, flo
 
 void ElementReader::finish(const std::string& what, const std::vector<std::string>& rootAttrs) const {
   // Depth-first: report the first (outermost) unread element.
-  std::vector<std::pair<pugi::xml_node, std::string>> stack;
-  for (auto c = root_.last_child(); c; c = c.previous_sibling())
-    if (c.type() == pugi::node_element) stack.push_back({c, c.name()});
+  std::vector<std::pair<ParamNodeView, std::string>> stack;
+  {
+    const auto cs = root_.children();
+    for (auto c = cs.rbegin(); c != cs.rend(); ++c) stack.push_back({*c, c->name()});
+  }
   while (!stack.empty()) {
     auto [n, path] = stack.back();
     stack.pop_back();
-    if (!used_.count(n.internal_object())) {
+    if (!used_.count(n.key())) {
       std::set<std::string> r(read_.begin(), read_.end());
       fail(L_.x.loc(n), "unknown parameter '" + path + "' in " + what + "; it reads: " +
                             (r.empty() ? std::string("(nothing)") : joinNames(r)));
     }
-    if (attrStyle_.count(n.internal_object())) {
-      const auto& ra = readAttrs_.at(n.internal_object());
+    if (attrStyle_.count(n.key())) {
+      const auto& ra = readAttrs_.at(n.key());
       for (auto a : n.attributes())
         if (!ra.count(a.name()))
           fail(L_.x.loc(n), "unknown attribute '" + std::string(a.name()) + "' of <" + path + "> in " + what +
                                 "; it reads: " + joinNames(ra));
     }
-    for (auto c = n.last_child(); c; c = c.previous_sibling())
-      if (c.type() == pugi::node_element) stack.push_back({c, path + "/" + c.name()});
+    const auto cs = n.children();
+    for (auto c = cs.rbegin(); c != cs.rend(); ++c) stack.push_back({*c, path + "/" + c->name()});
   }
   // Attributes nothing read: of the root element, and of the value elements.
-  auto check = [&](pugi::xml_node n, const std::string& elem, std::vector<std::string> known) {
-    if (auto it = readAttrs_.find(n.internal_object()); it != readAttrs_.end())
+  auto check = [&](ParamNodeView n, const std::string& elem, std::vector<std::string> known) {
+    if (auto it = readAttrs_.find(n.key()); it != readAttrs_.end())
       known.insert(known.end(), it->second.begin(), it->second.end());
     L_.checkAttributes(n, known, {}, elem, " in " + what);
   };
   if (!rootAttrs.empty()) check(root_, root_.name(), rootAttrs);
-  std::vector<std::pair<pugi::xml_node, std::string>> all;
-  for (auto c = root_.first_child(); c; c = c.next_sibling())
-    if (c.type() == pugi::node_element) all.push_back({c, c.name()});
+  std::vector<std::pair<ParamNodeView, std::string>> all;
+  for (auto c : root_.children()) all.push_back({c, c.name()});
   for (size_t i = 0; i < all.size(); ++i) {
     auto [n, path] = all[i];
-    if (valueNodes_.count(n.internal_object()) && !attrStyle_.count(n.internal_object())) check(n, path, {});
-    for (auto c = n.first_child(); c; c = c.next_sibling())
-      if (c.type() == pugi::node_element) all.push_back({c, path + "/" + c.name()});
+    if (valueNodes_.count(n.key()) && !attrStyle_.count(n.key())) check(n, path, {});
+    for (auto c : n.children()) all.push_back({c, path + "/" + c.name()});
   }
 }
 
@@ -550,7 +562,7 @@ void ElementReader::finish(const std::string& what, const std::vector<std::strin
 template <class Input>
 class ElementInput : public Input, public ElementReader {
  public:
-  ElementInput(Loader& L, pugi::xml_node n, int id) : ElementReader(L, n), id_(id), name_(n.attribute("name").value()) {}
+  ElementInput(Loader& L, ParamNodeView n, int id) : ElementReader(L, n), id_(id), name_(n.attribute("name").value()) {}
   int id() const override { return id_; }
   const std::string& name() const override { return name_; }
   SourceLoc loc(const std::string& path) const override { return locOf(path); }
@@ -589,7 +601,7 @@ class MaterialInputImpl : public ElementInput<MaterialInput> {
   }
   const Material* getMaterial(const std::string& path) override {
     read_.push_back(path + "@id");
-    pugi::xml_node n = find(path);
+    ParamNodeView n = find(path);
     if (!n) fail(loc(), "material '" + name_ + "' needs <" + path + " id=.../>");
     markSubtree(n);
     return L_.material(L_.intAttr(n, "id", " (a material id)"), L_.x.loc(n));
@@ -598,7 +610,7 @@ class MaterialInputImpl : public ElementInput<MaterialInput> {
 
 class LightInputImpl : public ElementInput<LightInput> {
  public:
-  LightInputImpl(Loader& L, pugi::xml_node n, int id, const Mat4& m, std::vector<Triangle> tris)
+  LightInputImpl(Loader& L, ParamNodeView n, int id, const Mat4& m, std::vector<Triangle> tris)
       : ElementInput(L, n, id), m_(m), tris_(std::move(tris)) {}
   std::shared_ptr<const Texture> getTexture(const std::string& path) override { return readTexture(path); }
   const Mat4& matrix() const override { return m_; }
@@ -617,8 +629,8 @@ void Loader::loadSpectra() {
     checkAttributes(n, {"id", "name", "loc", "value", "type"}, {"loc", "value"});
     SourceLoc loc = x.loc(n);
     std::shared_ptr<TabulatedSpectrum> s;
-    pugi::xml_attribute val = n.attribute("value");
-    pugi::xml_attribute locA = n.attribute("loc");
+    ParamAttrView val = n.attribute("value");
+    ParamAttrView locA = n.attribute("loc");
     if (val) {
       auto v = toFloats(val.value(), loc, "spectrum value");
       if (v.size() < 2 || v.size() % 2) fail(loc, "spectrum value must be 'lambda value' pairs, got " + std::to_string(v.size()) + " numbers");
@@ -661,7 +673,7 @@ TexEntry& Loader::textureEntry(int id, const SourceLoc& where) {
 void Loader::prepareTexture(int id, TexEntry& e) {
   if (e.prepared) return;
   e.prepared = true;
-  pugi::xml_node n = e.node;
+  ParamNodeView n = e.node;
   // A used entry's attributes (unused entries are never looked at): HydraAPI's own chunk attributes
   // are read and ignored, anything else warns with the nearest name.
   checkAttributes(n, {"id", "name", "loc", "path", "offset", "bytesize", "width", "height", "dl", "type", "channels",
@@ -690,7 +702,7 @@ void Loader::prepareTexture(int id, TexEntry& e) {
       files = listSpectralBandFolder(dirPath, x.loc(n));
     }
     float gamma = 1.0f;
-    if (pugi::xml_attribute g = n.attribute("input_gamma")) gamma = toFloat(g.value(), x.loc(n), "input_gamma");
+    if (ParamAttrView g = n.attribute("input_gamma")) gamma = toFloat(g.value(), x.loc(n), "input_gamma");
     const std::string name = isBlank(n.attribute("name").value()) ? (dirPath.empty() ? "spectral_bands " + std::to_string(id) : dirPath)
                                                                   : std::string(n.attribute("name").value());
     e.path = dirPath;
@@ -719,6 +731,14 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
     return e.spectral->rgbImage();
   }
   SourceLoc loc = x.loc(e.node);
+  if (mem && id >= 0 && size_t(id) < mem->textures.size()) {
+    const TextureSource& src = mem->textures[size_t(id)];
+    std::shared_ptr<const Texture> t = src.file.empty() ? loadImageMemory(src.bytes, src.name, gamma, loc)
+                                                        : loadImageOIIO(src.file, gamma, loc);
+    e.byGamma[gamma] = t;
+    scene->textures.push_back(t);
+    return t;
+  }
   std::string ext = fs::path(e.path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
   std::string bytes;
@@ -771,7 +791,7 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
 // elements (<ao …/>), as a ProceduralInput (procedural_texture.h).
 class ProceduralInputImpl : public ProceduralInput {
  public:
-  ProceduralInputImpl(Loader& L, pugi::xml_node ref, std::string file, uint64_t streamKey)
+  ProceduralInputImpl(Loader& L, ParamNodeView ref, std::string file, uint64_t streamKey)
       : L_(L), ref_(ref), file_(std::move(file)), streamKey_(streamKey) {
     for (auto a : ref.children("arg")) {
       std::string nm = a.attribute("name").value();
@@ -803,12 +823,12 @@ class ProceduralInputImpl : public ProceduralInput {
     r.texture = L_.texture(id, r.inputGamma, where);
     return r;
   }
-  bool hasElement(const std::string& elem) const override { return bool(ref_.first_element_by_path(elem.c_str())); }
+  bool hasElement(const std::string& elem) const override { return bool(ref_.find(elem)); }
   std::string getAttr(const std::string& elem, const std::string& attr, const std::string& def) override {
-    pugi::xml_node n = ref_.first_element_by_path(elem.c_str());
+    ParamNodeView n = ref_.find(elem);
     readElems_.insert(elem.substr(0, elem.find('/')));
     if (!n) return def;
-    pugi::xml_attribute a = n.attribute(attr.c_str());
+    ParamAttrView a = n.attribute(attr.c_str());
     return a ? std::string(a.value()) : def;
   }
   void unsupported(const std::string& kind, const std::string& what) override { L_.diag.unsupported(loc(), kind, what); }
@@ -821,7 +841,6 @@ class ProceduralInputImpl : public ProceduralInput {
                             "argument '" + nm + "' of procedural texture '" + file_ +
                                 "' is not known to the native implementation; it is ignored");
     for (auto c : ref_.children()) {
-      if (c.type() != pugi::node_element) continue;
       std::string nm = c.name();
       if (nm != "arg" && !readElems_.count(nm))
         fail(L_.x.loc(c), "unknown element <" + nm + "> in a reference to procedural texture '" + file_ + "'");
@@ -830,9 +849,9 @@ class ProceduralInputImpl : public ProceduralInput {
 
  private:
   Loader& L_;
-  pugi::xml_node ref_;
+  ParamNodeView ref_;
   std::string file_;
-  std::map<std::string, pugi::xml_node> args_;
+  std::map<std::string, ParamNodeView> args_;
   std::set<std::string> read_, readElems_;
   uint64_t streamKey_;
 };
@@ -841,9 +860,9 @@ class ProceduralInputImpl : public ProceduralInput {
 // (<code file="...falloff.c" loc="data/proctex_N.c">). It is never executed: a native plugin
 // registered under the file's base name computes it (procedural_texture.h), or, with none, a
 // located warning and the parameter is rendered untextured.
-TextureRef Loader::proceduralRef(int id, pugi::xml_node texref) {
+TextureRef Loader::proceduralRef(int id, ParamNodeView texref) {
   TexEntry& e = textures.at(id);
-  pugi::xml_node code = e.node.child("code");
+  ParamNodeView code = e.node.child("code");
   // Windows paths as the exporter writes them ("c:/[Hydra]/…/falloff.c" or with backslashes).
   std::string file = code.attribute("file").value();
   std::replace(file.begin(), file.end(), '\\', '/');
@@ -898,6 +917,16 @@ void Loader::loadMeshes() {
     SourceLoc loc = x.loc(n);
     std::string type = n.attribute("type").as_string("vsgf");
     if (type != "vsgf") fail(loc, "unsupported mesh type '" + type + "' (supported: vsgf)");
+    if (mem && id >= 0 && size_t(id) < mem->meshes.size()) {
+      // As a .vsgf round trip does: normals repaired, texture coordinates always present.
+      Mesh m = std::move(mem->meshes[size_t(id)]);
+      repairNormals(m);
+      if (m.texcoords.empty()) m.texcoords.assign(m.positions.size(), Vec2{});
+      m.name = n.attribute("name").value();
+      meshIndex[id] = int(scene->meshes.size());
+      scene->meshes.push_back(std::move(m));
+      continue;
+    }
     std::string l = n.attribute("loc").value();
     if (isBlank(l.c_str())) fail(loc, "<mesh> needs a 'loc' attribute");
     std::string path = resolve(l);
@@ -949,7 +978,7 @@ const Material* Loader::material(int id, const SourceLoc& where) {
 void Loader::buildMaterial(int index) {
   if (materialState[index] != 0) return;
   materialState[index] = 1;
-  pugi::xml_node n = materialByIndex[index];
+  ParamNodeView n = materialByIndex[index];
   SourceLoc loc = x.loc(n);
   std::string type = n.attribute("type").value();
   std::string name = n.attribute("name").value();
@@ -966,9 +995,9 @@ void Loader::buildMaterial(int index) {
   materialState[index] = 2;
 }
 
-Mat4 Loader::matrixAttr(pugi::xml_node n, const char* attr) {
+Mat4 Loader::matrixAttr(ParamNodeView n, const char* attr) {
   Mat4 m;
-  pugi::xml_attribute a = n.attribute(attr);
+  ParamAttrView a = n.attribute(attr);
   if (!a || isBlank(a.value())) return m;
   auto v = toFloats(a.value(), x.loc(n), std::string("attribute '") + attr + "'");
   if (v.size() != 16) fail(x.loc(n), std::string("attribute '") + attr + "' must have 16 numbers, got " + std::to_string(v.size()));
@@ -977,7 +1006,7 @@ Mat4 Loader::matrixAttr(pugi::xml_node n, const char* attr) {
 }
 
 void Loader::loadScene() {
-  pugi::xml_node sc;
+  ParamNodeView sc;
   for (auto s : x.top.children("scenes"))
     if ((sc = s.child("scene"))) break;
   if (!sc) fail(SourceLoc{x.file, 0}, "no <scenes><scene> element");
@@ -1073,7 +1102,7 @@ void Loader::buildLights() {
   const auto& reg = LightRegistry::instance();
   for (size_t li = 0; li < lightInsts.size(); ++li) {
     const LightInst& L = lightInsts[li];
-    pugi::xml_node n = lightNodes[L.lightId];
+    ParamNodeView n = lightNodes[L.lightId];
     SourceLoc loc = x.loc(n);
     std::string type = n.attribute("type").value();
     std::string name = n.attribute("name").value();
@@ -1092,7 +1121,7 @@ void Loader::buildLights() {
     for (Instance& inst : scene->instances)
       if (inst.light == int(li)) sources.push_back({&scene->meshes[inst.mesh], inst.matrix, &inst});
     if (sources.empty())
-      if (pugi::xml_node mn = n.child("mesh"); mn && std::string(n.attribute("shape").value()) == "mesh") {
+      if (ParamNodeView mn = n.child("mesh"); mn && std::string(n.attribute("shape").value()) == "mesh") {
         const int mid = intAttr(mn, "id", " (a geometry_lib mesh id)");
         auto mi = meshIndex.find(mid);
         if (mi == meshIndex.end()) fail(x.loc(mn), "mesh light mesh id " + std::to_string(mid) + " is not in geometry_lib");
@@ -1117,7 +1146,7 @@ void Loader::buildLights() {
 // as HydraCore2 reads it). Elements HydraAPI documents that are not implemented warn; others warn
 // as unknown (ignored).
 void Loader::loadCamera() {
-  pugi::xml_node cam;
+  ParamNodeView cam;
   for (auto c : x.top.children("cam_lib"))
     if ((cam = c.child("camera"))) break;
   if (!cam) return;  // defaults
@@ -1125,9 +1154,9 @@ void Loader::loadCamera() {
   std::set<std::string> read;
   auto nums = [&](const char* e, size_t count, float* out) {
     read.insert(e);
-    pugi::xml_node n = cam.child(e);
+    ParamNodeView n = cam.child(e);
     if (!n) return false;
-    auto v = toFloats(n.attribute("val") ? n.attribute("val").value() : n.child_value(), x.loc(n), std::string("<") + e + ">");
+    auto v = toFloats(n.attribute("val") ? n.attribute("val").value() : n.text(), x.loc(n), std::string("<") + e + ">");
     if (v.size() != count)
       fail(x.loc(n), std::string("<") + e + "> must be " +
                          (count == 1 ? std::string("one number") : std::to_string(count) + " numbers") + ", got " +
@@ -1179,7 +1208,7 @@ void Loader::loadCamera() {
                        std::string("camera <") + shift + "> (sensor shift) is not implemented (HydraCore2 does not read it either); the sensor is not shifted");
   }
   for (auto ch : cam.children()) {
-    if (ch.type() != pugi::node_element || read.count(ch.name())) continue;
+    if (read.count(ch.name())) continue;
     diag.unsupported(x.loc(ch), std::string("camera/") + ch.name(),
                      std::string("camera element <") + ch.name() + "> is not read by hydra-fourier; it is ignored");
   }
@@ -1196,15 +1225,15 @@ void Loader::loadCamera() {
 }
 
 void Loader::loadRender() {
-  pugi::xml_node rs;
+  ParamNodeView rs;
   for (auto r : x.top.children("render_lib"))
     if ((rs = r.child("render_settings"))) break;
   if (!rs) return;
   RenderSettings& s = scene->settings;
   auto integer = [&](const char* e, int& out) {
-    pugi::xml_node n = rs.child(e);
+    ParamNodeView n = rs.child(e);
     if (!n) return;
-    out = int(toInt(n.attribute("val") ? n.attribute("val").value() : n.child_value(), x.loc(n), std::string("<") + e + ">"));
+    out = int(toInt(n.attribute("val") ? n.attribute("val").value() : n.text(), x.loc(n), std::string("<") + e + ">"));
   };
   integer("width", s.width);
   integer("height", s.height);
@@ -1221,8 +1250,8 @@ void Loader::loadRender() {
   // HydraCore2 with caustics off lets shadow rays through its transparent materials (times their
   // transparency colour and fog) and drops the caustic paths instead; here glass blocks shadow rays
   // and light reaches through it by the transmitted paths, caustics included.
-  if (pugi::xml_node mc = rs.child("method_caustic")) {
-    const std::string v = mc.child_value();
+  if (ParamNodeView mc = rs.child("method_caustic")) {
+    const std::string v = mc.text();
     if (v.find("none") != std::string::npos || v.find("disabled") != std::string::npos)
       for (const auto& m : scene->materials)
         if (m && m->typeName() == "hydra_material" && (m->flags() & kTransmission) && (m->flags() & (kSpecular | kGlossy))) {
@@ -1245,8 +1274,7 @@ void Loader::loadRender() {
         "forceGPUFrameBuffer", "evalgbuffer", "dont_run",        "scenePrepass",    "outputRedirect",
         "mlt_plarge",      "mlt_iters_mult",  "mlt_burn_iters",  "mlt_med_enable",  "mlt_med_threshold",
         "mmlt_burn_iters", "mmlt_multBrightness", "mmlt_step_power", "mmlt_step_size", "mmlt_threads"};
-    for (pugi::xml_node ch : rs.children()) {
-      if (ch.type() != pugi::node_element) continue;
+    for (ParamNodeView ch : rs.children()) {
       const std::string name = ch.name();
       if (std::find(readNames.begin(), readNames.end(), name) != readNames.end() || hydraIgnored.count(name)) continue;
       std::vector<std::string> all = readNames;
@@ -1258,14 +1286,13 @@ void Loader::loadRender() {
     }
   }
   // Our own element: <integrator type="NAME"> <param val="..."/> ... </integrator>.
-  if (pugi::xml_node in = rs.child("integrator")) {
+  if (ParamNodeView in = rs.child("integrator")) {
     IntegratorSpec& spec = scene->integrator;
     spec.loc = x.loc(in);
     std::string t = in.attribute("type").value();
     if (!isBlank(t.c_str())) spec.type = t;
     for (auto p : in.children()) {
-      if (p.type() != pugi::node_element) continue;
-      std::string v = p.attribute("val") ? p.attribute("val").value() : p.child_value();
+      std::string v = p.attribute("val") ? p.attribute("val").value() : p.text();
       v.erase(0, v.find_first_not_of(" \t\r\n"));
       v.erase(v.find_last_not_of(" \t\r\n") + 1);
       if (spec.params.has(p.name())) fail(x.loc(p), std::string("integrator parameter '") + p.name() + "' given twice");
@@ -1273,6 +1300,32 @@ void Loader::loadRender() {
     }
   }
   // Every other Hydra render setting (method_primary, qmc_variant, ...) is ignored, as HydraCore3 does.
+}
+
+}  // namespace
+
+namespace {
+
+// Builds the scene from L.x (parsed) in dependency order.
+void buildAll(Loader& L, Scene& scene) {
+  L.indexLib("spectra_lib", "spectrum", L.spectrumNodes);
+  L.indexLib("textures_lib", "texture", L.textureNodes);
+  L.indexLib("geometry_lib", "mesh", L.meshNodes);
+  L.indexLib("materials_lib", "material", L.materialNodes);
+  L.indexLib("lights_lib", "light", L.lightNodes);
+
+  L.loadSpectra();
+  L.indexTextures();
+  L.loadMeshes();
+  L.loadScene();
+  L.loadMaterials();
+  L.buildLights();
+  L.loadCamera();
+  L.loadRender();
+
+  // Scene bounds for directional and environment lights.
+  preprocessLightsWithBounds(scene, SourceLoc{L.x.file, 0}, L.lightLocs);
+  for (const Warning& w : L.diag.warnings()) scene.warnings.push_back(w);
 }
 
 }  // namespace
@@ -1290,25 +1343,26 @@ std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions
   if (L.dir.empty()) L.dir = ".";
   scene->dir = L.dir;
   parseXml(L.x);
+  buildAll(L, *scene);
+  return scene;
+}
 
-  L.indexLib("spectra_lib", "spectrum", L.spectrumNodes);
-  L.indexLib("textures_lib", "texture", L.textureNodes);
-  L.indexLib("geometry_lib", "mesh", L.meshNodes);
-  L.indexLib("materials_lib", "material", L.materialNodes);
-  L.indexLib("lights_lib", "light", L.lightNodes);
-
-  L.loadSpectra();
-  L.indexTextures();
-  L.loadMeshes();
-  L.loadScene();
-  L.loadMaterials();
-  L.buildLights();
-  L.loadCamera();
-  L.loadRender();
-
-  // Scene bounds for directional and environment lights.
-  preprocessLightsWithBounds(*scene, SourceLoc{path, 0}, L.lightLocs);
-  scene->warnings = L.diag.warnings();
+std::unique_ptr<Scene> buildHydraDocument(ParamNode doc, SceneDescription& mem, const std::string& dir) {
+  auto scene = std::make_unique<Scene>();
+  Loader L;
+  L.opt.strict = mem.strict;
+  L.diag = Diagnostics(mem.strict);
+  L.scene = scene.get();
+  L.mem = &mem;
+  L.x.file = mem.path;
+  L.x.root = std::move(doc);
+  linkParents(L.x.root);
+  L.x.top = &L.x.root;
+  scene->path = mem.path;
+  L.dir = dir.empty() ? "." : dir;
+  scene->dir = L.dir;
+  scene->warnings = mem.warnings;
+  buildAll(L, *scene);
   return scene;
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "hydra_core/render/scene.h"
+#include "scene_io/param_node.h"
 
 namespace hf {
 
@@ -40,6 +41,12 @@ struct LoadOptions {
 
 std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions& opt = {});
 
+struct SceneDescription;
+// The scene builder on a document that is already in memory (scene_io/scene_description.h's
+// hydraDocument): `mem` supplies geometry_lib mesh i as mem.meshes[i] and textures_lib entry i as
+// mem.textures[i] (its file or its bytes); its path names the source in messages, its warnings come
+// first in Scene::warnings, its `strict` is --strict. `dir` becomes Scene::dir.
+std::unique_ptr<Scene> buildHydraDocument(ParamNode doc, SceneDescription& mem, const std::string& dir);
 // Reads a file through opt.readFile or the disk; fails "loc: cannot open 'path'".
 std::string readFileBytes(const std::string& path, const LoadOptions& opt, const SourceLoc& loc);
 

@@ -112,6 +112,11 @@ void repairNormals(Mesh& m) {
   }
 }
 
+uint64_t vsgfSize(const Mesh& m) {
+  const uint64_t V = m.positions.size(), I = m.indices.size();
+  return 24 + V * 16 * (1 + !m.normals.empty() + !m.tangents.empty()) + V * 8 + I * 4 + (I / 3) * 4;
+}
+
 std::string writeVsgf(const Mesh& m) {
   const uint32_t V = uint32_t(m.positions.size());
   const uint32_t I = uint32_t(m.indices.size());

@@ -27,5 +27,7 @@ void repairNormals(Mesh& mesh);
 
 // Writes a .vsgf (for tests and tools): flags follow from which arrays are non-empty.
 std::string writeVsgf(const Mesh& mesh);
+// The size in bytes of writeVsgf(mesh), without writing it.
+uint64_t vsgfSize(const Mesh& mesh);
 
 }  // namespace hf
