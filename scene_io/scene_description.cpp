@@ -18,7 +18,7 @@
 #include <set>
 #include <sstream>
 
-#include "scene_io/hydra/hydra_loader.h"
+#include "scene_io/scene_builder.h"
 #include "scene_io/image/output_files.h"
 #include "scene_io/hydra/vsgf.h"
 #include "scene_io/image/texture_files.h"
@@ -187,7 +187,7 @@ ParamNode hydraDocument(const SceneDescription& d) {
 
 std::unique_ptr<Scene> buildScene(SceneDescription desc, const std::string& dir) {
   ParamNode doc = hydraDocument(desc);
-  return buildHydraDocument(std::move(doc), desc, dir);
+  return buildSceneFromDocument(std::move(doc), desc, dir);
 }
 
 std::string writeHydraScene(const SceneDescription& d, const std::string& outDir) {
