@@ -115,7 +115,7 @@ mkdir -p "$OUT"
 echo "target,seconds,executions,exec_per_s,cov,ft,corpus,crashes,line_coverage_percent" >"$OUT/summary.csv"
 : >"$OUT/coverage.txt"
 declare -A SRC=(
-  [scene_xml]=scene_io/hydra/hydra_loader.cpp [vsgf]=scene_io/hydra/vsgf.cpp [spd]=scene_io/hydra/spectrum_files.cpp
+  [scene_xml]=scene_io/builder/scene.cpp [vsgf]=scene_io/hydra/vsgf.cpp [spd]=scene_io/hydra/spectrum_files.cpp
   [csv]=scene_io/hydra/spectrum_files.cpp [image4ub]=scene_io/image/texture_files.cpp [ies]=scene_io/hydra/ies.cpp
   [exr_coeffs]=integrators/fourier_common.cpp [spectral_exr]=scene_io/image/spectral_texture_files.cpp
   [gltf]=scene_io/gltf/gltf_loader.cpp)
@@ -148,7 +148,7 @@ for t in "${TARGETS[@]}"; do
     llvm-profdata-14 merge -sparse "$P" -o "$OUT/logs/$t.profdata"
     rep=$(llvm-cov-14 report "$B/fuzz/fuzz_$t" -instr-profile="$OUT/logs/$t.profdata" 2>/dev/null || true)
     # Columns: file, regions, missed, cover, functions, missed, executed, lines, missed, cover, ...
-    { echo "== $t"; echo "$rep" | awk -v f="${SRC[$t]}" 'NR <= 2 || $1 == f || $1 ~ /^(hydra_core|integrators)\/.*(vsgf|spectrum|ies|texture|image|hydra_loader|spectral_texture|fourier_common|gltf_loader)\.cpp$/'; } >>"$OUT/coverage.txt"
+    { echo "== $t"; echo "$rep" | awk -v f="${SRC[$t]}" 'NR <= 2 || $1 == f || $1 ~ /^(scene_io|integrators)\/.*\.cpp$/'; } >>"$OUT/coverage.txt"
     pct=$(echo "$rep" | awk -v f="${SRC[$t]}" '$1 == f {print $10}' | head -1)
   fi
   echo "   executions $execs ($((execs / (SECONDS_PER > 0 ? SECONDS_PER : 1)))/s), cov $cov, ft $ft, corpus $ncorp, crashes $crashes, lines ${pct:-?} of ${SRC[$t]}"
