@@ -119,6 +119,27 @@ inline Mat4 Mat4::operator*(const Mat4& o) const {
   return r;
 }
 
+// Double-precision 4x4 row-major matrix, for composing transform hierarchies (glTF node trees)
+// before the result is rounded once to the renderer's float Mat4.
+struct Mat4d {
+  double m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};  // row-major
+  Mat4d operator*(const Mat4d& o) const {
+    Mat4d r;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        double s = 0;
+        for (int k = 0; k < 4; ++k) s += m[i * 4 + k] * o.m[k * 4 + j];
+        r.m[i * 4 + j] = s;
+      }
+    return r;
+  }
+  Mat4 toFloat() const {
+    Mat4 f;
+    for (int i = 0; i < 16; ++i) f.m[i] = float(m[i]);
+    return f;
+  }
+};
+
 template <class T>
 inline T clampv(T v, T lo, T hi) { return std::min(hi, std::max(lo, v)); }
 inline float lerp(float t, float a, float b) { return a + t * (b - a); }
