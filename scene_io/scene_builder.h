@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hydra_core/render/scene.h"
+#include "hydra_core/base/diagnostics.h"
 #include "scene_io/param_node.h"
 
 namespace hf {
@@ -41,6 +42,11 @@ struct SceneDescription;
 // `mem` supplies geometry_lib mesh i as mem.meshes[i] and textures_lib entry i as mem.textures[i] (its file or its bytes); its path names the source in messages, its warnings come
 // first in Scene::warnings, its `strict` is --strict. `dir` becomes Scene::dir.
 std::unique_ptr<Scene> buildSceneFromDocument(ParamNode doc, SceneDescription& mem, const std::string& dir);
+// A <render_settings> element read as a scene's are (the same checks and messages; `file` names it):
+// the settings it gives override `settings`, its <integrator> replaces `integrator`; returns the
+// warnings (a setting nothing reads, with the nearest name), each an error when `strict`.
+std::vector<Warning> applyRenderSettings(const ParamNode& renderSettings, const std::string& file,
+                                         RenderSettings& settings, IntegratorSpec& integrator, bool strict);
 // Reads a file through opt.readFile or the disk; fails "loc: cannot open 'path'".
 std::string readFileBytes(const std::string& path, const LoadOptions& opt, const SourceLoc& loc);
 

@@ -71,7 +71,8 @@ int runGltfConvert(int argc, char** argv) {
   }
   try {
     SceneDescription d = describeGltf(in, opt);
-    if (!settings.empty()) applyRenderSettingsFile(settings, d.settings, d.integrator);
+    if (!settings.empty())
+      for (const Warning& w : applyRenderSettingsFile(settings, d.settings, d.integrator, opt.strict)) d.warnings.push_back(w);
     if (!quiet) {
       for (const auto& w : summarizeWarnings(d.warnings)) std::fprintf(stderr, "hydra-fourier: %s\n", w.c_str());
       for (const auto& n : d.notes) std::fprintf(stderr, "hydra-fourier: %s\n", n.c_str());

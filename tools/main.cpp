@@ -362,7 +362,9 @@ int render(const Args& a) {
   } else {
     scene = hf::loadHydraScene(scenePath, lo);
   }
-  if (!a.settings.empty()) hf::applyRenderSettingsFile(a.settings, scene->settings, scene->integrator);
+  if (!a.settings.empty())
+    for (const hf::Warning& w : hf::applyRenderSettingsFile(a.settings, scene->settings, scene->integrator, a.strict))
+      scene->warnings.push_back(w);
   // Warnings are part of the result, printed even with --quiet.
   for (const std::string& w : hf::summarizeWarnings(scene->warnings)) std::cerr << kProgram << ": " << w << "\n";
   double loadSeconds = std::chrono::duration<double>(clock::now() - t0).count();

@@ -294,6 +294,10 @@ class LightInputImpl : public ElementInput<LightInput> {
   std::vector<Triangle> tris_;
 };
 
+// <render_settings> (scene.cpp): the elements given override `s` and replace `spec`; what nothing
+// reads is a warning through diag (an error under --strict).
+void readRenderSettings(const Document& x, ParamNodeView rs, RenderSettings& s, IntegratorSpec& spec, Diagnostics& diag);
+
 // Builds the whole scene from L.x in dependency order (scene.cpp).
 void buildAll(Loader& L, Scene& scene);
 

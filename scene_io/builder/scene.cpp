@@ -236,12 +236,7 @@ void Loader::loadCamera() {
     fail(x.loc(cam.child("up") ? cam.child("up") : cam), "camera up vector is zero or parallel to the viewing direction");
 }
 
-void Loader::loadRender() {
-  ParamNodeView rs;
-  for (auto r : x.top.children("render_lib"))
-    if ((rs = r.child("render_settings"))) break;
-  if (!rs) return;
-  RenderSettings& s = scene->settings;
+void readRenderSettings(const Document& x, ParamNodeView rs, RenderSettings& s, IntegratorSpec& spec, Diagnostics& diag) {
   auto integer = [&](const char* e, int& out) {
     ParamNodeView n = rs.child(e);
     if (!n) return;
@@ -258,21 +253,7 @@ void Loader::loadRender() {
     fail(x.loc(rs), "render_settings width x height " + std::to_string(s.width) + "x" + std::to_string(s.height) +
                         " exceeds the largest image, 32768x32768");
   if (s.traceDepth < 0 || s.diffTraceDepth < 0) fail(x.loc(rs), "trace depths must not be negative");
-  if (s.spp <= 0) fail(x.loc(rs.child("maxRaysPerPixel")), "maxRaysPerPixel must be positive");
-  // HydraCore2 with caustics off lets shadow rays through its transparent materials (times their
-  // transparency colour and fog) and drops the caustic paths instead; here glass blocks shadow rays
-  // and light reaches through it by the transmitted paths, caustics included.
-  if (ParamNodeView mc = rs.child("method_caustic")) {
-    const std::string v = mc.text();
-    if (v.find("none") != std::string::npos || v.find("disabled") != std::string::npos)
-      for (const auto& m : scene->materials)
-        if (m && m->typeName() == "hydra_material" && (m->flags() & kTransmission) && (m->flags() & (kSpecular | kGlossy))) {
-          diag.unsupported(x.loc(mc), "render_settings/method_caustic none (transparent shadows)",
-                           "HydraCore2's shadows through transparent materials with caustics off are not implemented; "
-                           "glass blocks shadow rays and light reaches through it by the refracted paths (caustics kept)");
-          break;
-        }
-  }
+  if (s.spp <= 0) fail(x.loc(rs.child("maxRaysPerPixel") ? rs.child("maxRaysPerPixel") : rs), "maxRaysPerPixel must be positive");
   // Every other child: HydraCore2/3's own settings are read and ignored (their effect is the path
   // tracer's); anything else is a located warning naming it and the nearest read name, an error
   // under --strict, so that a typo (<maxRaysPerPixels>) never passes silently.
@@ -297,9 +278,10 @@ void Loader::loadRender() {
                            (near.empty() ? std::string() : " (did you mean <" + near + ">?)"));
     }
   }
-  // Our own element: <integrator type="NAME"> <param val="..."/> ... </integrator>.
+  // Our own element: <integrator type="NAME"> <param val="..."/> ... </integrator> (replaces the
+  // integrator given before, with all its parameters).
   if (ParamNodeView in = rs.child("integrator")) {
-    IntegratorSpec& spec = scene->integrator;
+    spec = IntegratorSpec{};
     spec.loc = x.loc(in);
     std::string t = in.attribute("type").value();
     if (!isBlank(t.c_str())) spec.type = t;
@@ -311,9 +293,29 @@ void Loader::loadRender() {
       spec.params.set(p.name(), v, x.loc(p));
     }
   }
-  // Every other Hydra render setting (method_primary, qmc_variant, ...) is ignored, as HydraCore3 does.
 }
 
+void Loader::loadRender() {
+  ParamNodeView rs;
+  for (auto r : x.top.children("render_lib"))
+    if ((rs = r.child("render_settings"))) break;
+  if (!rs) return;
+  readRenderSettings(x, rs, scene->settings, scene->integrator, diag);
+  // HydraCore2 with caustics off lets shadow rays through its transparent materials (times their
+  // transparency colour and fog) and drops the caustic paths instead; here glass blocks shadow rays
+  // and light reaches through it by the transmitted paths, caustics included.
+  if (ParamNodeView mc = rs.child("method_caustic")) {
+    const std::string v = mc.text();
+    if (v.find("none") != std::string::npos || v.find("disabled") != std::string::npos)
+      for (const auto& m : scene->materials)
+        if (m && m->typeName() == "hydra_material" && (m->flags() & kTransmission) && (m->flags() & (kSpecular | kGlossy))) {
+          diag.unsupported(x.loc(mc), "render_settings/method_caustic none (transparent shadows)",
+                           "HydraCore2's shadows through transparent materials with caustics off are not implemented; "
+                           "glass blocks shadow rays and light reaches through it by the refracted paths (caustics kept)");
+          break;
+        }
+  }
+}
 
 void buildAll(Loader& L, Scene& scene) {
   L.indexLib("spectra_lib", "spectrum", L.spectrumNodes);
@@ -373,6 +375,15 @@ std::unique_ptr<Scene> buildSceneFromDocument(ParamNode doc, SceneDescription& m
   scene->warnings = mem.warnings;
   scene_builder::buildAll(L, *scene);
   return scene;
+}
+
+std::vector<Warning> applyRenderSettings(const ParamNode& settings, const std::string& file, RenderSettings& s,
+                                         IntegratorSpec& integrator, bool strict) {
+  scene_builder::Document x;
+  x.file = file;
+  Diagnostics diag(strict);
+  scene_builder::readRenderSettings(x, &settings, s, integrator, diag);
+  return diag.warnings();
 }
 
 }  // namespace hf

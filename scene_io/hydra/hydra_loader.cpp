@@ -34,19 +34,7 @@ void toParamNode(const pugi::xml_node& x, ParamNode& out, const std::vector<size
 }
 
 void parseXml(const std::string& bytes, scene_builder::Document& x) {
-  std::vector<size_t> lineStarts{0};
-  for (size_t i = 0; i < bytes.size(); ++i)
-    if (bytes[i] == '\n') lineStarts.push_back(i + 1);
-  pugi::xml_document doc;
-  pugi::xml_parse_result r =
-      doc.load_buffer(bytes.data(), bytes.size(), pugi::parse_default | pugi::parse_fragment);
-  if (!r) {
-    const int line = int(std::upper_bound(lineStarts.begin(), lineStarts.end(), size_t(std::max<ptrdiff_t>(r.offset, 0))) -
-                         lineStarts.begin());
-    fail(SourceLoc{x.file, r.offset < 0 ? 0 : line}, std::string("malformed XML: ") + r.description());
-  }
-  for (pugi::xml_node c : doc.children())
-    if (c.type() == pugi::node_element) toParamNode(c, x.root.children.emplace_back(), lineStarts);
+  x.root = parseHydraXml(bytes, x.file);
   linkParents(x.root);
   x.top = &x.root;
   bool anyLib = false;
@@ -56,6 +44,24 @@ void parseXml(const std::string& bytes, scene_builder::Document& x) {
 }
 
 }  // namespace
+
+ParamNode parseHydraXml(const std::string& bytes, const std::string& file) {
+  std::vector<size_t> lineStarts{0};
+  for (size_t i = 0; i < bytes.size(); ++i)
+    if (bytes[i] == '\n') lineStarts.push_back(i + 1);
+  pugi::xml_document doc;
+  pugi::xml_parse_result r =
+      doc.load_buffer(bytes.data(), bytes.size(), pugi::parse_default | pugi::parse_fragment);
+  if (!r) {
+    const int line = int(std::upper_bound(lineStarts.begin(), lineStarts.end(), size_t(std::max<ptrdiff_t>(r.offset, 0))) -
+                         lineStarts.begin());
+    fail(SourceLoc{file, r.offset < 0 ? 0 : line}, std::string("malformed XML: ") + r.description());
+  }
+  ParamNode root;
+  for (pugi::xml_node c : doc.children())
+    if (c.type() == pugi::node_element) toParamNode(c, root.children.emplace_back(), lineStarts);
+  return root;
+}
 
 std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions& opt) {
   auto scene = std::make_unique<Scene>();

@@ -20,5 +20,9 @@
 namespace hf {
 
 std::unique_ptr<Scene> loadHydraScene(const std::string& path, const LoadOptions& opt = {});
+// The XML of a Hydra file as a located document: the top-level elements are the root's children
+// (parents not linked: call linkParents() once the tree is in place). Fails "file:line: malformed
+// XML: ...".
+ParamNode parseHydraXml(const std::string& bytes, const std::string& file);
 
 }  // namespace hf

@@ -5,15 +5,19 @@
 //     <maxRaysPerPixel val="256"/>
 //     <integrator type="fourier"><coefficients val="12"/></integrator>
 //   </render_settings>
-// Elements take val="..." or text, as in Hydra XML; each one given overrides the scene's value; an
-// unknown element is an error naming the valid ones (file:line).
+// Elements take val="..." or text, as in Hydra XML; each one given overrides the scene's value. The
+// settings are read as a scene's <render_settings> are (scene_io/scene_builder.h applyRenderSettings):
+// the same checks and messages; an unknown element is a located warning naming the nearest known
+// one, returned, and an error when `strict`.
 #pragma once
 #include <string>
 
+#include "hydra_core/base/diagnostics.h"
 #include "hydra_core/render/scene.h"
 
 namespace hf {
 
-void applyRenderSettingsFile(const std::string& path, RenderSettings& settings, IntegratorSpec& integrator);
+std::vector<Warning> applyRenderSettingsFile(const std::string& path, RenderSettings& settings,
+                                             IntegratorSpec& integrator, bool strict = false);
 
 }  // namespace hf

@@ -114,10 +114,26 @@ TEST_F(GltfCli, SettingsFileAndNoDefaultLight) {
     std::ofstream f(dir_ / "bad.xml");
     f << "<render_settings>\n  <widht val=\"20\"/>\n</render_settings>\n";
   }
-  CliRun b = run("-in " + kData + "textured_box.gltf -out b.png -settings bad.xml --quiet");
-  EXPECT_EQ(b.status, 1);
-  EXPECT_NE(b.err.find("bad.xml:2"), std::string::npos) << b.err;
-  EXPECT_NE(b.err.find("widht"), std::string::npos) << b.err;
+  // A setting nothing reads: as in a scene's <render_settings>, a located warning naming the
+  // nearest known setting, and an error under --strict that writes nothing.
+  CliRun b = run("-in " + kData + "textured_box.gltf -out b.png -settings bad.xml --quiet -spp 1");
+  EXPECT_EQ(b.status, 0) << b.err;
+  EXPECT_NE(b.err.find("bad.xml:2: warning: render setting <widht> is not known"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("did you mean <width>?"), std::string::npos) << b.err;
+  CliRun bs = run("-in " + kData + "textured_box.gltf -out bs.png -settings bad.xml --quiet --strict");
+  EXPECT_EQ(bs.status, 1);
+  EXPECT_NE(bs.err.find("bad.xml:2"), std::string::npos) << bs.err;
+  EXPECT_NE(bs.err.find("widht"), std::string::npos) << bs.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bs.png"));
+  // The same checks as a scene's settings: a zero size is an error at the element's line.
+  {
+    std::ofstream f(dir_ / "zero.xml");
+    f << "<render_settings>\n  <width val=\"0\"/>\n</render_settings>\n";
+  }
+  CliRun z = run("-in " + kData + "textured_box.gltf -out z.png -settings zero.xml --quiet");
+  EXPECT_EQ(z.status, 1);
+  EXPECT_NE(z.err.find("zero.xml:1"), std::string::npos) << z.err;
+  EXPECT_NE(z.err.find("width and height must be positive"), std::string::npos) << z.err;
 }
 
 TEST_F(GltfCli, MalformedAndUnsupportedAreErrorsThatWriteNothing) {
