@@ -308,7 +308,7 @@ void Loader::loadRender() {
     const std::string v = mc.text();
     if (v.find("none") != std::string::npos || v.find("disabled") != std::string::npos)
       for (const auto& m : scene->materials)
-        if (m && m->typeName() == "hydra_material" && (m->flags() & kTransmission) && (m->flags() & (kSpecular | kGlossy))) {
+        if (m && m->shadowsPassLightWithoutCaustics()) {
           diag.unsupported(x.loc(mc), "render_settings/method_caustic none (transparent shadows)",
                            "HydraCore2's shadows through transparent materials with caustics off are not implemented; "
                            "glass blocks shadow rays and light reaches through it by the refracted paths (caustics kept)");
