@@ -1,5 +1,7 @@
 #include "hydra_core/base/params.h"
 
+#include "hydra_core/base/number_text.h"
+
 #include <cerrno>
 #include <climits>
 #include <cmath>
@@ -20,10 +22,8 @@ const ParamSet::Entry* ParamSet::lookup(const std::string& name) const {
 int ParamSet::getInt(const std::string& name, int def) const {
   const Entry* e = lookup(name);
   if (!e) return def;
-  char* end = nullptr;
-  errno = 0;
-  long v = std::strtol(e->value.c_str(), &end, 10);
-  if (end == e->value.c_str() || *end != '\0' || errno == ERANGE || v < INT_MIN || v > INT_MAX)
+  long v = 0;
+  if (parseIntText(e->value, v) != NumberText::Ok)
     fail(e->loc, "parameter '" + name + "' must be an integer, got '" + e->value + "'");
   return int(v);
 }
@@ -31,9 +31,8 @@ int ParamSet::getInt(const std::string& name, int def) const {
 float ParamSet::getFloat(const std::string& name, float def) const {
   const Entry* e = lookup(name);
   if (!e) return def;
-  char* end = nullptr;
-  float v = std::strtof(e->value.c_str(), &end);
-  if (end == e->value.c_str() || *end != '\0' || !std::isfinite(v))
+  float v = 0;
+  if (parseFloatText(e->value, v) != NumberText::Ok)
     fail(e->loc, "parameter '" + name + "' must be a finite number, got '" + e->value + "'");
   return v;
 }
@@ -41,10 +40,10 @@ float ParamSet::getFloat(const std::string& name, float def) const {
 bool ParamSet::getBool(const std::string& name, bool def) const {
   const Entry* e = lookup(name);
   if (!e) return def;
-  const std::string& v = e->value;
-  if (v == "1" || v == "true" || v == "on" || v == "yes") return true;
-  if (v == "0" || v == "false" || v == "off" || v == "no") return false;
-  fail(e->loc, "parameter '" + name + "' must be a boolean (true/false/1/0), got '" + v + "'");
+  bool v = def;
+  if (!parseBoolText(e->value, v))
+    fail(e->loc, "parameter '" + name + "' must be a boolean (true/false/1/0), got '" + e->value + "'");
+  return v;
 }
 
 std::string ParamSet::getString(const std::string& name, const std::string& def) const {

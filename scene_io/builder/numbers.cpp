@@ -1,5 +1,7 @@
-// Numbers in scene documents: Hydra XML's syntax (strtod then float, integers that may be written as integral floats).
+// Numbers in scene documents, with the builder's messages; the parsing is hydra_core/base/number_text.h's.
 #include "scene_io/builder/builder.h"
+
+#include "hydra_core/base/number_text.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -24,15 +26,13 @@ std::vector<std::string> splitWs(const std::string& s) {
 }
 
 float toFloat(const std::string& w, const SourceLoc& loc, const std::string& what) {
-  const char* c = w.c_str();
-  char* end = nullptr;
-  errno = 0;
-  double d = std::strtod(c, &end);
-  if (end == c || *end != '\0') fail(loc, "bad number '" + w + "' in " + what);
-  if (!std::isfinite(d)) fail(loc, "non-finite number '" + w + "' in " + what);
-  if (std::abs(d) > double(std::numeric_limits<float>::max()))
-    fail(loc, "number '" + w + "' in " + what + " is out of the float range");
-  return float(d);  // tiny values underflow to denormals or 0, which is fine
+  float v = 0;
+  switch (parseFloatText(w, v)) {
+    case NumberText::Ok: return v;  // tiny values underflow to denormals or 0, which is fine
+    case NumberText::NonFinite: fail(loc, "non-finite number '" + w + "' in " + what);
+    case NumberText::OutOfRange: fail(loc, "number '" + w + "' in " + what + " is out of the float range");
+    default: fail(loc, "bad number '" + w + "' in " + what);
+  }
 }
 
 std::vector<float> toFloats(const std::string& s, const SourceLoc& loc, const std::string& what) {
@@ -41,23 +41,13 @@ std::vector<float> toFloats(const std::string& s, const SourceLoc& loc, const st
   return v;
 }
 
-long toInt(const std::string& s0, const SourceLoc& loc, const std::string& what) {
-  std::string s = s0;
-  s.erase(0, s.find_first_not_of(" \t\r\n"));
-  s.erase(s.find_last_not_of(" \t\r\n") + 1);
-  const char* c = s.c_str();
-  char* end = nullptr;
-  errno = 0;
-  long v = std::strtol(c, &end, 10);
-  if (end == c || *end != '\0' || errno == ERANGE) {
-    // Accept integral floats ("2.0", "1e3") as some exporters write them.
-    double d = std::strtod(c, &end);
-    if (end != c && *end == '\0' && std::isfinite(d) && d == std::floor(d) && std::abs(d) < 2e9) return long(d);
-    fail(loc, "bad integer '" + s0 + "' in " + what);
+long toInt(const std::string& s, const SourceLoc& loc, const std::string& what) {
+  long v = 0;
+  switch (parseIntText(s, v)) {
+    case NumberText::Ok: return v;
+    case NumberText::OutOfRange: fail(loc, "integer '" + s + "' in " + what + " is out of range");
+    default: fail(loc, "bad integer '" + s + "' in " + what);
   }
-  if (v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
-    fail(loc, "integer '" + s0 + "' in " + what + " is out of range");
-  return v;
 }
 
 bool isBlank(const char* s) {
