@@ -237,18 +237,21 @@ void Gltf::frameBounds() {
   c.farClip = (dist + r) * 2;
 }
 
-std::vector<std::string> Gltf::requiredExtensions() const {
+std::string Gltf::jsonText() const {
   std::ifstream f(path, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  std::string json = bytes;
   if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
     uint32_t len = 0;
     std::memcpy(&len, bytes.data() + 12, 4);
     if (bytes.compare(16, 4, "JSON") != 0 || len > bytes.size() - 20) return {};
-    json = bytes.substr(20, len);
+    return bytes.substr(20, len);
   }
+  return bytes;
+}
+
+std::vector<std::string> Gltf::requiredExtensions() const {
   std::vector<std::string> out;
-  const nlohmann::json j = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+  const nlohmann::json j = nlohmann::json::parse(jsonText(), nullptr, /*allow_exceptions=*/false);
   if (j.is_object() && j.contains("extensionsRequired") && j["extensionsRequired"].is_array())
     for (const auto& e : j["extensionsRequired"])
       if (e.is_string()) out.push_back(e.get<std::string>());
@@ -298,6 +301,8 @@ void Gltf::run() {
     warn("tinygltf: " + trim(warnText));
   }
   if (model.asset.version.rfind("2.", 0) != 0) error("asset.version is '" + model.asset.version + "'; only glTF 2.x is supported");
+  // Properties the glTF 2.0 specification does not have (typos): warnings (gltf_properties.cpp).
+  for (const auto& [kind, msg] : unknownGltfProperties(jsonText())) warn(kind, msg);
   // Extensions.
   std::vector<std::string> missing;
   for (const auto& e : model.extensionsRequired)

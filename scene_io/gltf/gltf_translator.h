@@ -4,6 +4,7 @@
 //   gltf_materials.cpp   textures and materials (the `gltf` material element)
 //   gltf_meshes.cpp      primitives -> meshes
 //   gltf_nodes.cpp       the node tree, cameras, punctual and emissive lights, the whole run
+//   gltf_properties.cpp  every JSON property accounted for (unknown names are warnings)
 #pragma once
 #include <tiny_gltf.h>
 
@@ -145,6 +146,11 @@ struct Gltf {
     if (opt.strict) fail(SourceLoc{path, 0}, msg + " (an error under --strict)");
     if (warned.insert(msg).second) d.warnings.push_back(Warning{SourceLoc{path, 0}, "gltf: " + msg, msg});
   }
+  // The same with a kind of its own, so that repeats of one kind are summarised together.
+  void warn(const std::string& kind, const std::string& msg) {
+    if (opt.strict) fail(SourceLoc{path, 0}, msg + " (an error under --strict)");
+    if (warned.insert(msg).second) d.warnings.push_back(Warning{SourceLoc{path, 0}, kind, msg});
+  }
   void note(const std::string& msg) {
     if (warned.insert(msg).second) d.notes.push_back(path + ": note: " + msg);
   }
@@ -222,10 +228,17 @@ struct Gltf {
   // tinygltf: a file that needs an extension this loader lacks (Draco, meshopt) usually fails
   // tinygltf's own checks first (accessors without a bufferView), and the message must name the
   // extension. Empty when the JSON cannot be read.
+  // The file's JSON (a .glb's JSON chunk); "" when it cannot be read.
+  std::string jsonText() const;
   std::vector<std::string> requiredExtensions() const;
   [[noreturn]] void unsupportedRequired(const std::vector<std::string>& names) const;
 
   void run();
 };
+
+// Properties of the JSON that the glTF 2.0 specification does not define, outside extension
+// objects and extras: (kind, message) pairs, the message naming the nearest known property
+// (gltf_properties.cpp).
+std::vector<std::pair<std::string, std::string>> unknownGltfProperties(const std::string& jsonText);
 
 }  // namespace hf::gltf_detail

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 
@@ -367,6 +368,51 @@ TEST(Gltf, ConvertedHydraSceneRendersBitIdentical) {
       for (size_t i = 0; i < a.data.size(); ++i) diff += a.data[i] != b.data[i];
       EXPECT_EQ(diff, 0u) << f << " " << integ << ": " << diff << " of " << a.data.size() << " values differ";
     }
+  }
+  fs::remove_all(dir);
+}
+
+// Every property is accounted for: a misspelt one is a warning naming where it is and the nearest
+// glTF 2.0 name (an error under --strict); the project's glTF files have none.
+TEST(Gltf, UnknownPropertiesWarnWithTheNearestName) {
+  for (const auto& f : kFiles) {
+    const hf::SceneDescription d = hf::describeGltf(data(f));
+    for (const auto& w : d.warnings) EXPECT_EQ(w.message.find("unknown property"), std::string::npos) << f << ": " << w.message;
+  }
+  std::ifstream in(data("textured_box.gltf"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const fs::path dir = fs::temp_directory_path() / ("hf_test_gltf_typo_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  for (const auto& e : fs::directory_iterator(fs::path(data("textured_box.gltf")).parent_path()))
+    if (e.is_regular_file() && e.path().extension() != ".gltf") fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing);
+  auto withTypo = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    std::ofstream(dir / "typo.gltf") << t;
+    return (dir / "typo.gltf").string();
+  };
+  {
+    const hf::SceneDescription d = hf::describeGltf(withTypo("\"baseColorTexture\"", "\"baseColorTextur\""));
+    bool found = false;
+    for (const auto& w : d.warnings)
+      if (w.message.find("unknown property 'baseColorTextur' in materials[0].pbrMetallicRoughness") != std::string::npos &&
+          w.message.find("did you mean 'baseColorTexture'?") != std::string::npos)
+        found = true;
+    EXPECT_TRUE(found);
+    hf::GltfOptions strict;
+    strict.strict = true;
+    EXPECT_THROW(hf::describeGltf((dir / "typo.gltf").string(), strict), hf::Error);
+  }
+  {
+    const hf::SceneDescription d = hf::describeGltf(withTypo("\"asset\"", "\"scen\":0,\"asset\""));
+    bool found = false;
+    for (const auto& w : d.warnings)
+      if (w.message.find("unknown property 'scen' in the glTF root") != std::string::npos &&
+          w.message.find("did you mean 'scene'?") != std::string::npos)
+        found = true;
+    EXPECT_TRUE(found);
   }
   fs::remove_all(dir);
 }
