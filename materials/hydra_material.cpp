@@ -74,6 +74,9 @@ class HydraMaterial final : public Material, public CoefficientMaterial, private
   bool emissionCastsGI() const override { return castGI_; }
   const OpacityMask* opacity() const override { return hasOpacity_ ? &opacity_ : nullptr; }
   const NormalPerturbation* normalPerturbation() const override { return hasBump_ ? &bump_ : nullptr; }
+  bool shadowsPassLightWithoutCaustics() const override {
+    return (flags_ & kTransmission) && (flags_ & (kSpecular | kGlossy));
+  }
 
   // ------------------------------------------------------------------------------------------
   // Per-point state: frames, weights, lobe parameters (from sc and wo only).

@@ -158,7 +158,9 @@ int render(const hf::cli::RenderArgs& a) {
   so.gltf.strict = a.strict;
   if (!a.quiet) so.note = [](const std::string& n) { std::cerr << kProgram << ": " << n << "\n"; };
   std::unique_ptr<hf::Scene> scene = hf::cli::loadSceneFile(scenePath, so);
-  if (!a.settings.empty()) hf::applyRenderSettingsFile(a.settings, scene->settings, scene->integrator);
+  if (!a.settings.empty())
+    for (const hf::Warning& w : hf::applyRenderSettingsFile(a.settings, scene->settings, scene->integrator, a.strict))
+      scene->warnings.push_back(w);
   // Warnings are part of the result, printed even with --quiet.
   for (const std::string& w : hf::summarizeWarnings(scene->warnings)) std::cerr << kProgram << ": " << w << "\n";
   double loadSeconds = std::chrono::duration<double>(clock::now() - t0).count();

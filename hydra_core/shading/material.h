@@ -79,6 +79,10 @@ class Material {
   // Shading-normal perturbation (bump / normal map, shading_normal.h) that the path tracer applies
   // to the ShadingContext before sample/eval/pdf, or nullptr.
   virtual const NormalPerturbation* normalPerturbation() const { return nullptr; }
+  // True for a material whose shadows HydraCore2 lets light through when a scene turns caustics off
+  // (<method_caustic>none</method_caustic>: its refracting transparent materials). That mode is not
+  // implemented; the scene builder warns when a scene asks for it and has such a material.
+  virtual bool shadowsPassLightWithoutCaustics() const { return false; }
 };
 
 class Scene;
