@@ -36,7 +36,7 @@ hf::Image renderScene(hf::Scene& scene, const std::string& integrator, int w, in
   opt.seed = seed;
   integ->prepare(scene, opt);
   integ->render(scene, opt);
-  return integ->image();
+  return integ->film().image();
 }
 
 double meanChannel(const hf::Image& img, int x0, int y0, int x1, int y1) {
@@ -393,27 +393,20 @@ TEST(Gltf, UnknownPropertiesWarnWithTheNearestName) {
     std::ofstream(dir / "typo.gltf") << t;
     return (dir / "typo.gltf").string();
   };
-  {
-    const hf::SceneDescription d = hf::describeGltf(withTypo("\"baseColorTexture\"", "\"baseColorTextur\""));
-    bool found = false;
+  // One warning holding both parts.
+  auto warns = [](const hf::SceneDescription& d, const std::string& what, const std::string& hint) {
     for (const auto& w : d.warnings)
-      if (w.message.find("unknown property 'baseColorTextur' in materials[0].pbrMetallicRoughness") != std::string::npos &&
-          w.message.find("did you mean 'baseColorTexture'?") != std::string::npos)
-        found = true;
-    EXPECT_TRUE(found);
-    hf::GltfOptions strict;
-    strict.strict = true;
-    EXPECT_THROW(hf::describeGltf((dir / "typo.gltf").string(), strict), hf::Error);
-  }
-  {
-    const hf::SceneDescription d = hf::describeGltf(withTypo("\"asset\"", "\"scen\":0,\"asset\""));
-    bool found = false;
-    for (const auto& w : d.warnings)
-      if (w.message.find("unknown property 'scen' in the glTF root") != std::string::npos &&
-          w.message.find("did you mean 'scene'?") != std::string::npos)
-        found = true;
-    EXPECT_TRUE(found);
-  }
+      if (w.message.find(what) != std::string::npos && w.message.find(hint) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(warns(hf::describeGltf(withTypo("\"baseColorTexture\"", "\"baseColorTextur\"")),
+                    "unknown property 'baseColorTextur' in materials[0].pbrMetallicRoughness",
+                    "did you mean 'baseColorTexture'?"));
+  hf::GltfOptions strict;
+  strict.strict = true;
+  EXPECT_THROW(hf::describeGltf((dir / "typo.gltf").string(), strict), hf::Error);
+  EXPECT_TRUE(warns(hf::describeGltf(withTypo("\"asset\"", "\"scen\":0,\"asset\"")),
+                    "unknown property 'scen' in the glTF root", "did you mean 'scene'?"));
   fs::remove_all(dir);
 }
 
