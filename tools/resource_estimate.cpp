@@ -15,7 +15,6 @@
 #include "hydra_core/base/error.h"
 #include "hydra_core/film/film.h"
 #include "hydra_core/shading/spectral_texture.h"
-#include "materials/coefficient_material.h"
 #include "tools/render_output.h"
 
 namespace hf::cli {
@@ -47,9 +46,8 @@ std::string cgroupV2Dir() {
   return {};
 }
 
-// What loading allocated: the meshes' arrays, and every texture once (RGB textures, and the spectral
-// textures that coefficient materials hold: no interface of Material names its textures, hence the
-// cast to CoefficientMaterial).
+// What loading allocated: the meshes' arrays, and every texture once (RGB textures and spectral
+// band stacks).
 void loadedBytes(const Scene& scene, uint64_t& meshes, uint64_t& textures) {
   for (const Mesh& me : scene.meshes)
     meshes += me.positions.size() * 12 + me.normals.size() * 12 + me.tangents.size() * 12 + me.texcoords.size() * 8 +
@@ -57,11 +55,8 @@ void loadedBytes(const Scene& scene, uint64_t& meshes, uint64_t& textures) {
   std::set<const void*> seen;
   for (const auto& t : scene.textures)
     if (t && seen.insert(t.get()).second) textures += t->memoryBytes();
-  for (const auto& mat : scene.materials)
-    if (auto* cm = dynamic_cast<const CoefficientMaterial*>(mat.get()))
-      for (const SpectralParam& sp : cm->spectralParams())
-        if (sp.hasTexture() && sp.texture().spectral && seen.insert(sp.texture().spectral.get()).second)
-          textures += sp.texture().spectral->memoryBytes();
+  for (const auto& t : scene.spectralTextures)
+    if (t && seen.insert(t.get()).second) textures += t->memoryBytes();
 }
 
 }  // namespace
@@ -136,7 +131,8 @@ void checkMemory(const Scene& scene, const Integrator& integ, const RenderOption
   // The output image: the integrator's RGB image, its shaped copy and the writer's own copy (EXR:
   // float; 8-bit: bytes), plus the exact-sum layer of a split-render part.
   uint64_t outBytes = P * 4 * (3 + 4) + (exr ? P * 4 * 4 : P * 3);
-  if (exr && job.sampleRange && integ.film()) outBytes += P * 4 * uint64_t(integ.filmChannels().size() * kFixedChunks + 1) * 2;
+  if (exr && job.sampleRange && integ.film().samples())
+    outBytes += P * 4 * uint64_t(integ.film().channels().size() * kFixedChunks + 1) * 2;
   est.push_back({"output image " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
                      (exr ? " (float" + std::string(job.sampleRange ? ", with exact sums" : "") + ")" : " (8 bit)"),
                  outBytes});

@@ -10,6 +10,7 @@
 #include "hydra_core/shading/material.h"
 #include "hydra_core/base/math.h"
 #include "hydra_core/base/params.h"
+#include "hydra_core/shading/spectral_texture.h"
 #include "hydra_core/spectra/spectrum.h"
 #include "hydra_core/shading/texture.h"
 
@@ -78,6 +79,9 @@ class Scene {
   std::vector<std::unique_ptr<Light>> lights;
   std::vector<std::shared_ptr<const TabulatedSpectrum>> spectra;
   std::vector<std::shared_ptr<const Texture>> textures;
+  // The spectral textures (band stacks) the scene's materials and lights use; their linear-sRGB
+  // images are in `textures`.
+  std::vector<std::shared_ptr<const SpectralTexture>> spectralTextures;
 
   Camera camera;
   RenderSettings settings;

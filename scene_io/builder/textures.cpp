@@ -65,6 +65,7 @@ void Loader::prepareTexture(int id, TexEntry& e) {
                                                                   : std::string(n.attribute("name").value());
     e.path = dirPath;
     e.spectral = loadSpectralBands(std::move(files), gamma, name, x.loc(n));
+    scene->spectralTextures.push_back(e.spectral);
     return;
   }
   std::string ext = fs::path(e.path).extension().string();
@@ -73,6 +74,7 @@ void Loader::prepareTexture(int id, TexEntry& e) {
   if (type == "spectral" || (ext == ".exr" && onDisk && hasSpectralChannels(e.path))) {
     if (!onDisk) fail(x.loc(n), "spectral texture file '" + e.path + "' not found (spectral textures are read from disk)");
     e.spectral = loadSpectralEXR(e.path, x.loc(n));
+    scene->spectralTextures.push_back(e.spectral);
   }
 }
 
