@@ -62,7 +62,7 @@ inline Image render(const SceneOptions& o, const Config& c, int spp, uint64_t se
   if (prepareSeconds) *prepareSeconds = std::chrono::duration<double>(t1 - t0).count();
   if (seconds) *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (desc) *desc = integ->describe();
-  return integ->image();
+  return integ->film().image();
 }
 
 inline Vec3 meanColour(const Image& img) {

@@ -69,7 +69,7 @@ static Run render(const std::string& scenePath, const std::string& fresnel, cons
   integ->prepare(*scene, opt);
   integ->render(*scene, opt);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.img = integ->image();
+  r.img = integ->film().image();
   r.desc = integ->describe();
   for (const auto& m : scene->materials)
     if (m->typeName() == "rough_conductor")

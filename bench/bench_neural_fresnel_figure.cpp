@@ -187,7 +187,7 @@ Run render(const std::string& model, const std::string& integrator, int spp, uin
   r.prepareSeconds = std::chrono::duration<double>(t1 - t0).count();
   integ->render(*scene, opt);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  r.img = integ->image();
+  r.img = integ->film().image();
   for (const auto& m : scene->materials)
     if (auto* cm = dynamic_cast<const CoefficientMaterial*>(m.get())) {
       r.allBytes += cm->coefficientMemoryBytes();

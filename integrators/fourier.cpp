@@ -29,9 +29,76 @@
 namespace hf {
 namespace {
 
+// The coefficient framebuffer (framebuffer=coefficients): exact sums of the M+1 coefficients per
+// pixel; the image is their colour conversion, deferred until asked for. It merges through its
+// coefficient EXR (the RGB image is a colour conversion, not a mergeable film).
+class CoefficientFilm : public Film {
+ public:
+  explicit CoefficientFilm(const FourierSetup& setup) : setup_(setup) {}
+  // Clears the sums for a width x height render of n coefficients; `description` is the main
+  // image's (Film::description), `coefficientDescription` the coefficient EXR's.
+  void start(int width, int height, int n, float exposure, std::string description,
+             std::string coefficientDescription) {
+    sums_.resize(width, height, n);
+    exposure_ = exposure;
+    description_ = std::move(description);
+    coefficientDescription_ = std::move(coefficientDescription);
+    dirty_ = true;
+    meseCounts_ = {};
+  }
+  SampleFilm& sums() { return sums_; }  // where the path tracer adds the samples
+  void samplesAdded() { dirty_ = true; }
+
+  Image image() const override {
+    update();
+    return final_;
+  }
+  void finish() const override { update(); }
+  float scale() const override { return exposure_; }
+  std::string description() const override { return description_; }
+  std::vector<std::pair<std::string, Image>> extraOutputs(const std::string& outPath,
+                                                         const ExtraOutputOptions& o) const override {
+    if (!setup_.writeCoefficients) return {};
+    update();
+    auto attrs = o.attributes;
+    bool film = false;
+    for (auto& kv : attrs)
+      if (kv.first == "hydra_fourier:film") kv.second = coefficientDescription_, film = true;
+    if (!film) attrs.emplace_back("hydra_fourier:film", coefficientDescription_);
+    return coefficientOutputs(normalized_, outPath, attrs, o.sumLayer ? &sums_ : nullptr);
+  }
+  // How the MESE conversion of the pixels went (of the colour conversion image() makes).
+  const fourier::MeseCounts& meseCounts() const {
+    update();
+    return meseCounts_;
+  }
+
+ private:
+  // The deferred colour conversion (when samples were added since).
+  void update() const {
+    if (!dirty_) return;
+    // The colour is converted from the normalised coefficients exactly as the coefficient EXR holds
+    // them, so that `convert` of that file reproduces this image bit for bit.
+    normalized_ = normalizedFramebuffer(sums_, exposure_);
+    meseCounts_ = {};
+    final_ = setup_.framebufferToRGB(normalized_, setup_.method, 1.0f,
+                                     setup_.method == fourier::ColorMethod::Mese ? &meseCounts_ : nullptr);
+    dirty_ = false;
+  }
+
+  const FourierSetup& setup_;
+  SampleFilm sums_;                                // exact sums of the coefficients
+  float exposure_ = 1;
+  std::string description_, coefficientDescription_;
+  mutable fourier::CoeffFramebuffer normalized_;  // mean coefficients x exposure, weight 1 (the coefficient EXR)
+  mutable Image final_;
+  mutable bool dirty_ = true;
+  mutable fourier::MeseCounts meseCounts_;  // per-pixel MESE of the last conversion
+};
+
 class FourierIntegrator : public PathIntegratorBase {
  public:
-  explicit FourierIntegrator(const ParamSet& p) : PathIntegratorBase(p), setup_(p) {}
+  explicit FourierIntegrator(const ParamSet& p) : PathIntegratorBase(p), setup_(p), coeffFilm_(setup_) {}
   std::string typeName() const override { return "fourier"; }
   std::string describe() const override {
     return "fourier: M+1 = " + std::to_string(rep_.n) + " coefficients" + (setup_.autoChosen ? " (auto)" : "") +
@@ -52,15 +119,14 @@ class FourierIntegrator : public PathIntegratorBase {
   bool progressive() const override { return true; }
   void startFilm(const RenderOptions& opt) override {
     if (setup_.coefficientBuffer) {
-      coeffFilm_.resize(opt.width, opt.height, rep_.n);
-      rep_.coeffFilm = &coeffFilm_;
+      coeffFilm_.start(opt.width, opt.height, rep_.n, exposure_, filmDescription(), coefficientFilmDescription());
+      rep_.coeffFilm = &coeffFilm_.sums();
       rep_.rgbFilm = nullptr;
     } else {
-      rgbFilm_.resize(opt.width, opt.height);
-      rep_.rgbFilm = &rgbFilm_;
+      rgbFilm_.start(opt.width, opt.height, exposure_, filmDescription());
+      rep_.rgbFilm = &rgbFilm_.sums();
       rep_.coeffFilm = nullptr;
     }
-    dirty_ = true;
     const bool mese = setup_.method == fourier::ColorMethod::Mese;
     meseTally_.shrunk = 0;
     meseTally_.fallback = 0;
@@ -68,17 +134,15 @@ class FourierIntegrator : public PathIntegratorBase {
     meseTally_.maxShrink = 0;
     meseSamples_ = 0;
     rep_.color.meseTally = mese && !setup_.coefficientBuffer ? &meseTally_ : nullptr;
-    meseCounts_ = {};
   }
   RenderStats addSamples(const Scene& scene, const RenderOptions& opt, uint32_t s0, uint32_t s1) override {
     PathTracer<FourierRep> pt(scene, *accel_, *lights_, rep_, config_);
     RenderStats st = pt.render(*camera_, opt, s0, s1);
     meseSamples_ += st.samples;
     st.prepareSeconds = prepareSeconds_;
-    dirty_ = true;
+    if (setup_.coefficientBuffer) coeffFilm_.samplesAdded();
     return st;
   }
-  void finishFilm() override { update(); }
 
   std::vector<std::string> warnings() const override { return setup_.warnings(); }
   std::vector<std::string> summary() const override {
@@ -93,10 +157,7 @@ class FourierIntegrator : public PathIntegratorBase {
   // How the MESE conversion of the film so far went: per pixel (coefficient framebuffer, of the
   // colour conversion image() makes) or per sample (framebuffer=rgb, every addSamples pass summed).
   fourier::MeseCounts meseCounts() const {
-    if (setup_.coefficientBuffer) {
-      update();
-      return meseCounts_;
-    }
+    if (setup_.coefficientBuffer) return coeffFilm_.meseCounts();
     fourier::MeseCounts c;
     c.shrunk = meseTally_.shrunk;
     c.fallback = meseTally_.fallback;
@@ -106,18 +167,12 @@ class FourierIntegrator : public PathIntegratorBase {
     return c;
   }
 
-  Image image() const override {
-    if (!setup_.coefficientBuffer) return rgbFilm_.image(exposure_);
-    update();
-    return final_;
-  }
   // The rgb framebuffer merges exactly in RGB; the coefficient framebuffer merges through its
-  // coefficient EXR (its RGB image is a colour conversion).
-  const SampleFilm* film() const override { return setup_.coefficientBuffer ? nullptr : &rgbFilm_; }
-  std::vector<std::string> filmChannels() const override {
-    return setup_.coefficientBuffer ? std::vector<std::string>{} : std::vector<std::string>{"R", "G", "B"};
+  // coefficient EXR.
+  const Film& film() const override {
+    if (setup_.coefficientBuffer) return coeffFilm_;
+    return rgbFilm_;
   }
-  float filmScale() const override { return exposure_; }
   // The coefficient film's content does not depend on the colour method (converted afterwards).
   std::string coefficientFilmDescription() const {
     return "fourier: M+1 = " + std::to_string(rep_.n) + " coefficients, coefficient framebuffer, " +
@@ -161,42 +216,13 @@ class FourierIntegrator : public PathIntegratorBase {
     if (tex) out.push_back({"coefficient textures (" + std::to_string(n) + " floats per texel)", tex});
   }
 
-  std::vector<std::pair<std::string, Image>> extraOutputs(const std::string& outPath,
-                                                         const ExtraOutputOptions& o) const override {
-    if (!setup_.writeCoefficients) return {};
-    if (!setup_.coefficientBuffer) fail(setup_.loc, "write_coefficients needs framebuffer=coefficients");
-    update();
-    auto attrs = o.attributes;
-    bool film = false;
-    for (auto& kv : attrs)
-      if (kv.first == "hydra_fourier:film") kv.second = coefficientFilmDescription(), film = true;
-    if (!film) attrs.emplace_back("hydra_fourier:film", coefficientFilmDescription());
-    return coefficientOutputs(normalized_, outPath, attrs, o.sumLayer ? &coeffFilm_ : nullptr);
-  }
-
  private:
-  // The deferred colour conversion of the coefficient film (when samples were added since).
-  void update() const {
-    if (!setup_.coefficientBuffer || !dirty_) return;
-    // The colour is converted from the normalised coefficients exactly as the coefficient EXR holds
-    // them, so that `convert` of that file reproduces this image bit for bit.
-    normalized_ = normalizedFramebuffer(coeffFilm_, exposure_);
-    meseCounts_ = {};
-    final_ = setup_.framebufferToRGB(normalized_, setup_.method, 1.0f,
-                                     setup_.method == fourier::ColorMethod::Mese ? &meseCounts_ : nullptr);
-    dirty_ = false;
-  }
-
   FourierSetup setup_;
   FourierRep rep_;
-  SampleFilm coeffFilm_;                           // exact sums of the coefficients
-  mutable fourier::CoeffFramebuffer normalized_;  // mean coefficients x exposure, weight 1 (the coefficient EXR)
-  RGBFilm rgbFilm_;
-  mutable Image final_;
-  mutable bool dirty_ = true;
-  MeseSampleTally meseTally_;                // per-sample MESE (framebuffer=rgb), since startFilm
-  uint64_t meseSamples_ = 0;                 // samples added since startFilm
-  mutable fourier::MeseCounts meseCounts_;  // per-pixel MESE of the last conversion (coefficient framebuffer)
+  CoefficientFilm coeffFilm_;  // framebuffer=coefficients
+  LinearRGBFilm rgbFilm_;      // framebuffer=rgb
+  MeseSampleTally meseTally_;  // per-sample MESE (framebuffer=rgb), since startFilm
+  uint64_t meseSamples_ = 0;   // samples added since startFilm
 };
 
 }  // namespace

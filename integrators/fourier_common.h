@@ -93,7 +93,7 @@ fourier::CoeffFramebuffer normalizedFramebuffer(const SampleFilm& sums, float ex
 using Attributes = std::vector<std::pair<std::string, std::string>>;
 std::vector<std::string> writeCoefficientOutputs(const fourier::CoeffFramebuffer& normalized, const std::string& outPath,
                                                  const Attributes& attributes = {}, const SampleFilm* sums = nullptr);
-// The same two files as (path, image), not written: what the integrator hands to the command line,
+// The same two files as (path, image), not written: what the film hands to the command line,
 // which commits them together with the main image (scene_io/image/output_files.h).
 std::vector<std::pair<std::string, Image>> coefficientOutputs(const fourier::CoeffFramebuffer& normalized,
                                                              const std::string& outPath,

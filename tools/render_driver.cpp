@@ -90,23 +90,24 @@ struct Progress {
 Attributes outputAttributes(const Integrator& integ, const RenderOptions& opt, const RenderJob& job, const Progress& pr) {
   Attributes a;
   a.emplace_back(kAttrIntegrator, integ.describe());
-  a.emplace_back(kAttrFilm, integ.filmDescription());
+  a.emplace_back(kAttrFilm, integ.film().description());
   a.emplace_back(kAttrScene, job.scenePath);
   a.emplace_back(kAttrSceneHash, job.sceneHash);
   a.emplace_back(kAttrSpp, std::to_string(pr.reached - job.samples.begin));
   a.emplace_back(kAttrSppRange, formatSampleRange({job.samples.begin, pr.reached}));
   a.emplace_back(kAttrSppRequested, formatSampleRange(job.samples));
   a.emplace_back(kAttrSeed, std::to_string(opt.seed));
-  a.emplace_back(kAttrExposure, hexFloat(integ.filmScale()));
+  a.emplace_back(kAttrExposure, hexFloat(integ.film().scale()));
   a.emplace_back(kAttrPartial, pr.partial);
   return a;
 }
 
-// The image and the integrator's extra outputs; returns the extra paths.
-std::vector<std::string> writeOutputs(Integrator& integ, const RenderOptions& opt, const RenderJob& job,
+// The film's image and extra outputs; returns the extra paths.
+std::vector<std::string> writeOutputs(const Integrator& integ, const RenderOptions& opt, const RenderJob& job,
                                       const Progress& pr) {
-  integ.finishFilm();
-  Image img = integ.image();
+  const Film& film = integ.film();
+  film.finish();
+  Image img = film.image();
   if (img.width != opt.width || img.height != opt.height || img.channels < 3)
     fail("integrator '" + integ.typeName() + "' returned a " + std::to_string(img.width) + "x" +
          std::to_string(img.height) + "x" + std::to_string(img.channels) + " image for a " + std::to_string(opt.width) +
@@ -122,7 +123,7 @@ std::vector<std::string> writeOutputs(Integrator& integ, const RenderOptions& op
   img = shapeChannels(img, job.channels, !exr);
   const Attributes attrs = outputAttributes(integ, opt, job, pr);
   img.attributes.insert(img.attributes.end(), attrs.begin(), attrs.end());
-  if (exr && job.sampleRange && integ.film()) appendSumLayer(img, *integ.film(), integ.filmChannels());
+  if (exr && job.sampleRange && film.samples()) appendSumLayer(img, *film.samples(), film.channels());
   ExtraOutputOptions eo;
   eo.attributes = attrs;
   eo.sumLayer = job.sampleRange;
@@ -130,7 +131,7 @@ std::vector<std::string> writeOutputs(Integrator& integ, const RenderOptions& op
   // checkpoint images alike; scene_io/image/output_files.h).
   OutputFiles files;
   files.addImage(job.out, img, job.gamma);
-  for (const auto& [path, extra] : integ.extraOutputs(job.out, eo)) files.addImage(path, extra);
+  for (const auto& [path, extra] : film.extraOutputs(job.out, eo)) files.addImage(path, extra);
   std::vector<std::string> written = files.commit();
   return std::vector<std::string>(written.begin() + 1, written.end());
 }
@@ -249,7 +250,7 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
     pr.partial = b;
   }
   auto tf = clock::now();
-  if (progressive) integ.finishFilm();  // e.g. the deferred colour conversion: part of the render time
+  if (progressive) integ.film().finish();  // e.g. the deferred colour conversion: part of the render time
   const double finishSeconds = secondsSince(tf);
   std::vector<std::string> extra = writeOutputs(integ, opt, job, pr);
 

@@ -15,7 +15,7 @@ using Attributes = std::vector<std::pair<std::string, std::string>>;
 
 // Header attributes of every EXR a render writes (image, coefficient and spectral EXRs).
 constexpr const char* kAttrIntegrator = "hydra_fourier:integrator";  // Integrator::describe()
-constexpr const char* kAttrFilm = "hydra_fourier:film";              // Integrator::filmDescription()
+constexpr const char* kAttrFilm = "hydra_fourier:film";              // Film::description()
 constexpr const char* kAttrScene = "hydra_fourier:scene";            // the scene path as given
 constexpr const char* kAttrSceneHash = "hydra_fourier:sceneHash";    // FNV-1a 64 of the scene file
 constexpr const char* kAttrSpp = "hydra_fourier:spp";                // samples per pixel in the file

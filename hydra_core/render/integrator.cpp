@@ -11,7 +11,7 @@ RenderStats Integrator::render(const Scene& scene, const RenderOptions& opt) {
   startFilm(opt);
   RenderStats st = addSamples(scene, opt, 0, uint32_t(opt.spp));
   auto t0 = std::chrono::steady_clock::now();
-  finishFilm();  // e.g. the deferred colour conversion: part of the render time
+  film().finish();  // e.g. the deferred colour conversion: part of the render time
   st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return st;
 }

@@ -1,5 +1,5 @@
-// An Integrator built from the shared path tracer and a wavelength-style representation with an
-// RGB film (the rgb, spectral and spec32 plugins). Parameters read here:
+// An Integrator built from the shared path tracer and a wavelength-style representation with a
+// linear-RGB film (LinearRGBFilm; the rgb, spectral and spec32 plugins). Parameters read here:
 //   mode = mispt | naivept | shadowpt      (HydraCore3's -integrator names; default mispt)
 //   max_depth, max_diffuse_depth           (override the scene's trace_depth / diff_trace_depth)
 #pragma once
@@ -7,7 +7,7 @@
 
 #include "hydra_core/geometry/accel.h"
 #include "hydra_core/geometry/camera.h"
-#include "hydra_core/film/film.h"
+#include "hydra_core/film/film_interface.h"
 #include "hydra_core/render/integrator.h"
 #include "hydra_core/render/path_tracer.h"
 
@@ -19,12 +19,13 @@ class PathIntegratorBase : public Integrator {
  public:
   explicit PathIntegratorBase(const ParamSet& params);
   void prepare(const Scene& scene, const RenderOptions& opt) override;
-  // describe() plus the path depths (the depths are resolved in prepare()).
-  std::string filmDescription() const override;
   // The BVH and the world-space geometry copies (Accel) for the scene's triangles.
   void estimateMemory(const Scene& scene, const RenderOptions& opt, MemoryEstimate& out) const override;
 
  protected:
+  // What the film's content depends on (Film::description): describe() plus the path depths
+  // (resolved in prepare()).
+  std::string filmDescription() const;
   PathTracerConfig config_;
   int depthOverride_ = -1, diffuseOverride_ = -1;
   std::unique_ptr<Accel> accel_;
@@ -40,8 +41,8 @@ class WavelengthIntegrator : public PathIntegratorBase {
   using PathIntegratorBase::PathIntegratorBase;
   bool progressive() const override { return true; }
   void startFilm(const RenderOptions& opt) override {
-    film_.resize(opt.width, opt.height);
-    rep_.film = &film_;
+    film_.start(opt.width, opt.height, exposure_, filmDescription());
+    rep_.film = &film_.sums();
   }
   RenderStats addSamples(const Scene& scene, const RenderOptions& opt, uint32_t s0, uint32_t s1) override {
     PathTracer<Rep> pt(scene, *accel_, *lights_, rep_, config_);
@@ -49,10 +50,7 @@ class WavelengthIntegrator : public PathIntegratorBase {
     st.prepareSeconds = prepareSeconds_;
     return st;
   }
-  Image image() const override { return film_.image(exposure_); }
-  const SampleFilm* film() const override { return &film_; }
-  std::vector<std::string> filmChannels() const override { return {"R", "G", "B"}; }
-  float filmScale() const override { return exposure_; }
+  const Film& film() const override { return film_; }
   void estimateMemory(const Scene& scene, const RenderOptions& opt, MemoryEstimate& out) const override {
     PathIntegratorBase::estimateMemory(scene, opt, out);
     out.push_back({"framebuffer " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
@@ -62,7 +60,7 @@ class WavelengthIntegrator : public PathIntegratorBase {
 
  protected:
   Rep rep_;
-  RGBFilm film_;
+  LinearRGBFilm film_;
 };
 
 }  // namespace hf

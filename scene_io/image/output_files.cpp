@@ -153,10 +153,10 @@ std::vector<std::string> OutputFiles::commit() {
   return targets;
 }
 
-std::vector<std::string> writeExtraOutputs(const Integrator& integ, const std::string& outPath,
+std::vector<std::string> writeExtraOutputs(const Film& film, const std::string& outPath,
                                            const ExtraOutputOptions& o) {
   OutputFiles files;
-  for (const auto& [path, img] : integ.extraOutputs(outPath, o)) files.addImage(path, img);
+  for (const auto& [path, img] : film.extraOutputs(outPath, o)) files.addImage(path, img);
   return files.commit();
 }
 

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "hydra_core/film/image.h"
-#include "hydra_core/render/integrator.h"
+#include "hydra_core/film/film_interface.h"
 #include "scene_io/image/image_files.h"
 
 namespace hf {
@@ -59,8 +59,8 @@ class OutputFiles {
   std::vector<File> files_;
 };
 
-// An integrator's extraOutputs() written together (all or none); returns their paths.
-std::vector<std::string> writeExtraOutputs(const Integrator& integ, const std::string& outPath,
+// A film's extraOutputs() written together (all or none); returns their paths.
+std::vector<std::string> writeExtraOutputs(const Film& film, const std::string& outPath,
                                            const ExtraOutputOptions& o = {});
 
 }  // namespace hf

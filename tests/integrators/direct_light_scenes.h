@@ -202,7 +202,7 @@ inline Measured render(const Placement& pl, V3 P, const std::string& integ, cons
   opt.seed = seed;
   in->prepare(*scene, opt);
   in->render(*scene, opt);
-  Image img = in->image();
+  Image img = in->film().image();
   std::vector<double> y;
   for (int py = 0; py < img.height; ++py)
     for (int px = 0; px < img.width; ++px) {

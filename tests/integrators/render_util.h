@@ -59,7 +59,7 @@ inline RenderResult renderLoaded(const Scene& scene, const std::string& integrat
   integ->prepare(scene, opt);
   RenderResult r;
   r.stats = integ->render(scene, opt);
-  r.image = integ->image();
+  r.image = integ->film().image();
   r.description = integ->describe();
   return r;
 }

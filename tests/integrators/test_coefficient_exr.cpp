@@ -120,9 +120,9 @@ TEST(CoefficientExr, RenderWriteConvertRoundTripIsBitIdenticalForEveryMAndMethod
       auto integ = IntegratorRegistry::instance().create("integrator", "fourier", SourceLoc{"test", 0}, ps);
       integ->prepare(*scene, opt);
       integ->render(*scene, opt);
-      Image rendered = integ->image();
+      Image rendered = integ->film().image();
       const std::string out = dir / "f.exr";
-      std::vector<std::string> files = writeExtraOutputs(*integ, out);
+      std::vector<std::string> files = writeExtraOutputs(integ->film(), out);
       ASSERT_EQ(files.size(), 2u);
       const std::string coeffs = dir / "f.coeffs.exr";
       ASSERT_EQ(files[0], coeffs);
@@ -231,7 +231,7 @@ TEST(CoefficientExr, SpectralExrReadsBackBandForBand) {
   opt.spp = 2;
   integ->prepare(*scene, opt);
   integ->render(*scene, opt);
-  writeExtraOutputs(*integ, dir / "s.exr");
+  writeExtraOutputs(integ->film(), dir / "s.exr");
   auto fb = readCoefficientImage(dir / "s.coeffs.exr");
   auto tex = loadSpectralEXR(dir / "s.spectral.exr", SourceLoc{});
   ASSERT_EQ(tex->bands(), 95);

@@ -26,7 +26,7 @@ Render render(const Scene& scene, const std::map<std::string, std::string>& para
   const RenderOptions opt = renderOptions(w, h, spp, seed);
   integ->prepare(scene, opt);
   integ->render(scene, opt);
-  return {integ->image(), integ->describe(), integ->summary()};
+  return {integ->film().image(), integ->describe(), integ->summary()};
 }
 
 

@@ -61,7 +61,7 @@ Image renderWith(const std::string& rel, const std::string& sceneDir, const std:
   integ->prepare(*scene, opt);
   integ->render(*scene, opt);
   if (desc) *desc = integ->describe();
-  return integ->image();
+  return integ->film().image();
 }
 
 struct Agreement {

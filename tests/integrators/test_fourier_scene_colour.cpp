@@ -125,10 +125,10 @@ TEST(FourierSceneColour, MeseCountsSurviveProgressivePassesAndConvert) {
     several->startFilm(opt);
     several->addSamples(*scene, opt, 0, 1);
     several->addSamples(*scene, opt, 1, 3);
-    several->finishFilm();  // a checkpoint: counts so far
+    several->film().finish();  // a checkpoint: counts so far
     const Counts cMid = parseMese(several->summary());
     several->addSamples(*scene, opt, 3, 8);
-    several->finishFilm();
+    several->film().finish();
     const Counts c3 = parseMese(several->summary());
 
     if (std::string(fb) == "coefficients") {
@@ -153,7 +153,7 @@ TEST(FourierSceneColour, MeseCountsSurviveProgressivePassesAndConvert) {
       auto w = makeIntegrator("fourier", {{"color", "mese"}, {"write_coefficients", "true"}});
       w->prepare(*scene, opt);
       w->render(*scene, opt);
-      const std::vector<std::string> paths = writeExtraOutputs(*w, (dir / "m.exr").string());
+      const std::vector<std::string> paths = writeExtraOutputs(w->film(), (dir / "m.exr").string());
       ASSERT_FALSE(paths.empty());
       ParamSet none;
       FourierSetup setup(none);
@@ -164,7 +164,7 @@ TEST(FourierSceneColour, MeseCountsSurviveProgressivePassesAndConvert) {
       EXPECT_EQ(mc.shrunk, c1.shrunk);
       EXPECT_EQ(mc.fallback, c1.fallback);
       EXPECT_EQ(mc.empty, c1.empty);
-      Image direct = w->image();
+      Image direct = w->film().image();
       ASSERT_EQ(img.data.size(), direct.data.size());
       EXPECT_EQ(img.data, direct.data) << "convert reproduces the render bit for bit";
       std::filesystem::remove_all(dir);

@@ -1,4 +1,4 @@
-// Progressive rendering (Integrator::startFilm/addSamples/finishFilm): for every integrator and
+// Progressive rendering (Integrator::startFilm/addSamples, Film::finish): for every integrator and
 // framebuffer, the image of samples 0..N-1 is the same bit for bit whatever passes they are
 // rendered in and whatever the thread count, equals render(), and the films of sample ranges
 // rendered separately (as on several machines) add up exactly to the film of the whole range.
@@ -46,12 +46,12 @@ Image renderPasses(const Scene& scene, const Config& c, const std::vector<uint32
     integ->addSamples(scene, opt, s, s + n);
     s += n;
     if (s == 3) {  // a checkpoint in between must not change anything
-      integ->finishFilm();
-      (void)integ->image();
+      integ->film().finish();
+      (void)integ->film().image();
     }
   }
-  integ->finishFilm();
-  return integ->image();
+  integ->film().finish();
+  return integ->film().image();
 }
 
 }  // namespace
@@ -73,7 +73,7 @@ TEST(Progressive, ImageDoesNotDependOnPassesOrThreads) {
     auto integ = make(c);
     integ->prepare(*scene, opt);
     integ->render(*scene, opt);
-    EXPECT_TRUE(integ->image().data == ref.data) << c.name << ": render()";
+    EXPECT_TRUE(integ->film().image().data == ref.data) << c.name << ": render()";
   }
 }
 
@@ -86,23 +86,23 @@ TEST(Progressive, RangesRenderedSeparatelyAddUpToTheWholeFilm) {
     whole->prepare(*scene, opt);
     whole->startFilm(opt);
     whole->addSamples(*scene, opt, 0, 12);
-    ASSERT_NE(whole->film(), nullptr) << c.name;
+    ASSERT_NE(whole->film().samples(), nullptr) << c.name;
     SampleFilm merged;
     for (auto [a, b] : std::vector<std::pair<uint32_t, uint32_t>>{{0, 5}, {5, 6}, {6, 12}}) {
       auto part = make(c);
       part->prepare(*scene, opt);
       part->startFilm(opt);
       part->addSamples(*scene, opt, a, b);
-      if (merged.pixelCount() == 0) merged = *part->film();
-      else ASSERT_TRUE(merged.merge(*part->film()));
+      if (merged.pixelCount() == 0) merged = *part->film().samples();
+      else ASSERT_TRUE(merged.merge(*part->film().samples()));
     }
-    const SampleFilm& w = *whole->film();
+    const SampleFilm& w = *whole->film().samples();
     size_t differ = 0;
     for (size_t p = 0; p < w.pixelCount(); ++p) {
       differ += merged.count(p) != w.count(p);
       for (int k = 0; k < w.channels(); ++k) differ += !(merged.sums(p)[k] == w.sums(p)[k]);
     }
     EXPECT_EQ(differ, 0u) << c.name;
-    EXPECT_TRUE(merged.image(whole->filmScale()).data == whole->image().data) << c.name;
+    EXPECT_TRUE(merged.image(whole->film().scale()).data == whole->film().image().data) << c.name;
   }
 }

@@ -141,7 +141,7 @@ TEST(RenderDeterminism, AutomaticCoefficientCountWithAProceduralColourTexture) {
   const RenderOptions opt = test::renderOptions(8, 8, 1);
   integ->prepare(*scene, opt);
   integ->render(*scene, opt);
-  EXPECT_TRUE(test::allFinite(integ->image()));
+  EXPECT_TRUE(test::allFinite(integ->film().image()));
   bool named = false;
   for (const std::string& line : integ->summary()) named |= line.find("auto M") != std::string::npos;
   EXPECT_TRUE(named);

@@ -185,8 +185,8 @@ TEST(SpectralCV, EstimatedAlphaIsIndependentOfThePassCut) {
   one->render(*scene, opt);
   cut->startFilm(opt);
   for (auto [s0, s1] : {std::pair<uint32_t, uint32_t>{0, 3}, {3, 9}, {9, 16}}) cut->addSamples(*scene, opt, s0, s1);
-  cut->finishFilm();
-  Image a = one->image(), b = cut->image();
+  cut->film().finish();
+  Image a = one->film().image(), b = cut->film().image();
   ASSERT_EQ(a.data.size(), b.data.size());
   for (size_t i = 0; i < a.data.size(); ++i) ASSERT_EQ(a.data[i], b.data[i]) << i;
   EXPECT_TRUE(test::allFinite(a));

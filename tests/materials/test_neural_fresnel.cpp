@@ -400,7 +400,7 @@ Image renderScene(bool neural, const std::string& integrator) {
   opt.width = 48, opt.height = 36, opt.spp = 8, opt.seed = 3;
   integ->prepare(*scene, opt);
   integ->render(*scene, opt);
-  return integ->image();
+  return integ->film().image();
 }
 
 TEST(NeuralFresnelMaterial, SceneRendersCloseToExactInBothDomains) {

@@ -170,9 +170,9 @@ inline Rendered renderSceneFile(const fs::path& scene, const std::string& integr
   in->prepare(*s, opt);
   in->render(*s, opt);
   Rendered r;
-  r.image = in->image();
+  r.image = in->film().image();
   r.description = in->describe();
-  for (const auto& [p, img] : in->extraOutputs((scene.parent_path() / "out.exr").string(), ExtraOutputOptions{})) r.extraOutputs.push_back(p);
+  for (const auto& [p, img] : in->film().extraOutputs((scene.parent_path() / "out.exr").string(), ExtraOutputOptions{})) r.extraOutputs.push_back(p);
   return r;
 }
 
