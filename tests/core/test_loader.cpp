@@ -269,5 +269,17 @@ TEST(TextureFilter, PointFilterReadsTheNearestTexel) {
   EXPECT_EQ(r.sample(Vec2(1.05f, 0.5f)).x, 1.0f);
 }
 
+// The scene lists each spectral texture it uses once (what the memory check counts), its
+// linear-sRGB image among the RGB textures.
+TEST(LoaderDisk, SpectralTexturesAreListedOnce) {
+  auto s = loadHydraScene(std::string(HF_SOURCE_DIR) + "/scenes/textures/spectral_chart.xml");
+  ASSERT_EQ(s->spectralTextures.size(), 1u);
+  ASSERT_NE(s->spectralTextures[0], nullptr);
+  EXPECT_GT(s->spectralTextures[0]->memoryBytes(), 0u);
+  bool rgb = false;
+  for (const auto& t : s->textures) rgb = rgb || t == s->spectralTextures[0]->rgbImage();
+  EXPECT_TRUE(rgb);
+}
+
 }  // namespace
 }  // namespace hf
