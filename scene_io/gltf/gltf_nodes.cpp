@@ -238,15 +238,25 @@ void Gltf::frameBounds() {
 }
 
 std::string Gltf::jsonText() const {
+  // A .glb's binary chunk (often most of the file) is not read: only its header and JSON chunk.
   std::ifstream f(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
+  char header[20] = {};
+  f.read(header, 20);
+  const std::streamsize got = f.gcount();
+  if (got == 20 && std::memcmp(header, "glTF", 4) == 0) {
     uint32_t len = 0;
-    std::memcpy(&len, bytes.data() + 12, 4);
-    if (bytes.compare(16, 4, "JSON") != 0 || len > bytes.size() - 20) return {};
-    return bytes.substr(20, len);
+    std::memcpy(&len, header + 12, 4);
+    std::error_code ec;
+    const uintmax_t size = std::filesystem::file_size(path, ec);
+    if (std::memcmp(header + 16, "JSON", 4) != 0 || ec || len > size - 20) return {};
+    std::string json(len, '\0');
+    f.read(json.data(), std::streamsize(len));
+    if (f.gcount() != std::streamsize(len)) return {};
+    return json;
   }
-  return bytes;
+  std::string text(header, size_t(std::max<std::streamsize>(got, 0)));
+  text.append(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  return text;
 }
 
 std::vector<std::string> Gltf::requiredExtensions() const {
