@@ -25,6 +25,7 @@
 #include "hydra_core/render/wavelength_integrator.h"
 #include "integrators/fourier_common.h"
 #include "integrators/fourier_rep.h"
+#include "materials/rgb_coeff_lattice.h"
 
 namespace hf {
 namespace {
@@ -206,14 +207,21 @@ class FourierIntegrator : public PathIntegratorBase {
     } else {
       out.push_back({"framebuffer " + size + " RGB (exact 128-bit sums + counts)", SampleFilm::bytesFor(opt.width, opt.height, 3)});
     }
-    // Coefficient textures: n floats per texel of every textured parameter.
-    uint64_t tex = 0;
+    // Textured parameters compute their coefficients at lookup (materials/spectral_coeffs.h): the
+    // shared RGB lattices (one per texel usage and n) and the spectral textures' band matrices.
+    bool rgbTextures = false;
+    uint64_t bandMatrices = 0;
     for (const auto& m : scene.materials)
       if (auto* cm = dynamic_cast<const CoefficientMaterial*>(m.get()))
         for (const SpectralParam& sp : cm->spectralParams())
-          if (sp.hasTexture() && sp.texture().texture)
-            tex += uint64_t(sp.texture().texture->width()) * sp.texture().texture->height() * 4 * n;
-    if (tex) out.push_back({"coefficient textures (" + std::to_string(n) + " floats per texel)", tex});
+          if (sp.hasTexture()) {
+            if (sp.texture().spectral) bandMatrices += uint64_t(sp.texture().spectral->bands()) * fourier::paddedSize(n) * 4;
+            else rgbTextures = true;
+          }
+    if (rgbTextures)
+      out.push_back({"RGB coefficient lattice (" + std::to_string(n) + " coefficients, shared by every texture)",
+                     uint64_t(RgbCoeffLattice::nodeCountFor(RGBUsage::Albedo)) * fourier::paddedSize(n) * 4});
+    if (bandMatrices) out.push_back({"spectral texture band matrices", bandMatrices});
   }
 
  private:

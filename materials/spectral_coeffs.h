@@ -1,21 +1,21 @@
-// SpectralParam -> Fourier coefficients (convention P), computed once at load/prepare time.
+// SpectralParam -> Fourier coefficients (convention P), computed once at prepare time where the value
+// is fixed and at lookup time where a texture modulates it:
 //   constant v           -> (v, 0, ..., 0)
 //   tabulated spectrum   -> exact piecewise-linear moments (hydra_fourier projectTabulated, docs/math.md (1.6)), × scale
 //   RGB                  -> trapezoid projection (docs/math.md (1.7)) of the upsampled (sigmoid) spectrum
-//   textured             -> a coefficient texture: every texel's spectrum (base × upsampled texel)
-//                           projected once; lookups interpolate coefficient vectors bilinearly
-//                           (lerping coefficients = coefficients of the lerped spectrum, exactly).
-//                           Unique texel colours are projected once.
-//   spectral texture     -> each texel's band spectrum projected once (constant base:
-//                           projectTabulated × constant, exact; otherwise projectGrid of
-//                           base(λ)·texel(λ) on the 1 nm grid). docs/textures.md.
-//   procedural texture   -> evaluated at the hit (RGB); the coefficients of base × upsampled RGB
-//                           come from a lattice of kProcLattice³ RGB nodes (spaced evenly in
-//                           √rgb, denser in the darks) projected once, interpolated trilinearly
-//                           (an approximation of the per-lookup projection; exact at the nodes).
+//   RGB texture or       -> at each lookup, the texture's RGB exactly as the wavelength domain sees it
+//   procedural texture      (the texels' bilinear blend, or the procedural value at the hit), then the
+//                           coefficients of its upsampled spectrum from the shared RGB lattice
+//                           (materials/rgb_coeff_lattice.h), times the base: × its value when the base
+//                           spectrum is constant (the usual factor 1, or a grey), otherwise the
+//                           truncated product with the base's coefficients. The texture is kept as
+//                           loaded: no memory per texel in the coefficient domain.
+//   spectral texture     -> at each lookup, the bilinear blend of the texels' bands, times a fixed
+//                           matrix (n × bands, built once) that projects a band vector: exactly the
+//                           projection of base(λ) × the piecewise-linear texel spectrum (constant base:
+//                           projectTabulated × constant; otherwise projectGrid of base × each band's
+//                           hat function on the 1 nm grid). docs/textures.md.
 // Construction reports each texture's memory once (setTextureMemoryLog, spectral_texture.h).
-// Wavelength-domain lookups of a textured parameter interpolate RGB before upsampling, the
-// coefficient domain interpolates spectra: the two differ only inside texels of differing colour.
 #pragma once
 #include <memory>
 #include <vector>
@@ -26,6 +26,8 @@
 namespace hf {
 
 fourier::CoeffsD projectSpectralBase(const SpectralParam& p, int n);  // untextured base
+
+class RgbCoeffLattice;
 
 class CoeffParam {
  public:
@@ -43,25 +45,29 @@ class CoeffParam {
       out.assignPadded(base_);
       return;
     }
-    if (tex_.procedural)
-      evalProcedural(tp, out);
+    if (tex_.spectral)
+      evalSpectralTexture(tp.uv, out);
     else
-      evalTexture(tp.uv, out);
+      evalRgb(tex_.sample(tp), out);
   }
-  static constexpr int kProcLattice = 17;
-  size_t memoryBytes() const { return planes_.size() * sizeof(float); }
+  // Memory this parameter holds in the coefficient domain beyond the texture itself: the band
+  // matrix of a spectral texture (the shared RGB lattice is counted by latticeMemoryBytes).
+  size_t memoryBytes() const { return bandMatrix_.size() * sizeof(float); }
+  size_t latticeMemoryBytes() const;
 
  private:
-  void evalTexture(Vec2 uv, fourier::Coeffs& out) const;
-  void evalProcedural(const TexturePoint& tp, fourier::Coeffs& out) const;
-  void projectProceduralLattice(const SpectralParam& p, int n);  // TextureRef::procedural set
-  void projectSpectralTexture(const SpectralParam& p, int n);  // TextureRef::spectral set
+  void evalRgb(const Vec4& rgb, fourier::Coeffs& out) const;
+  void evalSpectralTexture(Vec2 uv, fourier::Coeffs& out) const;
+  void prepareSpectralTexture(const SpectralParam& p);
   int n_ = 0;
   fourier::Coeffs base_;
   bool textured_ = false;
-  int w_ = 0, h_ = 0;
+  bool baseConstant_ = true;  // base(λ) is one value, baseValue_ (then no product at lookup)
+  float baseValue_ = 1.0f;
   TextureRef tex_;
-  std::vector<float> planes_;  // texel-major: (y*w + x)*n + k (n floats per texel, contiguous)
+  std::shared_ptr<const RgbCoeffLattice> lattice_;  // RGB image and procedural textures
+  std::vector<float> bandMatrix_;                   // spectral textures: bands × paddedSize(n), band-major
+  int bands_ = 0;
 };
 
 }  // namespace hf

@@ -250,17 +250,32 @@ TEST_F(Procedural, CoefficientLatticeMatchesTheProjectedWavelengthValue) {
   SpectralQuery q{SpectralQuery::Wavelengths, lam.data(), fourier::kGridCount};
   TexturePoint tp;
   tp.ns = {0, 0, 1};
+  const fourier::CoeffsD base = projectSpectralBase(c, n);
   for (float cosv : {1.0f, 0.6f}) {
     tp.wo = {std::sqrt(1 - cosv * cosv), 0, cosv};
     c.eval(tp, q, wl.data());
+    // The wavelength domain's value base(λ) × up(rgb)(λ), projected.
     fourier::CoeffsD want = fourier::projectGrid(std::vector<double>(wl.begin(), wl.end()).data(), n);
     fourier::Coeffs got;
     cp.eval(tp, got);
     double err = 0;
     for (int k = 0; k < n; ++k) err = std::max(err, std::abs(double(got[k]) - want[k]));
-    // cos 1: (0.25, 0.5625, 1) are lattice nodes (√ = 0.5, 0.75, 1): exact up to float rounding;
-    // cos 0.6: between nodes, trilinear in √rgb.
-    EXPECT_LT(err, cosv == 1.0f ? 1e-5 : 1.5e-2) << cosv;
+    if (cosv == 1.0f) {
+      // (0.25, 0.5625, 1) is a node of the RGB lattice (largest component 1, ratios 0.25 and
+      // 0.5625 at √ = 0.5, 0.75): the lookup is the projection of up(rgb), and the non-constant
+      // base enters as the truncated product with its projection.
+      const Vec4 rgb = c.texture().sample(tp);
+      const RGBSpectrum up = rgbToSpectrum(Vec3(rgb.x, rgb.y, rgb.z), RGBUsage::Albedo);
+      std::vector<double> g(fourier::kGridCount);
+      for (int i = 0; i < fourier::kGridCount; ++i) g[i] = up.eval(lam[i]);
+      const fourier::CoeffsD prod = fourier::product(base, fourier::projectGrid(g.data(), n));
+      double perr = 0;
+      for (int k = 0; k < n; ++k) perr = std::max(perr, std::abs(double(got[k]) - prod[k]));
+      EXPECT_LT(perr, 1e-5);
+      EXPECT_LT(err, 1e-3);  // the truncated product against the projected product
+    } else {
+      EXPECT_LT(err, 1.5e-2) << cosv;  // between nodes: trilinear in the lattice
+    }
   }
 }
 

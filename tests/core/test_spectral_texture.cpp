@@ -255,7 +255,8 @@ TEST(SpectralTexture, CoefficientFormIsProjectTabulatedOfBands) {
   for (int n : {8, 16, 32}) {
     CoeffParam cp(p, n);
     ASSERT_TRUE(cp.textured());
-    EXPECT_EQ(cp.memoryBytes(), size_t(256) * 192 * n * sizeof(float));
+    // Coefficients at lookup: a band matrix of bands × padded n floats, nothing per texel.
+    EXPECT_EQ(cp.memoryBytes(), size_t(t->bands()) * fo::paddedSize(n) * sizeof(float));
     for (auto [x, y] : {std::pair{5, 5}, std::pair{200, 100}, std::pair{100, 170}}) {
       fo::Coeffs c;
       cp.eval({(x + 0.5f) / 256.0f, (y + 0.5f) / 192.0f}, c);
@@ -294,7 +295,7 @@ TEST(SpectralTexture, MemoryLineIsReported) {
   setTextureMemoryLog(nullptr);
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_NE(lines[0].find("81 bands: 15.188 MiB as loaded"), std::string::npos) << lines[0];
-  EXPECT_NE(lines[0].find("16 coefficients 3.000 MiB"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("16 coefficients at lookup (band matrix 0.005 MiB)"), std::string::npos) << lines[0];
   setTextureMemoryLog([](const std::string& s) { std::cerr << s << "\n"; });
 }
 
