@@ -1,26 +1,39 @@
 // The automatic number of coefficients (fourier `coefficients = 0`): FourierSetup::chooseSize
-// (docs/math.md (14.1), (14.2)).
+// (docs/math.md (14.1), (14.2); the rule and its measurements: docs/integrators.md#automatic-m).
 //
-// Every spectrum the scene can put on a first bounce is checked: each light's emission (textured
-// emission: every distinct texel spectrum) and, for each light, its product with every
-// reflectance-like spectrum of every material (CoefficientMaterial::spectralParams), where a
-// textured parameter contributes the spectrum of every distinct texel: base(λ) × the upsampled
-// texel RGB (as CoeffParam projects it), or base(λ) × the texel's band spectrum for spectral
-// textures (a procedural texture, which has no texels: base(λ) × its upsampled mean colour).
-// The smallest n in 2..max_coefficients for which all of them are within target_de (CIE76,
-// CIELAB relative to the light's own white; products as the first bounce computes them:
-// truncated product of the projections) is chosen. With color=mese both the zeroth colour and
-// MESE's colour (ColorMatcher::xyzMese) of each must be within target_de: MESE's colour of smooth
-// spectra is biased at some n where the zeroth colour is not (docs/fourier.md, "MESE on smooth
-// spectra"). checkMeseAt evaluates the same at a fixed n (the summary's warning).
+// The candidates are the spectra the scene can put on a first bounce, each with the share of the
+// image it stands for:
+//  * emitters: each light's emission and the emission of materials that no light represents,
+//    compared in CIELAB relative to their own white (normalised to Y = 1). A textured emission
+//    contributes its texel colours at their actual radiance: normalised by the brightest texel,
+//    whose level is the white, so that a near-black texel of an emissive texture is a near-black
+//    colour (L* near 0), not a light of its own;
+//  * illuminants × reflectances: each emitter (a textured one as its luminance-weighted mean texel
+//    spectrum) times every reflectance-like spectrum of every material
+//    (CoefficientMaterial::spectralParams), as the first bounce computes it: the truncated product
+//    of the projections, in CIELAB relative to the illuminant's white. A textured parameter
+//    contributes its texel colours: base(λ) × the upsampled texel RGB (RGB textures) or × the band
+//    spectrum (spectral textures); a procedural texture, which has no texels, its mean colour.
 //
-// Efficiency: each texture's distinct texels are collected once per choice (TexelCache, for this
-// one scene; never a process-wide cache keyed by addresses, which a later scene's texture can
-// reuse; RGB texels quantised to 1/64 per channel, spectral texels by their exact bands) and
-// capped at kMaxTexelSpectra per texture (a uniform subsample of the distinct ones beyond that). Every
-// candidate is projected once at max_coefficients (the first n coefficients are its projection at
-// n), its exact colour is computed once, and for each n the pairs are tried hardest-first (the
-// pair that failed last is moved to the front) so that a failing n costs a few products.
+// Texel colours are grouped into cells (RGB: 32 steps per channel in √value, the eye's rough
+// lightness scale; spectral: exact band vectors), each weighted by the share of the texture's texels
+// it holds (the area it covers in uv), represented by its mean texel, and capped at the
+// kMaxTexelCells heaviest cells per texture (the weight left out is reported).
+//
+// The rule: the smallest n in 2..max_coefficients at which every untextured candidate is below
+// target_de, and, for every texture (per illuminant), the texels above target_de hold at most
+// kTexelShare (1 %) of its texels. So a few rare texels (near-black or extreme colours of a
+// photograph) cannot decide, while a chart's patch (1/16 of its texture) still must pass. With
+// color=mese both the zeroth colour and MESE's colour (ColorMatcher::xyzMese) must meet it: MESE's
+// colour of smooth spectra is biased at some n where the zeroth colour is not (docs/fourier.md,
+// "MESE on smooth spectra"). checkMeseAt evaluates the same at a fixed n (the summary's warning).
+//
+// Efficiency: every candidate is projected once at max_coefficients (the first n coefficients are
+// its projection at n) and its exact colour computed once; for each n the pairs are tried
+// hardest-first (the pair that failed last is moved to the front) and a failing n stops as soon as
+// a group fails, so that a failing n costs a few products. The texel cells are collected once per
+// choice (for this one scene; never a process-wide cache keyed by addresses, which a later scene's
+// texture can reuse).
 #include <algorithm>
 #include <cstring>
 #include <map>
@@ -34,95 +47,146 @@ namespace hf {
 
 namespace {
 
-constexpr size_t kMaxTexelSpectra = 4096;
+constexpr size_t kMaxTexelCells = 4096;
+constexpr double kTexelShare = 0.01;  // of a texture's texels that may miss target_de
+constexpr int kCellSteps = 32;        // RGB cells per channel, evenly spaced in √value
 
 struct Candidate {
   std::string name;
   std::vector<double> grid;  // 471 values
+  int group = -1;            // texture group (-1: untextured, must pass on its own)
+  double weight = 1;         // share of its texture's texels
 };
 
 double deltaERelative(const fourier::XYZ& a, const fourier::XYZ& b, const fourier::XYZ& white) {
   return fourier::deltaE76(fourier::xyzToLab(a, white), fourier::xyzToLab(b, white));
 }
 
-// The distinct texels of the textures of one scene, collected once per chooseSize call (the
-// textures are alive for the whole call, so their addresses identify them).
-struct TexelCache {
-  std::map<const Texture*, std::vector<Vec3>> rgb;
-  std::map<const SpectralTexture*, std::vector<std::pair<int, int>>> spectral;
+// The texel colours of one texture: representative value and share of the texels.
+struct TexelCell {
+  Vec3 rgb;        // RGB textures: the cell's mean texel
+  int x = 0, y = 0;  // spectral textures: one texel of the band vector
+  double weight = 0;
+};
+struct TexelCells {
+  std::vector<TexelCell> cells;  // heaviest first
+  size_t distinct = 0;           // cells before the cap
+  double leftOut = 0;            // weight of the cells beyond the cap
 };
 
-// Distinct texels of an RGB texture (quantised to 1/64; the first texel of each cell represents it).
-const std::vector<Vec3>& distinctTexels(const Texture* t, TexelCache& tc) {
-  auto& cache = tc.rgb;
-  auto it = cache.find(t);
-  if (it != cache.end()) return it->second;
-  std::unordered_map<uint32_t, Vec3> cells;
-  auto q = [](float v) { return uint32_t(std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f) * 64.0f + 0.5f); };
-  for (const Vec4& v : t->texels()) cells.emplace((q(v.x) << 16) | (q(v.y) << 8) | q(v.z), Vec3(v.x, v.y, v.z));
-  std::vector<std::pair<uint32_t, Vec3>> sorted(cells.begin(), cells.end());
-  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<Vec3> out;
-  const size_t step = std::max<size_t>(1, (sorted.size() + kMaxTexelSpectra - 1) / kMaxTexelSpectra);
-  for (size_t i = 0; i < sorted.size(); i += step) out.push_back(sorted[i].second);
-  return cache.emplace(t, std::move(out)).first->second;
+// The texel cells of the textures of one scene, collected once per chooseSize call (the textures
+// are alive for the whole call, so their addresses identify them).
+struct TexelCache {
+  std::map<const void*, TexelCells> cells;
+};
+
+void capCells(TexelCells& tc) {
+  std::stable_sort(tc.cells.begin(), tc.cells.end(), [](const TexelCell& a, const TexelCell& b) { return a.weight > b.weight; });
+  tc.distinct = tc.cells.size();
+  if (tc.cells.size() > kMaxTexelCells) {
+    for (size_t i = kMaxTexelCells; i < tc.cells.size(); ++i) tc.leftOut += tc.cells[i].weight;
+    tc.cells.resize(kMaxTexelCells);
+  }
 }
 
-// Distinct texels of a spectral texture: (x, y) of one texel per distinct band spectrum.
-const std::vector<std::pair<int, int>>& distinctTexels(const SpectralTexture* t, TexelCache& tc) {
-  auto& cache = tc.spectral;
-  auto it = cache.find(t);
-  if (it != cache.end()) return it->second;
-  std::unordered_map<std::string, std::pair<int, int>> seen;
-  std::vector<std::pair<int, int>> all;
+const TexelCells& texelCells(const Texture* t, TexelCache& cache) {
+  auto it = cache.cells.find(t);
+  if (it != cache.cells.end()) return it->second;
+  struct Acc {
+    double r = 0, g = 0, b = 0;
+    uint64_t count = 0;
+  };
+  std::unordered_map<uint32_t, Acc> acc;
+  auto q = [](float v) {
+    const float c = std::isfinite(v) ? std::max(v, 0.0f) : 0.0f;
+    return uint32_t(std::min(std::sqrt(c), 4.0f) * float(kCellSteps) + 0.5f);  // (HDR texels: up to 16)
+  };
+  for (const Vec4& v : t->texels()) {
+    Acc& a = acc[(q(v.x) << 20) | (q(v.y) << 10) | q(v.z)];
+    a.r += std::isfinite(v.x) ? v.x : 0.0, a.g += std::isfinite(v.y) ? v.y : 0.0, a.b += std::isfinite(v.z) ? v.z : 0.0;
+    ++a.count;
+  }
+  std::vector<std::pair<uint32_t, Acc>> sorted(acc.begin(), acc.end());
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  TexelCells tc;
+  const double total = double(t->texels().size());
+  for (const auto& [key, a] : sorted) {
+    const double c = double(a.count);
+    tc.cells.push_back({Vec3(float(a.r / c), float(a.g / c), float(a.b / c)), 0, 0, c / total});
+  }
+  capCells(tc);
+  return cache.cells.emplace(t, std::move(tc)).first->second;
+}
+
+const TexelCells& texelCells(const SpectralTexture* t, TexelCache& cache) {
+  auto it = cache.cells.find(t);
+  if (it != cache.cells.end()) return it->second;
+  std::unordered_map<std::string, size_t> seen;
+  TexelCells tc;
+  const double total = double(t->width()) * t->height();
   for (int y = 0; y < t->height(); ++y)
     for (int x = 0; x < t->width(); ++x) {
       std::string key(reinterpret_cast<const char*>(t->texelBands(x, y)), sizeof(float) * t->bands());
-      if (seen.emplace(std::move(key), std::make_pair(x, y)).second) all.emplace_back(x, y);
+      auto [at, added] = seen.emplace(std::move(key), tc.cells.size());
+      if (added) tc.cells.push_back({Vec3(), x, y, 0});
+      tc.cells[at->second].weight += 1.0 / total;
     }
-  std::vector<std::pair<int, int>> out;
-  const size_t step = std::max<size_t>(1, (all.size() + kMaxTexelSpectra - 1) / kMaxTexelSpectra);
-  for (size_t i = 0; i < all.size(); i += step) out.push_back(all[i]);
-  return cache.emplace(t, std::move(out)).first->second;
+  capCells(tc);
+  return cache.cells.emplace(t, std::move(tc)).first->second;
 }
 
-// Every spectrum a SpectralParam can produce (its base, or base × each distinct texel).
-void spectraOf(const SpectralParam& sp, const std::string& name, std::vector<Candidate>& out, TexelCache& tc) {
+// One textured parameter's texels, as a group of candidates.
+struct Group {
+  std::string texture;  // its name, for the summary
+  size_t distinct = 0;
+  double leftOut = 0;
+};
+
+// Every spectrum a SpectralParam can produce (its base, or base × each texel cell); usage: how the
+// texel RGB is upsampled. Returns the group index of a textured parameter (-1 otherwise).
+int spectraOf(const SpectralParam& sp, const std::string& name, std::vector<Candidate>& out, TexelCache& tc,
+              std::vector<Group>& groups) {
   std::vector<double> base(fourier::kGridCount);
   for (int i = 0; i < fourier::kGridCount; ++i) base[i] = sp.evalBase(float(fourier::kLambdaMin + i));
   if (!sp.hasTexture()) {
     out.push_back({name, std::move(base)});
-    return;
+    return -1;
   }
   const TextureRef& tr = sp.texture();
-  if (tr.spectral) {
-    const SpectralTexture& st = *tr.spectral;
-    for (auto [x, y] : distinctTexels(&st, tc)) {
-      Candidate c{name + " (spectral texture '" + st.name() + "' texel " + std::to_string(x) + "," +
-                      std::to_string(y) + ")",
-                  base};
-      for (int i = 0; i < fourier::kGridCount; ++i) c.grid[i] *= st.texelValue(x, y, float(fourier::kLambdaMin + i));
-      out.push_back(std::move(c));
-    }
-    return;
-  }
   if (tr.procedural) {  // no texels (AmbOcc, falloff, …): base × its representative mean colour
     const Vec4 m = tr.procedural->average();
-    RGBSpectrum up = rgbToSpectrum(Vec3(m.x, m.y, m.z), RGBUsage::Albedo);
+    RGBSpectrum up = rgbToSpectrum(Vec3(m.x, m.y, m.z), sp.texelUsage());
     Candidate c{name + " (procedural texture " + tr.procedural->typeName() + ", its mean)", base};
     for (int i = 0; i < fourier::kGridCount; ++i) c.grid[i] *= up.eval(float(fourier::kLambdaMin + i));
     out.push_back(std::move(c));
-    return;
+    return -1;
   }
-  for (const Vec3& rgb : distinctTexels(tr.texture.get(), tc)) {
-    RGBSpectrum up = rgbToSpectrum(rgb, RGBUsage::Albedo);
-    char b[96];
-    std::snprintf(b, sizeof b, " (texture '%s' texel rgb %.3g %.3g %.3g)", tr.texture->name().c_str(), rgb.x, rgb.y,
-                  rgb.z);
-    Candidate c{name + b, base};
+  const int g = int(groups.size());
+  if (tr.spectral) {
+    const SpectralTexture& st = *tr.spectral;
+    const TexelCells& cells = texelCells(&st, tc);
+    groups.push_back({"spectral texture '" + st.name() + "'", cells.distinct, cells.leftOut});
+    for (const TexelCell& cell : cells.cells) {
+      Candidate c{name + " (spectral texture '" + st.name() + "' texel " + std::to_string(cell.x) + "," +
+                      std::to_string(cell.y) + ")",
+                  base, g, cell.weight};
+      for (int i = 0; i < fourier::kGridCount; ++i) c.grid[i] *= st.texelValue(cell.x, cell.y, float(fourier::kLambdaMin + i));
+      out.push_back(std::move(c));
+    }
+    return g;
+  }
+  const TexelCells& cells = texelCells(tr.texture.get(), tc);
+  groups.push_back({"texture '" + tr.texture->name() + "'", cells.distinct, cells.leftOut});
+  for (const TexelCell& cell : cells.cells) {
+    RGBSpectrum up = rgbToSpectrum(cell.rgb, sp.texelUsage());
+    char b[128];
+    std::snprintf(b, sizeof b, " (texture '%s' texel rgb %.3g %.3g %.3g)", tr.texture->name().c_str(), cell.rgb.x,
+                  cell.rgb.y, cell.rgb.z);
+    Candidate c{name + b, base, g, cell.weight};
     for (int i = 0; i < fourier::kGridCount; ++i) c.grid[i] *= up.eval(float(fourier::kLambdaMin + i));
     out.push_back(std::move(c));
   }
+  return g;
 }
 
 fourier::CoeffsD firstN(const fourier::CoeffsD& c, int n) {
@@ -131,14 +195,18 @@ fourier::CoeffsD firstN(const fourier::CoeffsD& c, int n) {
   return r;
 }
 
-}  // namespace
-
-namespace {
-// The spectra the choice checks, built once per scene (lights normalised to Y = 1 with their
-// white, reflectance-like spectra, their projections at maxN and every pair's exact colour).
+// The spectra the choice checks, built once per scene: the emitters' own colours (each against its
+// white), the illuminants (each emitter as one spectrum of Y = 1), the reflectance-like spectra,
+// their projections at maxN and every pair's exact colour.
 struct ChoiceSet {
-  struct LightC {
+  struct Direct {  // an emitter's colour as seen directly
     Candidate c;
+    fourier::XYZ exact, white;
+    fourier::CoeffsD coeffs;  // maxN
+  };
+  struct Illuminant {
+    std::string name;
+    std::vector<double> grid;  // Y = 1
     fourier::XYZ white;
     fourier::CoeffsD coeffs;  // maxN
   };
@@ -147,10 +215,13 @@ struct ChoiceSet {
     fourier::XYZ exact;
   };
   int maxN = 0;
-  std::vector<LightC> lights;
+  std::vector<Direct> direct;
+  std::vector<Illuminant> illuminants;
   std::vector<Candidate> refl;
   std::vector<fourier::CoeffsD> reflC;
   std::vector<Pair> pairs;
+  std::vector<Group> groups;  // texture groups (emitters' and reflectances')
+  int reflGroups = 0, emitterGroups = 0;
 };
 
 ChoiceSet buildChoiceSet(const Scene& scene, int maxCoefficients) {
@@ -174,75 +245,121 @@ ChoiceSet buildChoiceSet(const Scene& scene, int maxCoefficients) {
         emitters.emplace_back(e, "emission of '" + (m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m)) + "'");
   for (const auto& [emission, emitterName] : emitters) {
     std::vector<Candidate> cands;
-    spectraOf(*emission, emitterName, cands, texels);
-    for (Candidate& c : cands) {
-      fourier::XYZ x = cm.xyzOfGrid(c.grid.data());
-      if (!(x.y > 0)) continue;  // black: no colour to preserve
-      for (double& v : c.grid) v /= x.y;
-      ChoiceSet::LightC l{std::move(c), {x.x / x.y, 1.0, x.z / x.y}, {}};
-      l.coeffs = fourier::projectGrid(l.c.grid.data(), maxN);
-      cs.lights.push_back(std::move(l));
+    const int g = spectraOf(*emission, emitterName, cands, texels, cs.groups);
+    if (g >= 0) ++cs.emitterGroups;
+    // The white: the candidate's own (untextured), or the brightest texel's level with the
+    // luminance-weighted mean colour of the texture (textured: texels at their actual radiance).
+    std::vector<fourier::XYZ> xyz(cands.size());
+    double maxY = 0;
+    fourier::XYZ mean{0, 0, 0};
+    std::vector<double> meanGrid(fourier::kGridCount, 0.0);
+    for (size_t i = 0; i < cands.size(); ++i) {
+      xyz[i] = cm.xyzOfGrid(cands[i].grid.data());
+      maxY = std::max(maxY, xyz[i].y);
+      mean.x += cands[i].weight * xyz[i].x, mean.y += cands[i].weight * xyz[i].y, mean.z += cands[i].weight * xyz[i].z;
+      for (int q = 0; q < fourier::kGridCount; ++q) meanGrid[q] += cands[i].weight * cands[i].grid[q];
     }
+    if (!(maxY > 0)) continue;  // black: no colour to preserve
+    if (g < 0) {
+      for (size_t i = 0; i < cands.size(); ++i) {
+        if (!(xyz[i].y > 0)) continue;
+        Candidate c = cands[i];
+        for (double& v : c.grid) v /= xyz[i].y;
+        const fourier::XYZ w{xyz[i].x / xyz[i].y, 1.0, xyz[i].z / xyz[i].y};
+        ChoiceSet::Direct d{c, w, w, fourier::projectGrid(c.grid.data(), maxN)};
+        cs.direct.push_back(d);
+        cs.illuminants.push_back({c.name, c.grid, w, d.coeffs});
+      }
+      continue;
+    }
+    const fourier::XYZ white{mean.x / mean.y, 1.0, mean.z / mean.y};
+    for (size_t i = 0; i < cands.size(); ++i) {
+      Candidate c = cands[i];
+      for (double& v : c.grid) v /= maxY;
+      const fourier::XYZ exact{xyz[i].x / maxY, xyz[i].y / maxY, xyz[i].z / maxY};
+      fourier::CoeffsD co = fourier::projectGrid(c.grid.data(), maxN);
+      cs.direct.push_back({std::move(c), exact, white, std::move(co)});
+    }
+    for (double& v : meanGrid) v /= mean.y;
+    cs.illuminants.push_back({emitterName + " (luminance-weighted mean of its " + cs.groups[size_t(g)].texture + ")",
+                              meanGrid, white, fourier::projectGrid(meanGrid.data(), maxN)});
   }
-  // Reflectance-like spectra of the materials (textures: every distinct texel).
+  // Reflectance-like spectra of the materials (textures: their texel cells).
   for (size_t m = 0; m < scene.materials.size(); ++m) {
     auto* cmat = dynamic_cast<const CoefficientMaterial*>(scene.materials[m].get());
     if (!cmat) continue;
     const std::string name = "'" + (m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m)) + "'";
-    for (const SpectralParam& sp : cmat->spectralParams()) spectraOf(sp, name, cs.refl, texels);
+    for (const SpectralParam& sp : cmat->spectralParams())
+      if (spectraOf(sp, name, cs.refl, texels, cs.groups) >= 0) ++cs.reflGroups;
   }
   cs.reflC.reserve(cs.refl.size());
   for (const Candidate& r : cs.refl) cs.reflC.push_back(fourier::projectGrid(r.grid.data(), maxN));
-  // Pairs (light, reflectance) with their exact colour.
-  cs.pairs.reserve(cs.lights.size() * cs.refl.size());
+  // Pairs (illuminant, reflectance) with their exact colour.
+  cs.pairs.reserve(cs.illuminants.size() * cs.refl.size());
   double prod[fourier::kGridCount];
-  for (int l = 0; l < int(cs.lights.size()); ++l)
+  for (int l = 0; l < int(cs.illuminants.size()); ++l)
     for (int r = 0; r < int(cs.refl.size()); ++r) {
-      for (int i = 0; i < fourier::kGridCount; ++i) prod[i] = cs.lights[l].c.grid[i] * cs.refl[r].grid[i];
+      for (int i = 0; i < fourier::kGridCount; ++i) prod[i] = cs.illuminants[l].grid[i] * cs.refl[r].grid[i];
       cs.pairs.push_back({l, r, cm.xyzOfGrid(prod)});
     }
   return cs;
 }
 
-// The worst ΔE76 at n over the lights and the pairs, of the zeroth colour and (withMese) of
-// MESE's colour of the same coefficients; fails fast (stops at the first candidate at or above
-// targetDE, moving it to the front) when failFast. *why names the worst candidate; *worstMese
-// (if given) is MESE's worst alone, *worstZeroth the zeroth colour's.
+// The check at n: the worst ΔE76 of the untextured candidates, the share of each texture's texels
+// at or above target_de (per illuminant for reflectances), of the zeroth colour and (withMese) of
+// MESE's colour of the same coefficients. failFast: stop at the first failure (moving a failing pair
+// to the front for the next n). *why names the worst candidate that decides.
 struct SizeCheck {
-  double worst = 0, worstZeroth = 0, worstMese = 0;
-  std::string why;
+  double worst = 0, worstZeroth = 0, worstMese = 0;  // over the untextured candidates and the texels
+  double worstTexel = 0;   // the worst texel (inside or outside a texture's allowed share)
+  double worstShare = 0;   // the largest share of a texture's texels at or above target_de
+  std::string why, whyTexel, whyShare;
   bool fails = false;
 };
 SizeCheck checkSize(ChoiceSet& cs, int n, double targetDE, bool withMese, bool failFast) {
   const auto& cm = cieMatcher();
   SizeCheck r;
+  // Share of texels at or above target per (illuminant or direct, texture group).
+  std::map<std::pair<int, int>, double> failing;
   auto note = [&](const fourier::CoeffsD& c, const fourier::XYZ& exact, const fourier::XYZ& white,
-                  const std::string& name) {
+                  const std::string& name, int group, int illuminant, double weight) {
     const double ez = deltaERelative(cm.xyzZeroth(c), exact, white);
     // MESE's colour on smooth spectra is biased at some M where the zeroth colour is not
     // (docs/fourier.md, "MESE on smooth spectra"), and the zeroth colour is what MESE falls back to:
     // with color=mese both must meet the target.
     const double em = withMese ? deltaERelative(cm.xyzMese(c), exact, white) : 0.0;
-    r.worstZeroth = std::max(r.worstZeroth, ez);
-    r.worstMese = std::max(r.worstMese, em);
     const double e = std::max(ez, em);
-    if (e > r.worst) r.worst = e, r.why = name + (em > ez ? " (MESE colour)" : "");
-    return e;
+    const std::string label = name + (em > ez ? " (MESE colour)" : "");
+    bool failed = e >= targetDE;
+    if (group < 0) {
+      r.worstZeroth = std::max(r.worstZeroth, ez);
+      r.worstMese = std::max(r.worstMese, em);
+      if (e > r.worst) r.worst = e, r.why = label;
+    } else {
+      if (e > r.worstTexel) r.worstTexel = e, r.whyTexel = label;
+      if (failed) {
+        double& share = failing[{illuminant, group}];
+        share += weight;
+        if (share > r.worstShare) r.worstShare = share, r.whyShare = cs.groups[size_t(group)].texture;
+        failed = share > kTexelShare;
+      }
+    }
+    if (failed) r.fails = true;
+    return failed;
   };
-  std::vector<fourier::CoeffsD> cl(cs.lights.size());
-  for (size_t l = 0; l < cs.lights.size(); ++l) {
-    cl[l] = firstN(cs.lights[l].coeffs, n);
-    note(cl[l], cs.lights[l].white, cs.lights[l].white, cs.lights[l].c.name);
+  for (const ChoiceSet::Direct& d : cs.direct) {
+    if (r.fails && failFast) return r;
+    note(firstN(d.coeffs, n), d.exact, d.white, d.c.name, d.c.group, -1, d.c.weight);
   }
-  r.fails = r.worst >= targetDE;
+  std::vector<fourier::CoeffsD> cl(cs.illuminants.size());
+  for (size_t l = 0; l < cs.illuminants.size(); ++l) cl[l] = firstN(cs.illuminants[l].coeffs, n);
   for (size_t i = 0; i < cs.pairs.size() && !(r.fails && failFast); ++i) {
     const ChoiceSet::Pair& p = cs.pairs[i];
-    const fourier::CoeffsD prod = fourier::product(cl[p.l], firstN(cs.reflC[p.r], n));
-    const double e = note(prod, p.exact, cs.lights[p.l].white, cs.lights[p.l].c.name + " x " + cs.refl[p.r].name);
-    if (e >= targetDE && !r.fails) {
-      r.fails = true;
-      std::rotate(cs.pairs.begin(), cs.pairs.begin() + i, cs.pairs.begin() + i + 1);  // hardest first next time
-    }
+    const Candidate& refl = cs.refl[size_t(p.r)];
+    const fourier::CoeffsD prod = fourier::product(cl[size_t(p.l)], firstN(cs.reflC[size_t(p.r)], n));
+    const bool failed = note(prod, p.exact, cs.illuminants[size_t(p.l)].white,
+                             cs.illuminants[size_t(p.l)].name + " x " + refl.name, refl.group, p.l, refl.weight);
+    if (failed && failFast) std::rotate(cs.pairs.begin(), cs.pairs.begin() + i, cs.pairs.begin() + i + 1);  // hardest first next time
   }
   return r;
 }
@@ -251,20 +368,30 @@ SizeCheck checkSize(ChoiceSet& cs, int n, double targetDE, bool withMese, bool f
 int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* reason) const {
   ChoiceSet cs = buildChoiceSet(scene, maxCoefficients);
   spectraChecked = cs.refl.size();
-  lightSpectraChecked = cs.lights.size();
+  lightSpectraChecked = cs.direct.size();
   const bool withMese = method == fourier::ColorMethod::Mese;
   int chosen = cs.maxN;
   SizeCheck last;
   for (int n = 2; n <= cs.maxN; ++n) {
-    // Fail fast below max_coefficients; at max_coefficients every pair is evaluated (the report).
-    last = checkSize(cs, n, targetDE, withMese, n < cs.maxN);
+    last = checkSize(cs, n, targetDE, withMese, true);
     if (!last.fails) {
       chosen = n;
       break;
     }
   }
+  // The report: every candidate at the chosen n.
+  last = checkSize(cs, chosen, targetDE, withMese, false);
   *worstDE = last.worst;
   *reason = last.why;
+  texturesChecked = cs.groups.size();
+  texelCellsChecked = 0;
+  texelCellsLeftOut = 0;
+  for (const Group& g : cs.groups) texelCellsChecked += std::min(g.distinct, kMaxTexelCells), texelCellsLeftOut += g.leftOut > 0;
+  chosenTexelShare = last.worstShare;
+  chosenWorstTexel = last.worstTexel;
+  chosenTexelReason = last.whyTexel;
+  chosenShareTexture = last.whyShare;
+  chosenFails = last.fails;
   return chosen;
 }
 

@@ -158,13 +158,26 @@ std::string meseSummaryLine(const fourier::MeseCounts& c, const char* what) {
 
 std::string FourierSetup::autoSummaryLine() const {
   if (!autoChosen) return {};
-  char b[240];
-  std::snprintf(b, sizeof b, "auto M       worst dE76 %.3f (target_de %g%s%s) over %zu light and %zu reflectance spectra "
-                "(textures: every distinct texel), at ", chosenWorstDE, double(targetDE),
-                chosenWorstDE < targetDE ? "" : " NOT reached within max_coefficients",
+  char b[400];
+  std::snprintf(b, sizeof b, "auto M       worst dE76 %.3f (target_de %g%s%s) over %zu emitter and %zu reflectance spectra",
+                chosenWorstDE, double(targetDE), chosenFails ? "; NOT reached within max_coefficients" : "",
                 method == fourier::ColorMethod::Mese ? "; zeroth and MESE colour" : "", lightSpectraChecked,
                 spectraChecked);
-  return b + chosenReason;
+  std::string line = b;
+  if (texturesChecked > 0) {
+    std::snprintf(b, sizeof b,
+                  " (textures: %zu, as %zu texel colours weighted by the texels they cover%s; at most %.1f%% of a "
+                  "texture's texels above target",
+                  texturesChecked, texelCellsChecked, texelCellsLeftOut ? ", the rarest left out" : "",
+                  100.0 * chosenTexelShare);
+    line += b;
+    if (chosenTexelShare > 0) line += " (" + chosenShareTexture + ")";
+    std::snprintf(b, sizeof b, ", worst texel dE76 %.3f)", chosenWorstTexel);
+    line += b;
+  }
+  if (!chosenReason.empty()) line += ", at " + chosenReason;
+  else if (!chosenTexelReason.empty()) line += ", worst texel at " + chosenTexelReason;
+  return line;
 }
 
 std::string FourierSetup::meseCheckLine(int n) const {

@@ -36,10 +36,11 @@ struct FourierSetup {
 
   // Chooses n, prepares the materials' coefficient forms and the emitters into rep.
   void prepareScene(const Scene& scene, FourierRep& rep);
-  // Smallest n (2..maxN) for which every light spectrum and every light × reflectance product
+  // Smallest n (2..maxN) for which every emitter and every illuminant × reflectance product
   // (truncated product of the projections, as the first bounce computes it) is within targetDE of
-  // its exact colour (CIELAB relative to the light's own white). Textured parameters contribute
-  // every distinct texel spectrum (integrators/fourier_choose_m.cpp).
+  // its exact colour (CIELAB relative to the illuminant's white); a textured parameter's texels,
+  // weighted by the share of the texture they cover, may miss it on at most 1 % of its texels
+  // (integrators/fourier_choose_m.cpp, docs/integrators.md#automatic-m).
   // With color=mese, MESE's colour of the same coefficients must be within targetDE too (MESE is
   // biased on smooth spectra at some M where the zeroth colour is not: docs/fourier.md).
   int chooseSize(const Scene& scene, double* worstDE, std::string* reason) const;
@@ -56,6 +57,13 @@ struct FourierSetup {
   // The colour matrices and the emitters' folded colour (after the emitters are projected).
   void prepareProductFolding(const Scene& scene, FourierRep& rep) const;
   mutable size_t spectraChecked = 0, lightSpectraChecked = 0;  // of the last chooseSize
+  // Of the last chooseSize: textures looked at, their texel cells checked, textures with cells left
+  // out (beyond the cap), the largest share of a texture's texels above target_de at the chosen n
+  // (and that texture), the worst texel's ΔE76 and which it is, and whether even max_coefficients failed.
+  mutable size_t texturesChecked = 0, texelCellsChecked = 0, texelCellsLeftOut = 0;
+  mutable double chosenTexelShare = 0, chosenWorstTexel = 0;
+  mutable std::string chosenTexelReason, chosenShareTexture;
+  mutable bool chosenFails = false;
   // "auto M        ..." for the render summary (empty unless chosen automatically).
   std::string autoSummaryLine() const;
   // mese (optional): per-pixel outcomes of the MESE conversion (m == Mese).
