@@ -41,21 +41,13 @@ import sys
 import tempfile
 import time
 
+from render_gltf_samples import find_model  # the same model folders and file names
+
 DEFAULT_LIST = ["DamagedHelmet", "Sponza"]
 DEFAULT_SIZE = {"DamagedHelmet": 128}
 OTHER_SIZE = 256
 REF_SEED, SEED = 7919, 1
 TIME_BIN = "/usr/bin/time"
-
-
-def find_model(name, dirs):
-    for d in dirs:
-        for rel in (f"{name}/glTF-Binary/{name}.glb", f"{name}/glTF/{name}.gltf", f"{name}/glTF-Embedded/{name}.gltf",
-                    f"{name}/{name}.gltf", f"{name}/{name}.glb", f"{name}.gltf", f"{name}.glb"):
-            p = os.path.join(d, rel)
-            if os.path.isfile(p):
-                return p
-    return None
 
 
 def parse_time_line(line):
