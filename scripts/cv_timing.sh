@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Cost of spectral_cv beside plain wavelength sampling and plain fourier (docs/spectral-cv.md):
-# render time per camera sample (the render driver's "time ... s render" / samples), REPEATS runs
+# render time per camera sample (the render phase of the summary's `time` line / samples), REPEATS runs
 # each, min and median. Wall-clock times: run it on an otherwise idle machine.
 # usage: scripts/cv_timing.sh [REPEATS] [SPP]     (defaults 3 and 16)
 set -euo pipefail
@@ -27,7 +27,7 @@ for scene in scenes/textures/spectral_chart_cie_fl11.xml scenes/cornell/cornell.
     for r in $(seq 1 $REP); do
       # shellcheck disable=SC2086
       line=$($BIN -in $scene -integrator $args -spp $SPP -width 128 -height 128 -out /tmp/cv_timing_$$.exr | grep -E "^time|^samples/s")
-      t=$(echo "$line" | awk '/^time/{print $2}')
+      t=$(echo "$line" | sed -n 's/^time .* \([0-9.]*\) render,.*/\1/p')
       n=$(echo "$line" | sed -n 's/.*(\([0-9]*\) samples).*/\1/p')
       echo "$scene,$name,$r,$t,$n,$(/usr/bin/python3 -c "print(round($t*1e9/$n,1))")" >> $CSV
     done

@@ -23,12 +23,14 @@ means changing the test's table too. Python 3 standard library only (numpy is no
 import argparse
 import json
 import os
-import re
 import shlex
 import shutil
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from render_summary import time_phases  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 OUT_DIR = os.path.join(ROOT, "tests", "data", "references")
@@ -58,9 +60,9 @@ def command(exe, ref, out, seed, spp):
 
 
 def run_locked(cmd, dry):
-    """Runs cmd (behind HF_WRAP); returns (render seconds, stdout). The time is the CLI's own
-    "time  X s render" summary line (so time spent in the wrapper is not counted). Fails loudly on a
-    non-zero exit."""
+    """Runs cmd (behind HF_WRAP); returns (render seconds, stdout). The time is the render phase of
+    the CLI's own summary `time` line (so time spent in the wrapper is not counted). Fails loudly on
+    a non-zero exit."""
     full = WRAP + cmd
     print("+ " + " ".join(full), flush=True)
     if dry:
@@ -68,10 +70,10 @@ def run_locked(cmd, dry):
     p = subprocess.run(full, cwd=ROOT, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"make_references.py: command failed ({p.returncode}):\n{p.stdout}{p.stderr}")
-    m = re.search(r"^time\s+([0-9.]+) s render", p.stdout, re.M)
-    if not m:
-        sys.exit(f"make_references.py: no 'time ... s render' line in the output:\n{p.stdout}")
-    return float(m.group(1)), p.stdout
+    t = time_phases(p.stdout)
+    if not t or "render" not in t:
+        sys.exit(f"make_references.py: no 'time ... render' line in the output:\n{p.stdout}")
+    return t["render"], p.stdout
 
 
 def compare(exe, a, b):

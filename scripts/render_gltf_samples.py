@@ -22,6 +22,9 @@ import re
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from render_summary import loading_seconds, preparation_seconds, time_phases  # noqa: E402
+
 DEFAULT_LIST = ["Box", "BoxTextured", "Duck", "Avocado", "DamagedHelmet", "FlightHelmet", "Sponza", "MetalRoughSpheres",
                 "NormalTangentTest", "AlphaBlendModeTest", "TextureTransformTest", "Cameras", "LightsPunctualLamp",
                 "TransmissionTest", "IORTestGrid"]
@@ -42,9 +45,9 @@ def render(exe, path, out_png, size, spp, integrator):
            "-integrator", integrator]
     p = subprocess.run(cmd, capture_output=True, text=True)
     r = {"status": "ok" if p.returncode == 0 else "error", "exit": p.returncode}
-    m = re.search(r"time\s+([\d.]+) s render, ([\d.]+) s prepare, ([\d.]+) s load", p.stdout)
-    if m:
-        r["render_s"], r["prepare_s"], r["load_s"] = float(m.group(1)), float(m.group(2)), float(m.group(3))
+    t = time_phases(p.stdout)
+    if t:
+        r["render_s"], r["prepare_s"], r["load_s"] = t["render"], preparation_seconds(t), loading_seconds(t)
     m = re.search(r"peak memory\s+([\d.]+) MiB", p.stdout)
     if m:
         r["peak_mib"] = float(m.group(1))

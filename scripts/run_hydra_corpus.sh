@@ -141,6 +141,8 @@ done
 python3 - "$DIR" "$OUT" "$SPP" "$DIV" "$INTEGRATORS" "$ROOT/scripts/hydra_corpus_notes.tsv" "$ONLY" <<'EOF'
 import json, os, re, sys
 DIR, OUT, SPP, DIV, INTEG, NOTES, ONLY = sys.argv[1:8]
+sys.path.insert(0, os.path.dirname(NOTES))
+from render_summary import preparation_seconds, time_phases
 integs = INTEG.split()
 notes = {}
 if os.path.exists(NOTES):
@@ -208,8 +210,8 @@ for s in scenes:
         log = os.path.join(sd, i + ".log")
         t = None
         if os.path.exists(log):
-            mt = re.search(r"time\s+([\d.]+) s render, ([\d.]+) s prepare", open(log).read())
-            if mt: t = float(mt.group(1)) + float(mt.group(2))
+            mt = time_phases(open(log).read())
+            if mt: t = mt["render"] + preparation_seconds(mt)
         row["t_" + i] = t
         row["de_" + i] = j["block_delta_e"] if j else None
         if j and j.get("mean_a") and j.get("mean_b"):

@@ -12,19 +12,24 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
 #include <tbb/global_control.h>
+#include <unistd.h>
 
 #include "hydra_core/base/error.h"
 #include "hydra_core/base/exact_sum.h"
+#include "hydra_core/base/phase_times.h"
 #include "scene_io/hydra/render_settings_file.h"
 #include "hydra_core/shading/spectral_texture.h"
 #include "hydra_core/film/image.h"
@@ -93,6 +98,25 @@ void printUsage(std::ostream& os) {
 // ------------------------------------------------------------------------------------------------
 // Rendering
 
+// Seconds this process ran before now (the kernel's start time in /proc/self/stat, in clock ticks
+// since boot): before render() it is mostly the dynamic loader mapping and relocating the shared
+// libraries. 0 when unknown.
+double processAgeSeconds() {
+  std::ifstream f("/proc/self/stat");
+  const std::string stat((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const size_t paren = stat.rfind(')');  // the command name in parentheses may hold spaces
+  if (paren == std::string::npos) return 0;
+  std::istringstream in(stat.substr(paren + 1));
+  std::string field;
+  for (int i = 3; i < 22; ++i) in >> field;  // fields 3 (state) .. 21
+  unsigned long long startTicks = 0;
+  timespec now{};
+  const long hz = ::sysconf(_SC_CLK_TCK);
+  if (!(in >> startTicks) || hz <= 0 || ::clock_gettime(CLOCK_BOOTTIME, &now) != 0) return 0;
+  const double age = double(now.tv_sec) + 1e-9 * double(now.tv_nsec) - double(startTicks) / double(hz);
+  return age > 0 ? age : 0;
+}
+
 std::string lower(std::string s) {
   for (auto& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -112,6 +136,24 @@ void checkOutputPath(const std::string& out) {
 
 int render(const hf::cli::RenderArgs& a) {
   using clock = std::chrono::steady_clock;
+  // The summary's wall time is the process's: its startup before this point, then the phases that
+  // the PhaseScopes here, in the render driver, the loaders and the integrators record
+  // (hydra_core/base/phase_times.h).
+  const auto t0 = clock::now();
+  const double startup = processAgeSeconds();  // counted in the wall time as the "startup" phase
+  hf::PhaseTimes::global().reset();
+  hf::PhaseTimes::global().add("startup", startup);
+  if (!a.quiet) {
+    // Progress lines of long phases, to a duplicate of stderr: the image readers point fd 2 at
+    // /dev/null while a decoder runs (QuietStderr, scene_io/image/image_files.h).
+    const int fd = ::fcntl(STDERR_FILENO, F_DUPFD_CLOEXEC, 0);
+    hf::PhaseTimes::setProgressSink([fd](const std::string& l) {
+      const std::string line = std::string(kProgram) + ": " + l + "\n";
+      if (fd < 0 || ::write(fd, line.data(), line.size()) != ssize_t(line.size())) std::cerr << line;
+    });
+  }
+  // Parsing, scene building, the integrator: until the render driver starts.
+  std::optional<hf::PhaseScope> loadPhase(std::in_place, "load");
   if (const std::string& note = hf::fourier::simdSelection().note; !note.empty())
     std::cerr << kProgram << ": warning: " << note << "\n";
   const bool builtin = a.in.empty();
@@ -147,7 +189,6 @@ int render(const hf::cli::RenderArgs& a) {
   std::optional<tbb::global_control> threadLimit;
   if (a.threads) threadLimit.emplace(tbb::global_control::max_allowed_parallelism, size_t(*a.threads));
 
-  auto t0 = clock::now();
   hf::cli::SceneFileOptions so;
   so.hydra.sceneDir = a.scnDir;
   if (builtin && so.hydra.sceneDir.empty()) so.hydra.sceneDir = "<embedded>/cornell";
@@ -163,7 +204,6 @@ int render(const hf::cli::RenderArgs& a) {
       scene->warnings.push_back(w);
   // Warnings are part of the result, printed even with --quiet.
   for (const std::string& w : hf::summarizeWarnings(scene->warnings)) std::cerr << kProgram << ": " << w << "\n";
-  double loadSeconds = std::chrono::duration<double>(clock::now() - t0).count();
 
   // Resolve the integrator: the scene's <integrator type> and parameters, then the command line.
   std::string type = scene->integrator.type.empty() ? "spectral" : scene->integrator.type;
@@ -246,7 +286,8 @@ int render(const hf::cli::RenderArgs& a) {
   job.checkpoint = a.checkpoint.value_or(0);
   job.maxMemory = a.maxMemory.value_or(0);
   job.start = t0;
-  job.loadSeconds = loadSeconds;
+  job.startupSeconds = startup;
+  loadPhase.reset();
   return hf::cli::runRender(*scene, *integrator, opt, job);
 }
 

@@ -12,12 +12,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <vector>
 
 #include "hydra_core/base/error.h"
 #include "hydra_core/film/film.h"
 #include "hydra_core/base/interrupt.h"
+#include "hydra_core/base/phase_times.h"
 #include "scene_io/image/output_files.h"
 #include "tools/render_report.h"
 #include "tools/resource_estimate.h"
@@ -144,6 +146,10 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
   interrupt::installHandlers(job.program);
   const uint32_t begin = job.samples.begin, end = job.samples.end;
   opt.spp = int(end - begin);
+  // The phases of the summary's `time` line (hydra_core/base/phase_times.h): the memory estimate
+  // and the integrator's preparation are "prepare" (less its own "acceleration" and "M choice"),
+  // the passes and the film's finishing "render", the outputs "write".
+  std::optional<PhaseScope> phase(std::in_place, "prepare");
   checkMemory(scene, integ, opt, job);
 
   auto interruptedBeforeRendering = [&]() {
@@ -155,6 +161,7 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
   if (interrupt::stopRequested()) return interruptedBeforeRendering();
   integ.prepare(scene, opt);
   if (interrupt::stopRequested()) return interruptedBeforeRendering();
+  phase.emplace("render");
   const bool progressive = integ.progressive();
   if (!progressive && begin != 0)
     fail("integrator '" + integ.typeName() + "' renders in one go (not progressively): --spp-range is not supported");
@@ -164,6 +171,24 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
   const bool showProgress = !job.quiet && isatty(STDERR_FILENO);
   ProgressBar bar(P * (end - begin), showProgress);
   if (showProgress) opt.progress = [&bar](uint64_t n) { bar.add(n); };
+  // Progress lines of the phases clear the bar's line first while it is drawn.
+  struct BarSink {
+    std::function<void(const std::string&)> sink;
+    bool active = false;
+    void restore() {
+      if (active) PhaseTimes::setProgressSink(sink);
+      active = false;
+    }
+    ~BarSink() { restore(); }
+  } barSink;
+  barSink.sink = PhaseTimes::progressSink();
+  if (showProgress && barSink.sink) {
+    PhaseTimes::setProgressSink([&bar, s = barSink.sink](const std::string& line) {
+      bar.clearLine();
+      s(line);
+    });
+    barSink.active = true;
+  }
 
   // Passes of increasing spp over the whole image: 1 sample first (it measures the speed), then
   // each pass at most twice the previous one and about kPassSeconds long, so that a stop request
@@ -225,7 +250,10 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
       pr.partial = "checkpoint: " + std::to_string(s - begin) + " of " + std::to_string(end - begin) +
                    " samples per pixel";
       auto tc = clock::now();
-      writeOutputs(integ, opt, job, pr);
+      {
+        PhaseScope w("write");
+        writeOutputs(integ, opt, job, pr);
+      }
       ++checkpoints;
       lastCheckpoint = pclock.now();
       if (!job.quiet) {
@@ -236,6 +264,7 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
     }
   }
   bar.finish();
+  barSink.restore();
   const int sig = interrupt::stopSignal();
   const uint32_t reached = s - begin, requested = end - begin;
   Progress pr;
@@ -249,10 +278,10 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
                     reached, requested);
     pr.partial = b;
   }
-  auto tf = clock::now();
   if (progressive) integ.film().finish();  // e.g. the deferred colour conversion: part of the render time
-  const double finishSeconds = secondsSince(tf);
+  phase.emplace("write");
   std::vector<std::string> extra = writeOutputs(integ, opt, job, pr);
+  phase.reset();
 
   if (s < end)  // the partial state is part of the result: said even with --quiet
     std::fprintf(stderr, "%s: %s: wrote the partial image (%u of %u samples per pixel) to %s\n", job.program,
@@ -267,7 +296,6 @@ int runRender(const Scene& scene, Integrator& integ, RenderOptions opt, const Re
     r.checkpoints = checkpoints;
     r.total = total;
     r.passSeconds = passSeconds;
-    r.finishSeconds = finishSeconds;
     r.partial = pr.partial;
     r.extraOutputs = extra;
     printSummary(job, opt, integ, r);

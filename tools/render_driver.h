@@ -25,8 +25,8 @@ struct RenderJob {
   double timeLimit = 0;      // seconds from `start`; 0 = none
   double checkpoint = 0;     // seconds between checkpoints; 0 = none
   uint64_t maxMemory = 0;    // bytes; 0 = the machine's available memory
-  std::chrono::steady_clock::time_point start;
-  double loadSeconds = 0;
+  std::chrono::steady_clock::time_point start;  // when the command line started the render (the time limit's origin)
+  double startupSeconds = 0;                     // the process's time before `start` (in the summary's wall time)
 };
 
 // Exit statuses besides 0 (done), 1 (error) and 2 (usage), see interrupt.h: kExitInterrupted when a

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "hydra_core/base/phase_times.h"
 #include "hydra_fourier/simd.h"
 
 namespace fs = std::filesystem;
@@ -35,6 +36,32 @@ double peakMemoryMiB() {
 
 }  // namespace
 
+std::string timeLine(double wall, const std::vector<std::pair<std::string, double>>& recorded) {
+  // The phases the command line and the integrators record, always listed and in this order, then
+  // any other phase in the order it was first seen, then the time no phase covered.
+  static const char* const kPhases[] = {"startup",  "load",    "textures", "acceleration",
+                                        "M choice", "prepare", "render",   "write"};
+  std::vector<std::pair<std::string, double>> phases;
+  for (const char* p : kPhases) phases.emplace_back(p, 0.0);
+  for (const auto& [name, s] : recorded) {
+    auto it = std::find_if(phases.begin(), phases.end(), [&](const auto& q) { return q.first == name; });
+    if (it == phases.end()) phases.emplace_back(name, s);
+    else it->second += s;
+  }
+  double sum = 0;
+  char b[64];
+  std::snprintf(b, sizeof b, "%.2f s wall:", wall);
+  std::string line = b;
+  for (const auto& [name, s] : phases) {
+    sum += s;
+    std::snprintf(b, sizeof b, " %.2f ", s);
+    line += b + name + ",";
+  }
+  const double other = wall - sum;  // >= 0: the phases are timed inside the wall time
+  std::snprintf(b, sizeof b, " %.2f other", other < 0 && other > -0.005 ? 0.0 : other);
+  return line + b;
+}
+
 void ProgressBar::loop() {
   auto t0 = clock::now();
   std::unique_lock<std::mutex> l(m_);
@@ -55,7 +82,7 @@ void ProgressBar::loop() {
 void printSummary(const RenderJob& job, const RenderOptions& opt, const Integrator& integ, const PassReport& r) {
   const uint32_t begin = r.begin, s = r.reached, end = r.end, reached = s - begin, passes = r.passes;
   const RenderStats& total = r.total;
-  const double passSeconds = r.passSeconds, finishSeconds = r.finishSeconds;
+  const double passSeconds = r.passSeconds;
   auto absolute = [](const std::string& p) {
     std::error_code ec;
     fs::path q = fs::absolute(p, ec);
@@ -69,8 +96,8 @@ void printSummary(const RenderJob& job, const RenderOptions& opt, const Integrat
                 s < end ? (", stopped early: " + r.partial).c_str() : "", passes);
   else
     std::printf("samples      %u spp in %u passes\n", reached, passes);
-  std::printf("time         %.2f s render, %.2f s prepare, %.2f s load\n", passSeconds + finishSeconds,
-              total.prepareSeconds, job.loadSeconds);
+  const double wall = job.startupSeconds + secondsSince(job.start);
+  std::printf("time         %s\n", timeLine(wall, PhaseTimes::global().entries()).c_str());
   const double secs = std::max(passSeconds, 1e-9);
   std::printf("samples/s    %ssamples/s (%llu samples)\n", humanCount(double(total.samples) / secs).c_str(),
               (unsigned long long)total.samples);

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "hydra_core/render/integrator.h"
@@ -62,10 +63,15 @@ struct PassReport {
   uint32_t passes = 0;
   int checkpoints = 0;
   RenderStats total;            // summed over the passes
-  double passSeconds = 0, finishSeconds = 0;
+  double passSeconds = 0;       // the passes' own seconds (the rates' denominator)
   std::string partial;          // why and where it stopped ("" when it did not stop early)
   std::vector<std::string> extraOutputs;
 };
+
+// The summary's `time` line after "time": "12.31 s wall: 0.92 load, 1.20 textures, ..., 0.15 other"
+// (docs/cli.md#output-and-summary): the wall time and the seconds of every phase, `other` being the
+// wall time no phase covered.
+std::string timeLine(double wall, const std::vector<std::pair<std::string, double>>& phases);
 
 // The summary (stdout): scene, integrator, samples, time, rates, memory, kernels, outputs.
 void printSummary(const RenderJob& job, const RenderOptions& opt, const Integrator& integ, const PassReport& r);

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "hydra_core/base/phase_times.h"
+
 namespace hf {
 
 PathIntegratorBase::PathIntegratorBase(const ParamSet& params) {
@@ -18,7 +20,10 @@ void PathIntegratorBase::prepare(const Scene& scene, const RenderOptions& opt) {
   auto t0 = std::chrono::steady_clock::now();
   config_.maxDepth = depthOverride_ >= 0 ? depthOverride_ : scene.settings.traceDepth;
   config_.maxDiffuse = diffuseOverride_ >= 0 ? diffuseOverride_ : scene.settings.diffTraceDepth;
-  accel_ = std::make_unique<Accel>(scene);
+  {
+    PhaseScope phase("acceleration");  // the rest of preparing is the caller's "prepare" phase
+    accel_ = std::make_unique<Accel>(scene);
+  }
   for (const auto& l : scene.lights) l->preprocess(accel_->boundsCenter(), accel_->boundsRadius());
   lights_ = std::make_unique<LightSampler>(scene);
   camera_ = std::make_unique<PerspectiveCamera>(scene.camera, opt.width, opt.height);

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "hydra_core/base/phase_times.h"
 #include "scene_io/image/spectral_texture_files.h"
 #include "scene_io/image/texture_files.h"
 
@@ -79,6 +80,9 @@ void Loader::prepareTexture(int id, TexEntry& e) {
 }
 
 std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const SourceLoc& where) {
+  // Reading, decoding and converting texture files: the summary's "textures" phase (nested in the
+  // caller's "load"; hydra_core/base/phase_times.h).
+  PhaseScope phase("textures");
   TexEntry& e = textureEntry(id, where);
   if (e.procedural) fail(where, "texture id " + std::to_string(id) + " is a procedural texture (type=\"proc\"); it cannot be used here");
   prepareTexture(id, e);
