@@ -172,11 +172,10 @@ std::string FourierSetup::autoSummaryLine() const {
                   100.0 * chosenTexelShare);
     line += b;
     if (chosenTexelShare > 0) line += " (" + chosenShareTexture + ")";
-    std::snprintf(b, sizeof b, ", worst texel dE76 %.3f)", chosenWorstTexel);
-    line += b;
+    std::snprintf(b, sizeof b, ", worst texel dE76 %.3f at ", chosenWorstTexel);
+    line += b + chosenTexelReason + ")";
   }
   if (!chosenReason.empty()) line += ", at " + chosenReason;
-  else if (!chosenTexelReason.empty()) line += ", worst texel at " + chosenTexelReason;
   return line;
 }
 
