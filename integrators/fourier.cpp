@@ -186,11 +186,7 @@ class FourierIntegrator : public PathIntegratorBase {
     const uint64_t P = uint64_t(opt.width) * opt.height;
     const std::string size = std::to_string(opt.width) + "x" + std::to_string(opt.height);
     int n = setup_.requested;
-    if (n <= 0) {
-      double worst = 0;
-      std::string why;
-      n = setup_.chooseSize(scene, &worst, &why);
-    }
+    if (n <= 0) n = setup_.chooseSizeForEstimate(scene);  // kept for prepare
     if (setup_.coefficientBuffer) {
       out.push_back({"framebuffer " + size + " x " + std::to_string(n) + " coefficients (exact 128-bit sums + counts)",
                      SampleFilm::bytesFor(opt.width, opt.height, n)});

@@ -39,8 +39,11 @@
 #include <map>
 #include <unordered_map>
 
+#include <tbb/parallel_for.h>
+
 #include "hydra_core/spectra/color.h"
 #include "hydra_core/shading/spectral_texture.h"
+#include "hydra_core/base/phase_times.h"
 #include "integrators/fourier_common.h"
 
 namespace hf {
@@ -96,17 +99,27 @@ const TexelCells& texelCells(const Texture* t, TexelCache& cache) {
     double r = 0, g = 0, b = 0;
     uint64_t count = 0;
   };
-  std::unordered_map<uint32_t, Acc> acc;
-  auto q = [](float v) {
-    const float c = std::isfinite(v) ? std::max(v, 0.0f) : 0.0f;
-    return uint32_t(std::min(std::sqrt(c), 4.0f) * float(kCellSteps) + 0.5f);  // (HDR texels: up to 16)
-  };
+  // Cells of texels within [0, 1] in a flat table (33³ cells: the usual 8-bit texture), the rest
+  // (HDR texels, up to 16 per channel) in a map.
+  constexpr uint32_t S = kCellSteps + 1;
+  std::vector<Acc> unit(size_t(S) * S * S);
+  std::unordered_map<uint32_t, Acc> hdr;
+  auto q = [](float c) { return uint32_t(std::min(std::sqrt(c), 4.0f) * float(kCellSteps) + 0.5f); };
   for (const Vec4& v : t->texels()) {
-    Acc& a = acc[(q(v.x) << 20) | (q(v.y) << 10) | q(v.z)];
-    a.r += std::isfinite(v.x) ? v.x : 0.0, a.g += std::isfinite(v.y) ? v.y : 0.0, a.b += std::isfinite(v.z) ? v.z : 0.0;
+    const float r = std::isfinite(v.x) ? std::max(v.x, 0.0f) : 0.0f, g = std::isfinite(v.y) ? std::max(v.y, 0.0f) : 0.0f,
+                b = std::isfinite(v.z) ? std::max(v.z, 0.0f) : 0.0f;
+    const uint32_t qr = q(r), qg = q(g), qb = q(b);
+    Acc& a = qr < S && qg < S && qb < S ? unit[(size_t(qr) * S + qg) * S + qb] : hdr[(qr << 20) | (qg << 10) | qb];
+    a.r += r, a.g += g, a.b += b;
     ++a.count;
   }
-  std::vector<std::pair<uint32_t, Acc>> sorted(acc.begin(), acc.end());
+  // (cells in key order: the list, and so the choice, does not depend on hashing)
+  std::vector<std::pair<uint32_t, Acc>> sorted;
+  for (uint32_t qr = 0; qr < S; ++qr)
+    for (uint32_t qg = 0; qg < S; ++qg)
+      for (uint32_t qb = 0; qb < S; ++qb)
+        if (const Acc& a = unit[(size_t(qr) * S + qg) * S + qb]; a.count) sorted.emplace_back((qr << 20) | (qg << 10) | qb, a);
+  for (const auto& kv : hdr) sorted.push_back(kv);
   std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   TexelCells tc;
   const double total = double(t->texels().size());
@@ -177,15 +190,18 @@ int spectraOf(const SpectralParam& sp, const std::string& name, std::vector<Cand
   }
   const TexelCells& cells = texelCells(tr.texture.get(), tc);
   groups.push_back({"texture '" + tr.texture->name() + "'", cells.distinct, cells.leftOut});
-  for (const TexelCell& cell : cells.cells) {
+  const size_t first = out.size();
+  out.resize(first + cells.cells.size());
+  tbb::parallel_for(size_t(0), cells.cells.size(), [&](size_t k) {
+    const TexelCell& cell = cells.cells[k];
     RGBSpectrum up = rgbToSpectrum(cell.rgb, sp.texelUsage());
     char b[128];
     std::snprintf(b, sizeof b, " (texture '%s' texel rgb %.3g %.3g %.3g)", tr.texture->name().c_str(), cell.rgb.x,
                   cell.rgb.y, cell.rgb.z);
     Candidate c{name + b, base, g, cell.weight};
     for (int i = 0; i < fourier::kGridCount; ++i) c.grid[i] *= up.eval(float(fourier::kLambdaMin + i));
-    out.push_back(std::move(c));
-  }
+    out[first + k] = std::move(c);
+  });
   return g;
 }
 
@@ -292,16 +308,19 @@ ChoiceSet buildChoiceSet(const Scene& scene, int maxCoefficients) {
     for (const SpectralParam& sp : cmat->spectralParams())
       if (spectraOf(sp, name, cs.refl, texels, cs.groups) >= 0) ++cs.reflGroups;
   }
-  cs.reflC.reserve(cs.refl.size());
-  for (const Candidate& r : cs.refl) cs.reflC.push_back(fourier::projectGrid(r.grid.data(), maxN));
+  // Projections and the pairs' exact colours, in parallel (each entry is independent: the result does
+  // not depend on the split).
+  cs.reflC.resize(cs.refl.size());
+  tbb::parallel_for(size_t(0), cs.refl.size(), [&](size_t r) { cs.reflC[r] = fourier::projectGrid(cs.refl[r].grid.data(), maxN); });
   // Pairs (illuminant, reflectance) with their exact colour.
-  cs.pairs.reserve(cs.illuminants.size() * cs.refl.size());
-  double prod[fourier::kGridCount];
-  for (int l = 0; l < int(cs.illuminants.size()); ++l)
-    for (int r = 0; r < int(cs.refl.size()); ++r) {
-      for (int i = 0; i < fourier::kGridCount; ++i) prod[i] = cs.illuminants[l].grid[i] * cs.refl[r].grid[i];
-      cs.pairs.push_back({l, r, cm.xyzOfGrid(prod)});
-    }
+  const size_t R = cs.refl.size();
+  cs.pairs.resize(cs.illuminants.size() * R);
+  tbb::parallel_for(size_t(0), cs.pairs.size(), [&](size_t i) {
+    const int l = int(i / R), r = int(i % R);
+    double prod[fourier::kGridCount];
+    for (int q = 0; q < fourier::kGridCount; ++q) prod[q] = cs.illuminants[size_t(l)].grid[q] * cs.refl[size_t(r)].grid[q];
+    cs.pairs[i] = {l, r, cm.xyzOfGrid(prod)};
+  });
   return cs;
 }
 
@@ -366,6 +385,7 @@ SizeCheck checkSize(ChoiceSet& cs, int n, double targetDE, bool withMese, bool f
 }  // namespace
 
 int FourierSetup::chooseSize(const Scene& scene, double* worstDE, std::string* reason) const {
+  PhaseScope phase("M choice");
   ChoiceSet cs = buildChoiceSet(scene, maxCoefficients);
   spectraChecked = cs.refl.size();
   lightSpectraChecked = cs.direct.size();

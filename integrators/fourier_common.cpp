@@ -70,7 +70,14 @@ void FourierSetup::prepareScene(const Scene& scene, FourierRep& rep) {
       meseChecked = true;
     }
   } else {
-    rep.n = chooseSize(scene, &chosenWorstDE, &chosenReason);
+    if (estimated.scene && estimated.sameScene(scene)) {
+      rep.n = estimated.n;  // chosen for the memory estimate just before (the summary fields are its)
+      chosenWorstDE = estimated.worst;
+      chosenReason = estimated.reason;
+    } else {
+      rep.n = chooseSize(scene, &chosenWorstDE, &chosenReason);
+    }
+    estimated = EstimatedChoice();
     autoChosen = true;
   }
   for (size_t m = 0; m < mats.size(); ++m) {
@@ -177,6 +184,16 @@ std::string FourierSetup::autoSummaryLine() const {
   }
   if (!chosenReason.empty()) line += ", at " + chosenReason;
   return line;
+}
+
+int FourierSetup::chooseSizeForEstimate(const Scene& scene) const {
+  EstimatedChoice e;
+  e.n = chooseSize(scene, &e.worst, &e.reason);
+  e.scene = &scene;
+  e.path = scene.path;
+  e.materials = scene.materials.size(), e.lights = scene.lights.size(), e.textures = scene.textures.size();
+  estimated = std::move(e);
+  return estimated.n;
 }
 
 std::string FourierSetup::meseCheckLine(int n) const {

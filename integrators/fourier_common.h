@@ -44,6 +44,10 @@ struct FourierSetup {
   // With color=mese, MESE's colour of the same coefficients must be within targetDE too (MESE is
   // biased on smooth spectra at some M where the zeroth colour is not: docs/fourier.md).
   int chooseSize(const Scene& scene, double* worstDE, std::string* reason) const;
+  // chooseSize for the memory estimate made just before prepareScene: the choice is kept and the
+  // next prepareScene of the same scene uses it instead of choosing again (once; any other scene,
+  // or a scene whose materials, lights or textures changed in number, chooses afresh).
+  int chooseSizeForEstimate(const Scene& scene) const;
   // The same check at a given n, for color=mese with a fixed M: MESE's worst ΔE76 (returned), the
   // zeroth colour's (*worstZeroth) and the worst candidate (*reason).
   double checkMeseAt(const Scene& scene, int n, double* worstZeroth, std::string* reason) const;
@@ -64,6 +68,19 @@ struct FourierSetup {
   mutable double chosenTexelShare = 0, chosenWorstTexel = 0;
   mutable std::string chosenTexelReason, chosenShareTexture;
   mutable bool chosenFails = false;
+  struct EstimatedChoice {
+    const Scene* scene = nullptr;
+    std::string path;
+    size_t materials = 0, lights = 0, textures = 0;
+    int n = 0;
+    double worst = 0;
+    std::string reason;
+    bool sameScene(const Scene& s) const {
+      return scene == &s && path == s.path && materials == s.materials.size() && lights == s.lights.size() &&
+             textures == s.textures.size();
+    }
+  };
+  mutable EstimatedChoice estimated;
   // "auto M        ..." for the render summary (empty unless chosen automatically).
   std::string autoSummaryLine() const;
   // mese (optional): per-pixel outcomes of the MESE conversion (m == Mese).
