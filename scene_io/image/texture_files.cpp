@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -139,10 +140,20 @@ std::shared_ptr<Texture> readOIIO(std::unique_ptr<OIIO::ImageInput> in, const st
   const bool isFloat = spec.format.is_floating_point();
   std::vector<float> px = readPixels(*in, path, loc);
   in->close();
+  // Integer data has at most 2^16 distinct values: each value's decoded result is remembered by its
+  // code (a direct-mapped memo checked against the exact input, so the result is decodeGamma's
+  // bit for bit) instead of a pow per channel of every texel.
+  const int codes = spec.format.basetype == OIIO::TypeDesc::UINT8 || spec.format.basetype == OIIO::TypeDesc::INT8 ? 256 : 65536;
+  std::vector<float> memoIn(isFloat || gamma == 1.0f ? 0 : size_t(codes), std::numeric_limits<float>::quiet_NaN()),
+      memoOut(memoIn.size());
   auto dec = [&](float v) {
     if (!std::isfinite(v)) return 0.0f;
     if (isFloat || gamma == 1.0f) return v;
-    return decodeGamma(v, gamma);
+    const size_t slot = size_t(clampv(v, 0.0f, 1.0f) * float(codes - 1) + 0.5f);
+    if (memoIn[slot] == v) return memoOut[slot];
+    const float d = decodeGamma(v, gamma);
+    memoIn[slot] = v, memoOut[slot] = d;
+    return d;
   };
   std::vector<Vec4> texels(size_t(w) * h);
   for (size_t i = 0; i < texels.size(); ++i) {
