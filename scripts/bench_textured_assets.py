@@ -2,20 +2,22 @@
 """Benchmarks the integrators on textured glTF assets: wall time, peak memory, the chosen M and the
 colour error against a spec32 reference.
 
-  /usr/bin/python3 scripts/bench_textured_assets.py [--models DIR ...] [--list DamagedHelmet,Sponza]
+  /usr/bin/python3 scripts/bench_textured_assets.py [--models DIR ...] [--list WaterBottle,Sponza]
         [--spp 64] [--ref-spp 4*SPP] [--size N] [--integrators spectral,fourier,spec32]
         [--repeat 1] [--threads N] [--exe build/tools/hydra-fourier] [--out out/bench/textured_assets]
 
 Each model NAME is looked up in every --models DIR (default: scenes/gltf_samples, where this
-repository vendors a reduced DamagedHelmet with 256 x 256 textures; add a folder holding the Khronos
-sample models for the full-size ones) as DIR/NAME/glTF-Binary/NAME.glb, DIR/NAME/glTF/NAME.gltf,
-DIR/NAME/glTF-Embedded/NAME.gltf, DIR/NAME/NAME.gltf|glb or DIR/NAME.gltf|glb, in that order.
+repository vendors a reduced WaterBottle with 256 x 256 textures; add a folder holding the Khronos
+sample models for the full-size ones, e.g. WaterBottle, DamagedHelmet, Sponza) as
+DIR/NAME/glTF-Binary/NAME.glb, DIR/NAME/glTF/NAME.gltf, DIR/NAME/glTF-Embedded/NAME.gltf,
+DIR/NAME/NAME.gltf|glb or DIR/NAME.gltf|glb, in that order. A listed model that no DIR holds is
+reported as missing, not as a failure.
 
 For each model the script renders a spec32 reference at --ref-spp with its own seed, then every
 integrator at --spp with another seed (with --repeat N the integrators are run round-robin N times
 and the median wall time is kept), all at the same square size (default 128 x 128 for
-DamagedHelmet, 256 x 256 for every other model; --size N for all) and the model's own camera and
-lights. Per render it records
+WaterBottle and DamagedHelmet, 256 x 256 for every other model; --size N for all) and the model's
+own camera and lights. Per render it records
   * wall: seconds measured by this script around the renderer's process (start-up, loading and
     writing included); the fourier / spectral ratios use this time;
   * the renderer's summary: its `time` line, in either of its forms ("R s render, P s prepare, L s
@@ -43,8 +45,8 @@ import time
 
 from render_gltf_samples import find_model  # the same model folders and file names
 
-DEFAULT_LIST = ["DamagedHelmet", "Sponza"]
-DEFAULT_SIZE = {"DamagedHelmet": 128}
+DEFAULT_LIST = ["WaterBottle", "Sponza"]
+DEFAULT_SIZE = {"WaterBottle": 128, "DamagedHelmet": 128}
 OTHER_SIZE = 256
 REF_SEED, SEED = 7919, 1
 TIME_BIN = "/usr/bin/time"
@@ -194,7 +196,7 @@ def main():
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--ref-spp", type=int, help="spp of the spec32 reference (default 4 x --spp)")
     ap.add_argument("--size", type=int, help="image width = height for every model (default: 128 for "
-                                             "DamagedHelmet, 256 for the others)")
+                                             "WaterBottle and DamagedHelmet, 256 for the others)")
     ap.add_argument("--integrators", default="spectral,fourier,spec32")
     ap.add_argument("--repeat", type=int, default=1, help="renders per integrator; the median wall time is kept")
     ap.add_argument("--threads", type=int, help="--threads of the renderer (default: all cores)")

@@ -1,6 +1,7 @@
-// The Fourier path on a real textured asset (scenes/gltf_samples/DamagedHelmet: the Khronos Damaged
-// Helmet with its five textures reduced to 256²): the automatic M stays small while the image stays
-// within the colour target of spec32, and the textures cost no coefficient memory per texel.
+// The Fourier path on a real textured asset (scenes/gltf_samples/WaterBottle: the Khronos Water
+// Bottle with its four textures, emissive included, reduced to 256²): the automatic M stays small
+// while the image stays within the colour target of spec32, and the textures cost no coefficient
+// memory per texel.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -14,7 +15,7 @@
 namespace hf {
 namespace {
 
-const char* const kHelmet = "scenes/gltf_samples/DamagedHelmet/DamagedHelmet.glb";
+const char* const kWaterBottle = "scenes/gltf_samples/WaterBottle/WaterBottle.glb";
 
 int chosenCoefficients(const Integrator& integ) {
   const std::string d = integ.describe();
@@ -25,14 +26,14 @@ int chosenCoefficients(const Integrator& integ) {
 
 TEST(FourierTexturedAsset, AutomaticMIsSmallAndTheImageAgreesWithSpec32) {
   setTextureMemoryLog(nullptr);
-  auto scene = loadGltfScene(test::scenePath(kHelmet));
+  auto scene = loadGltfScene(test::scenePath(kWaterBottle));
   const int W = 48, H = 48, spp = 48;
   auto fourier = test::makeIntegrator("fourier", {});
   const RenderOptions opt = test::renderOptions(W, H, spp);
   fourier->prepare(*scene, opt);
   // Every texel of the base colour and emissive textures is looked at, weighted by its area: a few
-  // near-black or extreme texels (which at M+1 = 12 miss target_de on under 1 % of the texels) do
-  // not decide. Without the weighting the choice went to max_coefficients.
+  // near-black or extreme texels (on this asset at most 0.1 % of a texture's texels miss target_de
+  // at the chosen M) do not decide, so the choice stays well below max_coefficients.
   const int n = chosenCoefficients(*fourier);
   EXPECT_GE(n, 8);
   EXPECT_LE(n, 16);
@@ -42,7 +43,7 @@ TEST(FourierTexturedAsset, AutomaticMIsSmallAndTheImageAgreesWithSpec32) {
   // The noise floor: spec32 itself at the same samples, another seed.
   const Image spec32 = test::renderLoaded(*scene, "spec32", {}, W, H, spp, /*seed=*/3).image;
   const double dF = compareImages(f, ref, {}).meanDeltaE, floor = compareImages(spec32, ref, {}).meanDeltaE;
-  std::printf("helmet %dx%d: M+1 = %d; mean dE76 against spec32 at %d spp: fourier %.3f, spec32 %.3f (%d spp)\n", W, H,
+  std::printf("water bottle %dx%d: M+1 = %d; mean dE76 against spec32 at %d spp: fourier %.3f, spec32 %.3f (%d spp)\n", W, H,
               n, 4 * spp, dF, floor, spp);
   // Colour agreement within the noise, plus a small bias.
   EXPECT_LT(dF, floor + 0.25);
@@ -53,7 +54,7 @@ TEST(FourierTexturedAsset, AutomaticMIsSmallAndTheImageAgreesWithSpec32) {
 
 TEST(FourierTexturedAsset, TexturesCostNoCoefficientMemoryPerTexel) {
   setTextureMemoryLog(nullptr);
-  auto scene = loadGltfScene(test::scenePath(kHelmet));
+  auto scene = loadGltfScene(test::scenePath(kWaterBottle));
   auto fourier = test::makeIntegrator("fourier", {{"coefficients", "12"}});
   fourier->prepare(*scene, test::renderOptions(8, 8, 1));
   size_t texels = 0, coefficientBytes = 0;
