@@ -9,7 +9,7 @@ is meant to change images regenerates the references with --update and says so i
 The renders force the baseline coefficient kernels (HF_SIMD=sse2) and a fixed seed, so the images
 depend on the code and the compiler, not on the CPU's vector width or the number of threads.
 
-usage: check_identical_images.py --bin BUILD/tools/hydra-fourier [--update] [--work DIR]
+usage: check_identical_images.py --bin BUILD/tools/hydra-fourier [--update [--rewrite-all]] [--work DIR]
                                  [--scenes DIR] [--reference DIR] [--integrators a,b,...]
 exit status: 0 all identical (or updated), 1 a difference or a failed render, 2 usage error.
 """
@@ -51,7 +51,17 @@ def render(binary, scene, scenes_dir, integrator, out):
     base = SCENE_DIRS.get(scene.relative_to(scenes_dir).as_posix())
     if base:
         cmd += ["-scn_dir", str(scenes_dir / base)]
-    r = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    # Inside the repository the scene is named relative to its root (the image header records the
+    # scene path as given: no path of the machine that made a reference ends up in it).
+    try:
+        rel = scene.relative_to(ROOT)
+        cmd[cmd.index(str(scene))] = str(rel)
+        if base:
+            cmd[-1] = str((scenes_dir / base).relative_to(ROOT))
+        cwd = ROOT
+    except ValueError:
+        cwd = None
+    r = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=cwd)
     return r.returncode, r.stderr.strip()
 
 
@@ -62,7 +72,8 @@ def main():
     ap.add_argument("--reference", default=str(ROOT / "tests" / "data" / "identical_images"))
     ap.add_argument("--integrators", default=",".join(INTEGRATORS))
     ap.add_argument("--work", help="folder for the new renders (default: a temporary folder, removed)")
-    ap.add_argument("--update", action="store_true", help="write the renders as the new references")
+    ap.add_argument("--update", action="store_true", help="write the renders whose pixels changed as the new references")
+    ap.add_argument("--rewrite-all", action="store_true", help="with --update: rewrite every reference (e.g. for a header change)")
     a = ap.parse_args()
 
     binary = str(pathlib.Path(a.bin).resolve())
@@ -89,7 +100,12 @@ def main():
                 failures.append(f"{name}: render failed (exit {rc}): {err.splitlines()[-1] if err else ''}")
                 continue
             if a.update:
-                shutil.copyfile(out, ref_dir / name)
+                # Only images whose pixels changed are rewritten (a header holds the time of writing).
+                ref = ref_dir / name
+                if ref.exists() and subprocess.run([binary, "compare", str(ref), str(out), "--exact"],
+                                                   capture_output=True).returncode == 0 and not a.rewrite_all:
+                    continue
+                shutil.copyfile(out, ref)
                 written += 1
                 continue
             ref = ref_dir / name
