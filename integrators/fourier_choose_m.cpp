@@ -282,45 +282,61 @@ ChoiceSet buildChoiceSet(const Scene& scene, int maxCoefficients) {
         Candidate c = cands[i];
         for (double& v : c.grid) v /= xyz[i].y;
         const fourier::XYZ w{xyz[i].x / xyz[i].y, 1.0, xyz[i].z / xyz[i].y};
-        ChoiceSet::Direct d{c, w, w, fourier::projectGrid(c.grid.data(), maxN)};
-        cs.direct.push_back(d);
-        cs.illuminants.push_back({c.name, c.grid, w, d.coeffs});
+        const fourier::CoeffsD co = fourier::projectGrid(c.grid.data(), maxN);
+        cs.illuminants.push_back({c.name, c.grid, w, co});
+        std::vector<double>().swap(c.grid);  // (the direct check needs the coefficients only)
+        cs.direct.push_back({std::move(c), w, w, co});
       }
       continue;
     }
     const fourier::XYZ white{mean.x / mean.y, 1.0, mean.z / mean.y};
-    for (size_t i = 0; i < cands.size(); ++i) {
-      Candidate c = cands[i];
+    const size_t firstDirect = cs.direct.size();
+    cs.direct.resize(firstDirect + cands.size());
+    tbb::parallel_for(size_t(0), cands.size(), [&](size_t i) {
+      Candidate& c = cands[i];
       for (double& v : c.grid) v /= maxY;
       const fourier::XYZ exact{xyz[i].x / maxY, xyz[i].y / maxY, xyz[i].z / maxY};
       fourier::CoeffsD co = fourier::projectGrid(c.grid.data(), maxN);
-      cs.direct.push_back({std::move(c), exact, white, std::move(co)});
-    }
+      std::vector<double>().swap(c.grid);
+      cs.direct[firstDirect + i] = {std::move(c), exact, white, std::move(co)};
+    });
     for (double& v : meanGrid) v /= mean.y;
     cs.illuminants.push_back({emitterName + " (luminance-weighted mean of its " + cs.groups[size_t(g)].texture + ")",
                               meanGrid, white, fourier::projectGrid(meanGrid.data(), maxN)});
   }
-  // Reflectance-like spectra of the materials (textures: their texel cells).
+  // Reflectance-like spectra of the materials (textures: their texel cells), one parameter at a
+  // time: its candidates are projected and their pairs' exact colours computed, then their 471-value
+  // grids are released (a photograph's thousands of texel colours would otherwise hold 3.7 kB each).
+  // The work on a parameter's candidates runs in parallel; each entry is independent, so the result
+  // does not depend on the split.
+  const size_t L = cs.illuminants.size();
+  std::vector<fourier::XYZ> exact;  // reflectance-major: r * L + l
   for (size_t m = 0; m < scene.materials.size(); ++m) {
     auto* cmat = dynamic_cast<const CoefficientMaterial*>(scene.materials[m].get());
     if (!cmat) continue;
     const std::string name = "'" + (m < scene.materialNames.size() ? scene.materialNames[m] : std::to_string(m)) + "'";
-    for (const SpectralParam& sp : cmat->spectralParams())
+    for (const SpectralParam& sp : cmat->spectralParams()) {
+      const size_t first = cs.refl.size();
       if (spectraOf(sp, name, cs.refl, texels, cs.groups) >= 0) ++cs.reflGroups;
+      cs.reflC.resize(cs.refl.size());
+      exact.resize(cs.refl.size() * L);
+      tbb::parallel_for(first, cs.refl.size(), [&](size_t r) {
+        Candidate& c = cs.refl[r];
+        cs.reflC[r] = fourier::projectGrid(c.grid.data(), maxN);
+        double prod[fourier::kGridCount];
+        for (size_t l = 0; l < L; ++l) {
+          for (int q = 0; q < fourier::kGridCount; ++q) prod[q] = cs.illuminants[l].grid[q] * c.grid[q];
+          exact[r * L + l] = cm.xyzOfGrid(prod);
+        }
+        std::vector<double>().swap(c.grid);
+      });
+    }
   }
-  // Projections and the pairs' exact colours, in parallel (each entry is independent: the result does
-  // not depend on the split).
-  cs.reflC.resize(cs.refl.size());
-  tbb::parallel_for(size_t(0), cs.refl.size(), [&](size_t r) { cs.reflC[r] = fourier::projectGrid(cs.refl[r].grid.data(), maxN); });
-  // Pairs (illuminant, reflectance) with their exact colour.
+  // Pairs (illuminant, reflectance) with their exact colour, illuminant-major.
   const size_t R = cs.refl.size();
-  cs.pairs.resize(cs.illuminants.size() * R);
-  tbb::parallel_for(size_t(0), cs.pairs.size(), [&](size_t i) {
-    const int l = int(i / R), r = int(i % R);
-    double prod[fourier::kGridCount];
-    for (int q = 0; q < fourier::kGridCount; ++q) prod[q] = cs.illuminants[size_t(l)].grid[q] * cs.refl[size_t(r)].grid[q];
-    cs.pairs[i] = {l, r, cm.xyzOfGrid(prod)};
-  });
+  cs.pairs.resize(L * R);
+  for (size_t l = 0; l < L; ++l)
+    for (size_t r = 0; r < R; ++r) cs.pairs[l * R + r] = {int(l), int(r), exact[r * L + l]};
   return cs;
 }
 
