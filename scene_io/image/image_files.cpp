@@ -392,7 +392,10 @@ std::vector<float> readPixels(OIIO::ImageInput& in, const std::string& path, con
   int64_t rows = std::max<int64_t>(1, (int64_t(16) << 20) / (rowFloats * int64_t(sizeof(float))));
   if (spec.tile_width > 0 && spec.tile_height > 0) rows = std::max<int64_t>(1, rows / spec.tile_height) * spec.tile_height;
   else if (rows >= 32) rows -= rows % 32;
+  // The buffer grows with the data read (its pages are touched strip by strip), reserved once at
+  // the declared size (checked against the machine's memory above) so that growing never copies.
   std::vector<float> px;
+  px.reserve(size_t(h * rowFloats));
   for (int64_t y0 = 0; y0 < h; y0 += rows) {
     const int64_t y1 = std::min(h, y0 + rows);
     px.resize(size_t(y1 * rowFloats));

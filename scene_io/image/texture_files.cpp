@@ -155,8 +155,9 @@ std::shared_ptr<Texture> readOIIO(std::unique_ptr<OIIO::ImageInput> in, const st
     memoIn[slot] = v, memoOut[slot] = d;
     return d;
   };
-  std::vector<Vec4> texels(size_t(w) * h);
-  for (size_t i = 0; i < texels.size(); ++i) {
+  std::vector<Vec4> texels;
+  texels.reserve(size_t(w) * h);  // (filled in order: no zeroing first)
+  for (size_t i = 0; i < size_t(w) * h; ++i) {
     const float* p = &px[i * nc];
     Vec4 t;
     if (nc <= 2) {
@@ -169,7 +170,7 @@ std::shared_ptr<Texture> readOIIO(std::unique_ptr<OIIO::ImageInput> in, const st
       t.w = nc >= 4 ? p[3] : 1.0f;
     }
     if (!std::isfinite(t.w)) t.w = 1.0f;
-    texels[i] = t;
+    texels.push_back(t);
   }
   return std::make_shared<Texture>(w, h, std::move(texels), path);
 }
