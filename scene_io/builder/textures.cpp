@@ -125,15 +125,8 @@ std::shared_ptr<const Texture> Loader::texture(int id, float gamma, const Source
       fail(loc, "texture '" + e.path + "': " + std::to_string(w) + "x" + std::to_string(h) +
                     " RGBA8 texels at offset " + std::to_string(offset) + " exceed the file (" +
                     std::to_string(bytes.size()) + " bytes)");
-    std::vector<Vec4> tex(size_t(w) * h);
-    const unsigned char* p = reinterpret_cast<const unsigned char*>(bytes.data()) + offset;
-    float lut[256];
-    for (int c = 0; c < 256; ++c) lut[c] = decodeGamma(c / 255.0f, gamma);
-    for (size_t i = 0; i < tex.size(); ++i) {
-      auto dec = [&](unsigned char c) { return lut[c]; };
-      tex[i] = {dec(p[4 * i]), dec(p[4 * i + 1]), dec(p[4 * i + 2]), p[4 * i + 3] / 255.0f};
-    }
-    t = std::make_shared<Texture>(w, h, std::move(tex), e.node.attribute("name").value());
+    t = decodeRgba8(reinterpret_cast<const unsigned char*>(bytes.data()) + offset, w, h, gamma,
+                    e.node.attribute("name").value());
   } else if (vfs) {
     // OpenImageIO reads files only: spill the virtual file to a temporary one.
     fs::path tmp = fs::temp_directory_path() / ("hf-vfs-" + std::to_string(::getpid()) + "-" + std::to_string(id) + ext);

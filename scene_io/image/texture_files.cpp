@@ -73,12 +73,15 @@ std::shared_ptr<Texture> parseImage4ub(const std::string& bytes, float gamma, co
   std::memcpy(wh, bytes.data(), 8);
   const int64_t w = wh[0], h = wh[1];
   checkImage4ubSize(path, w, h, int64_t(bytes.size()), loc);
-  const unsigned char* px = reinterpret_cast<const unsigned char*>(bytes.data()) + 8;
+  return decodeRgba8(reinterpret_cast<const unsigned char*>(bytes.data()) + 8, int(w), int(h), gamma, path);
+}
+
+std::shared_ptr<Texture> decodeRgba8(const unsigned char* px, int w, int h, float gamma, const std::string& name) {
   GammaLut lut(gamma);
-  std::vector<Vec4> texels(size_t(w * h));
+  std::vector<Vec4> texels(size_t(w) * size_t(h));
   for (size_t i = 0; i < texels.size(); ++i)
     texels[i] = {lut.v[px[4 * i]], lut.v[px[4 * i + 1]], lut.v[px[4 * i + 2]], float(px[4 * i + 3]) / 255.0f};
-  return std::make_shared<Texture>(int(w), int(h), std::move(texels), path);
+  return std::make_shared<Texture>(w, h, std::move(texels), name);
 }
 
 // .image4f (HydraAPI's HDR textures): int32 width, int32 height, then width*height RGBA float32
